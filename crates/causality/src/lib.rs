@@ -1,0 +1,1 @@
+//! causality (being built).

@@ -1,0 +1,1 @@
+//! decussation (being built).

@@ -1,0 +1,7 @@
+//! Integration tests of the `plant` crate.
+
+mod discretization;
+mod estimated_disturbance;
+mod mismatch;
+mod noise;
+mod validation;

@@ -1,0 +1,36 @@
+//! Signal processing for mpm: monic ARMA filters in regression signs, their
+//! inverses, lagged regressors and sample statistics.
+//!
+//! The noise model of SPEC §2.3 is a monic ARMA filter written in regression signs,
+//!
+//! `v(k) = Σ_l φ_l v(k−l) + e(k) + Σ_l ϑ_l e(k−l)`,
+//!
+//! i.e. `H(q) = (1 + Σ ϑ_l q^{-l}) / (1 − Σ φ_l q^{-l})`. [`Arma::filter`] computes
+//! `v = H e`, [`Arma::inverse_filter`] whitens `e = H⁻¹ v`, and
+//! [`Arma::ar_expansion`] gives the infinite AR form `v(k) = Σ α_k v(k−k') + e(k)`
+//! used as the reference of the assistant noise model (SPEC §4).
+//!
+//! ```
+//! use signal::Arma;
+//! let h = Arma::new(vec![0.8], vec![0.5])?;
+//! let e = [1.0, 0.0, 0.0];
+//! let v = h.filter(&e);
+//! // v(0) = 1, v(1) = 0.8·1 + 0.5·1, v(2) = 0.8·1.3
+//! assert!((v[1] - 1.3).abs() < 1e-12 && (v[2] - 1.04).abs() < 1e-12);
+//! let back = h.inverse_filter(&v)?;
+//! assert!(back.iter().zip(&e).all(|(a, b)| (a - b).abs() < 1e-12));
+//! # Ok::<(), signal::SignalError>(())
+//! ```
+#![warn(missing_docs)]
+#![warn(clippy::print_stdout, clippy::print_stderr)]
+
+mod arma;
+mod error;
+pub mod lag;
+mod stats;
+
+pub use arma::{Arma, ArmaFilter, ArmaInverse};
+pub use error::SignalError;
+pub use stats::{
+    check_finite, check_same_length, correlation, covariance, demeaned, mean, variance,
+};

@@ -1,0 +1,4 @@
+//! Integration tests of the `signal` crate.
+
+mod noise_statistics;
+mod stats;
