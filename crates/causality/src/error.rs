@@ -1,0 +1,81 @@
+//! Errors of the `causality` crate.
+
+use signal::SignalError;
+use thiserror::Error;
+
+/// What can go wrong in the AR/ARX regressions and the Granger diagnosis.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum CausalityError {
+    /// A series check of the layer below failed (non-finite value with its index,
+    /// unequal lengths with both names).
+    #[error(transparent)]
+    Signal(#[from] SignalError),
+    /// A setting is outside its allowed range.
+    #[error("setting `{field}` is {value}: expected {expected}")]
+    InvalidSetting {
+        /// Name of the field (as in [`crate::GrangerSettings`] or the function argument).
+        field: &'static str,
+        /// The offending value, formatted.
+        value: String,
+        /// What the field must satisfy.
+        expected: &'static str,
+    },
+    /// An argument has the wrong number of entries (outputs, inputs, lags, references).
+    #[error("{what} has {got} entries, expected {expected}")]
+    Dimension {
+        /// Which argument.
+        what: String,
+        /// How many entries it has.
+        got: usize,
+        /// How many it must have.
+        expected: usize,
+    },
+    /// The estimation sample starts before the longest lag is available.
+    #[error("estimation sample starts at t = {start}, but lag {max_lag} needs t ≥ {max_lag}")]
+    StartBeforeLag {
+        /// First sample of the estimation window.
+        start: usize,
+        /// Longest lag of the model.
+        max_lag: usize,
+    },
+    /// The window is too short for the requested model (SPEC §4: `N_eff ≥ 10 ×` regressors).
+    #[error(
+        "too few samples for {model}: {regressors} regressors need N_eff ≥ {needed_effective} \
+         estimation samples, i.e. N ≥ {needed_samples} samples with the sample starting at \
+         t = {start}; got N = {samples}"
+    )]
+    TooFewSamples {
+        /// The model that needs the samples.
+        model: String,
+        /// Its number of regressors.
+        regressors: usize,
+        /// Samples given.
+        samples: usize,
+        /// First sample of the estimation window (the largest lag `L`).
+        start: usize,
+        /// Minimum effective samples `10 × regressors`.
+        needed_effective: usize,
+        /// Minimum series length `start + needed_effective`.
+        needed_samples: usize,
+    },
+    /// A series does not vary over the window, so it cannot enter a regression.
+    #[error("{series} is constant over the analysis window, so it cannot be a regressor")]
+    ConstantSeries {
+        /// Which series.
+        series: String,
+    },
+    /// A regressor is numerically a linear combination of the earlier ones.
+    #[error(
+        "rank-deficient design in {model}: regressor {column} is a linear combination of the \
+         earlier ones (its residual norm is {ratio:e} of its norm)"
+    )]
+    RankDeficient {
+        /// The model whose design is singular.
+        model: String,
+        /// The regressor that adds no new direction, e.g. `u_2(t−3)`.
+        column: String,
+        /// `|R_kk| / ‖X_k‖`, below the tolerance.
+        ratio: f64,
+    },
+}

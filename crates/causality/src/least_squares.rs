@@ -1,0 +1,429 @@
+//! Least squares for nested regressions: one Householder QR of `[X | x]` gives the
+//! residual sum, the coefficients and the covariance of every column prefix of `X`.
+//!
+//! With `[X | x] = Q R`, `R` is `(p+1) × (p+1)` upper triangular; its last column
+//! holds `c = Qᵀx` and `|R_pp|` is the residual norm of the full model. The model on
+//! the first `k` columns has `RSS(k) = R_pp² + Σ_{i=k}^{p−1} c_i²` (a sum of squares,
+//! so no cancellation), coefficients `R[..k, ..k]⁻¹ c[..k]` and
+//! `(X_kᵀX_k)⁻¹ = R_k⁻¹ R_k⁻ᵀ`.
+//!
+//! The factorization is unpivoted, because pivoting would break the nesting; rank
+//! is revealed column by column instead: `|R_kk|` is the distance of column `k`
+//! from the span of the earlier ones, and a ratio `|R_kk| / ‖X_k‖` below
+//! [`RANK_TOLERANCE`] is reported as a rank-deficient design naming that column.
+
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::qr::no_pivoting::factor::{
+    qr_in_place, qr_in_place_scratch, recommended_block_size,
+};
+use faer::{ColRef, Mat, Par};
+use signal::lag::lag_columns;
+
+use crate::error::CausalityError;
+
+/// A regressor whose residual norm after projecting out the earlier columns is below
+/// this fraction of its own norm makes the design rank-deficient. (Closed-loop
+/// designs are ill-conditioned but far from this; `numpy.linalg.lstsq` cuts off at
+/// about `N · ε ≈ 1e-12` of the largest singular value.)
+pub const RANK_TOLERANCE: f64 = 1e-10;
+
+/// The SPEC §4 rule for a long enough window: `N_eff ≥ 10 ×` regressors.
+pub const SAMPLES_PER_REGRESSOR: usize = 10;
+
+/// The `R` factor of `[X | x]`, from which every prefix model follows.
+#[derive(Clone, Debug)]
+pub(crate) struct NestedQr {
+    /// `(p+1) × (p+1)` upper triangular.
+    r: Mat<f64>,
+    regressors: usize,
+    effective_samples: usize,
+}
+
+impl NestedQr {
+    /// Factorizes `[columns | target]`. Every slice has the same length `N_eff`,
+    /// and `N_eff > columns.len()` (callers check the sample count first).
+    pub(crate) fn new(
+        columns: &[&[f64]],
+        target: &[f64],
+        model: &str,
+        column_name: &dyn Fn(usize) -> String,
+    ) -> Result<Self, CausalityError> {
+        let effective_samples = target.len();
+        let regressors = columns.len();
+        let width = regressors + 1;
+        debug_assert!(effective_samples > regressors);
+        let mut design = Mat::<f64>::zeros(effective_samples, width);
+        for (c, column) in columns.iter().chain(std::iter::once(&target)).enumerate() {
+            design.col_mut(c).copy_from(ColRef::from_slice(column));
+        }
+        let norms: Vec<f64> = columns
+            .iter()
+            .map(|column| column.iter().map(|v| v * v).sum::<f64>().sqrt())
+            .collect();
+
+        let block_size = recommended_block_size::<f64>(effective_samples, width);
+        let mut householder = Mat::<f64>::zeros(block_size, width);
+        let mut scratch = MemBuffer::new(qr_in_place_scratch::<f64>(
+            effective_samples,
+            width,
+            block_size,
+            Par::Seq,
+            Default::default(),
+        ));
+        qr_in_place(
+            design.as_mut(),
+            householder.as_mut(),
+            Par::Seq,
+            MemStack::new(&mut scratch),
+            Default::default(),
+        );
+        let r = Mat::from_fn(
+            width,
+            width,
+            |i, j| if i <= j { design[(i, j)] } else { 0.0 },
+        );
+
+        for (k, norm) in norms.iter().enumerate() {
+            let ratio = r[(k, k)].abs() / norm;
+            // `!(ratio > tol)` also catches a zero column (0/0).
+            if !(ratio > RANK_TOLERANCE) {
+                return Err(CausalityError::RankDeficient {
+                    model: model.to_owned(),
+                    column: column_name(k),
+                    ratio: if ratio.is_nan() { 0.0 } else { ratio },
+                });
+            }
+        }
+        Ok(Self {
+            r,
+            regressors,
+            effective_samples,
+        })
+    }
+
+    /// `N_eff`, the number of estimation samples.
+    pub(crate) fn effective_samples(&self) -> usize {
+        self.effective_samples
+    }
+
+    /// Residual sum of squares of the model on the first `k` columns.
+    pub(crate) fn rss(&self, k: usize) -> f64 {
+        let p = self.regressors;
+        let tail = self.r[(p, p)] * self.r[(p, p)];
+        tail + (k..p).map(|i| self.r[(i, p)] * self.r[(i, p)]).sum::<f64>()
+    }
+
+    /// Least-squares coefficients of the model on the first `k` columns.
+    pub(crate) fn coefficients(&self, k: usize) -> Vec<f64> {
+        let p = self.regressors;
+        let mut beta = vec![0.0; k];
+        for i in (0..k).rev() {
+            let known: f64 = (i + 1..k).map(|j| self.r[(i, j)] * beta[j]).sum();
+            beta[i] = (self.r[(i, p)] - known) / self.r[(i, i)];
+        }
+        beta
+    }
+
+    /// `(X_kᵀ X_k)⁻¹` of the first `k` columns, `k × k` row-major.
+    pub(crate) fn unscaled_covariance(&self, k: usize) -> Vec<f64> {
+        // R_k⁻¹ column by column (upper triangular), then R_k⁻¹ R_k⁻ᵀ.
+        let mut inverse = vec![0.0; k * k];
+        for col in 0..k {
+            inverse[col * k + col] = 1.0 / self.r[(col, col)];
+            for i in (0..col).rev() {
+                let sum: f64 = (i + 1..=col)
+                    .map(|j| self.r[(i, j)] * inverse[j * k + col])
+                    .sum();
+                inverse[i * k + col] = -sum / self.r[(i, i)];
+            }
+        }
+        let mut covariance = vec![0.0; k * k];
+        for a in 0..k {
+            for b in a..k {
+                let value: f64 = (b..k)
+                    .map(|j| inverse[a * k + j] * inverse[b * k + j])
+                    .sum();
+                covariance[a * k + b] = value;
+                covariance[b * k + a] = value;
+            }
+        }
+        covariance
+    }
+}
+
+/// A least-squares AR fit `x(t) = Σ_{k=1}^{n} α_k x(t−k) + ε(t)` (no intercept).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ArFit {
+    /// `α_1 … α_n`.
+    pub coefficients: Vec<f64>,
+    /// `σ̂² (XᵀX)⁻¹`, `n × n` row-major, with `σ̂² = RSS/(N_eff − n)`.
+    pub covariance: Vec<f64>,
+    /// `σ² = RSS/N_eff`.
+    pub residual_variance: f64,
+    /// `N_eff = N − start`.
+    pub effective_samples: usize,
+}
+
+impl ArFit {
+    /// Standard errors `√C_kk` of the coefficients.
+    pub fn standard_errors(&self) -> Vec<f64> {
+        diagonal_sqrt(&self.covariance, self.coefficients.len())
+    }
+}
+
+/// A least-squares ARX fit
+/// `x(t) = Σ_{k=1}^{n} α_k x(t−k) + Σ_{l=0}^{m−1} β_l z(t−s−l) + ε(t)` (no intercept).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ArxFit {
+    /// `α_1 … α_n`.
+    pub ar_coefficients: Vec<f64>,
+    /// `β_0 … β_{m−1}`, the coefficients of `z(t−s) … z(t−s−m+1)`.
+    pub input_coefficients: Vec<f64>,
+    /// `σ̂² (XᵀX)⁻¹`, `(n+m) × (n+m)` row-major, AR coefficients first, with
+    /// `σ̂² = RSS/(N_eff − n − m)`.
+    pub covariance: Vec<f64>,
+    /// `σ² = RSS/N_eff`.
+    pub residual_variance: f64,
+    /// `N_eff = N − start`.
+    pub effective_samples: usize,
+}
+
+impl ArxFit {
+    /// Standard errors `√C_kk`, AR coefficients first.
+    pub fn standard_errors(&self) -> Vec<f64> {
+        diagonal_sqrt(
+            &self.covariance,
+            self.ar_coefficients.len() + self.input_coefficients.len(),
+        )
+    }
+}
+
+fn diagonal_sqrt(matrix: &[f64], size: usize) -> Vec<f64> {
+    (0..size).map(|k| matrix[k * size + k].sqrt()).collect()
+}
+
+/// AR(`order`) least-squares fit of `series` (demeaned inside, no intercept) on the
+/// estimation sample `t = start … N−1`; requires `start ≥ order` and
+/// `N − start ≥ 10 × order`.
+pub fn fit_ar(series: &[f64], order: usize, start: usize) -> Result<ArFit, CausalityError> {
+    if order == 0 {
+        return Err(CausalityError::InvalidSetting {
+            field: "order",
+            value: "0".to_owned(),
+            expected: "at least 1",
+        });
+    }
+    check_start(start, order)?;
+    check_samples("the AR model", order, series.len(), start)?;
+    let x = prepared(series, "series")?;
+    let target = &x[start..];
+    let columns = lag_columns(&x, 1, order, start)?;
+    let qr = NestedQr::new(&columns, target, &format!("AR({order})"), &|k| {
+        format!("x(t−{})", k + 1)
+    })?;
+    let n_eff = qr.effective_samples();
+    let rss = qr.rss(order);
+    let scale = rss / (n_eff - order) as f64;
+    Ok(ArFit {
+        coefficients: qr.coefficients(order),
+        covariance: scaled(qr.unscaled_covariance(order), scale),
+        residual_variance: rss / n_eff as f64,
+        effective_samples: n_eff,
+    })
+}
+
+/// ARX least-squares fit of `target` on its own lags `1 … order` and the input lags
+/// `first_input_lag … first_input_lag + input_lags − 1`, both series demeaned inside,
+/// on `t = start … N−1`. A separate fit of one model; [`crate::order_sweep`] gives
+/// every order from one factorization.
+pub fn fit_arx(
+    target: &[f64],
+    input: &[f64],
+    order: usize,
+    first_input_lag: usize,
+    input_lags: usize,
+    start: usize,
+) -> Result<ArxFit, CausalityError> {
+    if input_lags == 0 {
+        return Err(CausalityError::InvalidSetting {
+            field: "input_lags",
+            value: "0".to_owned(),
+            expected: "at least 1",
+        });
+    }
+    signal::check_same_length(target, "target", input, "input")?;
+    check_start(start, order.max(first_input_lag + input_lags - 1))?;
+    let regressors = order + input_lags;
+    check_samples("the ARX model", regressors, target.len(), start)?;
+    let x = prepared(target, "target")?;
+    let z = prepared(input, "input")?;
+    let mut columns = lag_columns(&x, 1, order, start)?;
+    columns.extend(lag_columns(&z, first_input_lag, input_lags, start)?);
+    let qr = NestedQr::new(&columns, &x[start..], "the ARX model", &|k| {
+        if k < order {
+            format!("x(t−{})", k + 1)
+        } else {
+            format!("z(t−{})", first_input_lag + k - order)
+        }
+    })?;
+    let n_eff = qr.effective_samples();
+    let rss = qr.rss(regressors);
+    let scale = rss / (n_eff - regressors) as f64;
+    let mut coefficients = qr.coefficients(regressors);
+    let input_coefficients = coefficients.split_off(order);
+    Ok(ArxFit {
+        ar_coefficients: coefficients,
+        input_coefficients,
+        covariance: scaled(qr.unscaled_covariance(regressors), scale),
+        residual_variance: rss / n_eff as f64,
+        effective_samples: n_eff,
+    })
+}
+
+pub(crate) fn scaled(mut values: Vec<f64>, factor: f64) -> Vec<f64> {
+    values.iter_mut().for_each(|v| *v *= factor);
+    values
+}
+
+pub(crate) fn check_start(start: usize, max_lag: usize) -> Result<(), CausalityError> {
+    if start < max_lag {
+        Err(CausalityError::StartBeforeLag { start, max_lag })
+    } else {
+        Ok(())
+    }
+}
+
+/// SPEC §4: `N_eff = N − start ≥ 10 × regressors`.
+pub(crate) fn check_samples(
+    model: &str,
+    regressors: usize,
+    samples: usize,
+    start: usize,
+) -> Result<(), CausalityError> {
+    let needed_effective = SAMPLES_PER_REGRESSOR * regressors;
+    let needed_samples = start + needed_effective;
+    if samples < needed_samples {
+        Err(CausalityError::TooFewSamples {
+            model: model.to_owned(),
+            regressors,
+            samples,
+            start,
+            needed_effective,
+            needed_samples,
+        })
+    } else {
+        Ok(())
+    }
+}
+
+/// Checks that `series` is finite and not constant, and demeans it.
+pub(crate) fn prepared(series: &[f64], name: &str) -> Result<Vec<f64>, CausalityError> {
+    signal::check_finite(series, name)?;
+    let (low, high) = series
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+            (lo.min(v), hi.max(v))
+        });
+    let largest = low.abs().max(high.abs());
+    // Relative, so the check does not depend on the series' units.
+    if series.is_empty() || high - low <= 1e-12 * largest {
+        return Err(CausalityError::ConstantSeries {
+            series: name.to_owned(),
+        });
+    }
+    Ok(signal::demeaned(series)?)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    /// Normal equations solved by Gaussian elimination, for comparison.
+    fn normal_equations(columns: &[&[f64]], target: &[f64]) -> (Vec<f64>, f64) {
+        let p = columns.len();
+        let mut a = vec![vec![0.0; p + 1]; p];
+        for i in 0..p {
+            for j in 0..p {
+                a[i][j] = columns[i].iter().zip(columns[j]).map(|(x, y)| x * y).sum();
+            }
+            a[i][p] = columns[i].iter().zip(target).map(|(x, y)| x * y).sum();
+        }
+        for c in 0..p {
+            for r in c + 1..p {
+                let f = a[r][c] / a[c][c];
+                for k in c..=p {
+                    a[r][k] -= f * a[c][k];
+                }
+            }
+        }
+        let mut beta = vec![0.0; p];
+        for i in (0..p).rev() {
+            let s: f64 = (i + 1..p).map(|j| a[i][j] * beta[j]).sum();
+            beta[i] = (a[i][p] - s) / a[i][i];
+        }
+        let rss = (0..target.len())
+            .map(|t| {
+                let fit: f64 = (0..p).map(|k| beta[k] * columns[k][t]).sum();
+                (target[t] - fit).powi(2)
+            })
+            .sum();
+        (beta, rss)
+    }
+
+    #[test]
+    fn prefixes_match_normal_equations() {
+        let n = 200;
+        let columns_owned: Vec<Vec<f64>> = (0..4)
+            .map(|c| {
+                (0..n)
+                    .map(|t| ((t * (c + 3)) as f64 * 0.37).sin() + 0.1 * c as f64)
+                    .collect()
+            })
+            .collect();
+        let target: Vec<f64> = (0..n).map(|t| (t as f64 * 0.11).cos()).collect();
+        let columns: Vec<&[f64]> = columns_owned.iter().map(Vec::as_slice).collect();
+        let qr = NestedQr::new(&columns, &target, "test", &|k| k.to_string()).unwrap();
+        for k in 1..=4 {
+            let (beta, rss) = normal_equations(&columns[..k], &target);
+            assert_relative_eq!(qr.rss(k), rss, max_relative = 1e-10);
+            for (a, b) in qr.coefficients(k).iter().zip(&beta) {
+                assert_relative_eq!(a, b, max_relative = 1e-9);
+            }
+        }
+        let total: f64 = target.iter().map(|v| v * v).sum();
+        assert_relative_eq!(qr.rss(0), total, max_relative = 1e-12);
+    }
+
+    #[test]
+    fn covariance_is_inverse_gram() {
+        let n = 50;
+        let c0: Vec<f64> = (0..n).map(|t| (t as f64 * 0.3).sin()).collect();
+        let c1: Vec<f64> = (0..n).map(|t| (t as f64 * 0.7).cos() + 0.2).collect();
+        let y: Vec<f64> = (0..n).map(|t| t as f64 * 0.01).collect();
+        let qr = NestedQr::new(&[&c0, &c1], &y, "test", &|k| k.to_string()).unwrap();
+        let inv = qr.unscaled_covariance(2);
+        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+        let gram = [dot(&c0, &c0), dot(&c0, &c1), dot(&c1, &c0), dot(&c1, &c1)];
+        // gram · inv = I
+        for i in 0..2 {
+            for j in 0..2 {
+                let v: f64 = (0..2).map(|k| gram[i * 2 + k] * inv[k * 2 + j]).sum();
+                let expected = if i == j { 1.0 } else { 0.0 };
+                approx::assert_abs_diff_eq!(v, expected, epsilon = 1e-10);
+            }
+        }
+    }
+
+    #[test]
+    fn dependent_column_is_named() {
+        let c0: Vec<f64> = (0..30).map(|t| (t as f64).sin()).collect();
+        let c1: Vec<f64> = c0.iter().map(|v| 2.0 * v).collect();
+        let y: Vec<f64> = (0..30).map(|t| (t as f64).cos()).collect();
+        let err = NestedQr::new(&[&c0, &c1], &y, "m", &|k| format!("col{k}")).unwrap_err();
+        match err {
+            CausalityError::RankDeficient { column, .. } => assert_eq!(column, "col1"),
+            other => panic!("unexpected {other:?}"),
+        }
+    }
+}
