@@ -1,0 +1,174 @@
+//! `analyse`: whitening, MQI, CAID and the crossing on one window (SPEC §5).
+
+use crate::cross::cross;
+use crate::error::DecussationError;
+use crate::indices::{
+    abnormal_columns, abnormal_rows, caid_matrix, column_shifts, residual_variance,
+    whitened_residual,
+};
+use crate::result::DecussationResult;
+use crate::settings::DecussationSettings;
+use signal::Arma;
+
+/// Where the whitening filter `Ĥ_i⁻¹` and the reference variance `σ²_ref,i` of
+/// each output come from. Borrowed: the caller keeps its noise model.
+#[derive(Clone, Copy, Debug)]
+pub enum Whitening<'a> {
+    /// The configured noise model: `filters[i]` is `Ĥ_i` (monic ARMA, regression
+    /// signs), `variances[i]` its innovation variance `σ²_i`, one per output.
+    Configured {
+        /// Noise filter `Ĥ_i` of each output.
+        filters: &'a [Arma],
+        /// Innovation variance `σ²_i` of each output.
+        variances: &'a [f64],
+    },
+}
+
+/// The decussation baseline of SPEC §5 on one analysis window.
+///
+/// `ds[i]`, `inputs[j]`: estimated disturbance of output `i` and input `j` over
+/// the analysis window, all of one length; `baseline_ds`, `baseline_inputs`: the
+/// same series of the healthy baseline window (same counts, all of one length,
+/// which may differ from the data's). Every window needs at least `skip + 2`
+/// samples; no series may be non-finite or constant (a constant series has no
+/// correlation).
+pub fn analyse(
+    ds: &[Vec<f64>],
+    inputs: &[Vec<f64>],
+    baseline_ds: &[Vec<f64>],
+    baseline_inputs: &[Vec<f64>],
+    whitening: &Whitening<'_>,
+    settings: &DecussationSettings,
+) -> Result<DecussationResult, DecussationError> {
+    settings.validate()?;
+    if ds.is_empty() {
+        return Err(DecussationError::NoSeries { what: "data ds" });
+    }
+    if inputs.is_empty() {
+        return Err(DecussationError::NoSeries {
+            what: "data inputs",
+        });
+    }
+    check_count("baseline ds", ds.len(), baseline_ds.len())?;
+    check_count("baseline inputs", inputs.len(), baseline_inputs.len())?;
+    check_window("data", ds, inputs, settings.skip)?;
+    check_window("baseline", baseline_ds, baseline_inputs, settings.skip)?;
+
+    let (filters, reference_variance) = match *whitening {
+        Whitening::Configured { filters, variances } => configured(ds.len(), filters, variances)?,
+    };
+
+    let mut residual_variances = Vec::with_capacity(ds.len());
+    for (i, (disturbance, filter)) in ds.iter().zip(&filters).enumerate() {
+        let residual = whitened_residual(disturbance, filter, settings.skip)?;
+        residual_variances.push(residual_variance(&residual, &format!("data ds_{}", i + 1))?);
+    }
+    let mqi: Vec<f64> = reference_variance
+        .iter()
+        .zip(&residual_variances)
+        .map(|(reference, residual)| reference / residual)
+        .collect();
+
+    let caid = caid_matrix(ds, inputs, "data")?;
+    let caid_baseline = caid_matrix(baseline_ds, baseline_inputs, "baseline")?;
+    let column_shift = column_shifts(&caid, &caid_baseline);
+    let rows = abnormal_rows(&mqi, settings.mqi_threshold);
+    let columns = abnormal_columns(&column_shift, settings.caid_threshold);
+    let located = cross(&rows, &columns);
+    Ok(DecussationResult {
+        mqi,
+        caid,
+        caid_baseline,
+        abnormal_rows: rows,
+        abnormal_columns: columns,
+        located,
+        column_shift,
+        reference_variance,
+        residual_variance: residual_variances,
+    })
+}
+
+fn check_count(what: &'static str, expected: usize, found: usize) -> Result<(), DecussationError> {
+    if expected == found {
+        Ok(())
+    } else {
+        Err(DecussationError::SeriesCount {
+            what,
+            expected,
+            found,
+        })
+    }
+}
+
+/// One window: every series as long as `ds_1`, long enough for the skipped
+/// start, finite, and not constant.
+fn check_window(
+    window: &str,
+    ds: &[Vec<f64>],
+    inputs: &[Vec<f64>],
+    skip: usize,
+) -> Result<(), DecussationError> {
+    let first_name = format!("{window} ds_1");
+    let first = &ds[0];
+    let named = ds
+        .iter()
+        .enumerate()
+        .map(|(i, s)| (format!("{window} ds_{}", i + 1), s))
+        .chain(
+            inputs
+                .iter()
+                .enumerate()
+                .map(|(j, s)| (format!("{window} u_{}", j + 1), s)),
+        );
+    for (name, series) in named {
+        signal::check_same_length(first, &first_name, series, &name)?;
+        let needed = skip.saturating_add(2);
+        if series.len() < needed {
+            return Err(DecussationError::TooShort {
+                series: name,
+                samples: series.len(),
+                needed,
+                skip,
+            });
+        }
+        signal::check_finite(series, &name)?;
+        let (low, high) = series
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &x| {
+                (lo.min(x), hi.max(x))
+            });
+        if high <= low {
+            return Err(DecussationError::ConstantSeries { series: name });
+        }
+    }
+    Ok(())
+}
+
+/// The configured filters and variances, one per output, each usable.
+fn configured(
+    outputs: usize,
+    filters: &[Arma],
+    variances: &[f64],
+) -> Result<(Vec<Arma>, Vec<f64>), DecussationError> {
+    check_count("noise filters", outputs, filters.len())?;
+    check_count("noise variances", outputs, variances.len())?;
+    for (i, filter) in filters.iter().enumerate() {
+        filter
+            .check_invertible()
+            .map_err(|source| DecussationError::NoiseModel {
+                output: i + 1,
+                source,
+            })?;
+    }
+    if let Some((i, &value)) = variances
+        .iter()
+        .enumerate()
+        .find(|(_, v)| !(v.is_finite() && **v > 0.0))
+    {
+        return Err(DecussationError::InvalidNoiseVariance {
+            output: i + 1,
+            value,
+        });
+    }
+    Ok((filters.to_vec(), variances.to_vec()))
+}

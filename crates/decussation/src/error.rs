@@ -1,0 +1,97 @@
+//! Errors of the `decussation` crate.
+
+use signal::SignalError;
+use thiserror::Error;
+
+/// What can go wrong computing the decussation indices. Series are named as a
+/// user reads them: `data ds_2` is the estimated disturbance of output 2 in the
+/// analysis window, `baseline u_1` input 1 of the healthy baseline (1-based).
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum DecussationError {
+    /// A filter, statistic or check of the `signal` crate failed.
+    #[error(transparent)]
+    Signal(#[from] SignalError),
+    /// A setting is out of its domain.
+    #[error("setting `{field}` = {value}: expected {expected}")]
+    InvalidSetting {
+        /// The field of [`crate::DecussationSettings`].
+        field: &'static str,
+        /// The offending value, as written.
+        value: String,
+        /// What the value must be.
+        expected: &'static str,
+    },
+    /// A group of series does not have the expected number of members.
+    #[error("{what}: expected {expected} series, got {found}")]
+    SeriesCount {
+        /// Which group (`data ds`, `baseline inputs`, `noise filters`, …).
+        what: &'static str,
+        /// How many were expected.
+        expected: usize,
+        /// How many were given.
+        found: usize,
+    },
+    /// A group of series has no member at all.
+    #[error("{what}: expected at least one series, got none")]
+    NoSeries {
+        /// Which group (`data ds` or `data inputs`).
+        what: &'static str,
+    },
+    /// A window has too few samples for the whitening filter's skipped start.
+    #[error(
+        "{series}: {samples} samples, expected at least {needed} (skip = {skip} whitened samples plus 2)"
+    )]
+    TooShort {
+        /// Which series.
+        series: String,
+        /// Its length.
+        samples: usize,
+        /// The minimum length.
+        needed: usize,
+        /// The `skip` setting.
+        skip: usize,
+    },
+    /// A series is constant, so its correlation with anything is undefined.
+    #[error("{series}: series is constant, expected it to vary (its correlation is undefined)")]
+    ConstantSeries {
+        /// Which series.
+        series: String,
+    },
+    /// A configured noise filter cannot whiten (its MA part is not invertible).
+    #[error("noise model of output {output}: {source}")]
+    NoiseModel {
+        /// 1-based output.
+        output: usize,
+        /// What the filter check found.
+        source: SignalError,
+    },
+    /// A configured innovation variance is not a positive finite number.
+    #[error("noise variance of output {output} = {value}: expected a positive finite number")]
+    InvalidNoiseVariance {
+        /// 1-based output.
+        output: usize,
+        /// The offending value.
+        value: f64,
+    },
+    /// A whitened residual has zero (or non-finite) variance, so its MQI is undefined.
+    #[error(
+        "{series}: whitened residual has variance {variance}, expected a positive finite number"
+    )]
+    DegenerateResidual {
+        /// Which series was whitened.
+        series: String,
+        /// Its residual variance.
+        variance: f64,
+    },
+    /// A correlation came out non-finite (a series of extreme magnitude).
+    #[error("CAID of {output_series} with {input_series} is not finite ({value})")]
+    NonFiniteCorrelation {
+        /// The disturbance series.
+        output_series: String,
+        /// The input series.
+        input_series: String,
+        /// The value computed.
+        value: f64,
+    },
+}

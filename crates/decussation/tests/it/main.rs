@@ -1,0 +1,8 @@
+//! Integration tests of the decussation baseline (SPEC §5).
+
+mod bad_input;
+mod caid;
+mod crossing;
+mod mqi;
+mod reference;
+mod support;

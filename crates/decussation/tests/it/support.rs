@@ -1,0 +1,28 @@
+//! Seeded signals shared by the tests.
+
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rand_distr::StandardNormal;
+use signal::Arma;
+
+/// `n` independent standard normal samples from `seed`.
+pub fn white(seed: u64, n: usize) -> Vec<f64> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    (0..n)
+        .map(|_| rng.sample::<f64, _>(StandardNormal))
+        .collect()
+}
+
+/// `ds = H e` with `e` white of variance `variance`: exactly the noise model.
+pub fn noise(model: &Arma, variance: f64, seed: u64, n: usize) -> Vec<f64> {
+    let e: Vec<f64> = white(seed, n).iter().map(|x| x * variance.sqrt()).collect();
+    model.filter(&e)
+}
+
+/// Wood-Berry's noise models (SPEC §2.3): AR [0.8] for y1, AR [0.9] for y2.
+pub fn wood_berry_noise() -> Vec<Arma> {
+    vec![
+        Arma::autoregressive(vec![0.8]).unwrap(),
+        Arma::autoregressive(vec![0.9]).unwrap(),
+    ]
+}
