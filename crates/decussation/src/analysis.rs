@@ -22,6 +22,12 @@ pub enum Whitening<'a> {
         /// Innovation variance `σ²_i` of each output.
         variances: &'a [f64],
     },
+    /// No noise model: `Ĥ_i⁻¹ = 1 − Σ α_k q^{-k}` from the AR fit (order
+    /// [`DecussationSettings::baseline_ar_order`], estimation sample
+    /// `t = order … N_b−1`) of the baseline `ds_i`, and `σ²_ref,i` = the variance of
+    /// the baseline's own whitened residual, computed like the data's, so the
+    /// baseline's MQI is 1. The fit needs `N_b ≥ 11 × order` baseline samples.
+    Baseline,
 }
 
 /// The decussation baseline of SPEC §5 on one analysis window.
@@ -56,6 +62,7 @@ pub fn analyse(
 
     let (filters, reference_variance) = match *whitening {
         Whitening::Configured { filters, variances } => configured(ds.len(), filters, variances)?,
+        Whitening::Baseline => baseline_whitening(baseline_ds, settings)?,
     };
 
     let mut residual_variances = Vec::with_capacity(ds.len());
@@ -171,4 +178,29 @@ fn configured(
         });
     }
     Ok((filters.to_vec(), variances.to_vec()))
+}
+
+/// `Ĥ_i⁻¹` from the AR fit of each baseline `ds_i`, and `σ²_ref,i` = the variance
+/// of the baseline's own whitened residual.
+fn baseline_whitening(
+    baseline_ds: &[Vec<f64>],
+    settings: &DecussationSettings,
+) -> Result<(Vec<Arma>, Vec<f64>), DecussationError> {
+    let order = settings.baseline_ar_order;
+    let mut filters = Vec::with_capacity(baseline_ds.len());
+    let mut variances = Vec::with_capacity(baseline_ds.len());
+    for (i, disturbance) in baseline_ds.iter().enumerate() {
+        let series = format!("baseline ds_{}", i + 1);
+        let fit = causality::fit_ar(disturbance, order, order).map_err(|source| {
+            DecussationError::BaselineFit {
+                series: series.clone(),
+                source,
+            }
+        })?;
+        let filter = Arma::autoregressive(fit.coefficients)?;
+        let residual = whitened_residual(disturbance, &filter, settings.skip)?;
+        variances.push(residual_variance(&residual, &series)?);
+        filters.push(filter);
+    }
+    Ok((filters, variances))
 }

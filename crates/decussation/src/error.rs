@@ -1,5 +1,6 @@
 //! Errors of the `decussation` crate.
 
+use causality::CausalityError;
 use signal::SignalError;
 use thiserror::Error;
 
@@ -12,6 +13,18 @@ pub enum DecussationError {
     /// A filter, statistic or check of the `signal` crate failed.
     #[error(transparent)]
     Signal(#[from] SignalError),
+    /// A regression of the `causality` crate failed.
+    #[error(transparent)]
+    Causality(#[from] CausalityError),
+    /// The AR fit of a baseline disturbance (for [`crate::Whitening::Baseline`])
+    /// failed: too short a window, a rank-deficient design, ….
+    #[error("AR fit of {series} for the baseline whitening: {source}")]
+    BaselineFit {
+        /// Which series was fitted.
+        series: String,
+        /// What the regression found.
+        source: CausalityError,
+    },
     /// A setting is out of its domain.
     #[error("setting `{field}` = {value}: expected {expected}")]
     InvalidSetting {

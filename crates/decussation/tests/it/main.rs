@@ -1,6 +1,7 @@
 //! Integration tests of the decussation baseline (SPEC §5).
 
 mod bad_input;
+mod baseline;
 mod caid;
 mod crossing;
 mod mqi;
