@@ -78,4 +78,23 @@ pub enum CausalityError {
         /// `|R_kk| / ‖X_k‖`, below the tolerance.
         ratio: f64,
     },
+    /// A nominal lag `s_ij = d_ij + 1` is zero (1-based indices).
+    #[error("nominal lag of output {output}, input {input} is 0: expected s = d + 1 ≥ 1")]
+    InvalidNominalLag {
+        /// Output, 1-based.
+        output: usize,
+        /// Input, 1-based.
+        input: usize,
+    },
+    /// The Wald covariance `C` is not positive definite (1-based indices).
+    #[error(
+        "Wald covariance of output {output}, input {input} is not positive definite \
+         (the AR part of ARX(n_t) is not identified)"
+    )]
+    CovarianceNotPositiveDefinite {
+        /// Output, 1-based.
+        output: usize,
+        /// Input, 1-based.
+        input: usize,
+    },
 }

@@ -206,6 +206,16 @@ fn diagonal_sqrt(matrix: &[f64], size: usize) -> Vec<f64> {
 /// estimation sample `t = start … N−1`; requires `start ≥ order` and
 /// `N − start ≥ 10 × order`.
 pub fn fit_ar(series: &[f64], order: usize, start: usize) -> Result<ArFit, CausalityError> {
+    fit_ar_named(series, "series", order, start)
+}
+
+/// [`fit_ar`] with the series' name for error messages.
+pub(crate) fn fit_ar_named(
+    series: &[f64],
+    name: &str,
+    order: usize,
+    start: usize,
+) -> Result<ArFit, CausalityError> {
     if order == 0 {
         return Err(CausalityError::InvalidSetting {
             field: "order",
@@ -214,12 +224,17 @@ pub fn fit_ar(series: &[f64], order: usize, start: usize) -> Result<ArFit, Causa
         });
     }
     check_start(start, order)?;
-    check_samples("the AR model", order, series.len(), start)?;
-    let x = prepared(series, "series")?;
+    check_samples(
+        &format!("AR({order}) of {name}"),
+        order,
+        series.len(),
+        start,
+    )?;
+    let x = prepared(series, name)?;
     let target = &x[start..];
     let columns = lag_columns(&x, 1, order, start)?;
-    let qr = NestedQr::new(&columns, target, &format!("AR({order})"), &|k| {
-        format!("x(t−{})", k + 1)
+    let qr = NestedQr::new(&columns, target, &format!("AR({order}) of {name}"), &|k| {
+        format!("{name}(t−{})", k + 1)
     })?;
     let n_eff = qr.effective_samples();
     let rss = qr.rss(order);

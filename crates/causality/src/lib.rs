@@ -1,17 +1,70 @@
 //! AR/ARX least squares, Granger-causality tests and the assistant noise model
 //! (SPEC §4).
 //!
+//! For output `i` (target `x = ds_i`, the estimated disturbance) and input `j`
+//! (`z = u_j`), all series demeaned, every model on the common estimation sample
+//! `t = L … N−1`, `N_eff = N − L`, for `n = 1 … P` (`P` = `max_order`):
+//!
+//! - AR(n): `x(t) = Σ_{k=1}^{n} α_k x(t−k) + ε(t)`, `σ²_R(n) = RSS_R/N_eff`;
+//! - ARX(n): AR(n) plus `z(t−s) … z(t−s−m+1)`, `σ²_F(n) = RSS_F/N_eff`, in the lag
+//!   windows `full` (`s = 1`, `m = n`), `paper-1` (`s = d_ij + 1`, `m = 1`) and
+//!   `paper-2` (`m = 2`);
+//! - Granger index `g(n) = ln(σ²_R(n)/σ²_F(n))`;
+//! - `F = ((RSS_R − RSS_F)/m) / (RSS_F/(N_eff − n − m))` with p-value from
+//!   `F(m, N_eff − n − m)`;
+//! - limit band `b_i (1 ± z √(2/N_eff))`, `b_i` the mean of `σ²_R(1 … 5)`.
+//!
+//! Decisions at the test order `n_t`: a pair is **causal** when its `full` p-value is
+//! below `α/(n_y n_u)`; an output is mismatched when one of its pairs is causal. The
+//! **assistant noise model** compares the AR part `α̂` of ARX(n_t, full) with a
+//! reference `α^ref`: the paper rule counts `over_limit = #{k : |α̂_k − α^ref_k| > 0.05}`
+//! (located when `≤ 2`); the Wald rule computes `W = δᵀ C⁻¹ δ`, `δ = α̂ − α^ref`,
+//! `C` the AR block of `σ̂²(XᵀX)⁻¹` (`σ̂² = RSS/(N_eff − 2n_t)`, plus the reference's
+//! covariance when it was fitted to baseline data), `p = P(χ²_{n_t} > W)`, and locates
+//! per mismatched output the causal input with the smallest `W`.
+//!
+//! Every model family of a pair (AR; ARX `full`, `paper-1`, `paper-2`) is one
+//! Householder QR of a design whose column prefixes are the models of each order.
+//!
 //! ```
-//! let x: Vec<f64> = (0..400).map(|t| ((t * 7919) % 101) as f64 / 101.0 - 0.5).collect();
-//! let fit = causality::fit_ar(&x, 2, 20)?;
-//! assert_eq!(fit.effective_samples, 380);
+//! use causality::{diagnose, GrangerSettings, NoiseReference};
+//! use rand::SeedableRng;
+//! use rand_chacha::ChaCha8Rng;
+//! use rand_distr::{Distribution, StandardNormal};
+//!
+//! // u white; ds(t) = 0.5 ds(t−1) + 0.8 u(t−2) + e(t): u drives ds.
+//! let mut rng = ChaCha8Rng::seed_from_u64(7);
+//! let n = 1500;
+//! let u: Vec<f64> = (0..n).map(|_| StandardNormal.sample(&mut rng)).collect();
+//! let mut ds = vec![0.0; n];
+//! for t in 2..n {
+//!     let e: f64 = StandardNormal.sample(&mut rng);
+//!     ds[t] = 0.5 * ds[t - 1] + 0.8 * u[t - 2] + e;
+//! }
+//! let settings = GrangerSettings { max_order: 4, test_order: 4, ..GrangerSettings::default() };
+//! let reference = NoiseReference::Configured(vec![vec![0.5]]);
+//! let diagnosis = diagnose(&[ds], &[u], &[vec![2]], &reference, &settings)?;
+//! assert!(diagnosis.granger[0].causal);
+//! assert_eq!(diagnosis.located.granger_wald.len(), 1);
+//! let g = &diagnosis.granger[0].sweep;
+//! assert!(g.full.residual_variance[3] < g.ar_variance[3]);
 //! # Ok::<(), causality::CausalityError>(())
 //! ```
 #![warn(missing_docs)]
 #![warn(clippy::print_stdout, clippy::print_stderr)]
 
+mod diagnosis;
+mod distributions;
 mod error;
 mod least_squares;
+mod settings;
+mod sweep;
 
+pub use diagnosis::{
+    AssistantPair, Channel, Diagnosis, GrangerPair, Located, NotLocated, ReferenceKind, diagnose,
+};
+pub use distributions::{chi_square_survival, f_survival};
 pub use error::CausalityError;
 pub use least_squares::{ArFit, ArxFit, RANK_TOLERANCE, SAMPLES_PER_REGRESSOR, fit_ar, fit_arx};
+pub use settings::{GrangerSettings, NoiseReference};
+pub use sweep::{LagWindow, OrderSweep, WindowSweep, order_sweep};

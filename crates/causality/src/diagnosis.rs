@@ -1,0 +1,542 @@
+//! The whole Granger diagnosis of a data set: every (output, input) sweep, the
+//! decisions, the assistant noise model and the located channels (SPEC §4), in a
+//! value that serializes to the report keys of SPEC §6.
+//!
+//! Rust fields hold 0-based indices; serialization writes them 1-based.
+
+use faer::{Mat, Side};
+use serde::Serialize;
+use serde::ser::{SerializeSeq, Serializer};
+
+use crate::distributions::chi_square_survival;
+use crate::error::CausalityError;
+use crate::least_squares::{NestedQr, check_samples, fit_ar_named, prepared};
+use crate::settings::{GrangerSettings, NoiseReference};
+use crate::sweep::{
+    ArFamily, OrderSweep, PairNames, WindowSweep, largest_regressor_count, sweep_prepared,
+};
+
+/// One channel `G_ij`, 0-based; serializes as `[output, input]` 1-based.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct Channel {
+    /// Output index `i`, 0-based.
+    pub output: usize,
+    /// Input index `j`, 0-based.
+    pub input: usize,
+}
+
+impl Serialize for Channel {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        [self.output + 1, self.input + 1].serialize(serializer)
+    }
+}
+
+fn one_based<S: Serializer>(index: &usize, serializer: S) -> Result<S::Ok, S::Error> {
+    serializer.serialize_u64(*index as u64 + 1)
+}
+
+fn one_based_list<S: Serializer>(indices: &[usize], serializer: S) -> Result<S::Ok, S::Error> {
+    let mut seq = serializer.serialize_seq(Some(indices.len()))?;
+    for index in indices {
+        seq.serialize_element(&(index + 1))?;
+    }
+    seq.end()
+}
+
+/// The Granger sweep and decisions of one (output, input) pair.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GrangerPair {
+    /// Output `i`, 0-based (serialized 1-based).
+    pub output: usize,
+    /// Input `j`, 0-based (serialized 1-based).
+    pub input: usize,
+    /// All orders, all windows, with coefficients.
+    pub sweep: OrderSweep,
+    /// The output's limit band `[b(1 − z√(2/N_eff)), b(1 + z√(2/N_eff))]`.
+    pub band: [f64; 2],
+    /// F-test (window `full`, order `n_t`) p-value below `α/(n_y n_u)`.
+    pub causal: bool,
+    /// The paper's band rule: `σ²_F(n_t)` (window `full`) below the band.
+    pub band_causal: bool,
+}
+
+/// The serialized form: SPEC §6 keys first, then the paper windows and coefficients.
+#[derive(Serialize)]
+struct GrangerPairReport<'a> {
+    output: usize,
+    input: usize,
+    orders: &'a [usize],
+    var_ar: &'a [f64],
+    var_arx: &'a [f64],
+    index: &'a [f64],
+    f_stat: &'a [f64],
+    p_value: &'a [f64],
+    band: [f64; 2],
+    causal: bool,
+    band_causal: bool,
+    nominal_lag: usize,
+    var_arx_paper1: &'a [f64],
+    index_paper1: &'a [f64],
+    f_stat_paper1: &'a [f64],
+    p_value_paper1: &'a [f64],
+    var_arx_paper2: &'a [f64],
+    index_paper2: &'a [f64],
+    f_stat_paper2: &'a [f64],
+    p_value_paper2: &'a [f64],
+    coefficients: CoefficientsReport<'a>,
+}
+
+#[derive(Serialize)]
+struct CoefficientsReport<'a> {
+    ar: &'a [Vec<f64>],
+    full: WindowCoefficients<'a>,
+    paper1: WindowCoefficients<'a>,
+    paper2: WindowCoefficients<'a>,
+}
+
+#[derive(Serialize)]
+struct WindowCoefficients<'a> {
+    ar: &'a [Vec<f64>],
+    input: &'a [Vec<f64>],
+}
+
+fn window_coefficients(w: &WindowSweep) -> WindowCoefficients<'_> {
+    WindowCoefficients {
+        ar: &w.ar_coefficients,
+        input: &w.input_coefficients,
+    }
+}
+
+impl Serialize for GrangerPair {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let s = &self.sweep;
+        GrangerPairReport {
+            output: self.output + 1,
+            input: self.input + 1,
+            orders: &s.orders,
+            var_ar: &s.ar_variance,
+            var_arx: &s.full.residual_variance,
+            index: &s.full.index,
+            f_stat: &s.full.f_stat,
+            p_value: &s.full.p_value,
+            band: self.band,
+            causal: self.causal,
+            band_causal: self.band_causal,
+            nominal_lag: s.nominal_lag,
+            var_arx_paper1: &s.paper1.residual_variance,
+            index_paper1: &s.paper1.index,
+            f_stat_paper1: &s.paper1.f_stat,
+            p_value_paper1: &s.paper1.p_value,
+            var_arx_paper2: &s.paper2.residual_variance,
+            index_paper2: &s.paper2.index,
+            f_stat_paper2: &s.paper2.f_stat,
+            p_value_paper2: &s.paper2.p_value,
+            coefficients: CoefficientsReport {
+                ar: &s.ar_coefficients,
+                full: window_coefficients(&s.full),
+                paper1: window_coefficients(&s.paper1),
+                paper2: window_coefficients(&s.paper2),
+            },
+        }
+        .serialize(serializer)
+    }
+}
+
+/// The assistant noise model of one causal pair: ARX(n_t, full)'s AR part against
+/// the reference.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct AssistantPair {
+    /// Output `i`, 0-based (serialized 1-based).
+    #[serde(serialize_with = "one_based")]
+    pub output: usize,
+    /// Input `j`, 0-based (serialized 1-based).
+    #[serde(serialize_with = "one_based")]
+    pub input: usize,
+    /// `α̂_1 … α̂_{n_t}` of ARX(n_t, full).
+    pub ar_coefficients: Vec<f64>,
+    /// Their standard errors `√C_kk` (without the reference's part).
+    pub standard_errors: Vec<f64>,
+    /// `α^ref_1 … α^ref_{n_t}`.
+    pub reference: Vec<f64>,
+    /// Number of `k` with `|α̂_k − α^ref_k| > coefficient_tolerance`.
+    pub over_limit: usize,
+    /// `W = δᵀ C⁻¹ δ`, `δ = α̂ − α^ref`.
+    pub wald: f64,
+    /// `P(χ²_{n_t} > W)`.
+    pub wald_p: f64,
+    /// Paper rule: `over_limit ≤ max_over_limit`.
+    pub located_paper: bool,
+    /// Wald rule: the smallest `W` among the output's causal inputs.
+    pub located_wald: bool,
+}
+
+/// Where the assistant reference came from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ReferenceKind {
+    /// The configured noise model.
+    Configured,
+    /// AR(n_t) fits of baseline data.
+    Baseline,
+    /// No reference: the assistant rules did not run.
+    None,
+}
+
+/// Located channels per method, sorted by (output, input).
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct Located {
+    /// Paper rule: causal pairs with `over_limit ≤ max_over_limit`.
+    pub granger: Vec<Channel>,
+    /// Wald rule: per mismatched output, the causal input with the smallest `W`.
+    pub granger_wald: Vec<Channel>,
+}
+
+/// Mismatched outputs for which a method located no input ("input not located").
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct NotLocated {
+    /// Outputs, 0-based (serialized 1-based), left unlocated by the paper rule.
+    #[serde(serialize_with = "one_based_list")]
+    pub granger: Vec<usize>,
+    /// Outputs, 0-based (serialized 1-based), left unlocated by the Wald rule.
+    #[serde(serialize_with = "one_based_list")]
+    pub granger_wald: Vec<usize>,
+}
+
+/// The Granger diagnosis of a data set.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Diagnosis {
+    /// Number of outputs `n_y`.
+    #[serde(skip)]
+    pub outputs: usize,
+    /// Number of inputs `n_u`.
+    #[serde(skip)]
+    pub inputs: usize,
+    /// Samples `N` in the analysis window.
+    pub samples: usize,
+    /// `N_eff = N − L`.
+    pub effective_samples: usize,
+    /// `L`, the largest lag of any model: every model is fitted on `t = L … N−1`.
+    pub largest_lag: usize,
+    /// `α/(n_y n_u)`, the per-pair significance level.
+    pub pair_alpha: f64,
+    /// All pairs, row-major over (output, input).
+    pub granger: Vec<GrangerPair>,
+    /// Where the assistant reference came from.
+    pub reference: ReferenceKind,
+    /// The assistant noise model of every causal pair (empty without a reference).
+    pub assistant: Vec<AssistantPair>,
+    /// Outputs with at least one causal pair, 0-based (serialized 1-based).
+    #[serde(serialize_with = "one_based_list")]
+    pub mismatched_outputs: Vec<usize>,
+    /// Mismatched outputs without a located input, per method (empty without a
+    /// reference, since no rule ran).
+    pub not_located: NotLocated,
+    /// Located channels per method.
+    pub located: Located,
+}
+
+impl Diagnosis {
+    /// The pair (output, input), 0-based.
+    pub fn pair(&self, output: usize, input: usize) -> Option<&GrangerPair> {
+        if output < self.outputs && input < self.inputs {
+            self.granger.get(output * self.inputs + input)
+        } else {
+            None
+        }
+    }
+}
+
+fn dimension(what: String, got: usize, expected: usize) -> Result<(), CausalityError> {
+    if got == expected {
+        Ok(())
+    } else {
+        Err(CausalityError::Dimension {
+            what,
+            got,
+            expected,
+        })
+    }
+}
+
+/// The Granger diagnosis (SPEC §4).
+///
+/// `ds[i]` is the estimated disturbance of output `i` over the analysis window,
+/// `inputs[j]` the input `u_j` over the same window, `nominal_lags[i][j]` the start
+/// lag `s_ij = d_ij + 1` of the `paper-1`/`paper-2` windows. Series are named
+/// `ds_<i>` and `u_<j>` (1-based) in errors. All series are demeaned; every model
+/// uses `t = L … N−1` with `L = max(max_order, max s_ij + 1)`.
+pub fn diagnose(
+    ds: &[Vec<f64>],
+    inputs: &[Vec<f64>],
+    nominal_lags: &[Vec<usize>],
+    reference: &NoiseReference,
+    settings: &GrangerSettings,
+) -> Result<Diagnosis, CausalityError> {
+    settings.validate()?;
+    let n_y = ds.len();
+    let n_u = inputs.len();
+    if n_y == 0 {
+        return Err(CausalityError::Dimension {
+            what: "ds (outputs)".to_owned(),
+            got: 0,
+            expected: 1,
+        });
+    }
+    if n_u == 0 {
+        return Err(CausalityError::Dimension {
+            what: "inputs".to_owned(),
+            got: 0,
+            expected: 1,
+        });
+    }
+    dimension("nominal_lags (outputs)".to_owned(), nominal_lags.len(), n_y)?;
+    for (i, row) in nominal_lags.iter().enumerate() {
+        dimension(
+            format!("nominal_lags[{}] (inputs of output {})", i, i + 1),
+            row.len(),
+            n_u,
+        )?;
+        if let Some(j) = row.iter().position(|&s| s == 0) {
+            return Err(CausalityError::InvalidNominalLag {
+                output: i + 1,
+                input: j + 1,
+            });
+        }
+    }
+    match reference {
+        NoiseReference::Configured(r) => {
+            dimension("configured noise reference".to_owned(), r.len(), n_y)?
+        }
+        NoiseReference::Baseline(r) => dimension("baseline ds".to_owned(), r.len(), n_y)?,
+        NoiseReference::None => {}
+    }
+
+    let ds_names: Vec<String> = (1..=n_y).map(|i| format!("ds_{i}")).collect();
+    let u_names: Vec<String> = (1..=n_u).map(|j| format!("u_{j}")).collect();
+    let samples = ds[0].len();
+    for (series, name) in ds.iter().zip(&ds_names).chain(inputs.iter().zip(&u_names)) {
+        signal::check_same_length(&ds[0], &ds_names[0], series, name)?;
+    }
+    let max_nominal = nominal_lags.iter().flatten().copied().max().unwrap_or(1);
+    let start = settings.max_order.max(max_nominal + 1);
+    let max_order = settings.max_order;
+    check_samples(
+        &format!("ARX({max_order}, full)"),
+        largest_regressor_count(max_order),
+        samples,
+        start,
+    )?;
+    let x_all = ds
+        .iter()
+        .zip(&ds_names)
+        .map(|(s, name)| prepared(s, name))
+        .collect::<Result<Vec<_>, _>>()?;
+    let z_all = inputs
+        .iter()
+        .zip(&u_names)
+        .map(|(s, name)| prepared(s, name))
+        .collect::<Result<Vec<_>, _>>()?;
+    let n_eff = samples - start;
+    let pair_alpha = settings.alpha / (n_y * n_u) as f64;
+    let n_t = settings.test_order;
+
+    let mut granger = Vec::with_capacity(n_y * n_u);
+    let mut full_qrs: Vec<NestedQr> = Vec::with_capacity(n_y * n_u);
+    for (i, x) in x_all.iter().enumerate() {
+        let ar = ArFamily::new(x, &ds_names[i], max_order, start)?;
+        let benchmark = (1..=settings.band_orders)
+            .map(|n| ar.qr.rss(n))
+            .sum::<f64>()
+            / (settings.band_orders as f64 * n_eff as f64);
+        let half_width = settings.band_z * (2.0 / n_eff as f64).sqrt();
+        let band = [
+            benchmark * (1.0 - half_width),
+            benchmark * (1.0 + half_width),
+        ];
+        for (j, z) in z_all.iter().enumerate() {
+            let names = PairNames {
+                target: &ds_names[i],
+                input: &u_names[j],
+            };
+            let (sweep, full_qr) = sweep_prepared(&ar, x, z, nominal_lags[i][j], start, &names)?;
+            let causal = sweep.full.p_value[n_t - 1] < pair_alpha;
+            let band_causal = sweep.full.residual_variance[n_t - 1] < band[0];
+            granger.push(GrangerPair {
+                output: i,
+                input: j,
+                sweep,
+                band,
+                causal,
+                band_causal,
+            });
+            full_qrs.push(full_qr);
+        }
+    }
+
+    let mismatched_outputs: Vec<usize> = (0..n_y)
+        .filter(|&i| granger[i * n_u..(i + 1) * n_u].iter().any(|p| p.causal))
+        .collect();
+
+    let references: Option<(ReferenceKind, Vec<(Vec<f64>, Option<Vec<f64>>)>)> = match reference {
+        NoiseReference::None => None,
+        NoiseReference::Configured(coefficients) => {
+            let mut refs = Vec::with_capacity(n_y);
+            for (i, c) in coefficients.iter().enumerate() {
+                signal::check_finite(
+                    c,
+                    &format!("configured noise reference of output {}", i + 1),
+                )?;
+                let mut padded = vec![0.0; n_t];
+                padded.iter_mut().zip(c).for_each(|(p, v)| *p = *v);
+                refs.push((padded, None));
+            }
+            Some((ReferenceKind::Configured, refs))
+        }
+        NoiseReference::Baseline(series) => {
+            let mut refs = Vec::with_capacity(n_y);
+            for (i, s) in series.iter().enumerate() {
+                let fit = fit_ar_named(s, &format!("baseline ds_{}", i + 1), n_t, start)?;
+                refs.push((fit.coefficients, Some(fit.covariance)));
+            }
+            Some((ReferenceKind::Baseline, refs))
+        }
+    };
+
+    let mut assistant = Vec::new();
+    let mut located = Located::default();
+    let mut not_located = NotLocated::default();
+    let reference_kind = match &references {
+        None => ReferenceKind::None,
+        Some((kind, _)) => *kind,
+    };
+    if let Some((_, refs)) = &references {
+        for &i in &mismatched_outputs {
+            let first = assistant.len();
+            for j in 0..n_u {
+                let pair = &granger[i * n_u + j];
+                if !pair.causal {
+                    continue;
+                }
+                let (reference, reference_covariance) = &refs[i];
+                let fit = assistant_fit(&full_qrs[i * n_u + j], n_t);
+                let mut covariance = fit.covariance;
+                if let Some(extra) = reference_covariance {
+                    covariance.iter_mut().zip(extra).for_each(|(c, e)| *c += e);
+                }
+                let delta: Vec<f64> = fit
+                    .coefficients
+                    .iter()
+                    .zip(reference)
+                    .map(|(a, r)| a - r)
+                    .collect();
+                let over_limit = delta
+                    .iter()
+                    .filter(|d| d.abs() > settings.coefficient_tolerance)
+                    .count();
+                let wald = wald_statistic(&delta, &covariance).ok_or_else(|| {
+                    CausalityError::CovarianceNotPositiveDefinite {
+                        output: i + 1,
+                        input: j + 1,
+                    }
+                })?;
+                assistant.push(AssistantPair {
+                    output: i,
+                    input: j,
+                    standard_errors: (0..n_t)
+                        .map(|k| fit.covariance_diagonal[k].sqrt())
+                        .collect(),
+                    ar_coefficients: fit.coefficients,
+                    reference: reference.clone(),
+                    over_limit,
+                    wald,
+                    wald_p: chi_square_survival(wald, n_t as f64),
+                    located_paper: over_limit <= settings.max_over_limit,
+                    located_wald: false,
+                });
+            }
+            let candidates = &mut assistant[first..];
+            if let Some(best) = (0..candidates.len())
+                .min_by(|&a, &b| candidates[a].wald.total_cmp(&candidates[b].wald))
+            {
+                candidates[best].located_wald = true;
+            }
+            let mut paper_any = false;
+            for a in candidates.iter() {
+                let channel = Channel {
+                    output: a.output,
+                    input: a.input,
+                };
+                if a.located_paper {
+                    located.granger.push(channel);
+                    paper_any = true;
+                }
+                if a.located_wald {
+                    located.granger_wald.push(channel);
+                }
+            }
+            if !paper_any {
+                not_located.granger.push(i);
+            }
+            if candidates.is_empty() {
+                not_located.granger_wald.push(i);
+            }
+        }
+    }
+    located.granger.sort();
+    located.granger_wald.sort();
+
+    Ok(Diagnosis {
+        outputs: n_y,
+        inputs: n_u,
+        samples,
+        effective_samples: n_eff,
+        largest_lag: start,
+        pair_alpha,
+        granger,
+        reference: reference_kind,
+        assistant,
+        mismatched_outputs,
+        not_located,
+        located,
+    })
+}
+
+struct AssistantFit {
+    coefficients: Vec<f64>,
+    /// AR block of `σ̂² (XᵀX)⁻¹`, `n_t × n_t` row-major.
+    covariance: Vec<f64>,
+    covariance_diagonal: Vec<f64>,
+}
+
+/// ARX(n_t, full) from the pair's interleaved QR: its first `2 n_t` columns, AR
+/// coefficients at the even positions; `σ̂² = RSS/(N_eff − 2 n_t)`.
+fn assistant_fit(full_qr: &NestedQr, n_t: usize) -> AssistantFit {
+    let k = 2 * n_t;
+    let beta = full_qr.coefficients(k);
+    let scale = full_qr.rss(k) / (full_qr.effective_samples() - k) as f64;
+    let unscaled = full_qr.unscaled_covariance(k);
+    let covariance: Vec<f64> = (0..n_t * n_t)
+        .map(|e| scale * unscaled[(2 * (e / n_t)) * k + 2 * (e % n_t)])
+        .collect();
+    AssistantFit {
+        coefficients: beta.iter().step_by(2).copied().collect(),
+        covariance_diagonal: (0..n_t).map(|a| covariance[a * n_t + a]).collect(),
+        covariance,
+    }
+}
+
+/// `δᵀ C⁻¹ δ` through a Cholesky factorization; `None` when `C` is not positive
+/// definite.
+pub(crate) fn wald_statistic(delta: &[f64], covariance: &[f64]) -> Option<f64> {
+    let n = delta.len();
+    let c = Mat::from_fn(n, n, |a, b| covariance[a * n + b]);
+    let llt = c.llt(Side::Lower).ok()?;
+    // W = ‖L⁻¹ δ‖², by forward substitution on L.
+    let l = llt.L();
+    let mut y = vec![0.0; n];
+    for a in 0..n {
+        let known: f64 = (0..a).map(|b| l[(a, b)] * y[b]).sum();
+        y[a] = (delta[a] - known) / l[(a, a)];
+    }
+    Some(y.iter().map(|v| v * v).sum())
+}

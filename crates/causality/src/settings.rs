@@ -1,0 +1,98 @@
+//! Settings of the Granger diagnosis and the assistant noise model's reference.
+
+use crate::error::CausalityError;
+
+/// Orders, significance and thresholds of the diagnosis (SPEC §4). `Default` is the
+/// paper's setup.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GrangerSettings {
+    /// Largest AR/ARX order `P` of the sweep (`n = 1 … P`). Default 20.
+    pub max_order: usize,
+    /// Test order `n_t` of the decisions, `1 ≤ n_t ≤ P`. Default 20.
+    pub test_order: usize,
+    /// Family-wise significance `α`, split over the `n_y n_u` pairs (Bonferroni).
+    /// Default 0.01.
+    pub alpha: f64,
+    /// Width `z` of the paper's limit band `b (1 ± z √(2/N_eff))`. Default 3.
+    pub band_z: f64,
+    /// Orders `1 … band_orders` whose `σ²_R` are averaged into the benchmark `b`.
+    /// Default 5.
+    pub band_orders: usize,
+    /// Paper rule: a coefficient is "over the limit" when `|α̂_k − α^ref_k|` exceeds
+    /// this. Default 0.05.
+    pub coefficient_tolerance: f64,
+    /// Paper rule: a causal pair is located when at most this many coefficients are
+    /// over the limit. Default 2.
+    pub max_over_limit: usize,
+}
+
+impl Default for GrangerSettings {
+    fn default() -> Self {
+        Self {
+            max_order: 20,
+            test_order: 20,
+            alpha: 0.01,
+            band_z: 3.0,
+            band_orders: 5,
+            coefficient_tolerance: 0.05,
+            max_over_limit: 2,
+        }
+    }
+}
+
+impl GrangerSettings {
+    /// `Ok` when every field is in range; otherwise the error names the field.
+    pub fn validate(&self) -> Result<(), CausalityError> {
+        let invalid = |field, value: String, expected| {
+            Err(CausalityError::InvalidSetting {
+                field,
+                value,
+                expected,
+            })
+        };
+        if self.max_order == 0 {
+            return invalid("max_order", "0".to_owned(), "at least 1");
+        }
+        if self.test_order == 0 || self.test_order > self.max_order {
+            return invalid(
+                "test_order",
+                self.test_order.to_string(),
+                "between 1 and max_order",
+            );
+        }
+        if !(self.alpha > 0.0 && self.alpha < 1.0) {
+            return invalid("alpha", self.alpha.to_string(), "strictly between 0 and 1");
+        }
+        if !(self.band_z.is_finite() && self.band_z >= 0.0) {
+            return invalid("band_z", self.band_z.to_string(), "finite and ≥ 0");
+        }
+        if self.band_orders == 0 || self.band_orders > self.max_order {
+            return invalid(
+                "band_orders",
+                self.band_orders.to_string(),
+                "between 1 and max_order",
+            );
+        }
+        if !(self.coefficient_tolerance.is_finite() && self.coefficient_tolerance >= 0.0) {
+            return invalid(
+                "coefficient_tolerance",
+                self.coefficient_tolerance.to_string(),
+                "finite and ≥ 0",
+            );
+        }
+        Ok(())
+    }
+}
+
+/// The reference `α^ref` of the assistant noise model, one entry per output.
+#[derive(Clone, Debug, PartialEq)]
+pub enum NoiseReference {
+    /// AR-form coefficients of the configured noise model (any length; zero-padded
+    /// or truncated to the test order), e.g. `signal::Arma::ar_expansion(n_t)`.
+    Configured(Vec<Vec<f64>>),
+    /// The baseline data's estimated disturbance `ds_i` (raw; demeaned here). Its
+    /// AR(n_t) fit is the reference, and that fit's covariance enters the Wald `C`.
+    Baseline(Vec<Vec<f64>>),
+    /// No reference: the assistant rules do not run.
+    None,
+}

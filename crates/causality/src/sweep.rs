@@ -1,0 +1,296 @@
+//! The order sweep of one (output, input) pair: AR(n) and ARX(n) for `n = 1 … max_order`
+//! in the three lag windows, each model family from one factorization.
+//!
+//! Column orders that make every order a prefix (SPEC §4, "nested models share
+//! columns"):
+//! - AR: `x(t−1), x(t−2), …, x(t−P)`; AR(n) is the first `n` columns;
+//! - ARX `full`: `x(t−1), z(t−1), x(t−2), z(t−2), …`; ARX(n) is the first `2n`;
+//! - ARX `paper-1`: `z(t−s), x(t−1), …, x(t−P)`; ARX(n) is the first `n + 1`;
+//! - ARX `paper-2`: `z(t−s), z(t−s−1), x(t−1), …`; ARX(n) is the first `n + 2`.
+
+use serde::Serialize;
+use signal::lag::lagged;
+
+use crate::distributions::f_survival;
+use crate::error::CausalityError;
+use crate::least_squares::{NestedQr, check_samples, check_start, prepared};
+
+/// Which lags of the input enter the ARX model of order `n` (SPEC §4).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum LagWindow {
+    /// `z(t−1) … z(t−n)`: as many input lags as AR lags. The window decisions use.
+    Full,
+    /// `z(t−s)` only, `s = d + 1` the nominal total lag (the paper's "one step" curve).
+    Paper1,
+    /// `z(t−s), z(t−s−1)` (the paper's "two step" curve).
+    Paper2,
+}
+
+impl LagWindow {
+    /// First input lag and number of input lags for order `order` and nominal lag `s`.
+    pub fn input_lags(self, order: usize, nominal_lag: usize) -> (usize, usize) {
+        match self {
+            Self::Full => (1, order),
+            Self::Paper1 => (nominal_lag, 1),
+            Self::Paper2 => (nominal_lag, 2),
+        }
+    }
+}
+
+/// The ARX curves of one lag window, indexed by order `n − 1`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct WindowSweep {
+    /// The lag window.
+    pub window: LagWindow,
+    /// `σ²_F(n) = RSS_F/N_eff`.
+    pub residual_variance: Vec<f64>,
+    /// Granger index `g(n) = ln(σ²_R(n)/σ²_F(n))`.
+    pub index: Vec<f64>,
+    /// `F = ((RSS_R − RSS_F)/m) / (RSS_F/(N_eff − n − m))`.
+    pub f_stat: Vec<f64>,
+    /// Survival of `F(m, N_eff − n − m)` at `f_stat`.
+    pub p_value: Vec<f64>,
+    /// `α̂_1 … α̂_n` of ARX(n).
+    pub ar_coefficients: Vec<Vec<f64>>,
+    /// Input coefficients of ARX(n), in the order of their lags.
+    pub input_coefficients: Vec<Vec<f64>>,
+}
+
+/// Every order of one (output, input) pair on one estimation sample.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct OrderSweep {
+    /// `1 … max_order`.
+    pub orders: Vec<usize>,
+    /// `N_eff = N − L`.
+    pub effective_samples: usize,
+    /// `s = d + 1`, first input lag of the paper windows.
+    pub nominal_lag: usize,
+    /// `σ²_R(n) = RSS_R/N_eff` of AR(n).
+    pub ar_variance: Vec<f64>,
+    /// `α̂_1 … α̂_n` of AR(n).
+    pub ar_coefficients: Vec<Vec<f64>>,
+    /// Window `full`.
+    pub full: WindowSweep,
+    /// Window `paper-1`.
+    pub paper1: WindowSweep,
+    /// Window `paper-2`.
+    pub paper2: WindowSweep,
+}
+
+impl OrderSweep {
+    /// The curves of `window`.
+    pub fn window(&self, window: LagWindow) -> &WindowSweep {
+        match window {
+            LagWindow::Full => &self.full,
+            LagWindow::Paper1 => &self.paper1,
+            LagWindow::Paper2 => &self.paper2,
+        }
+    }
+}
+
+/// The AR family of one output: shared by all its pairs.
+pub(crate) struct ArFamily {
+    pub(crate) qr: NestedQr,
+    pub(crate) max_order: usize,
+}
+
+impl ArFamily {
+    /// One QR of `[x(t−1) … x(t−P) | x(t)]`; `x` already checked and demeaned.
+    pub(crate) fn new(
+        x: &[f64],
+        x_name: &str,
+        max_order: usize,
+        start: usize,
+    ) -> Result<Self, CausalityError> {
+        let columns = (1..=max_order)
+            .map(|lag| lagged(x, lag, start))
+            .collect::<Result<Vec<_>, _>>()?;
+        let qr = NestedQr::new(
+            &columns,
+            &x[start..],
+            &format!("AR({max_order}) of {x_name}"),
+            &|k| format!("{x_name}(t−{})", k + 1),
+        )?;
+        Ok(Self { qr, max_order })
+    }
+}
+
+/// Names used in error messages.
+pub(crate) struct PairNames<'a> {
+    pub(crate) target: &'a str,
+    pub(crate) input: &'a str,
+}
+
+/// The ARX sweeps of one pair on prepared (checked, demeaned) series, with the QR of
+/// the `full` family kept for the assistant fit.
+pub(crate) fn sweep_prepared(
+    ar: &ArFamily,
+    x: &[f64],
+    z: &[f64],
+    nominal_lag: usize,
+    start: usize,
+    names: &PairNames<'_>,
+) -> Result<(OrderSweep, NestedQr), CausalityError> {
+    let max_order = ar.max_order;
+    let n_eff = ar.qr.effective_samples();
+    let target = &x[start..];
+    let x_lag = |lag| lagged(x, lag, start);
+    let z_lag = |lag| lagged(z, lag, start);
+    let x_name = |lag: usize| format!("{}(t−{lag})", names.target);
+    let z_name = |lag: usize| format!("{}(t−{lag})", names.input);
+    let model = |window: &str| {
+        format!(
+            "ARX({max_order}, {window}) of {} on {}",
+            names.target, names.input
+        )
+    };
+
+    let mut full_columns = Vec::with_capacity(2 * max_order);
+    for lag in 1..=max_order {
+        full_columns.push(x_lag(lag)?);
+        full_columns.push(z_lag(lag)?);
+    }
+    let full_qr = NestedQr::new(&full_columns, target, &model("full"), &|k| {
+        if k % 2 == 0 {
+            x_name(k / 2 + 1)
+        } else {
+            z_name(k / 2 + 1)
+        }
+    })?;
+
+    let paper_qr = |input_lags: usize, label: &str| -> Result<NestedQr, CausalityError> {
+        let mut columns = Vec::with_capacity(input_lags + max_order);
+        for l in 0..input_lags {
+            columns.push(z_lag(nominal_lag + l)?);
+        }
+        for lag in 1..=max_order {
+            columns.push(x_lag(lag)?);
+        }
+        NestedQr::new(&columns, target, &model(label), &|k| {
+            if k < input_lags {
+                z_name(nominal_lag + k)
+            } else {
+                x_name(k - input_lags + 1)
+            }
+        })
+    };
+    let paper1_qr = paper_qr(1, "paper-1")?;
+    let paper2_qr = paper_qr(2, "paper-2")?;
+
+    let orders: Vec<usize> = (1..=max_order).collect();
+    let ar_rss: Vec<f64> = orders.iter().map(|&n| ar.qr.rss(n)).collect();
+    let window_sweep = |window: LagWindow, qr: &NestedQr| {
+        let mut sweep = WindowSweep {
+            window,
+            residual_variance: Vec::with_capacity(max_order),
+            index: Vec::with_capacity(max_order),
+            f_stat: Vec::with_capacity(max_order),
+            p_value: Vec::with_capacity(max_order),
+            ar_coefficients: Vec::with_capacity(max_order),
+            input_coefficients: Vec::with_capacity(max_order),
+        };
+        for &n in &orders {
+            let (_, m) = window.input_lags(n, nominal_lag);
+            let rss_r = ar_rss[n - 1];
+            let rss_f = qr.rss(n + m);
+            let test = f_test(rss_r, rss_f, n, m, n_eff);
+            sweep.residual_variance.push(rss_f / n_eff as f64);
+            sweep.index.push(test.index);
+            sweep.f_stat.push(test.f_stat);
+            sweep.p_value.push(test.p_value);
+            let beta = qr.coefficients(n + m);
+            let (ar_part, input_part) = match window {
+                LagWindow::Full => (
+                    beta.iter().step_by(2).copied().collect(),
+                    beta.iter().skip(1).step_by(2).copied().collect(),
+                ),
+                LagWindow::Paper1 | LagWindow::Paper2 => (beta[m..].to_vec(), beta[..m].to_vec()),
+            };
+            sweep.ar_coefficients.push(ar_part);
+            sweep.input_coefficients.push(input_part);
+        }
+        sweep
+    };
+    let sweep = OrderSweep {
+        effective_samples: n_eff,
+        nominal_lag,
+        ar_variance: ar_rss.iter().map(|rss| rss / n_eff as f64).collect(),
+        ar_coefficients: orders.iter().map(|&n| ar.qr.coefficients(n)).collect(),
+        full: window_sweep(LagWindow::Full, &full_qr),
+        paper1: window_sweep(LagWindow::Paper1, &paper1_qr),
+        paper2: window_sweep(LagWindow::Paper2, &paper2_qr),
+        orders,
+    };
+    Ok((sweep, full_qr))
+}
+
+/// The Granger index, F statistic and p-value of one nested pair of models.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct FTest {
+    pub(crate) index: f64,
+    pub(crate) f_stat: f64,
+    pub(crate) p_value: f64,
+}
+
+/// AR(n) against ARX(n) with `m` input lags. The two come from different
+/// factorizations, so when the input adds nothing `RSS_F` may exceed `RSS_R` by a
+/// rounding error; `g` and `F` are then clamped at 0 (their exact values).
+pub(crate) fn f_test(rss_r: f64, rss_f: f64, n: usize, m: usize, n_eff: usize) -> FTest {
+    let dof = (n_eff - n - m) as f64;
+    let f_stat = (((rss_r - rss_f) / m as f64) / (rss_f / dof)).max(0.0);
+    FTest {
+        index: (rss_r / rss_f).ln().max(0.0),
+        f_stat,
+        p_value: f_survival(f_stat, m as f64, dof),
+    }
+}
+
+/// The order sweep of target `x` (an estimated disturbance) on input `z`, orders
+/// `1 … max_order`, on `t = start … N−1`; both series demeaned inside. `nominal_lag`
+/// is `s = d + 1`, the first lag of the `paper-1`/`paper-2` windows. Needs
+/// `start ≥ max(max_order, s + 1)` and `N − start ≥ 10 ×` the largest regressor count.
+pub fn order_sweep(
+    target: &[f64],
+    input: &[f64],
+    max_order: usize,
+    nominal_lag: usize,
+    start: usize,
+) -> Result<OrderSweep, CausalityError> {
+    if max_order == 0 {
+        return Err(CausalityError::InvalidSetting {
+            field: "max_order",
+            value: "0".to_owned(),
+            expected: "at least 1",
+        });
+    }
+    if nominal_lag == 0 {
+        return Err(CausalityError::InvalidSetting {
+            field: "nominal_lag",
+            value: "0".to_owned(),
+            expected: "s = d + 1 ≥ 1",
+        });
+    }
+    signal::check_same_length(target, "target", input, "input")?;
+    check_start(start, max_order.max(nominal_lag + 1))?;
+    check_samples(
+        "the ARX sweep",
+        largest_regressor_count(max_order),
+        target.len(),
+        start,
+    )?;
+    let x = prepared(target, "target")?;
+    let z = prepared(input, "input")?;
+    let ar = ArFamily::new(&x, "x", max_order, start)?;
+    let names = PairNames {
+        target: "x",
+        input: "z",
+    };
+    Ok(sweep_prepared(&ar, &x, &z, nominal_lag, start, &names)?.0)
+}
+
+/// Regressors of the largest model in a sweep: ARX(P, full) has `2P`, ARX(P, paper-2)
+/// has `P + 2`.
+pub(crate) fn largest_regressor_count(max_order: usize) -> usize {
+    (2 * max_order).max(max_order + 2)
+}

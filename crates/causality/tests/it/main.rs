@@ -1,0 +1,4 @@
+//! Integration tests of the `causality` crate.
+
+mod common;
+mod reference;
