@@ -377,90 +377,36 @@ pub fn diagnose(
         .filter(|&i| granger[i * n_u..(i + 1) * n_u].iter().any(|p| p.causal))
         .collect();
 
-    let references: Option<(ReferenceKind, Vec<(Vec<f64>, Option<Vec<f64>>)>)> = match reference {
-        NoiseReference::None => None,
-        NoiseReference::Configured(coefficients) => {
-            let mut refs = Vec::with_capacity(n_y);
-            for (i, c) in coefficients.iter().enumerate() {
-                signal::check_finite(
-                    c,
-                    &format!("configured noise reference of output {}", i + 1),
-                )?;
-                let mut padded = vec![0.0; n_t];
-                padded.iter_mut().zip(c).for_each(|(p, v)| *p = *v);
-                refs.push((padded, None));
-            }
-            Some((ReferenceKind::Configured, refs))
-        }
-        NoiseReference::Baseline(series) => {
-            let mut refs = Vec::with_capacity(n_y);
-            for (i, s) in series.iter().enumerate() {
-                let fit = fit_ar_named(s, &format!("baseline ds_{}", i + 1), n_t, start)?;
-                refs.push((fit.coefficients, Some(fit.covariance)));
-            }
-            Some((ReferenceKind::Baseline, refs))
-        }
+    let references = output_references(reference, n_t, start)?;
+    let reference_kind = match reference {
+        NoiseReference::Configured(_) => ReferenceKind::Configured,
+        NoiseReference::Baseline(_) => ReferenceKind::Baseline,
+        NoiseReference::None => ReferenceKind::None,
     };
-
     let mut assistant = Vec::new();
     let mut located = Located::default();
     let mut not_located = NotLocated::default();
-    let reference_kind = match &references {
-        None => ReferenceKind::None,
-        Some((kind, _)) => *kind,
-    };
-    if let Some((_, refs)) = &references {
+    if let Some(references) = &references {
         for &i in &mismatched_outputs {
             let first = assistant.len();
-            for j in 0..n_u {
-                let pair = &granger[i * n_u + j];
-                if !pair.causal {
-                    continue;
-                }
-                let (reference, reference_covariance) = &refs[i];
-                let fit = assistant_fit(&full_qrs[i * n_u + j], n_t);
-                let mut covariance = fit.covariance;
-                if let Some(extra) = reference_covariance {
-                    covariance.iter_mut().zip(extra).for_each(|(c, e)| *c += e);
-                }
-                let delta: Vec<f64> = fit
-                    .coefficients
-                    .iter()
-                    .zip(reference)
-                    .map(|(a, r)| a - r)
-                    .collect();
-                let over_limit = delta
-                    .iter()
-                    .filter(|d| d.abs() > settings.coefficient_tolerance)
-                    .count();
-                let wald = wald_statistic(&delta, &covariance).ok_or_else(|| {
-                    CausalityError::CovarianceNotPositiveDefinite {
-                        output: i + 1,
-                        input: j + 1,
-                    }
-                })?;
-                assistant.push(AssistantPair {
-                    output: i,
-                    input: j,
-                    standard_errors: (0..n_t)
-                        .map(|k| fit.covariance_diagonal[k].sqrt())
-                        .collect(),
-                    ar_coefficients: fit.coefficients,
-                    reference: reference.clone(),
-                    over_limit,
-                    wald,
-                    wald_p: chi_square_survival(wald, n_t as f64),
-                    located_paper: over_limit <= settings.max_over_limit,
-                    located_wald: false,
-                });
+            for j in (0..n_u).filter(|&j| granger[i * n_u + j].causal) {
+                assistant.push(assistant_pair(
+                    &full_qrs[i * n_u + j],
+                    &references[i],
+                    Channel {
+                        output: i,
+                        input: j,
+                    },
+                    settings,
+                )?);
             }
+            // Output i is mismatched, so it has at least one causal pair.
             let candidates = &mut assistant[first..];
             if let Some(best) = (0..candidates.len())
                 .min_by(|&a, &b| candidates[a].wald.total_cmp(&candidates[b].wald))
             {
                 candidates[best].located_wald = true;
             }
-            let mut paper_any = false;
             for a in candidates.iter() {
                 let channel = Channel {
                     output: a.output,
@@ -468,16 +414,15 @@ pub fn diagnose(
                 };
                 if a.located_paper {
                     located.granger.push(channel);
-                    paper_any = true;
                 }
                 if a.located_wald {
                     located.granger_wald.push(channel);
                 }
             }
-            if !paper_any {
+            if !candidates.iter().any(|a| a.located_paper) {
                 not_located.granger.push(i);
             }
-            if candidates.is_empty() {
+            if !candidates.iter().any(|a| a.located_wald) {
                 not_located.granger_wald.push(i);
             }
         }
@@ -505,7 +450,100 @@ struct AssistantFit {
     coefficients: Vec<f64>,
     /// AR block of `σ̂² (XᵀX)⁻¹`, `n_t × n_t` row-major.
     covariance: Vec<f64>,
-    covariance_diagonal: Vec<f64>,
+}
+
+/// The reference `α^ref` of one output, and its covariance when it was estimated.
+struct OutputReference {
+    coefficients: Vec<f64>,
+    covariance: Option<Vec<f64>>,
+}
+
+/// Per output: the configured coefficients zero-padded or truncated to `n_t`, or the
+/// AR(n_t) fit of the baseline `ds_i` on `t = L … N_b−1`. `None` without a reference.
+fn output_references(
+    reference: &NoiseReference,
+    n_t: usize,
+    start: usize,
+) -> Result<Option<Vec<OutputReference>>, CausalityError> {
+    match reference {
+        NoiseReference::None => Ok(None),
+        NoiseReference::Configured(coefficients) => coefficients
+            .iter()
+            .enumerate()
+            .map(|(i, c)| {
+                signal::check_finite(
+                    c,
+                    &format!("configured noise reference of output {}", i + 1),
+                )?;
+                let mut padded = vec![0.0; n_t];
+                padded.iter_mut().zip(c).for_each(|(p, v)| *p = *v);
+                Ok(OutputReference {
+                    coefficients: padded,
+                    covariance: None,
+                })
+            })
+            .collect::<Result<Vec<_>, _>>()
+            .map(Some),
+        NoiseReference::Baseline(series) => series
+            .iter()
+            .enumerate()
+            .map(|(i, s)| {
+                let fit = fit_ar_named(s, &format!("baseline ds_{}", i + 1), n_t, start)?;
+                Ok(OutputReference {
+                    coefficients: fit.coefficients,
+                    covariance: Some(fit.covariance),
+                })
+            })
+            .collect::<Result<Vec<_>, _>>()
+            .map(Some),
+    }
+}
+
+/// Both assistant rules' statistics for one causal pair; `located_wald` is decided
+/// later, across the output's causal pairs.
+fn assistant_pair(
+    full_qr: &NestedQr,
+    reference: &OutputReference,
+    channel: Channel,
+    settings: &GrangerSettings,
+) -> Result<AssistantPair, CausalityError> {
+    let n_t = settings.test_order;
+    let fit = assistant_fit(full_qr, n_t);
+    let standard_errors = (0..n_t)
+        .map(|k| fit.covariance[k * n_t + k].sqrt())
+        .collect();
+    let mut covariance = fit.covariance;
+    if let Some(extra) = &reference.covariance {
+        covariance.iter_mut().zip(extra).for_each(|(c, e)| *c += e);
+    }
+    let delta: Vec<f64> = fit
+        .coefficients
+        .iter()
+        .zip(&reference.coefficients)
+        .map(|(a, r)| a - r)
+        .collect();
+    let over_limit = delta
+        .iter()
+        .filter(|d| d.abs() > settings.coefficient_tolerance)
+        .count();
+    let wald = wald_statistic(&delta, &covariance).ok_or(
+        CausalityError::CovarianceNotPositiveDefinite {
+            output: channel.output + 1,
+            input: channel.input + 1,
+        },
+    )?;
+    Ok(AssistantPair {
+        output: channel.output,
+        input: channel.input,
+        ar_coefficients: fit.coefficients,
+        standard_errors,
+        reference: reference.coefficients.clone(),
+        over_limit,
+        wald,
+        wald_p: chi_square_survival(wald, n_t as f64),
+        located_paper: over_limit <= settings.max_over_limit,
+        located_wald: false,
+    })
 }
 
 /// ARX(n_t, full) from the pair's interleaved QR: its first `2 n_t` columns, AR
@@ -520,7 +558,6 @@ fn assistant_fit(full_qr: &NestedQr, n_t: usize) -> AssistantFit {
         .collect();
     AssistantFit {
         coefficients: beta.iter().step_by(2).copied().collect(),
-        covariance_diagonal: (0..n_t).map(|a| covariance[a * n_t + a]).collect(),
         covariance,
     }
 }

@@ -85,8 +85,8 @@ impl NestedQr {
 
         for (k, norm) in norms.iter().enumerate() {
             let ratio = r[(k, k)].abs() / norm;
-            // `!(ratio > tol)` also catches a zero column (0/0).
-            if !(ratio > RANK_TOLERANCE) {
+            // A zero column gives 0/0 = NaN, which must fail too.
+            if ratio.is_nan() || ratio <= RANK_TOLERANCE {
                 return Err(CausalityError::RankDeficient {
                     model: model.to_owned(),
                     column: column_name(k),
@@ -365,10 +365,11 @@ mod tests {
             a[i][p] = columns[i].iter().zip(target).map(|(x, y)| x * y).sum();
         }
         for c in 0..p {
-            for r in c + 1..p {
-                let f = a[r][c] / a[c][c];
-                for k in c..=p {
-                    a[r][k] -= f * a[c][k];
+            let pivot_row = a[c].clone();
+            for row in a.iter_mut().skip(c + 1) {
+                let f = row[c] / pivot_row[c];
+                for (v, p) in row.iter_mut().zip(&pivot_row).skip(c) {
+                    *v -= f * p;
                 }
             }
         }

@@ -41,13 +41,13 @@
 //!     let e: f64 = StandardNormal.sample(&mut rng);
 //!     ds[t] = 0.5 * ds[t - 1] + 0.8 * u[t - 2] + e;
 //! }
-//! let settings = GrangerSettings { max_order: 4, test_order: 4, ..GrangerSettings::default() };
+//! let settings = GrangerSettings { max_order: 6, test_order: 6, ..GrangerSettings::default() };
 //! let reference = NoiseReference::Configured(vec![vec![0.5]]);
 //! let diagnosis = diagnose(&[ds], &[u], &[vec![2]], &reference, &settings)?;
 //! assert!(diagnosis.granger[0].causal);
 //! assert_eq!(diagnosis.located.granger_wald.len(), 1);
 //! let g = &diagnosis.granger[0].sweep;
-//! assert!(g.full.residual_variance[3] < g.ar_variance[3]);
+//! assert!(g.full.residual_variance[5] < g.ar_variance[5]);
 //! # Ok::<(), causality::CausalityError>(())
 //! ```
 #![warn(missing_docs)]

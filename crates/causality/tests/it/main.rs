@@ -1,4 +1,11 @@
 //! Integration tests of the `causality` crate.
 
+mod assistant;
 mod common;
+mod errors;
+mod known_answer;
+mod null_rate;
+mod recovery;
 mod reference;
+mod report;
+mod sweep;

@@ -1,0 +1,246 @@
+//! Bad input gives typed errors that say what is wrong and where.
+
+use causality::{
+    CausalityError, GrangerSettings, NoiseReference, diagnose, fit_ar, fit_arx, order_sweep,
+};
+use signal::SignalError;
+
+use crate::common::simulate_arx;
+
+fn data(n: usize) -> (Vec<f64>, Vec<f64>) {
+    simulate_arx(5, n, &[0.5], &[1.0], 1, 0.5)
+}
+
+fn run(ds: Vec<f64>, u: Vec<f64>, settings: &GrangerSettings) -> Result<(), CausalityError> {
+    diagnose(&[ds], &[u], &[vec![2]], &NoiseReference::None, settings).map(|_| ())
+}
+
+#[test]
+fn different_lengths_name_both_series() {
+    let (x, mut z) = data(1000);
+    z.pop();
+    let err = run(x, z, &GrangerSettings::default()).unwrap_err();
+    assert_eq!(
+        err,
+        CausalityError::Signal(SignalError::LengthMismatch {
+            left: "ds_1".into(),
+            left_len: 1000,
+            right: "u_1".into(),
+            right_len: 999,
+        })
+    );
+    let (x, z) = data(100);
+    assert!(matches!(
+        fit_arx(&x, &z[1..], 1, 1, 1, 1),
+        Err(CausalityError::Signal(SignalError::LengthMismatch { .. }))
+    ));
+}
+
+#[test]
+fn non_finite_value_names_series_and_index() {
+    let (x, mut z) = data(1000);
+    z[417] = f64::NAN;
+    match run(x, z, &GrangerSettings::default()).unwrap_err() {
+        CausalityError::Signal(SignalError::NonFinite { what, index, .. }) => {
+            assert_eq!(what, "u_1");
+            assert_eq!(index, 417);
+        }
+        other => panic!("unexpected {other:?}"),
+    }
+    let (mut x, _) = data(100);
+    x[3] = f64::INFINITY;
+    let err = fit_ar(&x, 1, 1).unwrap_err();
+    assert!(err.to_string().contains("index 3"), "{err}");
+}
+
+#[test]
+fn too_few_samples_says_how_many_are_needed() {
+    let (x, z) = data(400);
+    match run(x, z, &GrangerSettings::default()).unwrap_err() {
+        CausalityError::TooFewSamples {
+            regressors,
+            samples,
+            needed_samples,
+            needed_effective,
+            start,
+            ..
+        } => {
+            // ARX(20, full): 40 regressors, N_eff ≥ 400, L = 20.
+            assert_eq!(regressors, 40);
+            assert_eq!(samples, 400);
+            assert_eq!(start, 20);
+            assert_eq!(needed_effective, 400);
+            assert_eq!(needed_samples, 420);
+        }
+        other => panic!("unexpected {other:?}"),
+    }
+    let (x, _) = data(60);
+    let err = fit_ar(&x, 5, 20).unwrap_err();
+    assert!(err.to_string().contains("N ≥ 70"), "{err}");
+}
+
+#[test]
+fn constant_regressor_is_named() {
+    let (x, _) = data(1000);
+    let err = run(x, vec![2.5; 1000], &GrangerSettings::default()).unwrap_err();
+    assert_eq!(
+        err,
+        CausalityError::ConstantSeries {
+            series: "u_1".into()
+        }
+    );
+    assert!(matches!(
+        fit_ar(&[1.0; 100], 1, 1),
+        Err(CausalityError::ConstantSeries { .. })
+    ));
+}
+
+#[test]
+fn collinear_regressor_is_rank_deficient() {
+    // z(t) = x(t+1): after demeaning each series, z(t−k) = x(t−k+1) + c with one
+    // constant c, so z(t−3) − x(t−2) = z(t−2) − x(t−1): in the `full` order
+    // x1, z1, x2, z2, x3, z3 the column z(t−3) is the first dependent one.
+    let (x, _) = data(1000);
+    let mut z = x[1..].to_vec();
+    z.push(0.3);
+    match order_sweep(&x, &z, 3, 2, 4).unwrap_err() {
+        CausalityError::RankDeficient { column, .. } => assert_eq!(column, "z(t−3)"),
+        other => panic!("unexpected {other:?}"),
+    }
+}
+
+#[test]
+fn max_order_zero_and_other_settings_name_the_field() {
+    let (x, z) = data(1000);
+    let cases = [
+        (
+            GrangerSettings {
+                max_order: 0,
+                ..GrangerSettings::default()
+            },
+            "max_order",
+        ),
+        (
+            GrangerSettings {
+                test_order: 21,
+                ..GrangerSettings::default()
+            },
+            "test_order",
+        ),
+        (
+            GrangerSettings {
+                alpha: 1.5,
+                ..GrangerSettings::default()
+            },
+            "alpha",
+        ),
+        (
+            GrangerSettings {
+                band_z: f64::NAN,
+                ..GrangerSettings::default()
+            },
+            "band_z",
+        ),
+        (
+            GrangerSettings {
+                band_orders: 0,
+                ..GrangerSettings::default()
+            },
+            "band_orders",
+        ),
+        (
+            GrangerSettings {
+                coefficient_tolerance: -1.0,
+                ..GrangerSettings::default()
+            },
+            "coefficient_tolerance",
+        ),
+    ];
+    for (settings, name) in cases {
+        match run(x.clone(), z.clone(), &settings).unwrap_err() {
+            CausalityError::InvalidSetting { field, .. } => assert_eq!(field, name),
+            other => panic!("unexpected {other:?}"),
+        }
+    }
+    assert!(matches!(
+        order_sweep(&x, &z, 0, 1, 2),
+        Err(CausalityError::InvalidSetting {
+            field: "max_order",
+            ..
+        })
+    ));
+    assert!(matches!(
+        fit_ar(&x, 0, 1),
+        Err(CausalityError::InvalidSetting { field: "order", .. })
+    ));
+}
+
+#[test]
+fn dimensions_and_lags_are_checked() {
+    let (x, z) = data(1000);
+    let settings = GrangerSettings::default();
+    let err = diagnose(
+        std::slice::from_ref(&x),
+        std::slice::from_ref(&z),
+        &[vec![2, 3]],
+        &NoiseReference::None,
+        &settings,
+    )
+    .unwrap_err();
+    assert!(matches!(
+        err,
+        CausalityError::Dimension {
+            got: 2,
+            expected: 1,
+            ..
+        }
+    ));
+    let err = diagnose(
+        std::slice::from_ref(&x),
+        std::slice::from_ref(&z),
+        &[vec![0]],
+        &NoiseReference::None,
+        &settings,
+    )
+    .unwrap_err();
+    assert_eq!(
+        err,
+        CausalityError::InvalidNominalLag {
+            output: 1,
+            input: 1
+        }
+    );
+    let err = diagnose(
+        std::slice::from_ref(&x),
+        std::slice::from_ref(&z),
+        &[vec![2]],
+        &NoiseReference::Configured(vec![]),
+        &settings,
+    )
+    .unwrap_err();
+    assert!(matches!(
+        err,
+        CausalityError::Dimension {
+            got: 0,
+            expected: 1,
+            ..
+        }
+    ));
+    assert!(matches!(
+        diagnose(
+            &[],
+            std::slice::from_ref(&z),
+            &[],
+            &NoiseReference::None,
+            &settings
+        ),
+        Err(CausalityError::Dimension { .. })
+    ));
+    assert!(matches!(
+        fit_ar(&x, 5, 3),
+        Err(CausalityError::StartBeforeLag {
+            start: 3,
+            max_lag: 5
+        })
+    ));
+}
