@@ -1,1 +1,67 @@
-//! mpc (being built).
+//! Dynamic-matrix MPC for mpm (SPEC §3): a condensed QP on the discretized nominal
+//! model, answered by an exact unconstrained fast path when no bound is active and by
+//! Clarabel otherwise.
+//!
+//! At sample k, with `y(k)` measured (SPEC §2.4):
+//!
+//! - disturbance estimate `d̂(k) = y(k) − ŷ_model(k)`;
+//! - free response `ŷ_free(k+l)`, `l = 1..P`: the model from its current state with
+//!   every future input held at `u(k−1)`, plus `d̂(k)`;
+//! - prediction `ŷ(k+l) = ŷ_free(k+l) + Σ_{m=0}^{min(l,M)−1} S_{l−m} Δu(k+m)`, with
+//!   `S_l` the step-response coefficients, i.e. `Ŷ = Ŷ_free + Θ ΔU`;
+//! - cost `J = Σ_l Σ_i q_i (ŷ_i(k+l) − r_i)² + Σ_m Σ_j λ_j Δu_j(k+m)²`;
+//! - condensed QP in `ΔU ∈ R^{n_u M}`:
+//!
+//!   `min ½ ΔUᵀ H ΔU + gᵀ ΔU`, `H = 2(ΘᵀQ̄Θ + Λ̄)`, `g = 2ΘᵀQ̄(Ŷ_free − R̄)`,
+//!
+//!   subject to, per input with that bound and for `m < M`,
+//!   `u_min ≤ u(k−1) + Σ_{m' ≤ m} Δu(k+m') ≤ u_max` and `|Δu(k+m)| ≤ du_max`;
+//! - applied input `u(k) = u(k−1) + Δu*(k)`, then the model advances with `u(k)`.
+//!
+//! **Fast path**: `ΔU = −H⁻¹g` (Cholesky of `H` once); if it meets every bound it is
+//! the QP's optimum. **Clarabel path**: one solver built at construction, per sample
+//! only `q` and `b` updated. A QP that does not solve is a [`QpStatus`], not an error:
+//! the previous input is held and counted in [`Counters::failed_steps`].
+//!
+//! ```
+//! use mpc::{Mpc, MpcSettings, SolvePath};
+//! use plant::{DiscretePlant, TransferMatrix};
+//!
+//! let model = TransferMatrix::wood_berry().discretize();
+//! let mut settings = MpcSettings::paper(2, 2);
+//! settings.setpoint = vec![1.0, 0.0];
+//! settings.du_max = vec![Some(0.05), Some(0.05)];
+//! let mut mpc = Mpc::new(&model, settings)?;
+//! let mut plant = DiscretePlant::new(model);
+//! let mut y = [0.0; 2];
+//! // The first move wants more than du_max: Clarabel answers, within the bound.
+//! let outcome = mpc.step(&y)?;
+//! assert_eq!(outcome.path, SolvePath::Clarabel);
+//! assert!(outcome.status.is_solved());
+//! assert!(outcome.input.iter().all(|u| u.abs() <= 0.05));
+//! // Closed loop, noise-free: y1 settles on its set-point, y2 comes back to 0.
+//! for _ in 0..400 {
+//!     plant.output(&mut y)?;
+//!     let u = mpc.step(&y)?.input.to_vec();
+//!     plant.advance(&u);
+//! }
+//! plant.output(&mut y)?;
+//! assert!((y[0] - 1.0).abs() < 1e-6 && y[1].abs() < 1e-6);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+#![warn(missing_docs)]
+#![warn(clippy::print_stdout, clippy::print_stderr)]
+
+mod controller;
+mod error;
+mod prediction;
+mod qp;
+mod settings;
+mod solver;
+#[cfg(test)]
+mod tests;
+
+pub use controller::{Counters, Mpc, SolvePath, StepOutcome};
+pub use error::MpcError;
+pub use settings::MpcSettings;
+pub use solver::{QpFailure, QpStatus};

@@ -1,0 +1,199 @@
+//! The controller's internal model: its state, `ŷ_model(k)`, and the free response
+//! with every future input held at `u(k−1)` (SPEC §3).
+
+use plant::{DiscreteChannel, DiscreteModel};
+
+/// The nominal model as the controller runs it.
+///
+/// It advances exactly as [`plant::DiscretePlant`] does (same recurrence, same
+/// floating-point operations, so `d̂` equals the `ds` of SPEC §2.6 bit for bit), but
+/// keeps its channel states and input history readable: the free response is a
+/// direct recurrence from them, about 20 times cheaper than stepping a copy of a
+/// `DiscretePlant` `P` times.
+#[derive(Debug, Clone)]
+pub(crate) struct Predictor {
+    outputs: usize,
+    inputs: usize,
+    /// Row-major like the model: channel (i, j) at `i n_u + j`.
+    channels: Vec<DiscreteChannel>,
+    /// `x_ij(k)`, row-major.
+    states: Vec<f64>,
+    /// Past inputs, newest first: `past[j depth + s] = u_j(k − 1 − s)`.
+    past: Vec<f64>,
+    /// Entries kept per input: the longest delay + 2 (`u(k−d−1)` is still needed after
+    /// `u(k)` is pushed).
+    depth: usize,
+}
+
+impl Predictor {
+    /// A model at rest (`x = 0`, `u(k < 0) = 0`). Allocates its state here, once.
+    pub(crate) fn new(model: &DiscreteModel) -> Self {
+        let (outputs, inputs) = (model.outputs(), model.inputs());
+        let channels: Vec<DiscreteChannel> = (0..outputs)
+            .flat_map(|i| (0..inputs).map(move |j| (i, j)))
+            .map(|(i, j)| *model.channel(i, j))
+            .collect();
+        let depth = channels.iter().map(|c| c.delay).max().unwrap_or(0) + 2;
+        Self {
+            outputs,
+            inputs,
+            states: vec![0.0; channels.len()],
+            past: vec![0.0; inputs * depth],
+            depth,
+            channels,
+        }
+    }
+
+    /// Writes `ŷ_model(k) = Σ_j x_ij(k)`.
+    pub(crate) fn output(&self, y: &mut [f64]) {
+        for (i, yi) in y.iter_mut().enumerate() {
+            *yi = self.states[i * self.inputs..(i + 1) * self.inputs]
+                .iter()
+                .sum();
+        }
+    }
+
+    /// Adds the free response of the model to `response` (length `n_y P`, sample-major:
+    /// entry `(l − 1) n_y + i` is output i at `k + l`): every future input held at
+    /// `u(k − 1)`, from the current state.
+    pub(crate) fn add_free_response(&self, response: &mut [f64]) {
+        let horizon = response.len() / self.outputs;
+        for (index, channel) in self.channels.iter().enumerate() {
+            let (i, j) = (index / self.inputs, index % self.inputs);
+            let past = &self.past[j * self.depth..(j + 1) * self.depth];
+            let held = past[0];
+            let mut x = self.states[index];
+            // While l ≤ d the delayed inputs are already in the history:
+            // u(k + l − 1 − d) = past[d − l], u(k + l − 2 − d) = past[d + 1 − l].
+            let recorded = channel.delay.min(horizon);
+            for l in 1..=recorded {
+                let delayed = past[channel.delay - l];
+                let older = past[channel.delay + 1 - l];
+                x = channel.a * x + channel.b1 * delayed + channel.b2 * older;
+                response[(l - 1) * self.outputs + i] += x;
+            }
+            for l in recorded + 1..=horizon {
+                x = channel.a * x + channel.b1 * held + channel.b2 * held;
+                response[(l - 1) * self.outputs + i] += x;
+            }
+        }
+    }
+
+    /// The input applied last, `u(k − 1)` (zero before the first step).
+    pub(crate) fn last_input(&self, j: usize) -> f64 {
+        self.past[j * self.depth]
+    }
+
+    /// Applies `u(k)` and advances every state to `k + 1`, as
+    /// [`plant::DiscretePlant::advance`] does.
+    pub(crate) fn advance(&mut self, u: &[f64]) {
+        debug_assert_eq!(u.len(), self.inputs);
+        for (j, &value) in u.iter().enumerate() {
+            let line = &mut self.past[j * self.depth..(j + 1) * self.depth];
+            line.copy_within(0..self.depth - 1, 1);
+            line[0] = value;
+        }
+        for (index, channel) in self.channels.iter().enumerate() {
+            let j = index % self.inputs;
+            let line = &self.past[j * self.depth..(j + 1) * self.depth];
+            let delayed = line[channel.delay];
+            let older = line[channel.delay + 1];
+            self.states[index] =
+                channel.a * self.states[index] + channel.b1 * delayed + channel.b2 * older;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use plant::{DiscretePlant, Fopdt, TransferMatrix};
+    use rand::{RngExt, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    fn fractional_model() -> DiscreteModel {
+        let channel = |gain, time_constant, dead_time| Fopdt {
+            gain,
+            time_constant,
+            dead_time,
+        };
+        TransferMatrix::new(
+            vec![
+                vec![channel(2.0, 5.0, 1.5), channel(-1.0, 3.0, 0.0)],
+                vec![Fopdt::ABSENT, channel(0.5, 8.0, 4.25)],
+                vec![channel(1.5, 2.0, 2.0), channel(0.7, 1.0, 0.3)],
+            ],
+            1.0,
+        )
+        .expect("valid model")
+        .discretize()
+    }
+
+    #[test]
+    fn model_output_is_bit_identical_to_discrete_plant() {
+        for model in [
+            TransferMatrix::wood_berry().discretize(),
+            fractional_model(),
+        ] {
+            let mut predictor = Predictor::new(&model);
+            let mut plant = DiscretePlant::new(model.clone());
+            let mut rng = ChaCha8Rng::seed_from_u64(11);
+            let mut ours = vec![0.0; model.outputs()];
+            let mut theirs = vec![0.0; model.outputs()];
+            let mut u = vec![0.0; model.inputs()];
+            for _ in 0..200 {
+                predictor.output(&mut ours);
+                plant.output(&mut theirs).expect("lengths match");
+                for (a, b) in ours.iter().zip(&theirs) {
+                    assert_eq!(a.to_bits(), b.to_bits());
+                }
+                for uj in &mut u {
+                    *uj = rng.random_range(-3.0..3.0);
+                }
+                predictor.advance(&u);
+                plant.advance(&u);
+            }
+        }
+    }
+
+    #[test]
+    fn free_response_equals_simulating_a_copy_with_the_input_held() {
+        for model in [
+            TransferMatrix::wood_berry().discretize(),
+            fractional_model(),
+        ] {
+            let (outputs, inputs) = (model.outputs(), model.inputs());
+            let horizon = 30;
+            let mut predictor = Predictor::new(&model);
+            let mut plant = DiscretePlant::new(model.clone());
+            let mut scratch = DiscretePlant::new(model.clone());
+            let mut rng = ChaCha8Rng::seed_from_u64(5);
+            let mut u = vec![0.0; inputs];
+            let mut y = vec![0.0; outputs];
+            for _ in 0..40 {
+                for uj in &mut u {
+                    *uj = rng.random_range(-3.0..3.0);
+                }
+                predictor.advance(&u);
+                plant.advance(&u);
+
+                let mut response = vec![0.0; outputs * horizon];
+                predictor.add_free_response(&mut response);
+                scratch.copy_state_from(&plant);
+                for l in 1..=horizon {
+                    scratch.step(&u, &mut y).expect("lengths match");
+                    for i in 0..outputs {
+                        approx::assert_abs_diff_eq!(
+                            response[(l - 1) * outputs + i],
+                            y[i],
+                            epsilon = 1e-12
+                        );
+                    }
+                }
+                for (j, &uj) in u.iter().enumerate() {
+                    approx::assert_abs_diff_eq!(predictor.last_input(j), uj);
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,330 @@
+//! The condensed QP of SPEC §3: dynamic matrix `Θ`, Hessian `H`, gradient map,
+//! Cholesky factor, and the constraint rows `A ΔU ≤ b`.
+
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::cholesky::llt::factor::{LltError, cholesky_in_place, cholesky_in_place_scratch};
+use faer::linalg::matmul::matmul;
+use faer::linalg::triangular_solve::{
+    solve_lower_triangular_in_place, solve_upper_triangular_in_place,
+};
+use faer::{Accum, Mat, MatMut, MatRef, Par};
+use plant::DiscreteModel;
+
+use crate::error::MpcError;
+use crate::settings::{MpcSettings, bound};
+
+/// A pivot of the Cholesky factor this small relative to the largest diagonal entry
+/// of `H` means `H` is singular in practice (an input with no weighted effect and no
+/// move weight): `L_ii² ≤ SINGULAR_PIVOT · max_i H_ii`.
+const SINGULAR_PIVOT: f64 = 1e-13;
+
+/// `Θ`, `H = 2(ΘᵀQ̄Θ + Λ̄)`, `G = 2ΘᵀQ̄` (so that `g = G (Ŷ_free − R̄)`) and the
+/// Cholesky factor `L` of `H`.
+///
+/// Orderings: `ΔU` is move-major, entry `m n_u + j` is `Δu_j(k+m)`; `Ŷ` is
+/// sample-major, entry `(l − 1) n_y + i` is `ŷ_i(k+l)`.
+#[derive(Debug, Clone)]
+pub(crate) struct CondensedQp {
+    /// `Θ[(l−1) n_y + i, m n_u + j] = S_{l−m}[i][j]` for `l > m`, else 0.
+    theta: Mat<f64>,
+    gradient_map: Mat<f64>,
+    hessian: Mat<f64>,
+    factor: Mat<f64>,
+}
+
+impl CondensedQp {
+    /// Builds `Θ` from the step response of `model` and the weighted matrices from
+    /// `settings` (validated by the caller).
+    pub(crate) fn new(model: &DiscreteModel, settings: &MpcSettings) -> Result<Self, MpcError> {
+        let (outputs, inputs) = (model.outputs(), model.inputs());
+        let (horizon, moves) = (settings.prediction_horizon, settings.control_horizon);
+        let response = model.step_response(horizon);
+        let block = outputs * inputs;
+        let theta = Mat::from_fn(outputs * horizon, inputs * moves, |row, col| {
+            let (l, i) = (row / outputs + 1, row % outputs);
+            let (m, j) = (col / inputs, col % inputs);
+            if l > m {
+                response[(l - m - 1) * block + i * inputs + j]
+            } else {
+                0.0
+            }
+        });
+        let size = inputs * moves;
+        let mut qp = Self {
+            theta,
+            gradient_map: Mat::zeros(size, outputs * horizon),
+            hessian: Mat::zeros(size, size),
+            factor: Mat::zeros(size, size),
+        };
+        qp.set_weights(&settings.output_weight, &settings.move_weight)?;
+        Ok(qp)
+    }
+
+    /// Rebuilds `G`, `H` and its factor for new weights. Allocates a small scratch
+    /// buffer for the factorization; the matrices are overwritten in place. On error
+    /// the previous weights stay in force.
+    pub(crate) fn set_weights(
+        &mut self,
+        output_weight: &[f64],
+        move_weight: &[f64],
+    ) -> Result<(), MpcError> {
+        let (outputs, inputs) = (output_weight.len(), move_weight.len());
+        let size = self.theta.ncols();
+        let gradient_map = Mat::from_fn(size, self.theta.nrows(), |col, row| {
+            2.0 * output_weight[row % outputs] * self.theta[(row, col)]
+        });
+        let mut hessian = Mat::zeros(size, size);
+        matmul(
+            hessian.as_mut(),
+            Accum::Replace,
+            gradient_map.as_ref(),
+            self.theta.as_ref(),
+            1.0,
+            Par::Seq,
+        );
+        // Exactly symmetric (the product is only symmetric to round-off), plus 2Λ̄.
+        for c in 0..size {
+            for r in 0..c {
+                let mean = 0.5 * (hessian[(r, c)] + hessian[(c, r)]);
+                hessian[(r, c)] = mean;
+                hessian[(c, r)] = mean;
+            }
+            hessian[(c, c)] += 2.0 * move_weight[c % inputs];
+        }
+
+        let mut factor = hessian.clone();
+        let mut buffer = MemBuffer::new(cholesky_in_place_scratch::<f64>(
+            size,
+            Par::Seq,
+            Default::default(),
+        ));
+        let singular = |pivot: usize| MpcError::SingularHessian {
+            field: "move_weight",
+            pivot: pivot + 1,
+            size,
+        };
+        match cholesky_in_place(
+            factor.as_mut(),
+            Default::default(),
+            Par::Seq,
+            MemStack::new(&mut buffer),
+            Default::default(),
+        ) {
+            Ok(_) => {}
+            Err(LltError::NonPositivePivot { index }) => return Err(singular(index)),
+        }
+        let largest = (0..size).map(|c| hessian[(c, c)]).fold(0.0, f64::max);
+        if let Some(pivot) = (0..size).find(|&c| factor[(c, c)].powi(2) <= SINGULAR_PIVOT * largest)
+        {
+            return Err(singular(pivot));
+        }
+        for c in 0..size {
+            for r in 0..c {
+                factor[(r, c)] = 0.0;
+            }
+        }
+        self.gradient_map = gradient_map;
+        self.hessian = hessian;
+        self.factor = factor;
+        Ok(())
+    }
+
+    /// Dimension of `ΔU`, `n_u M`.
+    pub(crate) fn size(&self) -> usize {
+        self.theta.ncols()
+    }
+
+    /// The Hessian `H`.
+    pub(crate) fn hessian(&self) -> MatRef<'_, f64> {
+        self.hessian.as_ref()
+    }
+
+    /// `g = G (Ŷ_free − R̄)`; `error` is `Ŷ_free − R̄`.
+    pub(crate) fn gradient(&self, error: &[f64], gradient: &mut [f64]) {
+        let rows = gradient.len();
+        matmul(
+            MatMut::from_column_major_slice_mut(gradient, rows, 1),
+            Accum::Replace,
+            self.gradient_map.as_ref(),
+            MatRef::from_column_major_slice(error, error.len(), 1),
+            1.0,
+            Par::Seq,
+        );
+    }
+
+    /// The unconstrained optimum `ΔU = −H⁻¹ g` by two triangular solves.
+    pub(crate) fn unconstrained(&self, gradient: &[f64], moves: &mut [f64]) {
+        for (du, g) in moves.iter_mut().zip(gradient) {
+            *du = -g;
+        }
+        let size = moves.len();
+        let mut rhs = MatMut::from_column_major_slice_mut(moves, size, 1);
+        solve_lower_triangular_in_place(self.factor.as_ref(), rhs.as_mut(), Par::Seq);
+        solve_upper_triangular_in_place(self.factor.transpose(), rhs, Par::Seq);
+    }
+}
+
+/// Which inequality a constraint row states, for input `input` at move `step`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum RowKind {
+    /// `Δu_j(k+m) ≤ du_max_j`
+    MoveUpper,
+    /// `−Δu_j(k+m) ≤ du_max_j`
+    MoveLower,
+    /// `Σ_{m' ≤ m} Δu_j(k+m') ≤ u_max_j − u_j(k−1)`
+    InputUpper,
+    /// `−Σ_{m' ≤ m} Δu_j(k+m') ≤ u_j(k−1) − u_min_j`
+    InputLower,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Row {
+    kind: RowKind,
+    input: usize,
+    step: usize,
+}
+
+/// The bounds of SPEC §3 as rows `A ΔU ≤ b` (Clarabel: `A ΔU + s = b`, `s ≥ 0`).
+/// Only inputs with a bound get rows, so the pattern is fixed at construction; the
+/// `u_min`/`u_max` rows' `b` moves with `u(k−1)` each sample.
+#[derive(Debug, Clone)]
+pub(crate) struct Constraints {
+    inputs: usize,
+    moves: usize,
+    rows: Vec<Row>,
+    /// `b`, in the order of `rows`.
+    bound: Vec<f64>,
+    /// Per input: `u_min`, `u_max`, `du_max` (`±∞` when absent).
+    u_min: Vec<f64>,
+    u_max: Vec<f64>,
+    du_max: Vec<f64>,
+}
+
+impl Constraints {
+    /// The rows for `settings` (validated by the caller), `b` for `u(k−1) = 0`.
+    pub(crate) fn new(settings: &MpcSettings, inputs: usize) -> Self {
+        let moves = settings.control_horizon;
+        let each = |bounds: &[Option<f64>], absent: f64| -> Vec<f64> {
+            (0..inputs)
+                .map(|j| bound(bounds, j).unwrap_or(absent))
+                .collect()
+        };
+        let u_min = each(&settings.u_min, f64::NEG_INFINITY);
+        let u_max = each(&settings.u_max, f64::INFINITY);
+        let du_max = each(&settings.du_max, f64::INFINITY);
+        let mut rows = Vec::new();
+        for input in 0..inputs {
+            for step in 0..moves {
+                let mut push = |present: bool, kind| {
+                    if present {
+                        rows.push(Row { kind, input, step });
+                    }
+                };
+                push(du_max[input].is_finite(), RowKind::MoveUpper);
+                push(du_max[input].is_finite(), RowKind::MoveLower);
+                push(u_max[input].is_finite(), RowKind::InputUpper);
+                push(u_min[input].is_finite(), RowKind::InputLower);
+            }
+        }
+        let mut constraints = Self {
+            inputs,
+            moves,
+            bound: vec![0.0; rows.len()],
+            rows,
+            u_min,
+            u_max,
+            du_max,
+        };
+        constraints.update(|_| 0.0);
+        constraints
+    }
+
+    /// Number of rows.
+    pub(crate) fn len(&self) -> usize {
+        self.rows.len()
+    }
+
+    /// `b` for the current `u(k−1)`.
+    pub(crate) fn bound(&self) -> &Vec<f64> {
+        &self.bound
+    }
+
+    /// Sets `b` for `u(k−1)`, given as `last_input(j)`.
+    pub(crate) fn update(&mut self, last_input: impl Fn(usize) -> f64) {
+        for (b, row) in self.bound.iter_mut().zip(&self.rows) {
+            let j = row.input;
+            *b = match row.kind {
+                RowKind::MoveUpper | RowKind::MoveLower => self.du_max[j],
+                RowKind::InputUpper => self.u_max[j] - last_input(j),
+                RowKind::InputLower => last_input(j) - self.u_min[j],
+            };
+        }
+    }
+
+    /// Row `r` of `A` times `ΔU`.
+    fn row_times(&self, row: &Row, moves: &[f64]) -> f64 {
+        let at = |m: usize| moves[m * self.inputs + row.input];
+        match row.kind {
+            RowKind::MoveUpper => at(row.step),
+            RowKind::MoveLower => -at(row.step),
+            RowKind::InputUpper => (0..=row.step).map(at).sum(),
+            RowKind::InputLower => -(0..=row.step).map(at).sum::<f64>(),
+        }
+    }
+
+    /// `A ΔU` into `out` (one entry per row).
+    #[cfg(test)]
+    pub(crate) fn times(&self, moves: &[f64], out: &mut [f64]) {
+        for (value, row) in out.iter_mut().zip(&self.rows) {
+            *value = self.row_times(row, moves);
+        }
+    }
+
+    /// Whether `A ΔU ≤ b` holds exactly, row by row.
+    pub(crate) fn satisfied(&self, moves: &[f64]) -> bool {
+        self.rows
+            .iter()
+            .zip(&self.bound)
+            .all(|(row, &b)| self.row_times(row, moves) <= b)
+    }
+
+    /// Clips the first move `Δu(k)` into its own feasible interval
+    /// `[max(−du_max, u_min − u(k−1)), min(du_max, u_max − u(k−1))]` when that interval
+    /// is not empty: an interior-point solution meets the bounds only to the solver's
+    /// tolerance, and the applied input must meet them exactly.
+    pub(crate) fn clip_first_move(&self, first: &mut [f64], last_input: impl Fn(usize) -> f64) {
+        for (j, du) in first.iter_mut().enumerate() {
+            let lower = (-self.du_max[j]).max(self.u_min[j] - last_input(j));
+            let upper = self.du_max[j].min(self.u_max[j] - last_input(j));
+            if lower <= upper {
+                *du = du.clamp(lower, upper);
+            }
+        }
+    }
+
+    /// `A` in compressed sparse columns (column `m n_u + j` of `ΔU`): `(colptr,
+    /// rowval, nzval)`.
+    pub(crate) fn csc(&self) -> (Vec<usize>, Vec<usize>, Vec<f64>) {
+        let columns = self.inputs * self.moves;
+        let mut colptr = Vec::with_capacity(columns + 1);
+        let (mut rowval, mut nzval) = (Vec::new(), Vec::new());
+        colptr.push(0);
+        for column in 0..columns {
+            let (m, j) = (column / self.inputs, column % self.inputs);
+            for (r, row) in self.rows.iter().enumerate() {
+                let value = match row.kind {
+                    _ if row.input != j => continue,
+                    RowKind::MoveUpper if row.step == m => 1.0,
+                    RowKind::MoveLower if row.step == m => -1.0,
+                    RowKind::InputUpper if m <= row.step => 1.0,
+                    RowKind::InputLower if m <= row.step => -1.0,
+                    _ => continue,
+                };
+                rowval.push(r);
+                nzval.push(value);
+            }
+            colptr.push(rowval.len());
+        }
+        (colptr, rowval, nzval)
+    }
+}

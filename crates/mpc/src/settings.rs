@@ -1,0 +1,219 @@
+//! Controller settings (SPEC §3, the `[mpc]` table of SPEC §6) and their validation.
+
+use plant::DiscreteModel;
+
+use crate::error::MpcError;
+
+/// Settings of the dynamic-matrix controller.
+///
+/// Two kinds of field:
+/// - **init-only** (they fix the size of the QP): `prediction_horizon`,
+///   `control_horizon`, and the model's `n_y`, `n_u`;
+/// - **tunable** (changed on a running controller by [`crate::Mpc::update_settings`],
+///   the set-point alone by [`crate::Mpc::set_setpoint`]): weights, set-point, bounds.
+///
+/// [`Default`] is the paper's controller for a 2 × 2 plant ([`MpcSettings::paper`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct MpcSettings {
+    /// Prediction horizon `P` (samples), init-only. Must be `≥ M` and longer than the
+    /// model's longest total lag. Paper: 100.
+    pub prediction_horizon: usize,
+    /// Control horizon `M ≥ 1` (number of future moves), init-only. Paper: 10.
+    pub control_horizon: usize,
+    /// Output weights `q_i ≥ 0`, one per output, at least one `> 0`.
+    pub output_weight: Vec<f64>,
+    /// Move weights `λ_j ≥ 0`, one per input.
+    pub move_weight: Vec<f64>,
+    /// Set-points `r_i`, one per output, held over the horizon.
+    pub setpoint: Vec<f64>,
+    /// Lower input bounds, one per input (`None`: unbounded). An empty `Vec` means no
+    /// lower bound on any input.
+    pub u_min: Vec<Option<f64>>,
+    /// Upper input bounds, one per input, like `u_min`.
+    pub u_max: Vec<Option<f64>>,
+    /// Move bounds `|Δu_j| ≤ du_max_j`, `du_max_j > 0`, one per input, like `u_min`.
+    pub du_max: Vec<Option<f64>>,
+}
+
+impl Default for MpcSettings {
+    fn default() -> Self {
+        Self::paper(2, 2)
+    }
+}
+
+impl MpcSettings {
+    /// The paper's controller: `P = 100`, `M = 10`, `q = 1`, `λ = 1`, `r = 0`, no bounds.
+    pub fn paper(outputs: usize, inputs: usize) -> Self {
+        Self {
+            prediction_horizon: 100,
+            control_horizon: 10,
+            output_weight: vec![1.0; outputs],
+            move_weight: vec![1.0; inputs],
+            setpoint: vec![0.0; outputs],
+            u_min: Vec::new(),
+            u_max: Vec::new(),
+            du_max: Vec::new(),
+        }
+    }
+
+    /// Checks the settings against `model` (SPEC §3): `M ≥ 1`, `P ≥ M`, `P` longer
+    /// than the longest total lag, finite weights `≥ 0` with some `q_i > 0`, finite
+    /// set-points and bounds, `u_min ≤ u_max`, `du_max > 0`, and one entry per output
+    /// or input. The error names the first offending field.
+    pub fn validate(&self, model: &DiscreteModel) -> Result<(), MpcError> {
+        if self.control_horizon == 0 {
+            return Err(MpcError::InvalidHorizon {
+                field: "control_horizon",
+                value: 0,
+                expected: "at least 1".to_owned(),
+            });
+        }
+        if self.prediction_horizon < self.control_horizon {
+            return Err(MpcError::InvalidHorizon {
+                field: "prediction_horizon",
+                value: self.prediction_horizon,
+                expected: format!("at least control_horizon = {}", self.control_horizon),
+            });
+        }
+        let lag = model.max_total_lag();
+        if self.prediction_horizon <= lag {
+            return Err(MpcError::InvalidHorizon {
+                field: "prediction_horizon",
+                value: self.prediction_horizon,
+                expected: format!(
+                    "more than the model's longest total lag, {lag} samples (no move would \
+                     show within the horizon)"
+                ),
+            });
+        }
+        self.validate_tunable(model.outputs(), model.inputs())
+    }
+
+    /// The checks of the tunable fields (all but the horizons) for `outputs` outputs
+    /// and `inputs` inputs.
+    pub(crate) fn validate_tunable(&self, outputs: usize, inputs: usize) -> Result<(), MpcError> {
+        check_len("output_weight", "output", outputs, self.output_weight.len())?;
+        check_len("move_weight", "input", inputs, self.move_weight.len())?;
+        check_len("setpoint", "output", outputs, self.setpoint.len())?;
+        for (field, bounds) in [
+            ("u_min", &self.u_min),
+            ("u_max", &self.u_max),
+            ("du_max", &self.du_max),
+        ] {
+            if !bounds.is_empty() {
+                check_len(field, "input", inputs, bounds.len())?;
+            }
+        }
+
+        for (field, per, values) in [
+            ("output_weight", "output", &self.output_weight),
+            ("move_weight", "input", &self.move_weight),
+        ] {
+            for (index, &value) in values.iter().enumerate() {
+                if !(value.is_finite() && value >= 0.0) {
+                    return Err(invalid(field, per, index, value, "a finite number ≥ 0"));
+                }
+            }
+        }
+        if self.output_weight.iter().all(|&q| q <= 0.0) {
+            return Err(MpcError::NoOutputWeighted {
+                field: "output_weight",
+            });
+        }
+        for (index, &value) in self.setpoint.iter().enumerate() {
+            if !value.is_finite() {
+                return Err(invalid(
+                    "setpoint",
+                    "output",
+                    index,
+                    value,
+                    "a finite number",
+                ));
+            }
+        }
+        for j in 0..inputs {
+            let lower = bound(&self.u_min, j);
+            let upper = bound(&self.u_max, j);
+            for (field, value) in [("u_min", lower), ("u_max", upper)] {
+                if let Some(value) = value.filter(|v| !v.is_finite()) {
+                    return Err(invalid(
+                        field,
+                        "input",
+                        j,
+                        value,
+                        "a finite number (leave the bound out for none)",
+                    ));
+                }
+            }
+            if let (Some(lo), Some(hi)) = (lower, upper)
+                && lo > hi
+            {
+                return Err(invalid(
+                    "u_min",
+                    "input",
+                    j,
+                    lo,
+                    &format!("at most u_max = {hi}"),
+                ));
+            }
+            if let Some(rate) = bound(&self.du_max, j)
+                && !(rate.is_finite() && rate > 0.0)
+            {
+                return Err(invalid(
+                    "du_max",
+                    "input",
+                    j,
+                    rate,
+                    "a finite number > 0 (leave the bound out for none)",
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Whether any input has any bound (only then can the fast path be refused).
+    pub fn has_bounds(&self) -> bool {
+        [&self.u_min, &self.u_max, &self.du_max]
+            .iter()
+            .any(|bounds| bounds.iter().any(Option::is_some))
+    }
+}
+
+/// The bound of input `j`, `None` when absent or when the whole list is empty.
+pub(crate) fn bound(bounds: &[Option<f64>], j: usize) -> Option<f64> {
+    bounds.get(j).copied().flatten()
+}
+
+fn check_len(
+    field: &'static str,
+    per: &'static str,
+    expected: usize,
+    found: usize,
+) -> Result<(), MpcError> {
+    if expected == found {
+        Ok(())
+    } else {
+        Err(MpcError::Dimension {
+            field,
+            per,
+            expected,
+            found,
+        })
+    }
+}
+
+fn invalid(
+    field: &'static str,
+    per: &'static str,
+    index: usize,
+    value: f64,
+    expected: &str,
+) -> MpcError {
+    MpcError::InvalidValue {
+        field,
+        per,
+        index: index + 1,
+        value,
+        expected: expected.to_owned(),
+    }
+}

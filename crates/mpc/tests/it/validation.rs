@@ -1,0 +1,186 @@
+//! Settings validation and bad measurements: typed errors naming the field.
+
+use mpc::{Mpc, MpcError, MpcSettings};
+use plant::{DiscreteModel, Fopdt, TransferMatrix};
+
+fn wood_berry() -> DiscreteModel {
+    TransferMatrix::wood_berry().discretize()
+}
+
+/// Checks that `change` applied to the paper settings is refused by both `validate`
+/// and `Mpc::new`, naming `field`; returns the error for further checks.
+fn refused(field: &str, change: impl FnOnce(&mut MpcSettings)) -> MpcError {
+    let model = wood_berry();
+    let mut settings = MpcSettings::paper(2, 2);
+    change(&mut settings);
+    let error = settings.validate(&model).expect_err("invalid settings");
+    assert_eq!(error.field(), Some(field), "{error}");
+    assert!(error.to_string().contains(field), "{error}");
+    let from_new = Mpc::new(&model, settings).expect_err("invalid settings");
+    assert_eq!(from_new.to_string(), error.to_string());
+    error
+}
+
+#[test]
+fn the_paper_settings_are_the_default_and_valid() {
+    let settings = MpcSettings::default();
+    assert_eq!(settings, MpcSettings::paper(2, 2));
+    assert_eq!(settings.prediction_horizon, 100);
+    assert_eq!(settings.control_horizon, 10);
+    settings
+        .validate(&wood_berry())
+        .expect("paper settings are valid");
+    // Shortest legal horizon: Wood-Berry's longest total lag is 8 (G21, d = 7).
+    let short = MpcSettings {
+        prediction_horizon: 9,
+        control_horizon: 9,
+        ..settings
+    };
+    short.validate(&wood_berry()).expect("P = 9 > 8");
+}
+
+#[test]
+fn bad_horizons_are_refused() {
+    refused("control_horizon", |s| s.control_horizon = 0);
+    refused("prediction_horizon", |s| s.prediction_horizon = 9);
+    let error = refused("prediction_horizon", |s| {
+        s.prediction_horizon = 8;
+        s.control_horizon = 8;
+    });
+    assert!(error.to_string().contains("lag"), "{error}");
+}
+
+#[test]
+fn bad_weights_are_refused_with_the_entry_named() {
+    let error = refused("output_weight", |s| s.output_weight[1] = -1.0);
+    assert!(error.to_string().contains("output 2"), "{error}");
+    let error = refused("move_weight", |s| s.move_weight[0] = -0.1);
+    assert!(error.to_string().contains("input 1"), "{error}");
+    refused("move_weight", |s| s.move_weight[1] = f64::NAN);
+    let error = refused("output_weight", |s| s.output_weight = vec![0.0, 0.0]);
+    assert!(
+        matches!(error, MpcError::NoOutputWeighted { .. }),
+        "{error}"
+    );
+    refused("setpoint", |s| s.setpoint[0] = f64::INFINITY);
+}
+
+#[test]
+fn bad_bounds_are_refused_with_the_input_named() {
+    let error = refused("u_min", |s| {
+        s.u_min = vec![None, Some(1.0)];
+        s.u_max = vec![None, Some(0.5)];
+    });
+    assert!(error.to_string().contains("input 2"), "{error}");
+    let error = refused("du_max", |s| s.du_max = vec![Some(0.0), None]);
+    assert!(error.to_string().contains("input 1"), "{error}");
+    refused("du_max", |s| s.du_max = vec![None, Some(-1.0)]);
+    refused("u_max", |s| s.u_max = vec![Some(f64::INFINITY), None]);
+    // Equal bounds pin the input: legal.
+    let mut pinned = MpcSettings::paper(2, 2);
+    pinned.u_min = vec![Some(0.0), None];
+    pinned.u_max = vec![Some(0.0), None];
+    pinned
+        .validate(&wood_berry())
+        .expect("u_min = u_max is allowed");
+}
+
+#[test]
+fn dimension_mismatches_are_refused() {
+    for (field, change) in [
+        (
+            "output_weight",
+            (|s: &mut MpcSettings| s.output_weight = vec![1.0; 3]) as fn(&mut _),
+        ),
+        ("move_weight", |s| s.move_weight = vec![1.0]),
+        ("setpoint", |s| s.setpoint = Vec::new()),
+        ("u_min", |s| s.u_min = vec![Some(0.0)]),
+        ("u_max", |s| s.u_max = vec![None, None, None]),
+        ("du_max", |s| s.du_max = vec![Some(1.0)]),
+    ] {
+        let error = refused(field, change);
+        assert!(matches!(error, MpcError::Dimension { .. }), "{error}");
+    }
+}
+
+#[test]
+fn an_input_nothing_weighted_sees_needs_a_move_weight() {
+    // Input 2 reaches only output 2, which is not weighted.
+    let channel = |gain, time_constant, dead_time| Fopdt {
+        gain,
+        time_constant,
+        dead_time,
+    };
+    let model = TransferMatrix::new(
+        vec![
+            vec![channel(1.0, 5.0, 1.0), Fopdt::ABSENT],
+            vec![channel(0.5, 4.0, 0.0), channel(2.0, 3.0, 2.0)],
+        ],
+        1.0,
+    )
+    .expect("valid model")
+    .discretize();
+    let settings = MpcSettings {
+        output_weight: vec![1.0, 0.0],
+        move_weight: vec![1.0, 0.0],
+        ..MpcSettings::paper(2, 2)
+    };
+    settings.validate(&model).expect("each field is in range");
+    let error = Mpc::new(&model, settings.clone()).expect_err("H is singular");
+    assert!(matches!(error, MpcError::SingularHessian { .. }), "{error}");
+    assert_eq!(error.field(), Some("move_weight"));
+    let weighted = MpcSettings {
+        move_weight: vec![1.0, 0.1],
+        ..settings
+    };
+    Mpc::new(&model, weighted).expect("a move weight makes H definite");
+}
+
+#[test]
+fn bad_measurements_are_errors_and_change_nothing() {
+    let mut mpc = Mpc::new(&wood_berry(), MpcSettings::paper(2, 2)).expect("valid");
+    let error = mpc.step(&[1.0]).expect_err("one entry short");
+    assert_eq!(
+        error,
+        MpcError::Length {
+            what: "y",
+            expected: 2,
+            found: 1
+        }
+    );
+    let error = mpc.step(&[0.0, f64::NAN]).expect_err("NaN");
+    assert!(
+        matches!(
+            error,
+            MpcError::NonFinite {
+                what: "y",
+                index: 2,
+                ..
+            }
+        ),
+        "{error}"
+    );
+    assert_eq!(mpc.counters(), mpc::Counters::default());
+    assert!(mpc.input().iter().all(|u| u.abs() < 1e-300));
+    assert!(mpc.set_setpoint(&[1.0, 2.0, 3.0]).is_err());
+}
+
+#[test]
+fn horizons_cannot_change_on_a_running_controller() {
+    let mut mpc = Mpc::new(&wood_berry(), MpcSettings::paper(2, 2)).expect("valid");
+    let error = mpc
+        .update_settings(MpcSettings {
+            control_horizon: 5,
+            ..MpcSettings::paper(2, 2)
+        })
+        .expect_err("init-only");
+    assert_eq!(error.field(), Some("control_horizon"));
+    let error = mpc
+        .update_settings(MpcSettings {
+            move_weight: vec![-1.0, 1.0],
+            ..MpcSettings::paper(2, 2)
+        })
+        .expect_err("negative weight");
+    assert_eq!(error.field(), Some("move_weight"));
+    assert_eq!(mpc.settings(), &MpcSettings::paper(2, 2));
+}
