@@ -16,19 +16,16 @@ use crate::sweep::{
     ArFamily, OrderSweep, PairNames, WindowSweep, largest_regressor_count, sweep_prepared,
 };
 
-/// One channel `G_ij`, 0-based; serializes as `[output, input]` 1-based.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub struct Channel {
-    /// Output index `i`, 0-based.
-    pub output: usize,
-    /// Input index `j`, 0-based.
-    pub input: usize,
-}
-
-impl Serialize for Channel {
-    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        [self.output + 1, self.input + 1].serialize(serializer)
+/// `[(output, input), …]` 0-based as `[[output, input], …]` 1-based.
+fn one_based_channels<S: Serializer>(
+    channels: &[(usize, usize)],
+    serializer: S,
+) -> Result<S::Ok, S::Error> {
+    let mut seq = serializer.serialize_seq(Some(channels.len()))?;
+    for (output, input) in channels {
+        seq.serialize_element(&[output + 1, input + 1])?;
     }
+    seq.end()
 }
 
 fn one_based<S: Serializer>(index: &usize, serializer: S) -> Result<S::Ok, S::Error> {
@@ -182,13 +179,16 @@ pub enum ReferenceKind {
     None,
 }
 
-/// Located channels per method, sorted by (output, input).
+/// Located channels per method as `(output, input)`, 0-based (serialized as
+/// `[[output, input], …]` 1-based), sorted.
 #[derive(Clone, Debug, Default, PartialEq, Eq, Serialize)]
 pub struct Located {
     /// Paper rule: causal pairs with `over_limit ≤ max_over_limit`.
-    pub granger: Vec<Channel>,
+    #[serde(serialize_with = "one_based_channels")]
+    pub granger: Vec<(usize, usize)>,
     /// Wald rule: per mismatched output, the causal input with the smallest `W`.
-    pub granger_wald: Vec<Channel>,
+    #[serde(serialize_with = "one_based_channels")]
+    pub granger_wald: Vec<(usize, usize)>,
 }
 
 /// Mismatched outputs for which a method located no input ("input not located").
@@ -393,10 +393,7 @@ pub fn diagnose(
                 assistant.push(assistant_pair(
                     &full_qrs[i * n_u + j],
                     &references[i],
-                    Channel {
-                        output: i,
-                        input: j,
-                    },
+                    (i, j),
                     settings,
                 )?);
             }
@@ -408,10 +405,7 @@ pub fn diagnose(
                 candidates[best].located_wald = true;
             }
             for a in candidates.iter() {
-                let channel = Channel {
-                    output: a.output,
-                    input: a.input,
-                };
+                let channel = (a.output, a.input);
                 if a.located_paper {
                     located.granger.push(channel);
                 }
@@ -504,7 +498,7 @@ fn output_references(
 fn assistant_pair(
     full_qr: &NestedQr,
     reference: &OutputReference,
-    channel: Channel,
+    (output, input): (usize, usize),
     settings: &GrangerSettings,
 ) -> Result<AssistantPair, CausalityError> {
     let n_t = settings.test_order;
@@ -528,13 +522,13 @@ fn assistant_pair(
         .count();
     let wald = wald_statistic(&delta, &covariance).ok_or(
         CausalityError::CovarianceNotPositiveDefinite {
-            output: channel.output + 1,
-            input: channel.input + 1,
+            output: output + 1,
+            input: input + 1,
         },
     )?;
     Ok(AssistantPair {
-        output: channel.output,
-        input: channel.input,
+        output,
+        input,
         ar_coefficients: fit.coefficients,
         standard_errors,
         reference: reference.coefficients.clone(),

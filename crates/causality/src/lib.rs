@@ -61,7 +61,7 @@ mod settings;
 mod sweep;
 
 pub use diagnosis::{
-    AssistantPair, Channel, Diagnosis, GrangerPair, Located, NotLocated, ReferenceKind, diagnose,
+    AssistantPair, Diagnosis, GrangerPair, Located, NotLocated, ReferenceKind, diagnose,
 };
 pub use distributions::{chi_square_survival, f_survival};
 pub use error::CausalityError;

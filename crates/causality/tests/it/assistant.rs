@@ -114,11 +114,5 @@ fn wald_with_baseline_reference_adds_its_covariance() {
     .unwrap();
     assert_eq!(diagnosis.reference, ReferenceKind::Baseline);
     // The G21 mismatch is located by the Wald rule with a baseline reference too.
-    let located: Vec<(usize, usize)> = diagnosis
-        .located
-        .granger_wald
-        .iter()
-        .map(|c| (c.output, c.input))
-        .collect();
-    assert_eq!(located, vec![(1, 0)]);
+    assert_eq!(diagnosis.located.granger_wald, vec![(1, 0)]);
 }

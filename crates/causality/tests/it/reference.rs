@@ -2,7 +2,7 @@
 //! Wood-Berry G21-gain data (test_data/diagnosis-wood-berry-g21, README there).
 
 use approx::assert_relative_eq;
-use causality::{Channel, GrangerSettings, NoiseReference, diagnose};
+use causality::{GrangerSettings, NoiseReference, diagnose};
 use serde_json::Value;
 
 use crate::common::{column, read_csv};
@@ -21,14 +21,17 @@ fn floats(value: &Value) -> Vec<f64> {
         .collect()
 }
 
-fn channels(value: &Value) -> Vec<Channel> {
+/// 1-based `[[o, i], …]` as 0-based pairs.
+fn channels(value: &Value) -> Vec<(usize, usize)> {
     value
         .as_array()
         .expect("an array")
         .iter()
-        .map(|pair| Channel {
-            output: pair[0].as_u64().expect("output") as usize - 1,
-            input: pair[1].as_u64().expect("input") as usize - 1,
+        .map(|pair| {
+            (
+                pair[0].as_u64().expect("output") as usize - 1,
+                pair[1].as_u64().expect("input") as usize - 1,
+            )
         })
         .collect()
 }
