@@ -1,1 +1,292 @@
-fn main() {}
+//! `mpm`: find model-plant mismatch in MPC loops from closed-loop data.
+//!
+//! The command-line program of SPEC §7. All file IO and printing of the project
+//! happen here; the library crates compute.
+
+mod csv_io;
+mod error;
+mod progress;
+mod text;
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::{Context, Result};
+use clap::{Parser, Subcommand};
+use scenarios::{BUILTINS, ModelSpec, PAPER_CASES, Report, Scenario, Window};
+
+use crate::csv_io::{create_dir, format_run, read_recorded, write_atomically};
+use crate::error::{BadInput, exit_code};
+
+#[derive(Parser)]
+#[command(
+    name = "mpm",
+    version,
+    about = "Locate model-plant mismatch in MPC loops (Granger causality, assistant noise model, decussation)"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Simulate scenarios under MPC, diagnose them by every method, print a report.
+    /// With no scenario: the paper's three Wood-Berry cases in one table.
+    Run {
+        /// Built-in scenario names or scenario TOML files.
+        scenarios: Vec<String>,
+        /// Noise seed (the baseline uses seed + 1).
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Analysed samples (after burn-in).
+        #[arg(long)]
+        samples: Option<usize>,
+        /// Print the JSON report (an array for several scenarios) instead of text.
+        #[arg(long)]
+        json: bool,
+        /// Also write each scenario's data CSV, baseline CSV and JSON report here.
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+    },
+    /// Simulate one scenario and write the closed-loop data CSV.
+    Simulate {
+        /// Built-in scenario name or scenario TOML file.
+        scenario: String,
+        /// Where to write the CSV.
+        #[arg(long, value_name = "FILE")]
+        out: PathBuf,
+        /// Noise seed.
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Analysed samples (after burn-in).
+        #[arg(long)]
+        samples: Option<usize>,
+        /// Write the healthy baseline run (seed + 1) instead of the mismatched plant.
+        #[arg(long)]
+        baseline: bool,
+    },
+    /// Diagnose recorded data against the controller's model.
+    Diagnose {
+        /// Model file: sample_time, [model], optional [noise] and [analysis].
+        #[arg(long, value_name = "FILE")]
+        model: PathBuf,
+        /// Closed-loop data CSV with the model's input and output columns.
+        #[arg(long, value_name = "FILE")]
+        data: PathBuf,
+        /// Data from a period when the model was known to be good.
+        #[arg(long, value_name = "FILE")]
+        baseline: Option<PathBuf>,
+        /// Rows to drop at the start of each file (burn-in) after ds is computed.
+        #[arg(long, default_value_t = 0)]
+        skip: usize,
+        /// Print the JSON report instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+    /// List the built-in scenarios, or print one as TOML to copy and edit.
+    Scenarios {
+        /// Print this built-in scenario's TOML.
+        #[arg(long, value_name = "NAME")]
+        show: Option<String>,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match dispatch(cli.command) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(err) => {
+            eprintln!("mpm: {err:#}");
+            ExitCode::from(exit_code(&err) as u8)
+        }
+    }
+}
+
+fn dispatch(command: Command) -> Result<()> {
+    match command {
+        Command::Run {
+            scenarios,
+            seed,
+            samples,
+            json,
+            out,
+        } => run(&scenarios, seed, samples, json, out.as_deref()),
+        Command::Simulate {
+            scenario,
+            out,
+            seed,
+            samples,
+            baseline,
+        } => simulate(&scenario, &out, seed, samples, baseline),
+        Command::Diagnose {
+            model,
+            data,
+            baseline,
+            skip,
+            json,
+        } => diagnose(&model, &data, baseline.as_deref(), skip, json),
+        Command::Scenarios { show } => list_scenarios(show.as_deref()),
+    }
+}
+
+/// A built-in name, or a path to a scenario TOML file.
+fn load_scenario(spec: &str, seed: Option<u64>, samples: Option<usize>) -> Result<Scenario> {
+    let mut scenario = if spec.ends_with(".toml") || Path::new(spec).is_file() {
+        let text = std::fs::read_to_string(spec)
+            .map_err(|err| BadInput::new(format!("{spec}: cannot read: {err}")))?;
+        Scenario::from_toml(&text, spec)?
+    } else {
+        scenarios::builtin(spec)?
+    };
+    if let Some(seed) = seed {
+        scenario.simulation.seed = seed;
+    }
+    if let Some(samples) = samples {
+        if samples == 0 {
+            return Err(BadInput::new("--samples: expected at least 1").into());
+        }
+        scenario.simulation.samples = samples;
+    }
+    Ok(scenario)
+}
+
+fn run(
+    specs: &[String],
+    seed: Option<u64>,
+    samples: Option<usize>,
+    json: bool,
+    out: Option<&Path>,
+) -> Result<()> {
+    let paper_table = specs.is_empty();
+    let names: Vec<String> = if paper_table {
+        PAPER_CASES.iter().map(|s| (*s).to_owned()).collect()
+    } else {
+        specs.to_vec()
+    };
+    let scenarios = names
+        .iter()
+        .map(|n| load_scenario(n, seed, samples))
+        .collect::<Result<Vec<_>>>()?;
+    if let Some(dir) = out {
+        create_dir(dir)?;
+    }
+    let progress = progress::Progress::new(scenarios.len() as u64 * 3);
+    let outcomes = progress::run_all(&scenarios, &progress)?;
+    progress.finish();
+
+    if let Some(dir) = out {
+        for (scenario, outcome) in scenarios.iter().zip(&outcomes) {
+            let base = dir.join(&scenario.name);
+            write_atomically(
+                &base.with_extension("csv"),
+                &format_run(&scenario.model, &outcome.data),
+            )?;
+            write_atomically(
+                &dir.join(format!("{}-baseline.csv", scenario.name)),
+                &format_run(&scenario.model, &outcome.baseline),
+            )?;
+            write_atomically(
+                &base.with_extension("json"),
+                &(serde_json::to_string_pretty(&outcome.report)? + "\n"),
+            )?;
+        }
+    }
+    let reports: Vec<&Report> = outcomes.iter().map(|o| &o.report).collect();
+    if json {
+        let text = if reports.len() == 1 {
+            serde_json::to_string_pretty(reports[0])?
+        } else {
+            serde_json::to_string_pretty(&reports)?
+        };
+        println!("{text}");
+        return Ok(());
+    }
+    for (scenario, report) in scenarios.iter().zip(&reports) {
+        print!("{}", text::scenario_report(scenario, report));
+    }
+    print!("{}", text::summary_table(&scenarios, &reports));
+    Ok(())
+}
+
+fn simulate(
+    spec: &str,
+    out: &Path,
+    seed: Option<u64>,
+    samples: Option<usize>,
+    baseline: bool,
+) -> Result<()> {
+    let scenario = load_scenario(spec, seed, samples)?;
+    let data = if baseline {
+        scenario.simulate_baseline()?
+    } else {
+        scenario.simulate_data()?
+    };
+    write_atomically(out, &format_run(&scenario.model, &data))?;
+    eprintln!(
+        "mpm: wrote {} ({} samples: {} burn-in + {} analysed; diagnose with --skip {})",
+        out.display(),
+        data.len(),
+        scenario.simulation.burn_in,
+        scenario.simulation.samples,
+        scenario.simulation.burn_in
+    );
+    Ok(())
+}
+
+fn recorded_window(path: &Path, model: &ModelSpec, skip: usize) -> Result<Window> {
+    let recorded = read_recorded(path, model)?;
+    let rows = recorded.inputs[0].len();
+    if skip >= rows {
+        return Err(BadInput::new(format!(
+            "{}: --skip {skip} drops every row (the file has {rows} data rows)",
+            path.display()
+        ))
+        .into());
+    }
+    let ds = plant::estimated_disturbance(
+        &model.matrix.discretize(),
+        &recorded.inputs,
+        &recorded.outputs,
+    )
+    .with_context(|| format!("{}", path.display()))?;
+    Ok(Window::from_record(&recorded.inputs, &ds, skip))
+}
+
+fn diagnose(
+    model_path: &Path,
+    data: &Path,
+    baseline: Option<&Path>,
+    skip: usize,
+    json: bool,
+) -> Result<()> {
+    let shown = model_path.display().to_string();
+    let text = std::fs::read_to_string(model_path)
+        .map_err(|err| BadInput::new(format!("{shown}: cannot read: {err}")))?;
+    let model = ModelSpec::from_toml(&text, &shown)?;
+    let window = recorded_window(data, &model, skip)?;
+    let base = baseline
+        .map(|path| recorded_window(path, &model, skip))
+        .transpose()?;
+    let report = scenarios::diagnose(&model, &window, base.as_ref())
+        .map_err(|err| BadInput::new(format!("{}: {err}", data.display())))?;
+    if json {
+        println!("{}", serde_json::to_string_pretty(&report)?);
+    } else {
+        print!("{}", text::diagnosis_report(&model, &report));
+    }
+    Ok(())
+}
+
+fn list_scenarios(show: Option<&str>) -> Result<()> {
+    if let Some(name) = show {
+        let found = scenarios::find_builtin(name)?;
+        print!("{}", found.text);
+        return Ok(());
+    }
+    for builtin in BUILTINS {
+        let scenario = Scenario::from_toml(builtin.text, builtin.name)?;
+        println!("{:<30} {}", builtin.name, scenario.description);
+    }
+    Ok(())
+}

@@ -1,1 +1,34 @@
-//! scenarios (being built).
+//! Scenarios for mpm: the scenario and model TOML formats, closed-loop
+//! simulations (plant + noise + MPC), and the diagnosis of a data set by every
+//! method, as the report of SPEC §6.
+//!
+//! A run (SPEC §6) simulates `burn_in + samples` samples of the closed loop on the
+//! mismatched plant with noise seed `seed`, and the baseline ("data base benchmark")
+//! on the healthy plant with `seed + 1`; it computes `ds = y − Ĝ u` from the
+//! recorded signals (SPEC §2.6), drops the burn-in, and diagnoses the window with
+//! the Granger tests and assistant noise model (SPEC §4) and with decussation
+//! (SPEC §5). This crate prints nothing and touches no file.
+//!
+//! ```
+//! let scenario = scenarios::builtin("wood-berry-g21-gain")?;
+//! assert_eq!(scenario.truth(), vec![plant::Channel::new(1, 0)]);
+//! assert_eq!(scenario.mpc.prediction_horizon, 100);
+//! assert_eq!(scenario.simulation.samples, 5000);
+//! # Ok::<(), scenarios::ScenarioError>(())
+//! ```
+#![warn(missing_docs)]
+#![warn(clippy::print_stdout, clippy::print_stderr)]
+
+mod builtin;
+mod diagnose;
+mod error;
+mod file;
+mod run;
+mod simulate;
+
+pub use builtin::{BUILTINS, Builtin, PAPER_CASES, PaperOutcome, builtin, find_builtin};
+pub use diagnose::{LocatedReport, Report, Window, diagnose};
+pub use error::{Location, ScenarioError};
+pub use file::{AnalysisSettings, ModelSpec, Scenario, SimulationSettings};
+pub use run::RunOutcome;
+pub use simulate::{ClosedLoopData, ControllerReport, simulate};

@@ -40,11 +40,7 @@ fn ar_expansion_of_ma_1_is_geometric() {
     let theta = 0.4;
     let h = Arma::new(vec![], vec![theta]).unwrap();
     for (k, a) in h.ar_expansion(8).iter().enumerate() {
-        assert_relative_eq!(
-            *a,
-            -(-theta as f64).powi(k as i32 + 1),
-            max_relative = 1e-12
-        );
+        assert_relative_eq!(*a, -(-theta).powi(k as i32 + 1), max_relative = 1e-12);
     }
 }
 

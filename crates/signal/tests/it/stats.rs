@@ -40,10 +40,10 @@ fn lagged_columns_align_on_the_estimation_sample() {
         lagged(&x, 2, 3).unwrap(),
         &[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0]
     );
-    assert_eq!(lagged(&x, 0, 3).unwrap()[0], 3.0);
+    assert_relative_eq!(lagged(&x, 0, 3).unwrap()[0], 3.0);
     let cols = lag_columns(&x, 1, 3, 3).unwrap();
     assert_eq!(cols.len(), 3);
-    assert_eq!(cols[2][0], 0.0);
+    assert_relative_eq!(cols[2][0], 0.0);
     assert!(matches!(
         lagged(&x, 4, 3),
         Err(SignalError::LagTooLong { lag: 4, start: 3 })

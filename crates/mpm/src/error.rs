@@ -1,0 +1,38 @@
+//! How failures become exit codes: bad usage or input → 2, anything else → 1.
+
+use std::fmt;
+
+/// An error caused by what the user typed or loaded (exit code 2).
+#[derive(Debug)]
+pub struct BadInput(String);
+
+impl BadInput {
+    pub fn new(message: impl Into<String>) -> Self {
+        Self(message.into())
+    }
+}
+
+impl fmt::Display for BadInput {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for BadInput {}
+
+/// Exit code for an error: 2 for bad input anywhere in the chain (including the
+/// library's input errors), 1 otherwise.
+pub fn exit_code(err: &anyhow::Error) -> i32 {
+    for cause in err.chain() {
+        if cause.is::<BadInput>() {
+            return 2;
+        }
+        if let Some(scenario) = cause.downcast_ref::<scenarios::ScenarioError>() {
+            return match scenario {
+                scenarios::ScenarioError::Diverged { .. } => 1,
+                _ => 2,
+            };
+        }
+    }
+    1
+}

@@ -1,0 +1,280 @@
+//! The readable reports `mpm run` and `mpm diagnose` print.
+
+use std::fmt::Write;
+
+use plant::Channel;
+use scenarios::{ModelSpec, Report, Scenario, find_builtin};
+
+/// `G21, G12` or `none`.
+fn channels(list: &[Channel]) -> String {
+    if list.is_empty() {
+        "none".to_owned()
+    } else {
+        list.iter()
+            .map(ToString::to_string)
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+}
+
+/// Left-aligned columns separated by two spaces.
+fn table(rows: &[Vec<String>]) -> String {
+    let width = rows.iter().map(Vec::len).max().unwrap_or(0);
+    let widths: Vec<usize> = (0..width)
+        .map(|c| {
+            rows.iter()
+                .filter_map(|r| r.get(c))
+                .map(|s| s.chars().count())
+                .max()
+                .unwrap_or(0)
+        })
+        .collect();
+    let mut out = String::new();
+    for row in rows {
+        let mut line = String::from("  ");
+        for (c, cell) in row.iter().enumerate() {
+            line.push_str(cell);
+            if c + 1 < row.len() {
+                line.push_str(&" ".repeat(widths[c] - cell.chars().count() + 2));
+            }
+        }
+        out.push_str(line.trim_end());
+        out.push('\n');
+    }
+    out
+}
+
+fn yes(flag: bool) -> String {
+    if flag { "yes" } else { "no" }.to_owned()
+}
+
+fn p_value(p: f64) -> String {
+    if p < 1e-3 {
+        format!("{p:.1e}")
+    } else {
+        format!("{p:.4}")
+    }
+}
+
+/// The statistics every report shows: Granger tests, assistant model, decussation
+/// and the located channels.
+fn analysis_body(model: &ModelSpec, report: &Report) -> String {
+    let mut out = String::new();
+    let settings = &model.analysis.granger;
+    let pairs = model.matrix.outputs() * model.matrix.inputs();
+    let _ = writeln!(
+        out,
+        "Granger tests at order {} (F-test, Bonferroni α = {}/{pairs}; `band` is the paper's limit rule):",
+        settings.test_order, settings.alpha
+    );
+    let mut rows = vec![vec![
+        "channel".to_owned(),
+        "σ²_AR".to_owned(),
+        "σ²_ARX".to_owned(),
+        "index".to_owned(),
+        "F".to_owned(),
+        "p-value".to_owned(),
+        "causal".to_owned(),
+        "band".to_owned(),
+    ]];
+    for pair in &report.granger {
+        let sweep = &pair.sweep;
+        let at = sweep
+            .orders
+            .iter()
+            .position(|&n| n == settings.test_order)
+            .unwrap_or(sweep.orders.len().saturating_sub(1));
+        rows.push(vec![
+            Channel::new(pair.output, pair.input).to_string(),
+            format!("{:.4}", sweep.ar_variance[at]),
+            format!("{:.4}", sweep.full.residual_variance[at]),
+            format!("{:.4}", sweep.full.index[at]),
+            format!("{:.2}", sweep.full.f_stat[at]),
+            p_value(sweep.full.p_value[at]),
+            yes(pair.causal),
+            yes(pair.band_causal),
+        ]);
+    }
+    out.push_str(&table(&rows));
+    let mut bands = Vec::new();
+    for (i, name) in model.output_names.iter().enumerate() {
+        if let Some(pair) = report.granger.iter().find(|p| p.output == i) {
+            bands.push(format!("{name} [{:.4}, {:.4}]", pair.band[0], pair.band[1]));
+        }
+    }
+    let _ = writeln!(
+        out,
+        "  limit bands (AR-variance benchmark ± {}σ): {}",
+        settings.band_z,
+        bands.join(", ")
+    );
+
+    if !report.assistant.is_empty() {
+        let _ = writeln!(
+            out,
+            "Assistant noise model of the causal pairs (AR part of ARX({}) vs the noise reference):",
+            settings.test_order
+        );
+        let mut rows = vec![vec![
+            "channel".to_owned(),
+            format!("over_limit (>{})", settings.coefficient_tolerance),
+            "paper rule".to_owned(),
+            "Wald W".to_owned(),
+            "p".to_owned(),
+            "Wald rule".to_owned(),
+        ]];
+        for a in &report.assistant {
+            rows.push(vec![
+                Channel::new(a.output, a.input).to_string(),
+                a.over_limit.to_string(),
+                yes(a.located_paper),
+                format!("{:.2}", a.wald),
+                p_value(a.wald_p),
+                yes(a.located_wald),
+            ]);
+        }
+        out.push_str(&table(&rows));
+    }
+
+    if let Some(d) = &report.decussation {
+        {
+            let settings = &model.analysis.decussation;
+            let mqi: Vec<String> = model
+                .output_names
+                .iter()
+                .zip(&d.mqi)
+                .map(|(name, m)| format!("{name} {m:.4}"))
+                .collect();
+            let _ = writeln!(
+                out,
+                "Decussation: MQI {} (row abnormal below {}); CAID now / baseline (column abnormal when it moves by more than {}):",
+                mqi.join(", "),
+                settings.mqi_threshold,
+                settings.caid_threshold
+            );
+            let mut rows = vec![{
+                let mut header = vec![String::new()];
+                header.extend(model.input_names.iter().cloned());
+                header
+            }];
+            for (i, name) in model.output_names.iter().enumerate() {
+                let mut row = vec![format!("ds_{name}")];
+                for j in 0..model.input_names.len() {
+                    row.push(format!(
+                        "{:+.4} / {:+.4}",
+                        d.caid[i][j], d.caid_baseline[i][j]
+                    ));
+                }
+                rows.push(row);
+            }
+            out.push_str(&table(&rows));
+        }
+    }
+    let _ = writeln!(
+        out,
+        "Located: Granger + paper rule: {}; Granger + Wald rule: {}; decussation: {}",
+        channels(&report.located.granger),
+        channels(&report.located.granger_wald),
+        if report.decussation.is_some() {
+            channels(&report.located.decussation)
+        } else {
+            "not computed".to_owned()
+        }
+    );
+    for (rule, outputs) in [
+        ("paper rule", &report.not_located.granger),
+        ("Wald rule", &report.not_located.granger_wald),
+    ] {
+        if !outputs.is_empty() {
+            let names: Vec<&str> = outputs
+                .iter()
+                .filter_map(|&o| model.output_names.get(o).map(String::as_str))
+                .collect();
+            let _ = writeln!(
+                out,
+                "Mismatched, input not located by the {rule}: {}",
+                names.join(", ")
+            );
+        }
+    }
+    for note in &report.notes {
+        let _ = writeln!(out, "Note: {note}");
+    }
+    out
+}
+
+/// One scenario of `mpm run`.
+pub fn scenario_report(scenario: &Scenario, report: &Report) -> String {
+    let mut out = String::new();
+    let _ = writeln!(out, "== {}: {}", scenario.name, scenario.description);
+    let _ = writeln!(
+        out,
+        "truth: {}; {} analysed samples after {} burn-in ({} in every regression), seed {} (baseline seed {})",
+        channels(&scenario.truth()),
+        report.samples,
+        scenario.simulation.burn_in,
+        report.effective_samples,
+        scenario.simulation.seed,
+        scenario.simulation.seed.wrapping_add(1)
+    );
+    if let Some(c) = &report.controller {
+        let _ = writeln!(
+            out,
+            "controller (P = {}, M = {}): {} fast-path steps, {} QP solves, {} failed steps",
+            scenario.mpc.prediction_horizon,
+            scenario.mpc.control_horizon,
+            c.fast_path,
+            c.qp_solves,
+            c.failed_steps
+        );
+    }
+    out.push_str(&analysis_body(&scenario.model, report));
+    if let Some(paper) = find_builtin(&scenario.name).ok().and_then(|b| b.paper) {
+        let _ = writeln!(
+            out,
+            "Paper §{}: Granger + assistant model: {}; decussation: {}",
+            paper.section, paper.granger, paper.decussation
+        );
+    }
+    out.push('\n');
+    out
+}
+
+/// The closing table of `mpm run`: truth and every method's located channels,
+/// beside what the paper reports.
+pub fn summary_table(scenarios: &[Scenario], reports: &[&Report]) -> String {
+    let mut rows = vec![vec![
+        "scenario".to_owned(),
+        "truth".to_owned(),
+        "Granger+paper".to_owned(),
+        "Granger+Wald".to_owned(),
+        "decussation".to_owned(),
+        "paper: Granger".to_owned(),
+        "paper: decussation".to_owned(),
+    ]];
+    for (scenario, report) in scenarios.iter().zip(reports) {
+        let paper = find_builtin(&scenario.name).ok().and_then(|b| b.paper);
+        rows.push(vec![
+            scenario.name.clone(),
+            channels(&scenario.truth()),
+            channels(&report.located.granger),
+            channels(&report.located.granger_wald),
+            channels(&report.located.decussation),
+            paper.map_or("-".to_owned(), |p| p.granger.to_owned()),
+            paper.map_or("-".to_owned(), |p| p.decussation.to_owned()),
+        ]);
+    }
+    format!("Summary: located channels by method\n{}", table(&rows))
+}
+
+/// `mpm diagnose`.
+pub fn diagnosis_report(model: &ModelSpec, report: &Report) -> String {
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "== {}: {} samples analysed ({} in every regression)",
+        report.scenario, report.samples, report.effective_samples
+    );
+    out.push_str(&analysis_body(model, report));
+    out
+}

@@ -1,0 +1,245 @@
+use serde_json::Value;
+
+use crate::{mpm, path, stderr, stdout};
+
+#[test]
+fn run_without_arguments_prints_the_paper_table() {
+    let output = mpm(&["run"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = stdout(&output);
+    assert!(
+        text.contains("Summary: located channels by method"),
+        "{text}"
+    );
+    for name in [
+        "wood-berry-healthy",
+        "wood-berry-g21-gain",
+        "wood-berry-g12-gain-g21-tau",
+    ] {
+        assert!(text.contains(name), "{name} missing from:\n{text}");
+    }
+    let summary = text.split("Summary:").nth(1).unwrap();
+    let row = |name: &str| {
+        summary
+            .lines()
+            .find(|l| l.trim_start().starts_with(&format!("{name} ")))
+            .unwrap()
+            .to_owned()
+    };
+    assert!(row("wood-berry-g21-gain").contains("G21  "), "{summary}");
+    assert!(
+        row("wood-berry-g12-gain-g21-tau").contains("G12, G21"),
+        "{summary}"
+    );
+}
+
+#[test]
+fn json_report_has_the_spec_keys() {
+    let output = mpm(&["run", "wood-berry-g21-gain", "--json", "--samples", "2000"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let report: Value = serde_json::from_str(&stdout(&output)).unwrap();
+    for key in [
+        "scenario",
+        "samples",
+        "effective_samples",
+        "truth",
+        "granger",
+        "assistant",
+        "decussation",
+        "located",
+        "controller",
+    ] {
+        assert!(report.get(key).is_some(), "missing key {key}");
+    }
+    assert_eq!(report["samples"], 2000);
+    assert_eq!(report["truth"], serde_json::json!([[2, 1]]));
+    assert_eq!(
+        report["located"]["granger_wald"],
+        serde_json::json!([[2, 1]])
+    );
+    let pair = &report["granger"][2];
+    assert_eq!(
+        (pair["output"].as_u64(), pair["input"].as_u64()),
+        (Some(2), Some(1))
+    );
+    for key in [
+        "orders",
+        "var_ar",
+        "var_arx",
+        "index",
+        "f_stat",
+        "p_value",
+        "band",
+        "causal",
+        "band_causal",
+    ] {
+        assert!(pair.get(key).is_some(), "granger pair lacks {key}");
+    }
+    for key in ["qp_solves", "fast_path", "failed_steps"] {
+        assert!(
+            report["controller"].get(key).is_some(),
+            "controller lacks {key}"
+        );
+    }
+    // Several scenarios give an array in the order asked.
+    let output = mpm(&[
+        "run",
+        "wood-berry-g21-gain",
+        "wood-berry-healthy",
+        "--json",
+        "--samples",
+        "1000",
+    ]);
+    let reports: Value = serde_json::from_str(&stdout(&output)).unwrap();
+    assert_eq!(reports[0]["scenario"], "wood-berry-g21-gain");
+    assert_eq!(reports[1]["scenario"], "wood-berry-healthy");
+}
+
+#[test]
+fn simulate_then_diagnose_reproduces_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let data = dir.path().join("data.csv");
+    let healthy = dir.path().join("healthy.csv");
+    let model = dir.path().join("model.toml");
+    let args = ["--samples", "3000"];
+    let shown = mpm(&["scenarios", "--show", "wood-berry-g12-gain-g21-tau"]);
+    std::fs::write(&model, stdout(&shown)).unwrap();
+    let sim = mpm(&[
+        &[
+            "simulate",
+            "wood-berry-g12-gain-g21-tau",
+            "--out",
+            path(&data),
+        ],
+        &args[..],
+    ]
+    .concat());
+    assert!(sim.status.success(), "{}", stderr(&sim));
+    let sim = mpm(&[
+        &[
+            "simulate",
+            "wood-berry-g12-gain-g21-tau",
+            "--baseline",
+            "--out",
+            path(&healthy),
+        ],
+        &args[..],
+    ]
+    .concat());
+    assert!(sim.status.success(), "{}", stderr(&sim));
+    let header = std::fs::read_to_string(&data)
+        .unwrap()
+        .lines()
+        .next()
+        .unwrap()
+        .to_owned();
+    assert_eq!(header, "t,r_y1,r_y2,u1,u2,y1,y2,v_y1,v_y2,ds_y1,ds_y2");
+
+    let diagnosed = mpm(&[
+        "diagnose",
+        "--model",
+        path(&model),
+        "--data",
+        path(&data),
+        "--baseline",
+        path(&healthy),
+        "--skip",
+        "500",
+        "--json",
+    ]);
+    assert!(diagnosed.status.success(), "{}", stderr(&diagnosed));
+    let run = mpm(&[&["run", "wood-berry-g12-gain-g21-tau", "--json"], &args[..]].concat());
+    let mut from_run: Value = serde_json::from_str(&stdout(&run)).unwrap();
+    let from_file: Value = serde_json::from_str(&stdout(&diagnosed)).unwrap();
+    for key in [
+        "granger",
+        "assistant",
+        "decussation",
+        "located",
+        "effective_samples",
+        "samples",
+    ] {
+        assert_eq!(from_run[key], from_file[key], "{key} differs");
+    }
+    // The run report also knows the truth and the controller; diagnose cannot.
+    assert!(from_file.get("truth").is_none() && from_file.get("controller").is_none());
+    from_run["scenario"] = Value::Null;
+}
+
+#[test]
+fn diagnose_without_noise_or_baseline_still_reports_granger() {
+    let dir = tempfile::tempdir().unwrap();
+    let data = dir.path().join("data.csv");
+    let model = dir.path().join("model.toml");
+    std::fs::write(
+        &model,
+        "sample_time = 1.0\n[model]\ninputs = [\"u1\", \"u2\"]\noutputs = [\"y1\", \"y2\"]\n\
+         gain = [[12.8, -18.9], [6.6, -19.4]]\ntau = [[16.7, 21.0], [10.9, 14.4]]\n\
+         delay = [[1.0, 3.0], [7.0, 3.0]]\n",
+    )
+    .unwrap();
+    let sim = mpm(&[
+        "simulate",
+        "wood-berry-g21-gain",
+        "--out",
+        path(&data),
+        "--samples",
+        "3000",
+    ]);
+    assert!(sim.status.success(), "{}", stderr(&sim));
+    let out = mpm(&[
+        "diagnose",
+        "--model",
+        path(&model),
+        "--data",
+        path(&data),
+        "--skip",
+        "500",
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let text = stdout(&out);
+    assert!(text.contains("Granger tests at order 20"), "{text}");
+    assert!(text.contains("needs a noise reference"), "{text}");
+    assert!(text.contains("decussation: not computed"), "{text}");
+}
+
+#[test]
+fn run_out_writes_data_baseline_and_report() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("results");
+    let run = mpm(&[
+        "run",
+        "wood-berry-healthy",
+        "--samples",
+        "1000",
+        "--out",
+        path(&out),
+    ]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    for file in [
+        "wood-berry-healthy.csv",
+        "wood-berry-healthy-baseline.csv",
+        "wood-berry-healthy.json",
+    ] {
+        assert!(out.join(file).is_file(), "{file} not written");
+    }
+    let report: Value = serde_json::from_str(
+        &std::fs::read_to_string(out.join("wood-berry-healthy.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(report["scenario"], "wood-berry-healthy");
+    let rows = std::fs::read_to_string(out.join("wood-berry-healthy.csv"))
+        .unwrap()
+        .lines()
+        .count();
+    assert_eq!(rows, 1 + 1500);
+}
+
+#[test]
+fn scenarios_lists_and_shows_the_builtins() {
+    let list = stdout(&mpm(&["scenarios"]));
+    assert_eq!(list.lines().count(), 4, "{list}");
+    assert!(list.contains("wood-berry-constrained"));
+    let shown = mpm(&["scenarios", "--show", "wood-berry-healthy"]);
+    assert!(stdout(&shown).contains("prediction_horizon = 100"));
+}

@@ -1,0 +1,90 @@
+//! The built-in scenarios, embedded in the binary, and what the paper reports.
+
+use crate::error::ScenarioError;
+use crate::file::Scenario;
+
+/// A built-in scenario: its name and TOML text.
+#[derive(Debug, Clone, Copy)]
+pub struct Builtin {
+    /// Name, as `mpm run NAME` takes it.
+    pub name: &'static str,
+    /// The scenario file, as `mpm scenarios --show NAME` prints it.
+    pub text: &'static str,
+    /// What the paper reports for this case, when it is one of the paper's.
+    pub paper: Option<PaperOutcome>,
+}
+
+/// What the paper (Processes 2021, 9, 1976, §4.1) reports for a case.
+#[derive(Debug, Clone, Copy)]
+pub struct PaperOutcome {
+    /// Section of the paper.
+    pub section: &'static str,
+    /// Outcome of Granger causality with the assistant noise model.
+    pub granger: &'static str,
+    /// Outcome of the decussation method (MQI × CAID).
+    pub decussation: &'static str,
+}
+
+/// Every built-in scenario, in listing order.
+pub const BUILTINS: &[Builtin] = &[
+    Builtin {
+        name: "wood-berry-healthy",
+        text: include_str!("../scenarios/wood-berry-healthy.toml"),
+        paper: Some(PaperOutcome {
+            section: "4.1.1",
+            granger: "none (variances inside the limit band)",
+            decussation: "not applied",
+        }),
+    },
+    Builtin {
+        name: "wood-berry-g21-gain",
+        text: include_str!("../scenarios/wood-berry-g21-gain.toml"),
+        paper: Some(PaperOutcome {
+            section: "4.1.2",
+            granger: "G21",
+            decussation: "none (MQI(2) = 0.97 looks normal)",
+        }),
+    },
+    Builtin {
+        name: "wood-berry-g12-gain-g21-tau",
+        text: include_str!("../scenarios/wood-berry-g12-gain-g21-tau.toml"),
+        paper: Some(PaperOutcome {
+            section: "4.1.3",
+            granger: "G12, G21",
+            decussation: "G11 (false), G12; G21 missed",
+        }),
+    },
+    Builtin {
+        name: "wood-berry-constrained",
+        text: include_str!("../scenarios/wood-berry-constrained.toml"),
+        paper: None,
+    },
+];
+
+/// The three cases of the paper, as `mpm run` without arguments runs them.
+pub const PAPER_CASES: [&str; 3] = [
+    "wood-berry-healthy",
+    "wood-berry-g21-gain",
+    "wood-berry-g12-gain-g21-tau",
+];
+
+/// The built-in named `name`.
+pub fn find_builtin(name: &str) -> Result<&'static Builtin, ScenarioError> {
+    BUILTINS
+        .iter()
+        .find(|b| b.name == name)
+        .ok_or_else(|| ScenarioError::UnknownScenario {
+            name: name.to_owned(),
+            known: BUILTINS
+                .iter()
+                .map(|b| b.name)
+                .collect::<Vec<_>>()
+                .join(", "),
+        })
+}
+
+/// Parses the built-in named `name`.
+pub fn builtin(name: &str) -> Result<Scenario, ScenarioError> {
+    let found = find_builtin(name)?;
+    Scenario::from_toml(found.text, found.name)
+}

@@ -1,0 +1,658 @@
+//! The scenario and model TOML formats (SPEC §6): parsing with positions, and
+//! validation that names the key.
+
+use causality::GrangerSettings;
+use decussation::DecussationSettings;
+use mpc::MpcSettings;
+use plant::{Channel, Mismatch, NoiseModel, PlantError, TransferMatrix};
+use serde::Deserialize;
+use signal::Arma;
+use toml::Spanned;
+
+use crate::error::{Location, ScenarioError};
+
+/// What `mpm diagnose` needs to know about a plant: the controller's model, the
+/// signal names that find the CSV columns, the noise model when one is known, and
+/// the analysis settings.
+#[derive(Debug, Clone)]
+pub struct ModelSpec {
+    /// Name for reports (the file's `name`, or the file name).
+    pub name: String,
+    /// The nominal model the controller uses.
+    pub matrix: TransferMatrix,
+    /// Input names, in model column order (CSV column names).
+    pub input_names: Vec<String>,
+    /// Output names, in model row order (CSV column names).
+    pub output_names: Vec<String>,
+    /// The configured noise model, when the file has a `[noise]` table.
+    pub noise: Option<NoiseModel>,
+    /// Granger and decussation settings (`[analysis]`).
+    pub analysis: AnalysisSettings,
+}
+
+/// The `[analysis]` table: settings of every diagnosis method.
+#[derive(Debug, Clone, Default)]
+pub struct AnalysisSettings {
+    /// Granger tests and the assistant noise model (SPEC §4).
+    pub granger: GrangerSettings,
+    /// MQI / CAID decussation (SPEC §5).
+    pub decussation: DecussationSettings,
+}
+
+/// The `[simulation]` table.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SimulationSettings {
+    /// Analysed samples, after burn-in.
+    pub samples: usize,
+    /// Samples simulated and dropped before the analysis window.
+    pub burn_in: usize,
+    /// Seed of the noise stream; the baseline uses `seed + 1`.
+    pub seed: u64,
+}
+
+impl Default for SimulationSettings {
+    fn default() -> Self {
+        Self {
+            samples: 5000,
+            burn_in: 500,
+            seed: 1,
+        }
+    }
+}
+
+/// A closed-loop experiment: a model, the plant's mismatch, noise, controller
+/// settings and simulation length.
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    /// Short name (`wood-berry-g21-gain`).
+    pub name: String,
+    /// One line for listings.
+    pub description: String,
+    /// The controller's model with names, noise and analysis settings.
+    pub model: ModelSpec,
+    /// Changes that make the plant from the model; empty for a healthy plant.
+    pub mismatches: Vec<Mismatch>,
+    /// Output noise of the simulation.
+    pub noise: NoiseModel,
+    /// Controller settings.
+    pub mpc: MpcSettings,
+    /// Simulation length and seed.
+    pub simulation: SimulationSettings,
+}
+
+impl Scenario {
+    /// Parses and validates a scenario file. `source_name` (a path or built-in
+    /// name) prefixes every error message.
+    pub fn from_toml(text: &str, source_name: &str) -> Result<Self, ScenarioError> {
+        let ctx = Context { text, source_name };
+        let raw: RawFile = ctx.parse()?;
+        let model = ctx.model_spec(&raw)?;
+        let Some(noise) = model.noise.clone() else {
+            return Err(ctx.invalid(
+                "noise",
+                None,
+                "missing table [noise]: a simulation needs a noise model (ar, ma, variance)",
+            ));
+        };
+        let mismatches = ctx.mismatches(&raw, &model.matrix)?;
+        let mpc = ctx.mpc(raw.mpc.as_ref(), &model)?;
+        let simulation = ctx.simulation(raw.simulation.as_ref())?;
+        Ok(Self {
+            name: model.name.clone(),
+            description: raw.description.clone().unwrap_or_default(),
+            model,
+            mismatches,
+            noise,
+            mpc,
+            simulation,
+        })
+    }
+
+    /// The plant: the model with this scenario's mismatches applied.
+    pub fn plant(&self) -> Result<TransferMatrix, ScenarioError> {
+        Ok(self.model.matrix.with_mismatch(&self.mismatches)?)
+    }
+
+    /// The mismatched channels, sorted.
+    pub fn truth(&self) -> Vec<Channel> {
+        let mut channels: Vec<Channel> = self.mismatches.iter().map(|m| m.channel).collect();
+        channels.sort();
+        channels.dedup();
+        channels
+    }
+}
+
+impl ModelSpec {
+    /// Parses a model file for `mpm diagnose`: `sample_time`, `[model]`, optional
+    /// `[noise]` and `[analysis]`. A whole scenario file is accepted too; its
+    /// `[[mismatch]]`, `[mpc]` and `[simulation]` tables are checked and ignored.
+    pub fn from_toml(text: &str, source_name: &str) -> Result<Self, ScenarioError> {
+        let ctx = Context { text, source_name };
+        let raw: RawFile = ctx.parse()?;
+        let model = ctx.model_spec(&raw)?;
+        ctx.mismatches(&raw, &model.matrix)?;
+        ctx.mpc(raw.mpc.as_ref(), &model)?;
+        ctx.simulation(raw.simulation.as_ref())?;
+        Ok(model)
+    }
+}
+
+// ---------------------------------------------------------------------------
+// Raw serde structures: exactly the keys of SPEC §6, unknown keys rejected.
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawFile {
+    name: Option<String>,
+    description: Option<String>,
+    sample_time: Spanned<f64>,
+    model: RawModel,
+    #[serde(default)]
+    mismatch: Vec<Spanned<RawMismatch>>,
+    noise: Option<Spanned<RawNoise>>,
+    mpc: Option<Spanned<RawMpc>>,
+    simulation: Option<Spanned<RawSimulation>>,
+    analysis: Option<Spanned<RawAnalysis>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawModel {
+    inputs: Spanned<Vec<String>>,
+    outputs: Spanned<Vec<String>>,
+    gain: Spanned<Vec<Vec<f64>>>,
+    tau: Spanned<Vec<Vec<f64>>>,
+    delay: Spanned<Vec<Vec<f64>>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawMismatch {
+    output: i64,
+    input: i64,
+    #[serde(default = "one")]
+    gain: f64,
+    #[serde(default = "one")]
+    tau: f64,
+    #[serde(default)]
+    delay: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawNoise {
+    ar: Vec<Vec<f64>>,
+    #[serde(default)]
+    ma: Option<Vec<Vec<f64>>>,
+    variance: Vec<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawMpc {
+    prediction_horizon: Option<i64>,
+    control_horizon: Option<i64>,
+    output_weight: Option<Vec<f64>>,
+    move_weight: Option<Vec<f64>>,
+    setpoint: Option<Vec<f64>>,
+    u_min: Option<Vec<f64>>,
+    u_max: Option<Vec<f64>>,
+    du_max: Option<Vec<f64>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSimulation {
+    samples: Option<i64>,
+    burn_in: Option<i64>,
+    seed: Option<i64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawAnalysis {
+    max_order: Option<i64>,
+    test_order: Option<i64>,
+    alpha: Option<f64>,
+    band_z: Option<f64>,
+    coefficient_tolerance: Option<f64>,
+    max_over_limit: Option<i64>,
+    mqi_threshold: Option<f64>,
+    caid_threshold: Option<f64>,
+}
+
+// ---------------------------------------------------------------------------
+
+struct Context<'a> {
+    text: &'a str,
+    source_name: &'a str,
+}
+
+impl Context<'_> {
+    fn parse(&self) -> Result<RawFile, ScenarioError> {
+        toml::from_str(self.text).map_err(|err| ScenarioError::Toml {
+            source_name: self.source_name.to_owned(),
+            location: err.span().map(|span| self.locate(span.start)),
+            message: err.message().trim().to_owned(),
+        })
+    }
+
+    fn locate(&self, offset: usize) -> Location {
+        let before = &self.text[..offset.min(self.text.len())];
+        let line = before.matches('\n').count() + 1;
+        let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+        Location { line, column }
+    }
+
+    fn invalid(
+        &self,
+        key: impl Into<String>,
+        span: Option<std::ops::Range<usize>>,
+        message: impl Into<String>,
+    ) -> ScenarioError {
+        ScenarioError::Invalid {
+            source_name: self.source_name.to_owned(),
+            location: span.map(|s| self.locate(s.start)),
+            key: key.into(),
+            message: message.into(),
+        }
+    }
+
+    fn model_spec(&self, raw: &RawFile) -> Result<ModelSpec, ScenarioError> {
+        let m = &raw.model;
+        let matrix = TransferMatrix::from_parameters(
+            m.gain.get_ref(),
+            m.tau.get_ref(),
+            m.delay.get_ref(),
+            *raw.sample_time.get_ref(),
+        )
+        .map_err(|err| self.plant_error(raw, err))?;
+        let inputs = self.names(&m.inputs, "model.inputs", matrix.inputs(), "columns")?;
+        let outputs = self.names(&m.outputs, "model.outputs", matrix.outputs(), "rows")?;
+        if let Some(dup) = inputs.iter().find(|name| outputs.contains(name)) {
+            return Err(self.invalid(
+                "model.outputs",
+                Some(m.outputs.span()),
+                format!(
+                    "`{dup}` names both an input and an output; every signal needs its own column"
+                ),
+            ));
+        }
+        let noise = match &raw.noise {
+            None => None,
+            Some(noise) => Some(self.noise(noise, matrix.outputs())?),
+        };
+        let analysis = self.analysis(raw.analysis.as_ref())?;
+        let name = raw.name.clone().unwrap_or_else(|| {
+            let file = self
+                .source_name
+                .rsplit('/')
+                .next()
+                .unwrap_or(self.source_name);
+            file.strip_suffix(".toml").unwrap_or(file).to_owned()
+        });
+        Ok(ModelSpec {
+            name,
+            matrix,
+            input_names: inputs,
+            output_names: outputs,
+            noise,
+            analysis,
+        })
+    }
+
+    fn plant_error(&self, raw: &RawFile, err: PlantError) -> ScenarioError {
+        let m = &raw.model;
+        let (key, span) = match &err {
+            PlantError::InvalidSampleTime { .. } => ("sample_time", raw.sample_time.span()),
+            PlantError::InvalidChannel { field, .. }
+            | PlantError::RaggedMatrix { field, .. }
+            | PlantError::ShapeMismatch { field, .. }
+            | PlantError::EmptyMatrix { field } => match *field {
+                "time_constant" => ("model.tau", m.tau.span()),
+                "dead_time" => ("model.delay", m.delay.span()),
+                _ => ("model.gain", m.gain.span()),
+            },
+            _ => ("model", m.gain.span()),
+        };
+        let message = match &err {
+            PlantError::InvalidChannel {
+                channel,
+                value,
+                expected,
+                ..
+            } => {
+                format!("{channel} is {value}: expected {expected}")
+            }
+            other => other.to_string(),
+        };
+        self.invalid(key, Some(span), message)
+    }
+
+    fn names(
+        &self,
+        names: &Spanned<Vec<String>>,
+        key: &str,
+        expected: usize,
+        what: &str,
+    ) -> Result<Vec<String>, ScenarioError> {
+        let list = names.get_ref();
+        if list.len() != expected {
+            return Err(self.invalid(
+                key,
+                Some(names.span()),
+                format!(
+                    "{} names for a model with {expected} {what} (model.gain is {expected} {what} wide)",
+                    list.len()
+                ),
+            ));
+        }
+        for (index, name) in list.iter().enumerate() {
+            let bad = name.trim().is_empty() || name.contains(',') || name.trim() != name;
+            if bad {
+                return Err(self.invalid(
+                    key,
+                    Some(names.span()),
+                    format!(
+                        "name {} `{name}` must be non-empty, without commas or surrounding spaces",
+                        index + 1
+                    ),
+                ));
+            }
+            if list[..index].contains(name) {
+                return Err(self.invalid(
+                    key,
+                    Some(names.span()),
+                    format!("`{name}` appears twice"),
+                ));
+            }
+        }
+        Ok(list.clone())
+    }
+
+    fn noise(
+        &self,
+        noise: &Spanned<RawNoise>,
+        outputs: usize,
+    ) -> Result<NoiseModel, ScenarioError> {
+        let span = Some(noise.span());
+        let raw = noise.get_ref();
+        let ma = raw.ma.clone().unwrap_or_else(|| vec![Vec::new(); outputs]);
+        for (key, len) in [
+            ("noise.ar", raw.ar.len()),
+            ("noise.ma", ma.len()),
+            ("noise.variance", raw.variance.len()),
+        ] {
+            if len != outputs {
+                return Err(self.invalid(
+                    key,
+                    span.clone(),
+                    format!("{len} entries for a model with {outputs} outputs (one per output)"),
+                ));
+            }
+        }
+        let mut filters = Vec::with_capacity(outputs);
+        for (i, (ar, ma)) in raw.ar.iter().zip(&ma).enumerate() {
+            let filter = Arma::new(ar.clone(), ma.clone()).map_err(|err| {
+                self.invalid(
+                    format!("noise (output {})", i + 1),
+                    span.clone(),
+                    err.to_string(),
+                )
+            })?;
+            filter.check_invertible().map_err(|err| {
+                self.invalid(
+                    format!("noise.ma (output {})", i + 1),
+                    span.clone(),
+                    err.to_string(),
+                )
+            })?;
+            filters.push(filter);
+        }
+        NoiseModel::new(filters, raw.variance.clone()).map_err(|err| {
+            let key = match err {
+                PlantError::InvalidVariance { .. } => "noise.variance",
+                _ => "noise.ar",
+            };
+            self.invalid(key, span, err.to_string())
+        })
+    }
+
+    fn mismatches(
+        &self,
+        raw: &RawFile,
+        model: &TransferMatrix,
+    ) -> Result<Vec<Mismatch>, ScenarioError> {
+        let mut changes = Vec::with_capacity(raw.mismatch.len());
+        for (index, entry) in raw.mismatch.iter().enumerate() {
+            let key = format!("mismatch[{}]", index + 1);
+            let span = Some(entry.span());
+            let m = entry.get_ref();
+            let position = |value: i64, field: &str, count: usize| {
+                if value >= 1 && (value as usize) <= count {
+                    Ok(value as usize - 1)
+                } else {
+                    Err(self.invalid(
+                        format!("{key}.{field}"),
+                        span.clone(),
+                        format!("{value} is not a {field} of the model: expected 1 to {count}"),
+                    ))
+                }
+            };
+            let change = Mismatch {
+                channel: Channel::new(
+                    position(m.output, "output", model.outputs())?,
+                    position(m.input, "input", model.inputs())?,
+                ),
+                gain: m.gain,
+                time_constant: m.tau,
+                dead_time: m.delay,
+            };
+            model.with_mismatch(&[change]).map_err(|err| {
+                let field = match &err {
+                    PlantError::InvalidMismatch { field, .. }
+                    | PlantError::InvalidChannel { field, .. } => match *field {
+                        "time_constant" => "tau",
+                        "dead_time" => "delay",
+                        other => other,
+                    },
+                    _ => "gain",
+                };
+                self.invalid(format!("{key}.{field}"), span.clone(), err.to_string())
+            })?;
+            if changes
+                .iter()
+                .any(|c: &Mismatch| c.channel == change.channel)
+            {
+                return Err(self.invalid(
+                    key,
+                    span,
+                    format!(
+                        "{} already has a mismatch entry; give each channel one entry",
+                        change.channel
+                    ),
+                ));
+            }
+            changes.push(change);
+        }
+        Ok(changes)
+    }
+
+    fn mpc(
+        &self,
+        raw: Option<&Spanned<RawMpc>>,
+        model: &ModelSpec,
+    ) -> Result<MpcSettings, ScenarioError> {
+        let (ny, nu) = (model.matrix.outputs(), model.matrix.inputs());
+        let mut settings = MpcSettings::paper(ny, nu);
+        let Some(raw) = raw else {
+            self.check_mpc(&settings, model, None)?;
+            return Ok(settings);
+        };
+        let span = Some(raw.span());
+        let r = raw.get_ref();
+        let count =
+            |value: Option<i64>, key: &str, default: usize| -> Result<usize, ScenarioError> {
+                match value {
+                    None => Ok(default),
+                    Some(v) if v >= 1 => Ok(v as usize),
+                    Some(v) => Err(self.invalid(
+                        format!("mpc.{key}"),
+                        span.clone(),
+                        format!("{v}: expected a whole number ≥ 1"),
+                    )),
+                }
+            };
+        settings.prediction_horizon = count(
+            r.prediction_horizon,
+            "prediction_horizon",
+            settings.prediction_horizon,
+        )?;
+        settings.control_horizon = count(
+            r.control_horizon,
+            "control_horizon",
+            settings.control_horizon,
+        )?;
+        let vector = |value: &Option<Vec<f64>>,
+                      key: &str,
+                      len: usize,
+                      per: &str|
+         -> Result<Option<Vec<f64>>, ScenarioError> {
+            match value {
+                None => Ok(None),
+                Some(v) if v.len() == len => Ok(Some(v.clone())),
+                Some(v) => Err(self.invalid(
+                    format!("mpc.{key}"),
+                    span.clone(),
+                    format!("{} entries: expected {len}, one per {per}", v.len()),
+                )),
+            }
+        };
+        if let Some(v) = vector(&r.output_weight, "output_weight", ny, "output")? {
+            settings.output_weight = v;
+        }
+        if let Some(v) = vector(&r.move_weight, "move_weight", nu, "input")? {
+            settings.move_weight = v;
+        }
+        if let Some(v) = vector(&r.setpoint, "setpoint", ny, "output")? {
+            settings.setpoint = v;
+        }
+        // A bound of ±inf (TOML `inf`, `-inf`) leaves that input unbounded.
+        let bounds = |v: Option<Vec<f64>>| -> Vec<Option<f64>> {
+            v.map_or_else(
+                || vec![None; nu],
+                |v| v.into_iter().map(|x| x.is_finite().then_some(x)).collect(),
+            )
+        };
+        settings.u_min = bounds(vector(&r.u_min, "u_min", nu, "input")?);
+        settings.u_max = bounds(vector(&r.u_max, "u_max", nu, "input")?);
+        settings.du_max = bounds(vector(&r.du_max, "du_max", nu, "input")?);
+        self.check_mpc(&settings, model, span)?;
+        Ok(settings)
+    }
+
+    fn check_mpc(
+        &self,
+        settings: &MpcSettings,
+        model: &ModelSpec,
+        span: Option<std::ops::Range<usize>>,
+    ) -> Result<(), ScenarioError> {
+        settings
+            .validate(&model.matrix.discretize())
+            .map_err(|err| self.invalid("mpc", span, err.to_string()))
+    }
+
+    fn simulation(
+        &self,
+        raw: Option<&Spanned<RawSimulation>>,
+    ) -> Result<SimulationSettings, ScenarioError> {
+        let mut settings = SimulationSettings::default();
+        let Some(raw) = raw else { return Ok(settings) };
+        let span = Some(raw.span());
+        let r = raw.get_ref();
+        let non_negative = |value: i64, key: &str| {
+            usize::try_from(value).map_err(|_| {
+                self.invalid(
+                    format!("simulation.{key}"),
+                    span.clone(),
+                    format!("{value}: expected a whole number ≥ 0"),
+                )
+            })
+        };
+        if let Some(v) = r.samples {
+            settings.samples = non_negative(v, "samples")?;
+        }
+        if let Some(v) = r.burn_in {
+            settings.burn_in = non_negative(v, "burn_in")?;
+        }
+        if let Some(v) = r.seed {
+            settings.seed = non_negative(v, "seed")? as u64;
+        }
+        if settings.samples == 0 {
+            return Err(self.invalid(
+                "simulation.samples",
+                span,
+                "0: expected at least one analysed sample",
+            ));
+        }
+        Ok(settings)
+    }
+
+    fn analysis(
+        &self,
+        raw: Option<&Spanned<RawAnalysis>>,
+    ) -> Result<AnalysisSettings, ScenarioError> {
+        let mut settings = AnalysisSettings::default();
+        let Some(raw) = raw else { return Ok(settings) };
+        let span = Some(raw.span());
+        let r = raw.get_ref();
+        let count = |value: i64, key: &str| {
+            usize::try_from(value).map_err(|_| {
+                self.invalid(
+                    format!("analysis.{key}"),
+                    span.clone(),
+                    format!("{value}: expected a whole number ≥ 0"),
+                )
+            })
+        };
+        let g = &mut settings.granger;
+        if let Some(v) = r.max_order {
+            g.max_order = count(v, "max_order")?;
+        }
+        if let Some(v) = r.test_order {
+            g.test_order = count(v, "test_order")?;
+        }
+        if let Some(v) = r.max_over_limit {
+            g.max_over_limit = count(v, "max_over_limit")?;
+        }
+        if let Some(v) = r.alpha {
+            g.alpha = v;
+        }
+        if let Some(v) = r.band_z {
+            g.band_z = v;
+        }
+        if let Some(v) = r.coefficient_tolerance {
+            g.coefficient_tolerance = v;
+        }
+        let d = &mut settings.decussation;
+        if let Some(v) = r.mqi_threshold {
+            d.mqi_threshold = v;
+        }
+        if let Some(v) = r.caid_threshold {
+            d.caid_threshold = v;
+        }
+        settings
+            .granger
+            .validate()
+            .map_err(|err| self.invalid("analysis", span.clone(), err.to_string()))?;
+        settings
+            .decussation
+            .validate()
+            .map_err(|err| self.invalid("analysis", span, err.to_string()))?;
+        Ok(settings)
+    }
+}

@@ -1,0 +1,108 @@
+//! Whole runs: simulate under MPC, diagnose by every method.
+
+use plant::Channel;
+use scenarios::{Scenario, builtin};
+
+fn g(output: usize, input: usize) -> Channel {
+    Channel::new(output - 1, input - 1)
+}
+
+#[test]
+fn healthy_plant_locates_nothing_by_granger() {
+    let report = builtin("wood-berry-healthy").unwrap().run().unwrap().report;
+    assert!(report.located.granger.is_empty(), "{:?}", report.located);
+    assert!(
+        report.located.granger_wald.is_empty(),
+        "{:?}",
+        report.located
+    );
+    assert_eq!(report.truth, Some(vec![]));
+    assert_eq!(report.effective_samples, 4980);
+}
+
+#[test]
+fn g21_gain_mismatch_is_located_exactly_by_both_granger_rules() {
+    let outcome = builtin("wood-berry-g21-gain").unwrap().run().unwrap();
+    let report = outcome.report;
+    assert_eq!(report.located.granger, vec![g(2, 1)]);
+    assert_eq!(report.located.granger_wald, vec![g(2, 1)]);
+    // The controller ran the unconstrained loop on the fast path throughout.
+    let c = report.controller.unwrap();
+    assert_eq!((c.fast_path, c.qp_solves, c.failed_steps), (5500, 0, 0));
+    // Decussation is computed and reported, whatever it finds.
+    let d = report.decussation.unwrap();
+    assert_eq!(d.mqi.len(), 2);
+    assert!(d.mqi.iter().all(|m| m.is_finite() && *m > 0.0));
+}
+
+#[test]
+fn two_mismatches_are_both_located_by_both_granger_rules() {
+    let report = builtin("wood-berry-g12-gain-g21-tau")
+        .unwrap()
+        .run()
+        .unwrap()
+        .report;
+    assert_eq!(report.located.granger, vec![g(1, 2), g(2, 1)]);
+    assert_eq!(report.located.granger_wald, vec![g(1, 2), g(2, 1)]);
+    assert_eq!(report.truth, Some(vec![g(1, 2), g(2, 1)]));
+}
+
+#[test]
+fn constrained_scenario_makes_clarabel_work_and_still_locates_g21() {
+    let report = builtin("wood-berry-constrained")
+        .unwrap()
+        .run()
+        .unwrap()
+        .report;
+    let c = report.controller.unwrap();
+    let share = c.qp_solves as f64 / (c.qp_solves + c.fast_path) as f64;
+    assert!(
+        share > 0.1,
+        "constraints active in only {:.1} % of samples",
+        100.0 * share
+    );
+    assert_eq!(c.failed_steps, 0);
+    assert_eq!(report.located.granger_wald, vec![g(2, 1)]);
+    assert_eq!(report.located.granger, vec![g(2, 1)]);
+}
+
+#[test]
+fn a_three_by_three_process_with_fractional_dead_times_locates_its_mismatch() {
+    let text = include_str!("../../test_data/three-by-three.toml");
+    let scenario = Scenario::from_toml(text, "three-by-three.toml").unwrap();
+    let discrete = scenario.model.matrix.discretize();
+    assert!(
+        discrete.channel(0, 1).fractional,
+        "1.3 min at Ts = 0.5 is 2.6 samples"
+    );
+    let report = scenario.run().unwrap().report;
+    assert_eq!(report.truth, Some(vec![g(3, 2)]));
+    assert_eq!(report.located.granger_wald, vec![g(3, 2)]);
+    assert_eq!(report.located.granger, vec![g(3, 2)]);
+}
+
+#[test]
+fn same_seed_same_report_other_seed_other_numbers() {
+    let mut scenario = builtin("wood-berry-g21-gain").unwrap();
+    scenario.simulation.samples = 1500;
+    scenario.simulation.burn_in = 100;
+    let a = serde_json::to_string(&scenario.run().unwrap().report).unwrap();
+    let b = serde_json::to_string(&scenario.run().unwrap().report).unwrap();
+    assert_eq!(a, b);
+    scenario.simulation.seed = 2;
+    let c = serde_json::to_string(&scenario.run().unwrap().report).unwrap();
+    assert_ne!(a, c);
+}
+
+#[test]
+fn an_unstable_loop_is_reported_as_diverged_not_diagnosed() {
+    let text = include_str!("../../scenarios/wood-berry-g21-gain.toml")
+        .replace("gain = 1.5", "gain = -3.0");
+    let scenario = Scenario::from_toml(&text, "unstable").unwrap();
+    let err = scenario.run().unwrap_err();
+    assert!(
+        matches!(err, scenarios::ScenarioError::Diverged { .. }),
+        "expected divergence, got {err}"
+    );
+    assert!(err.to_string().contains("diverged at sample"), "{err}");
+}

@@ -1,0 +1,114 @@
+use scenarios::{BUILTINS, ModelSpec, Scenario, ScenarioError};
+
+const G21: &str = include_str!("../../scenarios/wood-berry-g21-gain.toml");
+
+fn error_of(text: &str) -> String {
+    Scenario::from_toml(text, "case.toml")
+        .unwrap_err()
+        .to_string()
+}
+
+#[test]
+fn every_builtin_parses_and_names_itself() {
+    for builtin in BUILTINS {
+        let scenario = Scenario::from_toml(builtin.text, builtin.name).unwrap();
+        assert_eq!(scenario.name, builtin.name);
+        assert!(!scenario.description.is_empty());
+    }
+}
+
+#[test]
+fn the_g21_file_means_what_it_says() {
+    let s = Scenario::from_toml(G21, "g21").unwrap();
+    assert_eq!(s.model.input_names, ["u1", "u2"]);
+    assert_eq!(s.truth(), vec![plant::Channel::new(1, 0)]);
+    let plant = s.plant().unwrap();
+    let g21 = plant.channel(plant::Channel::new(1, 0));
+    assert!((g21.gain - 9.9).abs() < 1e-12);
+    assert_eq!(s.mpc.control_horizon, 10);
+    assert_eq!(
+        (
+            s.simulation.samples,
+            s.simulation.burn_in,
+            s.simulation.seed
+        ),
+        (5000, 500, 1)
+    );
+    assert_eq!(s.noise.filters()[1].ar(), &[0.9]);
+}
+
+#[test]
+fn syntax_errors_give_line_and_column() {
+    let text = G21.replace("burn_in = 500", "burn_in = = 500");
+    let line = text.lines().position(|l| l.contains("burn_in")).unwrap() + 1;
+    let msg = error_of(&text);
+    assert!(msg.starts_with("case.toml: line "), "{msg}");
+    assert!(msg.contains(&format!("line {line},")), "{msg}");
+}
+
+#[test]
+fn unknown_keys_are_rejected_by_name() {
+    let msg = error_of(&G21.replace("seed = 1", "seed = 1\nseeds = 2"));
+    assert!(msg.contains("seeds"), "{msg}");
+    assert!(msg.contains("line "), "{msg}");
+    let msg = error_of(&G21.replace("[noise]", "[noise]\ncolour = \"pink\""));
+    assert!(msg.contains("colour"), "{msg}");
+}
+
+#[test]
+fn ragged_and_misshapen_matrices_name_the_key() {
+    let msg = error_of(&G21.replace("[[12.8, -18.9], [6.6, -19.4]]", "[[12.8, -18.9], [6.6]]"));
+    assert!(msg.contains("model.gain") && msg.contains("row 2"), "{msg}");
+    let msg = error_of(&G21.replace("[[16.7, 21.0], [10.9, 14.4]]", "[[16.7, 21.0]]"));
+    assert!(msg.contains("model.tau"), "{msg}");
+    let msg = error_of(&G21.replace("inputs  = [\"u1\", \"u2\"]", "inputs = [\"u1\"]"));
+    assert!(msg.contains("model.inputs"), "{msg}");
+    let msg = error_of(&G21.replace("variance = [1.0, 1.0]", "variance = [1.0]"));
+    assert!(msg.contains("noise.variance"), "{msg}");
+    let msg = error_of(&G21.replace(
+        "[[16.7, 21.0], [10.9, 14.4]]",
+        "[[16.7, 21.0], [-10.9, 14.4]]",
+    ));
+    assert!(msg.contains("model.tau") && msg.contains("G21"), "{msg}");
+}
+
+#[test]
+fn bad_mismatch_and_controller_entries_name_the_key() {
+    let msg = error_of(&G21.replace("output = 2", "output = 3"));
+    assert!(msg.contains("mismatch[1].output"), "{msg}");
+    let msg = error_of(&G21.replace("gain = 1.5", "tau = -1.0"));
+    assert!(msg.contains("mismatch[1].tau"), "{msg}");
+    let msg = error_of(&G21.replace("control_horizon = 10", "control_horizon = 200"));
+    assert!(msg.contains("control_horizon"), "{msg}");
+    let msg = error_of(&G21.replace("move_weight = [1.0, 1.0]", "move_weight = [1.0]"));
+    assert!(msg.contains("mpc.move_weight"), "{msg}");
+    let msg = error_of(&G21.replace("samples = 5000", "samples = -5"));
+    assert!(msg.contains("simulation.samples"), "{msg}");
+    let msg = error_of(&G21.replace("ar = [[0.8], [0.9]]", "ar = [[0.8], [1.2]]"));
+    assert!(msg.contains("noise") && msg.contains("output 2"), "{msg}");
+}
+
+#[test]
+fn a_model_file_needs_no_noise_and_a_scenario_file_serves_as_one() {
+    let model_only = "sample_time = 1.0\n[model]\ninputs = [\"a\"]\noutputs = [\"b\"]\n\
+                      gain = [[1.0]]\ntau = [[2.0]]\ndelay = [[0.0]]\n";
+    let spec = ModelSpec::from_toml(model_only, "plant/model.toml").unwrap();
+    assert_eq!(spec.name, "model");
+    assert!(spec.noise.is_none());
+    assert!(matches!(
+        Scenario::from_toml(model_only, "x"),
+        Err(ScenarioError::Invalid { ref key, .. }) if key == "noise"
+    ));
+    let spec = ModelSpec::from_toml(G21, "g21.toml").unwrap();
+    assert_eq!(spec.name, "wood-berry-g21-gain");
+    assert!(spec.noise.is_some());
+}
+
+#[test]
+fn unknown_builtin_lists_the_known_ones() {
+    let msg = scenarios::builtin("wood-berry").unwrap_err().to_string();
+    assert!(
+        msg.contains("wood-berry-healthy") && msg.contains("wood-berry-constrained"),
+        "{msg}"
+    );
+}

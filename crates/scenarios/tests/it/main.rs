@@ -1,0 +1,4 @@
+//! Integration tests of the `scenarios` crate.
+
+mod end_to_end;
+mod files;
