@@ -318,7 +318,7 @@ pub fn diagnose(
         signal::check_same_length(&ds[0], &ds_names[0], series, name)?;
     }
     let max_nominal = nominal_lags.iter().flatten().copied().max().unwrap_or(1);
-    let start = settings.max_order.max(max_nominal + 1);
+    let start = settings.max_order.max(max_nominal.saturating_add(1));
     let max_order = settings.max_order;
     check_samples(
         &format!("ARX({max_order}, full)"),

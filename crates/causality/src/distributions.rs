@@ -63,11 +63,17 @@ mod tests {
             (-100.0f64).exp(),
             max_relative = 1e-10
         );
-        let (f, d2) = (30.0, 100.0);
-        assert_relative_eq!(
-            f_survival(f, 2.0, d2),
-            (1.0 + 2.0 * f / d2).powf(-d2 / 2.0),
-            max_relative = 1e-10
-        );
+        for (f, d2) in [
+            (30.0, 100.0),
+            (3.0, 4_960.0),
+            (40.0, 4_960.0),
+            (2.0, 199_960.0),
+        ] {
+            assert_relative_eq!(
+                f_survival(f, 2.0, d2),
+                (1.0 + 2.0 * f / d2).powf(-d2 / 2.0),
+                max_relative = 1e-9
+            );
+        }
     }
 }

@@ -267,8 +267,11 @@ pub fn fit_arx(
         });
     }
     signal::check_same_length(target, "target", input, "input")?;
-    check_start(start, order.max(first_input_lag + input_lags - 1))?;
-    let regressors = order + input_lags;
+    check_start(
+        start,
+        order.max(first_input_lag.saturating_add(input_lags).saturating_sub(1)),
+    )?;
+    let regressors = order.saturating_add(input_lags);
     check_samples("the ARX model", regressors, target.len(), start)?;
     let x = prepared(target, "target")?;
     let z = prepared(input, "input")?;
@@ -315,8 +318,8 @@ pub(crate) fn check_samples(
     samples: usize,
     start: usize,
 ) -> Result<(), CausalityError> {
-    let needed_effective = SAMPLES_PER_REGRESSOR * regressors;
-    let needed_samples = start + needed_effective;
+    let needed_effective = SAMPLES_PER_REGRESSOR.saturating_mul(regressors);
+    let needed_samples = start.saturating_add(needed_effective);
     if samples < needed_samples {
         Err(CausalityError::TooFewSamples {
             model: model.to_owned(),

@@ -272,7 +272,7 @@ pub fn order_sweep(
         });
     }
     signal::check_same_length(target, "target", input, "input")?;
-    check_start(start, max_order.max(nominal_lag + 1))?;
+    check_start(start, max_order.max(nominal_lag.saturating_add(1)))?;
     check_samples(
         "the ARX sweep",
         largest_regressor_count(max_order),
@@ -292,5 +292,5 @@ pub fn order_sweep(
 /// Regressors of the largest model in a sweep: ARX(P, full) has `2P`, ARX(P, paper-2)
 /// has `P + 2`.
 pub(crate) fn largest_regressor_count(max_order: usize) -> usize {
-    (2 * max_order).max(max_order + 2)
+    max_order.saturating_mul(2).max(max_order.saturating_add(2))
 }

@@ -74,6 +74,22 @@ fn too_few_samples_says_how_many_are_needed() {
         }
         other => panic!("unexpected {other:?}"),
     }
+    // Absurd orders and lags are too long a window, not an overflow.
+    let (x, z) = data(1000);
+    assert!(matches!(
+        diagnose(
+            std::slice::from_ref(&x),
+            std::slice::from_ref(&z),
+            &[vec![usize::MAX]],
+            &NoiseReference::None,
+            &GrangerSettings::default(),
+        ),
+        Err(CausalityError::TooFewSamples { .. })
+    ));
+    assert!(matches!(
+        fit_arx(&x, &z, usize::MAX, 1, 1, usize::MAX),
+        Err(CausalityError::TooFewSamples { .. })
+    ));
     let (x, _) = data(60);
     let err = fit_ar(&x, 5, 20).unwrap_err();
     assert!(err.to_string().contains("N ≥ 70"), "{err}");
