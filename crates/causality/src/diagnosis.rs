@@ -273,44 +273,9 @@ pub fn diagnose(
     settings: &GrangerSettings,
 ) -> Result<Diagnosis, CausalityError> {
     settings.validate()?;
+    check_shapes(ds, inputs, nominal_lags, reference)?;
     let n_y = ds.len();
     let n_u = inputs.len();
-    if n_y == 0 {
-        return Err(CausalityError::Dimension {
-            what: "ds (outputs)".to_owned(),
-            got: 0,
-            expected: 1,
-        });
-    }
-    if n_u == 0 {
-        return Err(CausalityError::Dimension {
-            what: "inputs".to_owned(),
-            got: 0,
-            expected: 1,
-        });
-    }
-    dimension("nominal_lags (outputs)".to_owned(), nominal_lags.len(), n_y)?;
-    for (i, row) in nominal_lags.iter().enumerate() {
-        dimension(
-            format!("nominal_lags[{}] (inputs of output {})", i, i + 1),
-            row.len(),
-            n_u,
-        )?;
-        if let Some(j) = row.iter().position(|&s| s == 0) {
-            return Err(CausalityError::InvalidNominalLag {
-                output: i + 1,
-                input: j + 1,
-            });
-        }
-    }
-    match reference {
-        NoiseReference::Configured(r) => {
-            dimension("configured noise reference".to_owned(), r.len(), n_y)?
-        }
-        NoiseReference::Baseline(r) => dimension("baseline ds".to_owned(), r.len(), n_y)?,
-        NoiseReference::None => {}
-    }
-
     let ds_names: Vec<String> = (1..=n_y).map(|i| format!("ds_{i}")).collect();
     let u_names: Vec<String> = (1..=n_u).map(|j| format!("u_{j}")).collect();
     let samples = ds[0].len();
@@ -339,6 +304,7 @@ pub fn diagnose(
     let n_eff = samples - start;
     let pair_alpha = settings.alpha / (n_y * n_u) as f64;
     let n_t = settings.test_order;
+    let references = output_references(reference, n_t, start)?;
 
     let mut granger = Vec::with_capacity(n_y * n_u);
     let mut full_qrs: Vec<NestedQr> = Vec::with_capacity(n_y * n_u);
@@ -377,7 +343,6 @@ pub fn diagnose(
         .filter(|&i| granger[i * n_u..(i + 1) * n_u].iter().any(|p| p.causal))
         .collect();
 
-    let references = output_references(reference, n_t, start)?;
     let reference_kind = match reference {
         NoiseReference::Configured(_) => ReferenceKind::Configured,
         NoiseReference::Baseline(_) => ReferenceKind::Baseline,
@@ -444,6 +409,55 @@ struct AssistantFit {
     coefficients: Vec<f64>,
     /// AR block of `σ̂² (XᵀX)⁻¹`, `n_t × n_t` row-major.
     covariance: Vec<f64>,
+}
+
+/// Outputs and inputs present, `nominal_lags` `n_y × n_u` with every `s_ij ≥ 1`, one
+/// reference per output.
+fn check_shapes(
+    ds: &[Vec<f64>],
+    inputs: &[Vec<f64>],
+    nominal_lags: &[Vec<usize>],
+    reference: &NoiseReference,
+) -> Result<(), CausalityError> {
+    let n_y = ds.len();
+    let n_u = inputs.len();
+    if n_y == 0 {
+        return Err(CausalityError::Dimension {
+            what: "ds (at least one output)".to_owned(),
+            got: 0,
+            expected: 1,
+        });
+    }
+    if n_u == 0 {
+        return Err(CausalityError::Dimension {
+            what: "inputs (at least one)".to_owned(),
+            got: 0,
+            expected: 1,
+        });
+    }
+    dimension("nominal_lags (outputs)".to_owned(), nominal_lags.len(), n_y)?;
+    for (i, row) in nominal_lags.iter().enumerate() {
+        dimension(
+            format!("nominal_lags[{}] (inputs of output {})", i, i + 1),
+            row.len(),
+            n_u,
+        )?;
+        if let Some(j) = row.iter().position(|&s| s == 0) {
+            return Err(CausalityError::InvalidNominalLag {
+                output: i + 1,
+                input: j + 1,
+            });
+        }
+    }
+    match reference {
+        NoiseReference::Configured(r) => {
+            dimension("configured noise reference".to_owned(), r.len(), n_y)?
+        }
+        NoiseReference::Baseline(r) => dimension("baseline ds".to_owned(), r.len(), n_y)?,
+        NoiseReference::None => {}
+    }
+
+    Ok(())
 }
 
 /// The reference `α^ref` of one output, and its covariance when it was estimated.
