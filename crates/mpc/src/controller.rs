@@ -1,8 +1,10 @@
 //! The controller: one `step` per sample (SPEC §2.4, §3).
 
+use faer::Mat;
 use plant::DiscreteModel;
 
 use crate::error::MpcError;
+use crate::polish::Polisher;
 use crate::prediction::Predictor;
 use crate::qp::{CondensedQp, Constraints};
 use crate::settings::MpcSettings;
@@ -55,10 +57,14 @@ pub struct Mpc {
     qp: CondensedQp,
     constraints: Constraints,
     solver: QpSolver,
+    polisher: Polisher,
     fast_path_enabled: bool,
-    /// `Ŷ_free − R̄`, sample-major.
-    error: Vec<f64>,
+    /// Prediction state `z`: the model's channel states and input history, then
+    /// `d̂_i − r_i` (see [`CondensedQp`]).
+    state: Vec<f64>,
     gradient: Vec<f64>,
+    /// `−H⁻¹g` of the last step.
+    unconstrained: Vec<f64>,
     /// `ΔU*` of the last step (zeros when it failed).
     moves: Vec<f64>,
     /// `u(k)` last applied.
@@ -83,20 +89,40 @@ impl Mpc {
     /// A controller at rest (`u(−1) = 0`, model state zero) for `model`.
     ///
     /// Validates `settings` ([`MpcSettings::validate`]), then allocates everything
-    /// `step` needs: the step response and `Θ` (`n_y P × n_u M`), `G = 2ΘᵀQ̄`, `H` and
-    /// its Cholesky factor, the constraint rows, Clarabel's solver with its KKT
-    /// factorization workspace, and the per-sample buffers. `step` allocates nothing.
+    /// `step` needs: the step response and `Θ` (`n_y P × n_u M`), the free-response
+    /// map `F` (`n_y P × n_z`), `H` and its Cholesky factor, the per-sample maps `GF`
+    /// and `−H⁻¹GF` (`n_u M × n_z`), the constraint rows, Clarabel's solver with its
+    /// KKT workspace, and the per-sample buffers. `step` allocates nothing itself
+    /// (Clarabel's `solve` makes one small allocation per call for its internal
+    /// timers; see the crate docs).
     pub fn new(model: &DiscreteModel, settings: MpcSettings) -> Result<Mpc, MpcError> {
         settings.validate(model)?;
         let (outputs, inputs) = (model.outputs(), model.inputs());
-        let qp = CondensedQp::new(model, &settings)?;
+        let predictor = Predictor::new(model);
+        let horizon = settings.prediction_horizon;
+        // F: the model's free response per state coordinate, then d̂_i − r_i, which
+        // adds to output i over the whole horizon.
+        let model_basis = predictor.free_response_basis(horizon);
+        let model_states = model_basis.len();
+        let basis = Mat::from_fn(outputs * horizon, model_states + outputs, |row, col| {
+            if col < model_states {
+                model_basis[col][row]
+            } else if row % outputs == col - model_states {
+                1.0
+            } else {
+                0.0
+            }
+        });
+        let qp = CondensedQp::new(model, &settings, basis)?;
         let constraints = Constraints::new(&settings, inputs);
         let solver = QpSolver::new(qp.hessian(), &constraints)?;
+        let polisher = Polisher::new(&qp, &constraints);
         let size = qp.size();
         Ok(Mpc {
-            predictor: Predictor::new(model),
-            error: vec![0.0; outputs * settings.prediction_horizon],
+            state: vec![0.0; model_states + outputs],
+            predictor,
             gradient: vec![0.0; size],
+            unconstrained: vec![0.0; size],
             moves: vec![0.0; size],
             input: vec![0.0; inputs],
             disturbance: vec![0.0; outputs],
@@ -109,6 +135,7 @@ impl Mpc {
             qp,
             constraints,
             solver,
+            polisher,
         })
     }
 
@@ -125,14 +152,16 @@ impl Mpc {
             *d = yi - model;
         }
 
-        // Ŷ_free − R̄: (d̂ − r) on every sample of the horizon, plus the model's
-        // response with the input held at u(k−1).
-        for (chunk_index, value) in self.error.iter_mut().enumerate() {
-            let i = chunk_index % self.outputs;
-            *value = self.disturbance[i] - self.settings.setpoint[i];
+        let (model_state, offset) = self.state.split_at_mut(self.predictor.state_len());
+        self.predictor.write_state(model_state);
+        for ((z, d), r) in offset
+            .iter_mut()
+            .zip(&self.disturbance)
+            .zip(&self.settings.setpoint)
+        {
+            *z = d - r;
         }
-        self.predictor.add_free_response(&mut self.error);
-        self.qp.gradient(&self.error, &mut self.gradient);
+        self.qp.gradient(&self.state, &mut self.gradient);
 
         let (path, status, iterations) = self.solve();
         match path {
@@ -155,27 +184,34 @@ impl Mpc {
         })
     }
 
-    /// Fills `self.moves` with `ΔU*` (the first move clipped into its bounds on the
-    /// Clarabel path); on failure `self.moves` is left for the caller to zero.
+    /// Fills `self.moves` with `ΔU*` (on the Clarabel path polished to its active set
+    /// and the first move clipped into its bounds); on failure `self.moves` is left
+    /// for the caller to zero.
     fn solve(&mut self) -> (SolvePath, QpStatus, u32) {
         let predictor = &self.predictor;
         self.constraints.update(|j| predictor.last_input(j));
-        if self.fast_path_enabled {
-            self.qp.unconstrained(&self.gradient, &mut self.moves);
-            if !self.moves.iter().all(|du| du.is_finite()) {
-                return (
-                    SolvePath::FastPath,
-                    QpStatus::Failed(QpFailure::Numerical),
-                    0,
-                );
-            }
-            if self.constraints.satisfied(&self.moves) {
-                return (SolvePath::FastPath, QpStatus::Solved, 0);
-            }
+        self.qp.unconstrained(&self.state, &mut self.unconstrained);
+        if !self.unconstrained.iter().all(|du| du.is_finite()) {
+            return (
+                SolvePath::FastPath,
+                QpStatus::Failed(QpFailure::Numerical),
+                0,
+            );
+        }
+        if self.fast_path_enabled && self.constraints.satisfied(&self.unconstrained) {
+            self.moves.copy_from_slice(&self.unconstrained);
+            return (SolvePath::FastPath, QpStatus::Solved, 0);
         }
         let (status, iterations) = self.solver.solve(&self.gradient, self.constraints.bound());
         if status.is_solved() {
             self.moves.copy_from_slice(self.solver.solution());
+            self.polisher.polish(
+                &self.constraints,
+                &self.unconstrained,
+                self.solver.slacks(),
+                self.solver.multipliers(),
+                &mut self.moves,
+            );
             self.constraints
                 .clip_first_move(&mut self.moves[..self.inputs], |j| predictor.last_input(j));
         }
@@ -247,6 +283,7 @@ impl Mpc {
         qp.set_weights(&settings.output_weight, &settings.move_weight)?;
         let constraints = Constraints::new(&settings, self.inputs);
         let solver = QpSolver::new(qp.hessian(), &constraints)?;
+        self.polisher = Polisher::new(&qp, &constraints);
         self.qp = qp;
         self.constraints = constraints;
         self.solver = solver;
@@ -275,6 +312,7 @@ impl Mpc {
             qp: &self.qp,
             constraints: &self.constraints,
             solver: &self.solver,
+            polisher: &self.polisher,
             gradient: &self.gradient,
         }
     }
@@ -285,6 +323,7 @@ pub(crate) struct Internals<'a> {
     pub(crate) qp: &'a CondensedQp,
     pub(crate) constraints: &'a Constraints,
     pub(crate) solver: &'a QpSolver,
+    pub(crate) polisher: &'a Polisher,
     pub(crate) gradient: &'a [f64],
 }
 

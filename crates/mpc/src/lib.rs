@@ -54,6 +54,7 @@
 
 mod controller;
 mod error;
+mod polish;
 mod prediction;
 mod qp;
 mod settings;

@@ -7,9 +7,10 @@ use plant::{DiscreteChannel, DiscreteModel};
 ///
 /// It advances exactly as [`plant::DiscretePlant`] does (same recurrence, same
 /// floating-point operations, so `d̂` equals the `ds` of SPEC §2.6 bit for bit), but
-/// keeps its channel states and input history readable: the free response is a
-/// direct recurrence from them, about 20 times cheaper than stepping a copy of a
-/// `DiscretePlant` `P` times.
+/// keeps its state readable: the channel states `x_ij(k)` and the input history. The
+/// free response with the input held at `u(k−1)` is linear in that state, so the
+/// controller precomputes its effect on `g` and on the unconstrained optimum once
+/// ([`Predictor::free_response_basis`]) instead of simulating `P` samples per step.
 #[derive(Debug, Clone)]
 pub(crate) struct Predictor {
     outputs: usize,
@@ -77,6 +78,41 @@ impl Predictor {
                 response[(l - 1) * self.outputs + i] += x;
             }
         }
+    }
+
+    /// Length of the state vector: `n_y n_u` channel states, then `depth` past inputs
+    /// per input.
+    pub(crate) fn state_len(&self) -> usize {
+        self.states.len() + self.past.len()
+    }
+
+    /// Writes the state vector (channel states, then the input history).
+    pub(crate) fn write_state(&self, state: &mut [f64]) {
+        let (channels, past) = state.split_at_mut(self.states.len());
+        channels.copy_from_slice(&self.states);
+        past.copy_from_slice(&self.past);
+    }
+
+    /// The free response over `horizon` samples as a linear map of the state vector:
+    /// column c is the response ([`Predictor::add_free_response`] layout) of a model
+    /// whose state is the c-th unit vector. Allocates the result.
+    pub(crate) fn free_response_basis(&self, horizon: usize) -> Vec<Vec<f64>> {
+        let mut unit = self.clone();
+        let channels = self.states.len();
+        (0..self.state_len())
+            .map(|c| {
+                unit.states.fill(0.0);
+                unit.past.fill(0.0);
+                if c < channels {
+                    unit.states[c] = 1.0;
+                } else {
+                    unit.past[c - channels] = 1.0;
+                }
+                let mut column = vec![0.0; self.outputs * horizon];
+                unit.add_free_response(&mut column);
+                column
+            })
+            .collect()
     }
 
     /// The input applied last, `u(k − 1)` (zero before the first step).
@@ -192,6 +228,14 @@ mod tests {
                 }
                 for (j, &uj) in u.iter().enumerate() {
                     approx::assert_abs_diff_eq!(predictor.last_input(j), uj);
+                }
+                // The same response from the linear map of the state.
+                let basis = predictor.free_response_basis(horizon);
+                let mut state = vec![0.0; predictor.state_len()];
+                predictor.write_state(&mut state);
+                for (row, value) in response.iter().enumerate() {
+                    let mapped: f64 = basis.iter().zip(&state).map(|(col, z)| col[row] * z).sum();
+                    approx::assert_abs_diff_eq!(mapped, value, epsilon = 1e-12);
                 }
             }
         }

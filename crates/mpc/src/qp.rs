@@ -7,7 +7,7 @@ use faer::linalg::matmul::matmul;
 use faer::linalg::triangular_solve::{
     solve_lower_triangular_in_place, solve_upper_triangular_in_place,
 };
-use faer::{Accum, Mat, MatMut, MatRef, Par};
+use faer::{Accum, Mat, MatRef, Par};
 use plant::DiscreteModel;
 
 use crate::error::MpcError;
@@ -18,24 +18,40 @@ use crate::settings::{MpcSettings, bound};
 /// move weight): `L_ii² ≤ SINGULAR_PIVOT · max_i H_ii`.
 const SINGULAR_PIVOT: f64 = 1e-13;
 
-/// `Θ`, `H = 2(ΘᵀQ̄Θ + Λ̄)`, `G = 2ΘᵀQ̄` (so that `g = G (Ŷ_free − R̄)`) and the
-/// Cholesky factor `L` of `H`.
+/// `Θ`, `H = 2(ΘᵀQ̄Θ + Λ̄)` and its Cholesky factor, and the per-sample maps.
 ///
 /// Orderings: `ΔU` is move-major, entry `m n_u + j` is `Δu_j(k+m)`; `Ŷ` is
 /// sample-major, entry `(l − 1) n_y + i` is `ŷ_i(k+l)`.
+///
+/// `Ŷ_free − R̄ = F z` is linear in the *prediction state* `z` (the internal model's
+/// channel states and input history, then `d̂_i − r_i` per output), so with
+/// `G = 2ΘᵀQ̄` the gradient is `g = (G F) z` and the unconstrained optimum
+/// `ΔU = −H⁻¹ g = −(H⁻¹ G F) z`. Both maps are built once, with the Cholesky factor
+/// of `H`; a step costs two `n_u M × n_z` products (Wood-Berry: 20 × 24) instead of
+/// a `P`-sample simulation and a `n_u M × n_y P` product.
 #[derive(Debug, Clone)]
 pub(crate) struct CondensedQp {
     /// `Θ[(l−1) n_y + i, m n_u + j] = S_{l−m}[i][j]` for `l > m`, else 0.
     theta: Mat<f64>,
-    gradient_map: Mat<f64>,
+    /// `F`, `n_y P × n_z`.
+    basis: Mat<f64>,
     hessian: Mat<f64>,
     factor: Mat<f64>,
+    /// `G F`, row-major `n_u M × n_z`.
+    state_gradient: Vec<f64>,
+    /// `−H⁻¹ G F`, row-major `n_u M × n_z`.
+    state_moves: Vec<f64>,
 }
 
 impl CondensedQp {
-    /// Builds `Θ` from the step response of `model` and the weighted matrices from
-    /// `settings` (validated by the caller).
-    pub(crate) fn new(model: &DiscreteModel, settings: &MpcSettings) -> Result<Self, MpcError> {
+    /// Builds `Θ` from the step response of `model`, takes the free-response map `F`
+    /// (`basis`, `n_y P × n_z`), and builds the weighted matrices from `settings`
+    /// (validated by the caller).
+    pub(crate) fn new(
+        model: &DiscreteModel,
+        settings: &MpcSettings,
+        basis: Mat<f64>,
+    ) -> Result<Self, MpcError> {
         let (outputs, inputs) = (model.outputs(), model.inputs());
         let (horizon, moves) = (settings.prediction_horizon, settings.control_horizon);
         let response = model.step_response(horizon);
@@ -52,17 +68,18 @@ impl CondensedQp {
         let size = inputs * moves;
         let mut qp = Self {
             theta,
-            gradient_map: Mat::zeros(size, outputs * horizon),
+            basis,
             hessian: Mat::zeros(size, size),
             factor: Mat::zeros(size, size),
+            state_gradient: Vec::new(),
+            state_moves: Vec::new(),
         };
         qp.set_weights(&settings.output_weight, &settings.move_weight)?;
         Ok(qp)
     }
 
-    /// Rebuilds `G`, `H` and its factor for new weights. Allocates a small scratch
-    /// buffer for the factorization; the matrices are overwritten in place. On error
-    /// the previous weights stay in force.
+    /// Rebuilds `H`, its factor and the per-sample maps for new weights (this
+    /// allocates). On error the previous weights stay in force.
     pub(crate) fn set_weights(
         &mut self,
         output_weight: &[f64],
@@ -123,7 +140,28 @@ impl CondensedQp {
                 factor[(r, c)] = 0.0;
             }
         }
-        self.gradient_map = gradient_map;
+
+        let mut state_gradient = Mat::zeros(size, self.basis.ncols());
+        matmul(
+            state_gradient.as_mut(),
+            Accum::Replace,
+            gradient_map.as_ref(),
+            self.basis.as_ref(),
+            1.0,
+            Par::Seq,
+        );
+        // −H⁻¹ G F by the two triangular solves, on all columns at once.
+        let mut state_moves = -&state_gradient;
+        solve_lower_triangular_in_place(factor.as_ref(), state_moves.as_mut(), Par::Seq);
+        solve_upper_triangular_in_place(factor.transpose(), state_moves.as_mut(), Par::Seq);
+
+        let row_major = |m: &Mat<f64>| -> Vec<f64> {
+            (0..m.nrows())
+                .flat_map(|r| (0..m.ncols()).map(move |c| m[(r, c)]))
+                .collect()
+        };
+        self.state_gradient = row_major(&state_gradient);
+        self.state_moves = row_major(&state_moves);
         self.hessian = hessian;
         self.factor = factor;
         Ok(())
@@ -139,28 +177,45 @@ impl CondensedQp {
         self.hessian.as_ref()
     }
 
-    /// `g = G (Ŷ_free − R̄)`; `error` is `Ŷ_free − R̄`.
-    pub(crate) fn gradient(&self, error: &[f64], gradient: &mut [f64]) {
-        let rows = gradient.len();
-        matmul(
-            MatMut::from_column_major_slice_mut(gradient, rows, 1),
-            Accum::Replace,
-            self.gradient_map.as_ref(),
-            MatRef::from_column_major_slice(error, error.len(), 1),
-            1.0,
-            Par::Seq,
-        );
+    /// `H⁻¹`, row-major, from the Cholesky factor (allocates).
+    pub(crate) fn inverse_hessian(&self) -> Vec<f64> {
+        let size = self.size();
+        let mut inverse = Mat::<f64>::identity(size, size);
+        solve_lower_triangular_in_place(self.factor.as_ref(), inverse.as_mut(), Par::Seq);
+        solve_upper_triangular_in_place(self.factor.transpose(), inverse.as_mut(), Par::Seq);
+        (0..size)
+            .flat_map(|r| (0..size).map(move |c| (r, c)))
+            .map(|(r, c)| 0.5 * (inverse[(r, c)] + inverse[(c, r)]))
+            .collect()
     }
 
-    /// The unconstrained optimum `ΔU = −H⁻¹ g` by two triangular solves.
-    pub(crate) fn unconstrained(&self, gradient: &[f64], moves: &mut [f64]) {
-        for (du, g) in moves.iter_mut().zip(gradient) {
-            *du = -g;
-        }
+    /// `g = G F z` for the prediction state `z`.
+    pub(crate) fn gradient(&self, state: &[f64], gradient: &mut [f64]) {
+        row_major_times(&self.state_gradient, state, gradient);
+    }
+
+    /// The unconstrained optimum `ΔU = −H⁻¹ g` for the prediction state `z`.
+    pub(crate) fn unconstrained(&self, state: &[f64], moves: &mut [f64]) {
+        row_major_times(&self.state_moves, state, moves);
+    }
+
+    /// `ΔU = −H⁻¹ g` for a given `g`, by the two triangular solves (the reference the
+    /// precomputed map is checked against).
+    #[cfg(test)]
+    pub(crate) fn solve_unconstrained(&self, gradient: &[f64]) -> Vec<f64> {
+        let mut moves: Vec<f64> = gradient.iter().map(|g| -g).collect();
         let size = moves.len();
-        let mut rhs = MatMut::from_column_major_slice_mut(moves, size, 1);
+        let mut rhs = faer::MatMut::from_column_major_slice_mut(&mut moves, size, 1);
         solve_lower_triangular_in_place(self.factor.as_ref(), rhs.as_mut(), Par::Seq);
         solve_upper_triangular_in_place(self.factor.transpose(), rhs, Par::Seq);
+        moves
+    }
+}
+
+/// `out = M x` with `M` row-major, `out.len()` rows and `x.len()` columns.
+fn row_major_times(matrix: &[f64], x: &[f64], out: &mut [f64]) {
+    for (value, row) in out.iter_mut().zip(matrix.chunks_exact(x.len())) {
+        *value = row.iter().zip(x).map(|(a, b)| a * b).sum();
     }
 }
 
@@ -273,7 +328,6 @@ impl Constraints {
     }
 
     /// `A ΔU` into `out` (one entry per row).
-    #[cfg(test)]
     pub(crate) fn times(&self, moves: &[f64], out: &mut [f64]) {
         for (value, row) in out.iter_mut().zip(&self.rows) {
             *value = self.row_times(row, moves);

@@ -66,20 +66,28 @@ impl QpStatus {
     }
 }
 
-/// Clarabel settings for this small dense QP. Chosen by measurement on Wood-Berry
-/// (P = 100, M = 10, 40 rate-bound rows, `benches/benches/mpc_step.rs`): see
-/// [`QpSolver::settings`].
+/// Clarabel on the condensed QP, built once.
 pub(crate) struct QpSolver {
     solver: DefaultSolver<f64>,
 }
 
 impl QpSolver {
     /// The settings: verbose and presolve off (presolve would make `update_q` /
-    /// `update_b` illegal), everything else as measured.
+    /// `update_b` illegal), the rest chosen by measurement for this small dense QP.
     pub(crate) fn settings() -> DefaultSettings<f64> {
         DefaultSettings {
             verbose: false,
             presolve_enable: false,
+            // Measured on the `mpc_step/clarabel` case (Wood-Berry, P = 100, M = 10,
+            // 40 rate rows, noise of unit variance), median per step with defaults
+            // 134 µs / 9.1 iterations; iterative refinement off 89 µs; refinement off
+            // and 2 equilibration passes instead of 10, 72 µs / 7.6 iterations. The
+            // gap and feasibility tolerances stay at 1e-8: looser ones (1e-6) save
+            // another 10 µs but now and then leave the active set unclear, and the
+            // polishing step (see `polish.rs`) then falls back to the raw answer.
+            // Accuracy is the polisher's: the applied ΔU is the exact optimum.
+            iterative_refinement_enable: false,
+            equilibrate_max_iter: 2,
             ..DefaultSettings::default()
         }
     }
@@ -142,8 +150,12 @@ impl QpSolver {
     }
 
     /// Multipliers `z ≥ 0` of the constraint rows, last solve.
-    #[cfg(test)]
     pub(crate) fn multipliers(&self) -> &[f64] {
         &self.solver.solution.z
+    }
+
+    /// Slacks `s = b − A ΔU ≥ 0` of the constraint rows, last solve.
+    pub(crate) fn slacks(&self) -> &[f64] {
+        &self.solver.solution.s
     }
 }

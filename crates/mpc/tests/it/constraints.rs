@@ -359,10 +359,10 @@ fn the_constrained_optimum_agrees_with_a_brute_force_reference() {
             assert!(active > 0);
         }
         for (ours, theirs) in mpc.planned_moves().iter().zip(&reference) {
-            assert_abs_diff_eq!(ours, theirs, epsilon = 1e-6);
+            assert_abs_diff_eq!(ours, theirs, epsilon = 1e-9);
         }
         for j in 0..2 {
-            assert_abs_diff_eq!(mpc.input()[j], last[j] + reference[j], epsilon = 1e-6);
+            assert_abs_diff_eq!(mpc.input()[j], last[j] + reference[j], epsilon = 1e-9);
         }
         let u = mpc.input().to_vec();
         replica.advance(&u);
