@@ -16,7 +16,11 @@ fn main() -> ExitCode {
     match task.as_deref() {
         Some("ci") => {
             let root = workspace_root();
-            match Command::new("bash").arg(root.join(".ci/run")).current_dir(&root).status() {
+            match Command::new("bash")
+                .arg(root.join(".ci/run"))
+                .current_dir(&root)
+                .status()
+            {
                 Ok(status) if status.success() => ExitCode::SUCCESS,
                 Ok(_) => ExitCode::FAILURE,
                 Err(err) => {
