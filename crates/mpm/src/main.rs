@@ -68,7 +68,7 @@ enum Command {
     },
     /// Diagnose recorded data against the controller's model.
     Diagnose {
-        /// Model file: sample_time, [model], optional [noise] and [analysis].
+        /// Model file (TOML): sample_time, the model table, optional noise and analysis tables.
         #[arg(long, value_name = "FILE")]
         model: PathBuf,
         /// Closed-loop data CSV with the model's input and output columns.
@@ -268,8 +268,13 @@ fn diagnose(
     let base = baseline
         .map(|path| recorded_window(path, &model, skip))
         .transpose()?;
-    let report = scenarios::diagnose(&model, &window, base.as_ref())
-        .map_err(|err| BadInput::new(format!("{}: {err}", data.display())))?;
+    let report = scenarios::diagnose(&model, &window, base.as_ref()).map_err(|err| {
+        let files = match baseline {
+            Some(b) => format!("{} with baseline {}", data.display(), b.display()),
+            None => data.display().to_string(),
+        };
+        BadInput::new(format!("{files}: {err}"))
+    })?;
     if json {
         println!("{}", serde_json::to_string_pretty(&report)?);
     } else {
