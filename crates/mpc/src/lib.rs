@@ -75,5 +75,5 @@ mod tests;
 
 pub use controller::{Counters, Mpc, SolvePath, StepOutcome};
 pub use error::MpcError;
-pub use settings::MpcSettings;
+pub use settings::{MAX_DECISION_VARIABLES, MAX_PREDICTED_VALUES, MpcSettings};
 pub use solver::{QpFailure, QpStatus};

@@ -4,6 +4,13 @@ use plant::DiscreteModel;
 
 use crate::error::MpcError;
 
+/// Largest `P · n_y` (predicted values per step) the controller accepts; beyond it the
+/// dense prediction matrices would not fit in memory comfortably.
+pub const MAX_PREDICTED_VALUES: usize = 100_000;
+
+/// Largest `M · n_u` (QP decision variables) the controller accepts: `H` is dense.
+pub const MAX_DECISION_VARIABLES: usize = 2_000;
+
 /// Settings of the dynamic-matrix controller.
 ///
 /// Two kinds of field:
@@ -83,6 +90,30 @@ impl MpcSettings {
                 expected: format!(
                     "more than the model's longest total lag, {lag} samples (no move would \
                      show within the horizon)"
+                ),
+            });
+        }
+        if self.prediction_horizon.saturating_mul(model.outputs()) > MAX_PREDICTED_VALUES {
+            return Err(MpcError::InvalidHorizon {
+                field: "prediction_horizon",
+                value: self.prediction_horizon,
+                expected: format!(
+                    "at most {} for {} outputs (P · n_y ≤ {MAX_PREDICTED_VALUES} keeps the dense \
+                     prediction matrices in memory)",
+                    MAX_PREDICTED_VALUES / model.outputs().max(1),
+                    model.outputs()
+                ),
+            });
+        }
+        if self.control_horizon.saturating_mul(model.inputs()) > MAX_DECISION_VARIABLES {
+            return Err(MpcError::InvalidHorizon {
+                field: "control_horizon",
+                value: self.control_horizon,
+                expected: format!(
+                    "at most {} for {} inputs (M · n_u ≤ {MAX_DECISION_VARIABLES} decision \
+                     variables keeps the dense QP in memory)",
+                    MAX_DECISION_VARIABLES / model.inputs().max(1),
+                    model.inputs()
                 ),
             });
         }

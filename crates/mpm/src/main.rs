@@ -143,8 +143,13 @@ fn load_scenario(spec: &str, seed: Option<u64>, samples: Option<usize>) -> Resul
         scenario.simulation.seed = seed;
     }
     if let Some(samples) = samples {
-        if samples == 0 {
-            return Err(BadInput::new("--samples: expected at least 1").into());
+        let most = scenarios::MAX_SIMULATED_SAMPLES - scenario.simulation.burn_in;
+        if samples == 0 || samples > most {
+            return Err(BadInput::new(format!(
+                "--samples {samples}: expected 1 to {most} (with {} burn-in samples)",
+                scenario.simulation.burn_in
+            ))
+            .into());
         }
         scenario.simulation.samples = samples;
     }

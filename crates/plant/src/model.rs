@@ -151,7 +151,9 @@ impl TransferMatrix {
         let outputs = rows.len();
         let channels: Vec<Fopdt> = rows.into_iter().flatten().collect();
         for (index, channel) in channels.iter().enumerate() {
-            channel.validate(Channel::new(index / inputs, index % inputs))?;
+            let position = Channel::new(index / inputs, index % inputs);
+            channel.validate(position)?;
+            check_delay_length(channel, position, sample_time)?;
         }
         Ok(Self {
             outputs,
@@ -262,6 +264,7 @@ impl TransferMatrix {
             slot.time_constant *= change.time_constant;
             slot.dead_time += change.dead_time;
             slot.validate(change.channel)?;
+            check_delay_length(slot, change.channel, self.sample_time)?;
         }
         Ok(plant)
     }
@@ -278,6 +281,22 @@ impl TransferMatrix {
             self.sample_time,
         )
     }
+}
+
+/// The longest dead time a channel may have, in samples: every input keeps a delay
+/// line that long in memory.
+pub const MAX_DELAY_SAMPLES: f64 = 1e6;
+
+fn check_delay_length(fopdt: &Fopdt, channel: Channel, sample_time: f64) -> Result<(), PlantError> {
+    if fopdt.dead_time / sample_time > MAX_DELAY_SAMPLES {
+        return Err(PlantError::InvalidChannel {
+            channel,
+            field: "dead_time",
+            value: fopdt.dead_time,
+            expected: "at most 1e6 sample times (each input keeps a delay line that long)",
+        });
+    }
+    Ok(())
 }
 
 /// Checks that `rows` is non-empty and rectangular; returns the number of columns.

@@ -39,6 +39,10 @@ pub struct AnalysisSettings {
     pub decussation: DecussationSettings,
 }
 
+/// The longest simulation a scenario may ask for, burn-in included: every sample of
+/// every signal is kept in memory.
+pub const MAX_SIMULATED_SAMPLES: usize = 10_000_000;
+
 /// The `[simulation]` table.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct SimulationSettings {
@@ -131,7 +135,11 @@ impl ModelSpec {
         let raw: RawFile = ctx.parse()?;
         let model = ctx.model_spec(&raw)?;
         ctx.mismatches(&raw, &model.matrix)?;
-        ctx.mpc(raw.mpc.as_ref(), &model)?;
+        // Controller settings matter only to simulations: checked when present, and
+        // never defaulted here (a model with long dead times needs no horizon).
+        if raw.mpc.is_some() {
+            ctx.mpc(raw.mpc.as_ref(), &model)?;
+        }
         ctx.simulation(raw.simulation.as_ref())?;
         Ok(model)
     }
@@ -563,7 +571,12 @@ impl Context<'_> {
     ) -> Result<(), ScenarioError> {
         settings
             .validate(&model.matrix.discretize())
-            .map_err(|err| self.invalid("mpc", span, err.to_string()))
+            .map_err(|err| {
+                let key = err
+                    .field()
+                    .map_or_else(|| "mpc".to_owned(), |f| format!("mpc.{f}"));
+                self.invalid(key, span, err.to_string())
+            })
     }
 
     fn simulation(
@@ -597,6 +610,16 @@ impl Context<'_> {
                 "simulation.samples",
                 span,
                 "0: expected at least one analysed sample",
+            ));
+        }
+        if settings.samples.saturating_add(settings.burn_in) > MAX_SIMULATED_SAMPLES {
+            return Err(self.invalid(
+                "simulation.samples",
+                span,
+                format!(
+                    "samples + burn_in must be at most {MAX_SIMULATED_SAMPLES} \
+                     (every sample is kept in memory)"
+                ),
             ));
         }
         Ok(settings)

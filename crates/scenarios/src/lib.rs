@@ -29,6 +29,6 @@ mod simulate;
 pub use builtin::{BUILTINS, Builtin, PAPER_CASES, PaperOutcome, builtin, find_builtin};
 pub use diagnose::{LocatedReport, Report, Window, diagnose};
 pub use error::{Location, ScenarioError};
-pub use file::{AnalysisSettings, ModelSpec, Scenario, SimulationSettings};
+pub use file::{AnalysisSettings, MAX_SIMULATED_SAMPLES, ModelSpec, Scenario, SimulationSettings};
 pub use run::RunOutcome;
 pub use simulate::{ClosedLoopData, ControllerReport, simulate};

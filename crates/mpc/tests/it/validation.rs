@@ -48,6 +48,20 @@ fn bad_horizons_are_refused() {
         s.control_horizon = 8;
     });
     assert!(error.to_string().contains("lag"), "{error}");
+    // Horizons too large for dense matrices are refused before anything is built.
+    let error = refused("prediction_horizon", |s| {
+        s.prediction_horizon = 1_000_000_000
+    });
+    assert!(error.to_string().contains("memory"), "{error}");
+    refused("control_horizon", |s| {
+        s.prediction_horizon = 5_000;
+        s.control_horizon = 1_001;
+    });
+    let mut largest = MpcSettings::paper(2, 2);
+    largest.prediction_horizon = mpc::MAX_PREDICTED_VALUES / 2;
+    largest
+        .validate(&wood_berry())
+        .expect("the largest accepted horizon");
 }
 
 #[test]

@@ -92,3 +92,18 @@ fn wrong_signal_lengths_are_errors() {
         Err(PlantError::Length { .. })
     ));
 }
+
+#[test]
+fn dead_times_longer_than_a_delay_line_can_hold_are_refused() {
+    let err = one(1.0, 1.0, 2e6).unwrap_err();
+    assert!(matches!(
+        err,
+        PlantError::InvalidChannel {
+            field: "dead_time",
+            ..
+        }
+    ));
+    assert!(err.to_string().contains("G21"), "{err}");
+    // A long but reasonable dead time is fine.
+    assert!(one(1.0, 1.0, 5000.0).is_ok());
+}

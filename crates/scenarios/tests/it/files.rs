@@ -112,3 +112,26 @@ fn unknown_builtin_lists_the_known_ones() {
         "{msg}"
     );
 }
+
+#[test]
+fn simulations_too_long_for_memory_are_refused() {
+    let msg = error_of(&G21.replace("samples = 5000", "samples = 20000000"));
+    assert!(
+        msg.contains("simulation.samples") && msg.contains("at most"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn a_model_file_with_long_dead_times_needs_no_controller() {
+    // 300 samples of dead time: longer than the default horizon of 100, which
+    // matters for a simulation but not for diagnosing recorded data.
+    let model = "sample_time = 0.1\n[model]\ninputs = [\"a\"]\noutputs = [\"b\"]\n\
+                 gain = [[1.0]]\ntau = [[20.0]]\ndelay = [[30.0]]\n";
+    assert!(ModelSpec::from_toml(model, "slow.toml").is_ok());
+    let with_mpc = format!("{model}[mpc]\nprediction_horizon = 100\n");
+    let err = ModelSpec::from_toml(&with_mpc, "slow.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("mpc.prediction_horizon"), "{err}");
+}
