@@ -37,5 +37,7 @@ pub use discrete::{
     DiscreteChannel, DiscreteModel, DiscretePlant, estimated_disturbance, simulate,
 };
 pub use error::PlantError;
-pub use model::{Channel, Fopdt, MAX_DELAY_SAMPLES, Mismatch, TransferMatrix};
+pub use model::{
+    Channel, Fopdt, MAX_DELAY_SAMPLES, MAX_TIME_CONSTANT_SAMPLES, Mismatch, TransferMatrix,
+};
 pub use noise::{NoiseGenerator, NoiseModel};

@@ -153,7 +153,7 @@ impl TransferMatrix {
         for (index, channel) in channels.iter().enumerate() {
             let position = Channel::new(index / inputs, index % inputs);
             channel.validate(position)?;
-            check_delay_length(channel, position, sample_time)?;
+            check_against_sample_time(channel, position, sample_time)?;
         }
         Ok(Self {
             outputs,
@@ -264,7 +264,7 @@ impl TransferMatrix {
             slot.time_constant *= change.time_constant;
             slot.dead_time += change.dead_time;
             slot.validate(change.channel)?;
-            check_delay_length(slot, change.channel, self.sample_time)?;
+            check_against_sample_time(slot, change.channel, self.sample_time)?;
         }
         Ok(plant)
     }
@@ -287,7 +287,25 @@ impl TransferMatrix {
 /// line that long in memory.
 pub const MAX_DELAY_SAMPLES: f64 = 1e6;
 
-fn check_delay_length(fopdt: &Fopdt, channel: Channel, sample_time: f64) -> Result<(), PlantError> {
+/// The longest time constant a present channel may have, in sample times: beyond it
+/// `a = e^{−Ts/τ}` rounds to 1 and the channel would vanish from the discrete model.
+pub const MAX_TIME_CONSTANT_SAMPLES: f64 = 1e9;
+
+/// Checks what only makes sense against the sample time: the delay line fits in
+/// memory and the discretized channel does not round away.
+fn check_against_sample_time(
+    fopdt: &Fopdt,
+    channel: Channel,
+    sample_time: f64,
+) -> Result<(), PlantError> {
+    if !fopdt.is_absent() && fopdt.time_constant / sample_time > MAX_TIME_CONSTANT_SAMPLES {
+        return Err(PlantError::InvalidChannel {
+            channel,
+            field: "time_constant",
+            value: fopdt.time_constant,
+            expected: "at most 1e9 sample times (longer, and the sampled channel rounds to nothing)",
+        });
+    }
     if fopdt.dead_time / sample_time > MAX_DELAY_SAMPLES {
         return Err(PlantError::InvalidChannel {
             channel,

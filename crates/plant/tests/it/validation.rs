@@ -107,3 +107,30 @@ fn dead_times_longer_than_a_delay_line_can_hold_are_refused() {
     // A long but reasonable dead time is fine.
     assert!(one(1.0, 1.0, 5000.0).is_ok());
 }
+
+#[test]
+fn a_sample_time_too_small_for_the_time_constant_is_refused() {
+    let fopdt = Fopdt {
+        gain: 1.0,
+        time_constant: 5.0,
+        dead_time: 0.0,
+    };
+    let err = TransferMatrix::new(vec![vec![fopdt]], 1e-17).unwrap_err();
+    assert!(
+        matches!(
+            err,
+            PlantError::InvalidChannel {
+                field: "time_constant",
+                ..
+            }
+        ),
+        "{err}"
+    );
+    let err = TransferMatrix::new(vec![vec![fopdt]], 1e-300).unwrap_err();
+    assert!(err.to_string().contains("G11"), "{err}");
+    // The discretized channel of an accepted model is never mistaken for absent.
+    let model = TransferMatrix::new(vec![vec![fopdt]], 1e-6)
+        .unwrap()
+        .discretize();
+    assert!(!model.channel(0, 0).is_absent());
+}
