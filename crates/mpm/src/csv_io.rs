@@ -99,6 +99,17 @@ pub fn parse_recorded(text: &str, shown: &str, model: &ModelSpec) -> Result<Reco
         .map_err(|err| BadInput::new(format!("{shown}: cannot read the header row: {err}")))?
         .clone();
     let names: Vec<&str> = header.iter().collect();
+    for (index, name) in names.iter().enumerate() {
+        if let Some(first) = names[..index].iter().position(|n| n == name) {
+            return Err(BadInput::new(format!(
+                "{shown}: line 1: column `{name}` appears twice (columns {} and {}); \
+                 every column needs its own name",
+                first + 1,
+                index + 1
+            ))
+            .into());
+        }
+    }
     let find = |name: &str, role: String| -> Result<usize> {
         names.iter().position(|h| *h == name).ok_or_else(|| {
             BadInput::new(format!(

@@ -36,3 +36,22 @@ pub fn exit_code(err: &anyhow::Error) -> i32 {
     }
     1
 }
+
+/// Advice for errors whose cause is not the file itself but the experiment.
+pub fn hint(err: &anyhow::Error) -> Option<&'static str> {
+    err.chain().find_map(
+        |cause| match cause.downcast_ref::<causality::CausalityError>() {
+            Some(causality::CausalityError::RankDeficient { column, .. })
+                if column.starts_with("u_") =>
+            {
+                Some(
+                    "an input is an exact linear function of past signals. That is what a linear \
+             controller does in closed loop without external excitation (typically a \
+             single-input loop): no regression can tell its channel from the controller. \
+             Use data with set-point changes or a dither signal on the inputs.",
+                )
+            }
+            _ => None,
+        },
+    )
+}

@@ -98,6 +98,9 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(err) => {
             eprintln!("mpm: {err:#}");
+            if let Some(hint) = error::hint(&err) {
+                eprintln!("hint: {hint}");
+            }
             ExitCode::from(exit_code(&err) as u8)
         }
     }
@@ -152,6 +155,9 @@ fn load_scenario(spec: &str, seed: Option<u64>, samples: Option<usize>) -> Resul
             .into());
         }
         scenario.simulation.samples = samples;
+        scenario
+            .check_length()
+            .map_err(|message| BadInput::new(format!("--samples {samples}: {message}")))?;
     }
     Ok(scenario)
 }
@@ -182,17 +188,17 @@ fn run(
 
     if let Some(dir) = out {
         for (scenario, outcome) in scenarios.iter().zip(&outcomes) {
-            let base = dir.join(&scenario.name);
+            let name = &scenario.name;
             write_atomically(
-                &base.with_extension("csv"),
+                &dir.join(format!("{name}.csv")),
                 &format_run(&scenario.model, &outcome.data),
             )?;
             write_atomically(
-                &dir.join(format!("{}-baseline.csv", scenario.name)),
+                &dir.join(format!("{name}-baseline.csv")),
                 &format_run(&scenario.model, &outcome.baseline),
             )?;
             write_atomically(
-                &base.with_extension("json"),
+                &dir.join(format!("{name}.json")),
                 &(serde_json::to_string_pretty(&outcome.report)? + "\n"),
             )?;
         }

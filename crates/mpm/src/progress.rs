@@ -3,6 +3,7 @@
 
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rayon::prelude::*;
 use scenarios::{ClosedLoopData, RunOutcome, Scenario};
 
 /// A progress bar over simulation and diagnosis steps.
@@ -30,73 +31,46 @@ impl Progress {
     }
 }
 
-/// Runs every scenario: its data and baseline simulations on their own threads,
-/// then its diagnosis. Results come back in the order given.
+/// Runs every scenario: all data and baseline simulations in parallel on the
+/// rayon pool (as many threads as cores), then the diagnoses. Results come back in
+/// the order given.
 pub fn run_all(scenarios: &[Scenario], progress: &Progress) -> Result<Vec<RunOutcome>> {
-    let simulations: Vec<(Result<ClosedLoopData>, Result<ClosedLoopData>)> =
-        std::thread::scope(|scope| {
-            let handles: Vec<_> = scenarios
-                .iter()
-                .map(|scenario| {
-                    let data = scope.spawn(move || {
-                        let run = scenario.simulate_data();
-                        progress.step(format!("simulated {}", scenario.name));
-                        run
-                    });
-                    let baseline = scope.spawn(move || {
-                        let run = scenario.simulate_baseline();
-                        progress.step(format!("simulated {} baseline", scenario.name));
-                        run
-                    });
-                    (data, baseline)
-                })
-                .collect();
-            handles
-                .into_iter()
-                .map(|(data, baseline)| (join(data), join(baseline)))
-                .collect()
-        });
-    std::thread::scope(|scope| {
-        let handles: Vec<_> = scenarios
-            .iter()
-            .zip(simulations)
-            .map(|(scenario, (data, baseline))| {
-                scope.spawn(move || -> Result<RunOutcome> {
-                    let context = || format!("scenario {}", scenario.name);
-                    let data = data.with_context(context)?;
-                    let baseline = baseline.with_context(context)?;
-                    let report = scenario
-                        .diagnose_runs(&data, &baseline)
-                        .with_context(context)?;
-                    progress.step(format!("diagnosed {}", scenario.name));
-                    Ok(RunOutcome {
-                        data,
-                        baseline,
-                        report,
-                    })
-                })
+    let jobs: Vec<(&Scenario, bool)> = scenarios
+        .iter()
+        .flat_map(|s| [(s, false), (s, true)])
+        .collect();
+    let runs: Vec<Result<ClosedLoopData>> = jobs
+        .par_iter()
+        .map(|&(scenario, baseline)| {
+            let run = if baseline {
+                scenario.simulate_baseline()
+            } else {
+                scenario.simulate_data()
+            };
+            let what = if baseline { " baseline" } else { "" };
+            progress.step(format!("simulated {}{what}", scenario.name));
+            run.with_context(|| format!("scenario {}", scenario.name))
+        })
+        .collect();
+    // Pairs (data, baseline) in scenario order.
+    let mut runs = runs.into_iter();
+    let mut pairs = Vec::with_capacity(scenarios.len());
+    while let (Some(data), Some(baseline)) = (runs.next(), runs.next()) {
+        pairs.push((data?, baseline?));
+    }
+    scenarios
+        .par_iter()
+        .zip(pairs)
+        .map(|(scenario, (data, baseline))| {
+            let report = scenario
+                .diagnose_runs(&data, &baseline)
+                .with_context(|| format!("scenario {}", scenario.name))?;
+            progress.step(format!("diagnosed {}", scenario.name));
+            Ok(RunOutcome {
+                data,
+                baseline,
+                report,
             })
-            .collect();
-        handles.into_iter().map(join_result).collect()
-    })
-}
-
-fn join<T>(
-    handle: std::thread::ScopedJoinHandle<'_, Result<T, scenarios::ScenarioError>>,
-) -> Result<T> {
-    match handle.join() {
-        Ok(result) => result.map_err(Into::into),
-        Err(_) => Err(anyhow::anyhow!(
-            "internal error: a simulation thread panicked"
-        )),
-    }
-}
-
-fn join_result<T>(handle: std::thread::ScopedJoinHandle<'_, Result<T>>) -> Result<T> {
-    match handle.join() {
-        Ok(result) => result,
-        Err(_) => Err(anyhow::anyhow!(
-            "internal error: a diagnosis thread panicked"
-        )),
-    }
+        })
+        .collect()
 }

@@ -3,7 +3,7 @@
 use std::fmt::Write;
 
 use plant::Channel;
-use scenarios::{ModelSpec, Report, Scenario, find_builtin};
+use scenarios::{ModelSpec, Report, Scenario};
 
 /// `G21, G12` or `none`.
 fn channels(list: &[Channel]) -> String {
@@ -42,6 +42,12 @@ fn table(rows: &[Vec<String>]) -> String {
         out.push('\n');
     }
     out
+}
+
+/// A method's located channels, or why there are none.
+fn located(list: &Option<Vec<Channel>>) -> String {
+    list.as_deref()
+        .map_or_else(|| "not computed".to_owned(), channels)
 }
 
 fn yes(flag: bool) -> String {
@@ -170,16 +176,26 @@ fn analysis_body(model: &ModelSpec, report: &Report) -> String {
             out.push_str(&table(&rows));
         }
     }
+    let mismatched: Vec<&str> = report
+        .mismatched_outputs
+        .iter()
+        .filter_map(|&o| model.output_names.get(o).map(String::as_str))
+        .collect();
+    let _ = writeln!(
+        out,
+        "Mismatched outputs (some causal pair): {}",
+        if mismatched.is_empty() {
+            "none".to_owned()
+        } else {
+            mismatched.join(", ")
+        }
+    );
     let _ = writeln!(
         out,
         "Located: Granger + paper rule: {}; Granger + Wald rule: {}; decussation: {}",
-        channels(&report.located.granger),
-        channels(&report.located.granger_wald),
-        if report.decussation.is_some() {
-            channels(&report.located.decussation)
-        } else {
-            "not computed".to_owned()
-        }
+        located(&report.located.granger),
+        located(&report.located.granger_wald),
+        located(&report.located.decussation)
     );
     for (rule, outputs) in [
         ("paper rule", &report.not_located.granger),
@@ -229,7 +245,7 @@ pub fn scenario_report(scenario: &Scenario, report: &Report) -> String {
         );
     }
     out.push_str(&analysis_body(&scenario.model, report));
-    if let Some(paper) = find_builtin(&scenario.name).ok().and_then(|b| b.paper) {
+    if let Some(paper) = scenario.paper {
         let _ = writeln!(
             out,
             "Paper §{}: Granger + assistant model: {}; decussation: {}",
@@ -253,13 +269,13 @@ pub fn summary_table(scenarios: &[Scenario], reports: &[&Report]) -> String {
         "paper: decussation".to_owned(),
     ]];
     for (scenario, report) in scenarios.iter().zip(reports) {
-        let paper = find_builtin(&scenario.name).ok().and_then(|b| b.paper);
+        let paper = scenario.paper;
         rows.push(vec![
             scenario.name.clone(),
             channels(&scenario.truth()),
-            channels(&report.located.granger),
-            channels(&report.located.granger_wald),
-            channels(&report.located.decussation),
+            located(&report.located.granger),
+            located(&report.located.granger_wald),
+            located(&report.located.decussation),
             paper.map_or("-".to_owned(), |p| p.granger.to_owned()),
             paper.map_or("-".to_owned(), |p| p.decussation.to_owned()),
         ]);

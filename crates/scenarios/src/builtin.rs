@@ -86,5 +86,7 @@ pub fn find_builtin(name: &str) -> Result<&'static Builtin, ScenarioError> {
 /// Parses the built-in named `name`.
 pub fn builtin(name: &str) -> Result<Scenario, ScenarioError> {
     let found = find_builtin(name)?;
-    Scenario::from_toml(found.text, found.name)
+    let mut scenario = Scenario::from_toml(found.text, found.name)?;
+    scenario.paper = found.paper;
+    Ok(scenario)
 }

@@ -45,21 +45,24 @@ impl Window {
     }
 }
 
-/// Channels located by each method, 1-based `[output, input]`, sorted.
+/// Channels located by each method, 1-based `[output, input]`, sorted; `null` for a
+/// method that could not run (no noise reference for the Granger rules, no
+/// baseline for decussation).
 #[derive(Debug, Clone, Default, PartialEq, Eq, Serialize)]
 pub struct LocatedReport {
     /// Granger test + assistant noise model, paper rule (`over_limit`).
-    #[serde(serialize_with = "one_based")]
-    pub granger: Vec<Channel>,
+    #[serde(serialize_with = "one_based_option")]
+    pub granger: Option<Vec<Channel>>,
     /// Granger test + assistant noise model, Wald rule.
-    #[serde(serialize_with = "one_based")]
-    pub granger_wald: Vec<Channel>,
+    #[serde(serialize_with = "one_based_option")]
+    pub granger_wald: Option<Vec<Channel>>,
     /// MQI × CAID crossing.
-    #[serde(serialize_with = "one_based")]
-    pub decussation: Vec<Channel>,
+    #[serde(serialize_with = "one_based_option")]
+    pub decussation: Option<Vec<Channel>>,
 }
 
-/// The full report of one diagnosed data set (SPEC §6 keys).
+/// The full report of one diagnosed data set (SPEC §6 keys). Every key is always
+/// present; what does not apply is `null`.
 #[derive(Debug, Clone, Serialize)]
 pub struct Report {
     /// Scenario or model name.
@@ -68,11 +71,8 @@ pub struct Report {
     pub samples: usize,
     /// Samples in every regression, `N − L`.
     pub effective_samples: usize,
-    /// The mismatched channels, when known (simulations).
-    #[serde(
-        serialize_with = "one_based_option",
-        skip_serializing_if = "Option::is_none"
-    )]
+    /// The mismatched channels, when known (simulations); `null` for recorded data.
+    #[serde(serialize_with = "one_based_option")]
     pub truth: Option<Vec<Channel>>,
     /// Every (output, input) pair's order sweep and tests.
     pub granger: Vec<GrangerPair>,
@@ -80,18 +80,24 @@ pub struct Report {
     pub assistant: Vec<AssistantPair>,
     /// MQI / CAID; `null` when no baseline data were given.
     pub decussation: Option<DecussationResult>,
+    /// Outputs with at least one causal pair (1-based), whatever the location rules
+    /// could say.
+    #[serde(serialize_with = "one_based_outputs")]
+    pub mismatched_outputs: Vec<usize>,
     /// Located channels per method.
     pub located: LocatedReport,
     /// Which noise reference the assistant model used.
     pub reference: ReferenceKind,
-    /// Outputs found mismatched whose input a Granger rule did not locate.
+    /// Mismatched outputs whose input a Granger rule did not locate.
     pub not_located: NotLocated,
-    /// Controller counters of the simulated run (simulations only).
-    #[serde(skip_serializing_if = "Option::is_none")]
+    /// Controller counters of the simulated run; `null` for recorded data.
     pub controller: Option<ControllerReport>,
     /// What could not be computed and why.
-    #[serde(skip_serializing_if = "Vec::is_empty")]
     pub notes: Vec<String>,
+}
+
+fn one_based_outputs<S: Serializer>(outputs: &[usize], serializer: S) -> Result<S::Ok, S::Error> {
+    serializer.collect_seq(outputs.iter().map(|o| o + 1))
 }
 
 fn one_based<S: Serializer>(channels: &[Channel], serializer: S) -> Result<S::Ok, S::Error> {
@@ -187,18 +193,18 @@ pub fn diagnose(
         c.sort();
         c
     };
+    let has_reference = !matches!(granger.reference, ReferenceKind::None);
     let located = LocatedReport {
-        granger: to_channels(&granger.located.granger),
-        granger_wald: to_channels(&granger.located.granger_wald),
-        decussation: decussation
-            .as_ref()
-            .map_or_else(Vec::new, |d| to_channels(&d.located)),
+        granger: has_reference.then(|| to_channels(&granger.located.granger)),
+        granger_wald: has_reference.then(|| to_channels(&granger.located.granger_wald)),
+        decussation: decussation.as_ref().map(|d| to_channels(&d.located)),
     };
     Ok(Report {
         scenario: model.name.clone(),
         samples: data.len(),
         effective_samples: granger.effective_samples,
         truth: None,
+        mismatched_outputs: granger.mismatched_outputs,
         reference: granger.reference,
         not_located: granger.not_located,
         granger: granger.granger,

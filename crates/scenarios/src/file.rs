@@ -82,6 +82,9 @@ pub struct Scenario {
     pub mpc: MpcSettings,
     /// Simulation length and seed.
     pub simulation: SimulationSettings,
+    /// What the paper reports for this case: set only for a built-in scenario
+    /// loaded by name, never for a file (whatever its `name`).
+    pub paper: Option<crate::PaperOutcome>,
 }
 
 impl Scenario {
@@ -101,7 +104,7 @@ impl Scenario {
         let mismatches = ctx.mismatches(&raw, &model.matrix)?;
         let mpc = ctx.mpc(raw.mpc.as_ref(), &model)?;
         let simulation = ctx.simulation(raw.simulation.as_ref())?;
-        Ok(Self {
+        let scenario = Self {
             name: model.name.clone(),
             description: raw.description.clone().unwrap_or_default(),
             model,
@@ -109,7 +112,45 @@ impl Scenario {
             noise,
             mpc,
             simulation,
-        })
+            paper: None,
+        };
+        scenario.check_length().map_err(|message| {
+            ctx.invalid(
+                "simulation.samples",
+                raw.simulation.as_ref().map(Spanned::span),
+                message,
+            )
+        })?;
+        Ok(scenario)
+    }
+
+    /// The fewest analysed samples the diagnosis can work with: every regression
+    /// needs `N − L ≥ 10 ×` its regressors (SPEC §4), the largest model having
+    /// `max(2P, P + 2)` of them, and `L` the largest lag of any model.
+    pub fn minimum_samples(&self) -> usize {
+        let order = self.model.analysis.granger.max_order;
+        let discrete = self.model.matrix.discretize();
+        let longest_window_lag = (0..discrete.outputs())
+            .flat_map(|i| (0..discrete.inputs()).map(move |j| (i, j)))
+            .map(|(i, j)| discrete.channel(i, j).delay + 2)
+            .max()
+            .unwrap_or(0);
+        let largest_lag = order.max(longest_window_lag);
+        let regressors = (2 * order).max(order + 2);
+        largest_lag + causality::SAMPLES_PER_REGRESSOR * regressors
+    }
+
+    /// `Ok` when `simulation.samples` is enough for the diagnosis; otherwise a
+    /// message saying how many are needed.
+    pub fn check_length(&self) -> Result<(), String> {
+        let needed = self.minimum_samples();
+        if self.simulation.samples < needed {
+            return Err(format!(
+                "{} analysed samples are too few: regressions up to order {} need at least {needed}",
+                self.simulation.samples, self.model.analysis.granger.max_order
+            ));
+        }
+        Ok(())
     }
 
     /// The plant: the model with this scenario's mismatches applied.
@@ -143,6 +184,19 @@ impl ModelSpec {
         ctx.simulation(raw.simulation.as_ref())?;
         Ok(model)
     }
+}
+
+/// A scenario name becomes file names under `--out`: letters, digits, `-`, `_`
+/// and `.`, not starting with `.`.
+fn check_scenario_name(name: &str) -> Result<(), String> {
+    let allowed = |c: char| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.');
+    if name.is_empty() || name.starts_with('.') || !name.chars().all(allowed) {
+        return Err(format!(
+            "`{name}`: expected letters, digits, `-`, `_` or `.` (not first), since it names \
+             the files `mpm run --out` writes"
+        ));
+    }
+    Ok(())
 }
 
 // ---------------------------------------------------------------------------
@@ -290,11 +344,31 @@ impl Context<'_> {
                 ),
             ));
         }
+        let generated = std::iter::once("t".to_owned()).chain(
+            outputs
+                .iter()
+                .flat_map(|y| [format!("r_{y}"), format!("v_{y}"), format!("ds_{y}")]),
+        );
+        for column in generated {
+            if inputs.contains(&column) || outputs.contains(&column) {
+                return Err(self.invalid(
+                    "model",
+                    Some(m.inputs.span()),
+                    format!(
+                        "signal name `{column}` is also a column the data CSV generates \
+                         (t, r_<output>, v_<output>, ds_<output>); rename the signal"
+                    ),
+                ));
+            }
+        }
         let noise = match &raw.noise {
             None => None,
             Some(noise) => Some(self.noise(noise, matrix.outputs())?),
         };
         let analysis = self.analysis(raw.analysis.as_ref())?;
+        if let Some(name) = &raw.name {
+            check_scenario_name(name).map_err(|message| self.invalid("name", None, message))?;
+        }
         let name = raw.name.clone().unwrap_or_else(|| {
             let file = self
                 .source_name
@@ -550,17 +624,65 @@ impl Context<'_> {
             settings.setpoint = v;
         }
         // A bound of ±inf (TOML `inf`, `-inf`) leaves that input unbounded.
-        let bounds = |v: Option<Vec<f64>>| -> Vec<Option<f64>> {
-            v.map_or_else(
-                || vec![None; nu],
-                |v| v.into_iter().map(|x| x.is_finite().then_some(x)).collect(),
-            )
-        };
-        settings.u_min = bounds(vector(&r.u_min, "u_min", nu, "input")?);
-        settings.u_max = bounds(vector(&r.u_max, "u_max", nu, "input")?);
-        settings.du_max = bounds(vector(&r.du_max, "du_max", nu, "input")?);
+        settings.u_min = self.bounds(
+            vector(&r.u_min, "u_min", nu, "input")?,
+            "u_min",
+            f64::NEG_INFINITY,
+            nu,
+            &span,
+        )?;
+        settings.u_max = self.bounds(
+            vector(&r.u_max, "u_max", nu, "input")?,
+            "u_max",
+            f64::INFINITY,
+            nu,
+            &span,
+        )?;
+        settings.du_max = self.bounds(
+            vector(&r.du_max, "du_max", nu, "input")?,
+            "du_max",
+            f64::INFINITY,
+            nu,
+            &span,
+        )?;
         self.check_mpc(&settings, model, span)?;
         Ok(settings)
+    }
+
+    /// Per-input bounds: a finite value, or `unbounded` (`-inf` for `u_min`, `inf`
+    /// for `u_max` and `du_max`) for no bound on that input. NaN and an infinity of
+    /// the other sign are errors, not silently "no bound".
+    fn bounds(
+        &self,
+        values: Option<Vec<f64>>,
+        key: &str,
+        unbounded: f64,
+        inputs: usize,
+        span: &Option<std::ops::Range<usize>>,
+    ) -> Result<Vec<Option<f64>>, ScenarioError> {
+        let Some(values) = values else {
+            return Ok(vec![None; inputs]);
+        };
+        values
+            .into_iter()
+            .enumerate()
+            .map(|(j, x)| {
+                if x.is_finite() {
+                    Ok(Some(x))
+                } else if x.is_infinite() && (x > 0.0) == (unbounded > 0.0) {
+                    Ok(None)
+                } else {
+                    Err(self.invalid(
+                        format!("mpc.{key}"),
+                        span.clone(),
+                        format!(
+                            "entry {} is {x}: expected a finite bound, or {unbounded} for none",
+                            j + 1
+                        ),
+                    ))
+                }
+            })
+            .collect()
     }
 
     fn check_mpc(
@@ -645,6 +767,8 @@ impl Context<'_> {
         let g = &mut settings.granger;
         if let Some(v) = r.max_order {
             g.max_order = count(v, "max_order")?;
+            // The band's benchmark averages orders 1..5; fewer when the sweep is shorter.
+            g.band_orders = g.band_orders.min(g.max_order.max(1));
         }
         if let Some(v) = r.test_order {
             g.test_order = count(v, "test_order")?;

@@ -114,6 +114,11 @@ fn bad_data_files_name_line_column_and_signal() {
     let out = diagnose_text(dir.path(), &model, "ragged.csv", &(lines.join("\n") + "\n"));
     assert_bad_input(&out, &["ragged.csv", "line 6"]);
 
+    // A column name twice.
+    let twice = good.replacen("u1,u2,", "u1,u1,", 1);
+    let out = diagnose_text(dir.path(), &model, "twice.csv", &twice);
+    assert_bad_input(&out, &["twice.csv", "line 1", "`u1` appears twice"]);
+
     // Header only.
     let header = good.lines().next().unwrap().to_owned() + "\n";
     let out = diagnose_text(dir.path(), &model, "empty.csv", &header);
@@ -143,7 +148,7 @@ fn unwritable_out_is_bad_input_and_leaves_nothing_behind() {
         "simulate",
         "wood-berry-healthy",
         "--samples",
-        "200",
+        "500",
         "--out",
         path(&target),
     ]);
@@ -152,7 +157,7 @@ fn unwritable_out_is_bad_input_and_leaves_nothing_behind() {
         "run",
         "wood-berry-healthy",
         "--samples",
-        "200",
+        "500",
         "--out",
         path(&blocked),
     ]);
@@ -172,4 +177,81 @@ fn bad_usage_is_exit_code_two() {
     assert_bad_input(&out, &["--samples"]);
     let out = mpm(&["scenarios", "--show", "nope"]);
     assert_bad_input(&out, &["nope"]);
+}
+
+#[test]
+fn values_that_do_not_fit_in_memory_or_mean_nothing_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases = [
+        (
+            "huge-samples.toml",
+            G21.replace("samples = 5000", "samples = 100000000000"),
+            "simulation.samples",
+        ),
+        (
+            "huge-burn-in.toml",
+            G21.replace("burn_in = 500", "burn_in = 100000000000"),
+            "simulation.samples",
+        ),
+        (
+            "few-samples.toml",
+            G21.replace("samples = 5000", "samples = 1"),
+            "simulation.samples",
+        ),
+        (
+            "huge-horizon.toml",
+            G21.replace(
+                "prediction_horizon = 100",
+                "prediction_horizon = 10000000000000",
+            ),
+            "mpc.prediction_horizon",
+        ),
+        (
+            "huge-delay.toml",
+            G21.replace("gain = 1.5", "delay = 1e15"),
+            "mismatch[1].delay",
+        ),
+        (
+            "nan-bound.toml",
+            G21.replace(
+                "setpoint = [0.0, 0.0]",
+                "setpoint = [0.0, 0.0]\nu_min = [nan, nan]",
+            ),
+            "mpc.u_min",
+        ),
+        (
+            "tiny-ts.toml",
+            G21.replace("sample_time = 1.0", "sample_time = 1e-300"),
+            "model.tau",
+        ),
+        (
+            "escape.toml",
+            G21.replace("name = \"wood-berry-g21-gain\"", "name = \"../escaped\""),
+            "name",
+        ),
+    ];
+    for (name, text, key) in cases {
+        let file = write(dir.path(), name, &text);
+        let out = mpm(&["run", path(&file)]);
+        assert_bad_input(&out, &[name, key]);
+    }
+}
+
+#[test]
+fn a_file_named_like_a_builtin_does_not_borrow_the_papers_outcome() {
+    let dir = tempfile::tempdir().unwrap();
+    let edited = G21.replace("output = 2\ninput = 1", "output = 1\ninput = 2");
+    let file = write(dir.path(), "edited.toml", &edited);
+    let out = mpm(&["run", path(&file), "--samples", "1000"]);
+    assert!(out.status.success());
+    let text = stdout(&out);
+    assert!(!text.contains("Paper §"), "{text}");
+    let row = text
+        .lines()
+        .find(|l| l.trim_start().starts_with("wood-berry-g21-gain "))
+        .unwrap();
+    assert!(
+        row.trim_end().ends_with("-  -") || row.contains("  -  "),
+        "{row}"
+    );
 }

@@ -18,18 +18,31 @@ fn run_without_arguments_prints_the_paper_table() {
     ] {
         assert!(text.contains(name), "{name} missing from:\n{text}");
     }
+    // Each summary row, split into its cells (columns are separated by 2+ spaces).
     let summary = text.split("Summary:").nth(1).unwrap();
-    let row = |name: &str| {
-        summary
+    let cells = |name: &str| -> Vec<String> {
+        let row = summary
             .lines()
             .find(|l| l.trim_start().starts_with(&format!("{name} ")))
-            .unwrap()
-            .to_owned()
+            .unwrap_or_else(|| panic!("no summary row for {name}:\n{summary}"));
+        row.trim()
+            .split("  ")
+            .map(str::trim)
+            .filter(|c| !c.is_empty())
+            .map(str::to_owned)
+            .collect()
     };
-    assert!(row("wood-berry-g21-gain").contains("G21  "), "{summary}");
-    assert!(
-        row("wood-berry-g12-gain-g21-tau").contains("G12, G21"),
-        "{summary}"
+    // scenario, truth, Granger+paper, Granger+Wald, decussation, paper: …
+    assert_eq!(cells("wood-berry-healthy")[1..4], ["none", "none", "none"]);
+    assert_eq!(cells("wood-berry-g21-gain")[1..4], ["G21", "G21", "G21"]);
+    assert_eq!(
+        cells("wood-berry-g12-gain-g21-tau")[1..4],
+        ["G12, G21", "G12, G21", "G12, G21"]
+    );
+    assert_eq!(
+        cells("wood-berry-g21-gain")[5],
+        "G21",
+        "the paper's Granger outcome"
     );
 }
 
@@ -149,7 +162,7 @@ fn simulate_then_diagnose_reproduces_run() {
     ]);
     assert!(diagnosed.status.success(), "{}", stderr(&diagnosed));
     let run = mpm(&[&["run", "wood-berry-g12-gain-g21-tau", "--json"], &args[..]].concat());
-    let mut from_run: Value = serde_json::from_str(&stdout(&run)).unwrap();
+    let from_run: Value = serde_json::from_str(&stdout(&run)).unwrap();
     let from_file: Value = serde_json::from_str(&stdout(&diagnosed)).unwrap();
     for key in [
         "granger",
@@ -161,9 +174,10 @@ fn simulate_then_diagnose_reproduces_run() {
     ] {
         assert_eq!(from_run[key], from_file[key], "{key} differs");
     }
-    // The run report also knows the truth and the controller; diagnose cannot.
-    assert!(from_file.get("truth").is_none() && from_file.get("controller").is_none());
-    from_run["scenario"] = Value::Null;
+    // The run report also knows the truth and the controller; diagnose cannot, and
+    // says so with null under the same keys.
+    assert!(from_file["truth"].is_null() && from_file["controller"].is_null());
+    assert!(!from_run["truth"].is_null() && !from_run["controller"].is_null());
 }
 
 #[test]
@@ -201,6 +215,29 @@ fn diagnose_without_noise_or_baseline_still_reports_granger() {
     assert!(text.contains("Granger tests at order 20"), "{text}");
     assert!(text.contains("needs a noise reference"), "{text}");
     assert!(text.contains("decussation: not computed"), "{text}");
+    // The mismatched output is still reported although no rule can locate its input.
+    assert!(
+        text.contains("Mismatched outputs (some causal pair): y2"),
+        "{text}"
+    );
+    assert!(
+        text.contains("Granger + paper rule: not computed"),
+        "{text}"
+    );
+    let json = mpm(&[
+        "diagnose",
+        "--model",
+        path(&model),
+        "--data",
+        path(&data),
+        "--skip",
+        "500",
+        "--json",
+    ]);
+    let report: Value = serde_json::from_str(&stdout(&json)).unwrap();
+    assert_eq!(report["mismatched_outputs"], serde_json::json!([2]));
+    assert!(report["located"]["granger_wald"].is_null() && report["decussation"].is_null());
+    assert_eq!(report["reference"], "none");
 }
 
 #[test]

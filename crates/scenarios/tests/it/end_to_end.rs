@@ -10,12 +10,9 @@ fn g(output: usize, input: usize) -> Channel {
 #[test]
 fn healthy_plant_locates_nothing_by_granger() {
     let report = builtin("wood-berry-healthy").unwrap().run().unwrap().report;
-    assert!(report.located.granger.is_empty(), "{:?}", report.located);
-    assert!(
-        report.located.granger_wald.is_empty(),
-        "{:?}",
-        report.located
-    );
+    assert_eq!(report.located.granger, Some(vec![]), "{:?}", report.located);
+    assert_eq!(report.located.granger_wald, Some(vec![]), "{:?}", report.located);
+    assert!(report.mismatched_outputs.is_empty());
     assert_eq!(report.truth, Some(vec![]));
     assert_eq!(report.effective_samples, 4980);
 }
@@ -24,8 +21,9 @@ fn healthy_plant_locates_nothing_by_granger() {
 fn g21_gain_mismatch_is_located_exactly_by_both_granger_rules() {
     let outcome = builtin("wood-berry-g21-gain").unwrap().run().unwrap();
     let report = outcome.report;
-    assert_eq!(report.located.granger, vec![g(2, 1)]);
-    assert_eq!(report.located.granger_wald, vec![g(2, 1)]);
+    assert_eq!(report.located.granger, Some(vec![g(2, 1)]));
+    assert_eq!(report.located.granger_wald, Some(vec![g(2, 1)]));
+    assert_eq!(report.mismatched_outputs, vec![1]);
     // The controller ran the unconstrained loop on the fast path throughout.
     let c = report.controller.unwrap();
     assert_eq!((c.fast_path, c.qp_solves, c.failed_steps), (5500, 0, 0));
@@ -42,8 +40,8 @@ fn two_mismatches_are_both_located_by_both_granger_rules() {
         .run()
         .unwrap()
         .report;
-    assert_eq!(report.located.granger, vec![g(1, 2), g(2, 1)]);
-    assert_eq!(report.located.granger_wald, vec![g(1, 2), g(2, 1)]);
+    assert_eq!(report.located.granger, Some(vec![g(1, 2), g(2, 1)]));
+    assert_eq!(report.located.granger_wald, Some(vec![g(1, 2), g(2, 1)]));
     assert_eq!(report.truth, Some(vec![g(1, 2), g(2, 1)]));
 }
 
@@ -62,8 +60,8 @@ fn constrained_scenario_makes_clarabel_work_and_still_locates_g21() {
         100.0 * share
     );
     assert_eq!(c.failed_steps, 0);
-    assert_eq!(report.located.granger_wald, vec![g(2, 1)]);
-    assert_eq!(report.located.granger, vec![g(2, 1)]);
+    assert_eq!(report.located.granger_wald, Some(vec![g(2, 1)]));
+    assert_eq!(report.located.granger, Some(vec![g(2, 1)]));
 }
 
 #[test]
@@ -77,8 +75,8 @@ fn a_three_by_three_process_with_fractional_dead_times_locates_its_mismatch() {
     );
     let report = scenario.run().unwrap().report;
     assert_eq!(report.truth, Some(vec![g(3, 2)]));
-    assert_eq!(report.located.granger_wald, vec![g(3, 2)]);
-    assert_eq!(report.located.granger, vec![g(3, 2)]);
+    assert_eq!(report.located.granger_wald, Some(vec![g(3, 2)]));
+    assert_eq!(report.located.granger, Some(vec![g(3, 2)]));
 }
 
 #[test]
