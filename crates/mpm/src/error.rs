@@ -39,19 +39,21 @@ pub fn exit_code(err: &anyhow::Error) -> i32 {
 
 /// Advice for errors whose cause is not the file itself but the experiment.
 pub fn hint(err: &anyhow::Error) -> Option<&'static str> {
-    err.chain().find_map(
-        |cause| match cause.downcast_ref::<causality::CausalityError>() {
-            Some(causality::CausalityError::RankDeficient { column, .. })
-                if column.starts_with("u_") =>
-            {
-                Some(
-                    "an input is an exact linear function of past signals. That is what a linear \
-             controller does in closed loop without external excitation (typically a \
-             single-input loop): no regression can tell its channel from the controller. \
-             Use data with set-point changes or a dither signal on the inputs.",
-                )
-            }
-            _ => None,
-        },
+    let rank_deficient_input = |e: &causality::CausalityError| matches!(e, causality::CausalityError::RankDeficient { column, .. } if column.starts_with("u_"));
+    // `ScenarioError` wraps the causality error transparently, so look inside it too.
+    let found = err.chain().any(|cause| {
+        cause
+            .downcast_ref::<causality::CausalityError>()
+            .is_some_and(rank_deficient_input)
+            || matches!(
+                cause.downcast_ref::<scenarios::ScenarioError>(),
+                Some(scenarios::ScenarioError::Causality(e)) if rank_deficient_input(e)
+            )
+    });
+    found.then_some(
+        "an input is an exact linear function of past signals. That is what a linear \
+         controller does in closed loop without external excitation (typically a \
+         single-input loop): no regression can tell its channel from the controller. \
+         Use data with set-point changes or a dither signal on the inputs.",
     )
 }

@@ -255,3 +255,14 @@ fn a_file_named_like_a_builtin_does_not_borrow_the_papers_outcome() {
         "{row}"
     );
 }
+
+#[test]
+fn a_single_loop_without_excitation_is_explained() {
+    let dir = tempfile::tempdir().unwrap();
+    let one = "name = \"one\"\nsample_time = 1.0\n[model]\ninputs = [\"u\"]\noutputs = [\"y\"]\n\
+               gain = [[2.0]]\ntau = [[5.0]]\ndelay = [[2.5]]\n[[mismatch]]\noutput = 1\ninput = 1\n\
+               gain = 1.5\n[noise]\nar = [[0.5]]\nvariance = [1.0]\n";
+    let file = write(dir.path(), "one.toml", one);
+    let out = mpm(&["run", path(&file), "--samples", "2000"]);
+    assert_bad_input(&out, &["rank-deficient", "u_1", "hint:", "excitation"]);
+}
