@@ -334,21 +334,13 @@ pub(crate) fn check_samples(
     }
 }
 
-/// Checks that `series` is finite and not constant, and demeans it.
+/// Checks that `series` is finite and not constant ([`signal::check_varying`], the
+/// rule every crate shares), and demeans it.
 pub(crate) fn prepared(series: &[f64], name: &str) -> Result<Vec<f64>, CausalityError> {
-    signal::check_finite(series, name)?;
-    let (low, high) = series
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
-            (lo.min(v), hi.max(v))
-        });
-    let largest = low.abs().max(high.abs());
-    // Relative, so the check does not depend on the series' units.
-    if series.is_empty() || high - low <= 1e-12 * largest {
-        return Err(CausalityError::ConstantSeries {
-            series: name.to_owned(),
-        });
-    }
+    signal::check_varying(series, name).map_err(|error| match error {
+        signal::SignalError::Constant { what } => CausalityError::ConstantSeries { series: what },
+        other => CausalityError::Signal(other),
+    })?;
     Ok(signal::demeaned(series)?)
 }
 

@@ -66,5 +66,5 @@ pub use diagnosis::{
 pub use distributions::{chi_square_survival, f_survival};
 pub use error::CausalityError;
 pub use least_squares::{ArFit, ArxFit, RANK_TOLERANCE, SAMPLES_PER_REGRESSOR, fit_ar, fit_arx};
-pub use settings::{GrangerSettings, NoiseReference};
+pub use settings::{GrangerSettings, MAX_ORDER, NoiseReference};
 pub use sweep::{LagWindow, OrderSweep, WindowSweep, order_sweep};

@@ -2,11 +2,19 @@
 
 use crate::error::CausalityError;
 
+/// The largest `max_order` (and so test order) [`GrangerSettings::validate`] accepts.
+/// Callers size buffers by the order (e.g. `signal::Arma::ar_expansion(test_order)`,
+/// the `2P`-column design of the full ARX model) before any sample count is checked,
+/// so an absurd order must be refused first. 500 is 25 times the paper's 20; the full
+/// model would have 1000 regressors and need at least 10 000 samples.
+pub const MAX_ORDER: usize = 500;
+
 /// Orders, significance and thresholds of the diagnosis (SPEC §4). `Default` is the
 /// paper's setup.
 #[derive(Clone, Debug, PartialEq)]
 pub struct GrangerSettings {
-    /// Largest AR/ARX order `P` of the sweep (`n = 1 … P`). Default 20.
+    /// Largest AR/ARX order `P` of the sweep (`n = 1 … P`), `1 ≤ P ≤` [`MAX_ORDER`].
+    /// Default 20.
     pub max_order: usize,
     /// Test order `n_t` of the decisions, `1 ≤ n_t ≤ P`. Default 20.
     pub test_order: usize,
@@ -50,8 +58,12 @@ impl GrangerSettings {
                 expected,
             })
         };
-        if self.max_order == 0 {
-            return invalid("max_order", "0".to_owned(), "at least 1");
+        if self.max_order == 0 || self.max_order > MAX_ORDER {
+            return invalid(
+                "max_order",
+                self.max_order.to_string(),
+                "between 1 and MAX_ORDER = 500",
+            );
         }
         if self.test_order == 0 || self.test_order > self.max_order {
             return invalid(

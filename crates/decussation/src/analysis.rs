@@ -8,7 +8,7 @@ use crate::indices::{
 };
 use crate::result::DecussationResult;
 use crate::settings::DecussationSettings;
-use signal::Arma;
+use signal::{Arma, SignalError};
 
 /// Where the whitening filter `Ĥ_i⁻¹` and the reference variance `σ²_ref,i` of
 /// each output come from. Borrowed: the caller keeps its noise model.
@@ -108,7 +108,7 @@ fn check_count(what: &'static str, expected: usize, found: usize) -> Result<(), 
 }
 
 /// One window: every series as long as `ds_1`, long enough for the skipped
-/// start, finite, and not constant.
+/// start, finite, and not constant ([`signal::check_varying`]).
 fn check_window(
     window: &str,
     ds: &[Vec<f64>],
@@ -138,15 +138,12 @@ fn check_window(
                 skip,
             });
         }
-        signal::check_finite(series, &name)?;
-        let (low, high) = series
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &x| {
-                (lo.min(x), hi.max(x))
-            });
-        if high <= low {
-            return Err(DecussationError::ConstantSeries { series: name });
-        }
+        // The rule every crate shares, so a series `causality` calls constant is
+        // constant here too.
+        signal::check_varying(series, &name).map_err(|error| match error {
+            SignalError::Constant { what } => DecussationError::ConstantSeries { series: what },
+            other => DecussationError::Signal(other),
+        })?;
     }
     Ok(())
 }

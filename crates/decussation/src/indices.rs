@@ -1,7 +1,7 @@
 //! The two indices of SPEC §5 and the abnormal rows and columns they flag.
 
 use crate::error::DecussationError;
-use signal::Arma;
+use signal::{Arma, SignalError};
 
 /// `ê = Ĥ⁻¹ ds`: `ds` demeaned over its window, whitened by `noise` started at
 /// rest, its first `skip` outputs dropped. The caller guarantees
@@ -46,13 +46,26 @@ pub(crate) fn caid_matrix(
                 .iter()
                 .enumerate()
                 .map(|(j, input)| {
-                    let value = signal::correlation(input, disturbance)?;
+                    let output_series = format!("{window} ds_{}", i + 1);
+                    let input_series = format!("{window} u_{}", j + 1);
+                    let value = signal::correlation_named(
+                        input,
+                        &input_series,
+                        disturbance,
+                        &output_series,
+                    )
+                    .map_err(|error| match error {
+                        SignalError::Constant { what } => {
+                            DecussationError::ConstantSeries { series: what }
+                        }
+                        other => DecussationError::Signal(other),
+                    })?;
                     if value.is_finite() {
                         Ok(value)
                     } else {
                         Err(DecussationError::NonFiniteCorrelation {
-                            output_series: format!("{window} ds_{}", i + 1),
-                            input_series: format!("{window} u_{}", j + 1),
+                            output_series,
+                            input_series,
                             value,
                         })
                     }

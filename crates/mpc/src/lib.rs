@@ -75,5 +75,7 @@ mod tests;
 
 pub use controller::{Counters, Mpc, SolvePath, StepOutcome};
 pub use error::MpcError;
-pub use settings::{MAX_DECISION_VARIABLES, MAX_PREDICTED_VALUES, MpcSettings};
+pub use settings::{
+    MAX_DECISION_VARIABLES, MAX_FREE_RESPONSE_ENTRIES, MAX_PREDICTED_VALUES, MpcSettings,
+};
 pub use solver::{QpFailure, QpStatus};

@@ -3,6 +3,30 @@
 
 use plant::{DiscreteChannel, DiscreteModel};
 
+/// The longest delay `d` (samples) of any channel of `model`, absent ones included
+/// (their delay is 0).
+pub(crate) fn longest_delay(model: &DiscreteModel) -> usize {
+    (0..model.outputs())
+        .flat_map(|i| (0..model.inputs()).map(move |j| (i, j)))
+        .map(|(i, j)| model.channel(i, j).delay)
+        .max()
+        .unwrap_or(0)
+}
+
+/// Past inputs the [`Predictor`] keeps per input: the longest delay + 2.
+pub(crate) fn history_depth(model: &DiscreteModel) -> usize {
+    longest_delay(model).saturating_add(2)
+}
+
+/// [`Predictor::state_len`] of a predictor of `model`, without building one:
+/// `n_y n_u + n_u (d_max + 2)` (saturating, for validation of absurd models).
+pub(crate) fn state_len(model: &DiscreteModel) -> usize {
+    let (outputs, inputs) = (model.outputs(), model.inputs());
+    outputs
+        .saturating_mul(inputs)
+        .saturating_add(inputs.saturating_mul(history_depth(model)))
+}
+
 /// The nominal model as the controller runs it.
 ///
 /// It advances exactly as [`plant::DiscretePlant`] does (same recurrence, same
@@ -34,7 +58,7 @@ impl Predictor {
             .flat_map(|i| (0..inputs).map(move |j| (i, j)))
             .map(|(i, j)| *model.channel(i, j))
             .collect();
-        let depth = channels.iter().map(|c| c.delay).max().unwrap_or(0) + 2;
+        let depth = history_depth(model);
         Self {
             outputs,
             inputs,
@@ -163,6 +187,28 @@ mod tests {
         )
         .expect("valid model")
         .discretize()
+    }
+
+    #[test]
+    fn state_length_without_a_predictor_matches_the_predictor() {
+        for model in [
+            TransferMatrix::wood_berry().discretize(),
+            fractional_model(),
+        ] {
+            let predictor = Predictor::new(&model);
+            assert_eq!(state_len(&model), predictor.state_len());
+            let basis = predictor.free_response_basis(12);
+            assert_eq!(basis.len(), state_len(&model));
+            assert!(
+                basis
+                    .iter()
+                    .all(|column| column.len() == 12 * model.outputs())
+            );
+        }
+        // Wood-Berry: 2 · 2 channel states + 2 inputs · (longest delay 7 + 2).
+        let wood_berry = TransferMatrix::wood_berry().discretize();
+        assert_eq!(longest_delay(&wood_berry), 7);
+        assert_eq!(state_len(&wood_berry), 4 + 2 * 9);
     }
 
     #[test]

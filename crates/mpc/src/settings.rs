@@ -3,6 +3,7 @@
 use plant::DiscreteModel;
 
 use crate::error::MpcError;
+use crate::prediction::{longest_delay, state_len};
 
 /// Largest `P · n_y` (predicted values per step) the controller accepts; beyond it the
 /// dense prediction matrices would not fit in memory comfortably.
@@ -10,6 +11,14 @@ pub const MAX_PREDICTED_VALUES: usize = 100_000;
 
 /// Largest `M · n_u` (QP decision variables) the controller accepts: `H` is dense.
 pub const MAX_DECISION_VARIABLES: usize = 2_000;
+
+/// Largest number of entries (`f64`, so 160 MB) of the dense state maps the
+/// controller builds: the free-response map `F` (`n_y P × n_z`) and its per-sample
+/// images `G F`, `−H⁻¹ G F` (`n_u M × n_z`). The state length
+/// `n_z = n_y n_u + n_u (d_max + 2) + n_y` grows with the model's longest delay
+/// `d_max`, and `P` must exceed that delay, so a long dead time makes `F` grow as
+/// its square even when `P · n_y` ≤ [`MAX_PREDICTED_VALUES`].
+pub const MAX_FREE_RESPONSE_ENTRIES: usize = 20_000_000;
 
 /// Settings of the dynamic-matrix controller.
 ///
@@ -66,7 +75,9 @@ impl MpcSettings {
     /// Checks the settings against `model` (SPEC §3): `M ≥ 1`, `P ≥ M`, `P` longer
     /// than the longest total lag, finite weights `≥ 0` with some `q_i > 0`, finite
     /// set-points and bounds, `u_min ≤ u_max`, `du_max > 0`, and one entry per output
-    /// or input. The error names the first offending field.
+    /// or input; and sizes that fit in memory ([`MAX_PREDICTED_VALUES`],
+    /// [`MAX_DECISION_VARIABLES`], [`MAX_FREE_RESPONSE_ENTRIES`]). The error names the
+    /// first offending field.
     pub fn validate(&self, model: &DiscreteModel) -> Result<(), MpcError> {
         if self.control_horizon == 0 {
             return Err(MpcError::InvalidHorizon {
@@ -117,7 +128,64 @@ impl MpcSettings {
                 ),
             });
         }
+        self.check_state_maps(model)?;
         self.validate_tunable(model.outputs(), model.inputs())
+    }
+
+    /// [`MAX_FREE_RESPONSE_ENTRIES`] for `F` (on `P`) and for `G F` (on `M`), with
+    /// `n_z` computed as [`crate::Mpc::new`] sizes it.
+    fn check_state_maps(&self, model: &DiscreteModel) -> Result<(), MpcError> {
+        let (outputs, inputs) = (model.outputs(), model.inputs());
+        let delay = longest_delay(model);
+        // The predictor's state, then one offset d̂_i − r_i per output.
+        let columns = state_len(model).saturating_add(outputs);
+        let state = format!(
+            "n_z = n_y n_u + n_u (d_max + 2) + n_y = {columns} with the model's longest delay \
+             d_max = {delay} samples"
+        );
+        let per_step = outputs.saturating_mul(columns).max(1);
+        let entries = self.prediction_horizon.saturating_mul(per_step);
+        if entries > MAX_FREE_RESPONSE_ENTRIES {
+            let most = MAX_FREE_RESPONSE_ENTRIES / per_step;
+            let lag = model.max_total_lag();
+            let advice = if most <= lag {
+                format!(
+                    "; no horizon fits, since P must also exceed the longest total lag {lag}: \
+                     the dead times are too long for the sample time"
+                )
+            } else {
+                String::new()
+            };
+            return Err(MpcError::InvalidHorizon {
+                field: "prediction_horizon",
+                value: self.prediction_horizon,
+                expected: format!(
+                    "at most {most} for this model: the free-response map F has P · n_y × n_z \
+                     = {entries} entries, {state}, and P · n_y · n_z ≤ \
+                     {MAX_FREE_RESPONSE_ENTRIES} keeps it in memory{advice}"
+                ),
+            });
+        }
+        let per_move = inputs.saturating_mul(columns).max(1);
+        let entries = self.control_horizon.saturating_mul(per_move);
+        if entries > MAX_FREE_RESPONSE_ENTRIES {
+            let most = MAX_FREE_RESPONSE_ENTRIES / per_move;
+            let advice = if most == 0 {
+                "; no control horizon fits: the model has too many inputs for its dead times"
+            } else {
+                ""
+            };
+            return Err(MpcError::InvalidHorizon {
+                field: "control_horizon",
+                value: self.control_horizon,
+                expected: format!(
+                    "at most {most} for this model: the state maps G F and −H⁻¹ G F have \
+                     M · n_u × n_z = {entries} entries, {state}, and M · n_u · n_z ≤ \
+                     {MAX_FREE_RESPONSE_ENTRIES} keeps them in memory{advice}"
+                ),
+            });
+        }
+        Ok(())
     }
 
     /// The checks of the tunable fields (all but the horizons) for `outputs` outputs

@@ -52,8 +52,12 @@ pub enum SignalError {
         /// Its length.
         right_len: usize,
     },
-    /// A series has zero variance where a correlation or regression needs it to vary.
-    #[error("{what}: series is constant, so its correlation is undefined")]
+    /// A series does not vary (see [`crate::check_varying`]) where a correlation or
+    /// regression needs it to.
+    #[error(
+        "{what}: series is constant (empty, range at most 1e-12 of its magnitude, or too \
+         small to square), so its correlation is undefined"
+    )]
     Constant {
         /// Which series.
         what: String,

@@ -32,5 +32,6 @@ mod stats;
 pub use arma::{Arma, ArmaFilter, ArmaInverse};
 pub use error::SignalError;
 pub use stats::{
-    check_finite, check_same_length, correlation, covariance, demeaned, mean, variance,
+    CONSTANT_RELATIVE_RANGE, check_finite, check_same_length, check_varying, correlation,
+    correlation_named, covariance, demeaned, mean, variance,
 };

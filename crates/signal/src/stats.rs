@@ -67,21 +67,82 @@ pub fn covariance(x: &[f64], y: &[f64]) -> Result<f64, SignalError> {
         / x.len() as f64)
 }
 
+/// A series counts as constant when its range `max − min` is at most this fraction
+/// of its largest magnitude `max |x|`. Relative, so the rule does not depend on the
+/// series' units; `1e-12` is far above rounding (`≈ 1e-16`) and far below any
+/// real variation.
+pub const CONSTANT_RELATIVE_RANGE: f64 = 1e-12;
+
+/// `Ok` when `values` varies enough to enter a correlation or a regression; the one
+/// definition of a constant series used by every crate of mpm.
+///
+/// Refused, as [`SignalError::Constant`] naming `what`:
+/// - an empty series;
+/// - a range `max − min ≤` [`CONSTANT_RELATIVE_RANGE`] `· max |x|`;
+/// - a range whose square is not a normal `f64` (below about `1.5e-154`): the
+///   second moments of such a series underflow, so its variance, correlations and
+///   least-squares fits are meaningless whatever the relative spread.
+///
+/// A non-finite value is refused first, as [`SignalError::NonFinite`].
+///
+/// ```
+/// use signal::{SignalError, check_varying};
+/// assert!(check_varying(&[1.0, 2.0, 1.5], "u_1").is_ok());
+/// assert!(matches!(
+///     check_varying(&[3.0, 3.0 + 1e-13], "u_1"),
+///     Err(SignalError::Constant { what }) if what == "u_1"
+/// ));
+/// ```
+pub fn check_varying(values: &[f64], what: &str) -> Result<(), SignalError> {
+    check_finite(values, what)?;
+    let (low, high) = values
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+            (lo.min(v), hi.max(v))
+        });
+    let range = high - low;
+    let largest = low.abs().max(high.abs());
+    let constant = values.is_empty()
+        || range <= CONSTANT_RELATIVE_RANGE * largest
+        || range * range < f64::MIN_POSITIVE;
+    if constant {
+        Err(SignalError::Constant {
+            what: what.to_owned(),
+        })
+    } else {
+        Ok(())
+    }
+}
+
 /// Pearson correlation at lag 0. Fails on empty or unequal-length series, and on a
-/// constant series (zero variance), where the correlation is undefined.
+/// constant series (see [`check_varying`]), where the correlation is undefined.
+/// Errors call the series `x` and `y`; [`correlation_named`] names them.
 pub fn correlation(x: &[f64], y: &[f64]) -> Result<f64, SignalError> {
+    correlation_named(x, "x", y, "y")
+}
+
+/// [`correlation`] with the series' names in every error (length mismatch,
+/// non-finite value, constant series).
+pub fn correlation_named(
+    x: &[f64],
+    x_name: &str,
+    y: &[f64],
+    y_name: &str,
+) -> Result<f64, SignalError> {
+    check_same_length(x, x_name, y, y_name)?;
+    check_varying(x, x_name)?;
+    check_varying(y, y_name)?;
     let cxy = covariance(x, y)?;
     let vx = variance(x)?;
     let vy = variance(y)?;
-    if vx <= 0.0 {
-        return Err(SignalError::Constant {
-            what: "x".to_owned(),
-        });
-    }
-    if vy <= 0.0 {
-        return Err(SignalError::Constant {
-            what: "y".to_owned(),
-        });
+    // check_varying makes both variances positive; kept so that no rounding
+    // path divides by zero.
+    for (v, name) in [(vx, x_name), (vy, y_name)] {
+        if v.is_nan() || v <= 0.0 {
+            return Err(SignalError::Constant {
+                what: name.to_owned(),
+            });
+        }
     }
     Ok(cxy / (vx * vy).sqrt())
 }

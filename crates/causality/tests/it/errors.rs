@@ -1,7 +1,8 @@
 //! Bad input gives typed errors that say what is wrong and where.
 
 use causality::{
-    CausalityError, GrangerSettings, NoiseReference, diagnose, fit_ar, fit_arx, order_sweep,
+    CausalityError, GrangerSettings, MAX_ORDER, NoiseReference, diagnose, fit_ar, fit_arx,
+    order_sweep,
 };
 use signal::SignalError;
 
@@ -112,6 +113,34 @@ fn constant_regressor_is_named() {
 }
 
 #[test]
+fn a_vanishingly_small_regressor_is_constant_and_named() {
+    // u(t) = 1e-300 · noise: its squares underflow, so `signal::check_varying`
+    // (the rule `decussation` uses too) calls it constant, naming the series.
+    let (x, z) = data(1000);
+    let tiny: Vec<f64> = z.iter().map(|v| v * 1e-300).collect();
+    let err = run(x.clone(), tiny.clone(), &GrangerSettings::default()).unwrap_err();
+    assert_eq!(
+        err,
+        CausalityError::ConstantSeries {
+            series: "u_1".into()
+        }
+    );
+    assert_eq!(
+        signal::check_varying(&tiny, "u_1"),
+        Err(SignalError::Constant { what: "u_1".into() })
+    );
+    // Same for the output, and with the relative rule (offset 1e6, wiggle 1e-9).
+    let flat: Vec<f64> = x.iter().map(|v| 1e6 + 1e-9 * v).collect();
+    let err = run(flat, z, &GrangerSettings::default()).unwrap_err();
+    assert_eq!(
+        err,
+        CausalityError::ConstantSeries {
+            series: "ds_1".into()
+        }
+    );
+}
+
+#[test]
 fn collinear_regressor_is_rank_deficient() {
     // z(t) = x(t+1): after demeaning each series, z(t−k) = x(t−k+1) + c with one
     // constant c, so z(t−3) − x(t−2) = z(t−2) − x(t−1): in the `full` order
@@ -122,6 +151,41 @@ fn collinear_regressor_is_rank_deficient() {
     match order_sweep(&x, &z, 3, 2, 4).unwrap_err() {
         CausalityError::RankDeficient { column, .. } => assert_eq!(column, "z(t−3)"),
         other => panic!("unexpected {other:?}"),
+    }
+}
+
+#[test]
+fn max_order_above_the_cap_is_refused_before_any_work() {
+    let at_cap = GrangerSettings {
+        max_order: MAX_ORDER,
+        test_order: MAX_ORDER,
+        ..GrangerSettings::default()
+    };
+    assert!(at_cap.validate().is_ok());
+    for max_order in [MAX_ORDER + 1, usize::MAX] {
+        let settings = GrangerSettings {
+            max_order,
+            test_order: max_order,
+            ..GrangerSettings::default()
+        };
+        let err = settings.validate().unwrap_err();
+        assert!(
+            matches!(
+                &err,
+                CausalityError::InvalidSetting { field: "max_order", value, .. }
+                    if *value == max_order.to_string()
+            ),
+            "{err:?}"
+        );
+        assert!(
+            err.to_string()
+                .contains(&format!("MAX_ORDER = {MAX_ORDER}")),
+            "{err}"
+        );
+        // diagnose refuses it the same way, on a short window that a huge order
+        // would otherwise try to size its design by.
+        let (x, z) = data(100);
+        assert_eq!(run(x, z, &settings).unwrap_err(), err);
     }
 }
 

@@ -122,6 +122,33 @@ fn a_constant_series_is_refused_because_its_correlation_is_undefined() {
 }
 
 #[test]
+fn a_vanishingly_small_series_is_constant_and_named() {
+    // u(t) = 1e-300 · noise: its squares underflow, so `signal::check_varying`
+    // (the rule `causality` uses too) calls it constant; the error names the
+    // series, never a bare "x".
+    let mut case = Case::healthy();
+    case.inputs[1] = white(9, N).iter().map(|v| v * 1e-300).collect();
+    let err = case.run().unwrap_err();
+    assert_eq!(
+        err,
+        DecussationError::ConstantSeries {
+            series: "data u_2".to_owned()
+        }
+    );
+    assert!(err.to_string().starts_with("data u_2: "), "{err}");
+
+    // The relative rule: an offset of 1e6 with a wiggle of 1e-9 is constant.
+    let mut case = Case::healthy();
+    case.baseline_ds[0] = white(10, N).iter().map(|v| 1e6 + 1e-9 * v).collect();
+    assert_eq!(
+        case.run().unwrap_err(),
+        DecussationError::ConstantSeries {
+            series: "baseline ds_1".to_owned()
+        }
+    );
+}
+
+#[test]
 fn counts_lengths_and_noise_models_are_checked() {
     let mut case = Case::healthy();
     case.baseline_inputs.pop();

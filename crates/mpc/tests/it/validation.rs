@@ -198,3 +198,108 @@ fn horizons_cannot_change_on_a_running_controller() {
     assert_eq!(error.field(), Some("move_weight"));
     assert_eq!(mpc.settings(), &MpcSettings::paper(2, 2));
 }
+
+/// A 2 × 2 model whose channel (1, 2) has a dead time of `delay` samples.
+fn long_delay_model(delay: f64) -> DiscreteModel {
+    let channel = |gain, dead_time| Fopdt {
+        gain,
+        time_constant: 5.0,
+        dead_time,
+    };
+    TransferMatrix::new(
+        vec![
+            vec![channel(1.0, 1.0), channel(0.5, delay)],
+            vec![channel(-0.5, 2.0), channel(1.0, 1.0)],
+        ],
+        1.0,
+    )
+    .expect("valid model")
+    .discretize()
+}
+
+#[test]
+fn a_free_response_map_too_large_for_memory_is_refused() {
+    // d = 20000 samples and P = 20005: P · n_y = 40010 passes MAX_PREDICTED_VALUES,
+    // but F would be 40010 × (4 + 2 · 20002 + 2) = 1.6e9 entries (12.8 GB).
+    let model = long_delay_model(20_000.0);
+    let settings = MpcSettings {
+        prediction_horizon: 20_005,
+        ..MpcSettings::paper(2, 2)
+    };
+    assert!(settings.prediction_horizon * model.outputs() <= mpc::MAX_PREDICTED_VALUES);
+    let error = settings.validate(&model).expect_err("F is too large");
+    assert_eq!(error.field(), Some("prediction_horizon"), "{error}");
+    let text = error.to_string();
+    for part in [
+        "prediction_horizon = 20005",
+        "d_max = 20000",
+        "n_z",
+        "40010",
+        "memory",
+    ] {
+        assert!(text.contains(part), "{part:?} missing from {text}");
+    }
+    // Mpc::new refuses it the same way, before building anything.
+    let from_new = Mpc::new(&model, settings).expect_err("F is too large");
+    assert_eq!(from_new.to_string(), text);
+    // No horizon fits this model: the message says so.
+    assert!(text.contains("no horizon fits"), "{text}");
+
+    // The paper's Wood-Berry controller is far below the cap:
+    // F is 200 × (4 + 2 · 9 + 2) = 4800 entries.
+    MpcSettings::paper(2, 2)
+        .validate(&wood_berry())
+        .expect("Wood-Berry with P = 100");
+}
+
+#[test]
+fn the_free_response_cap_is_exactly_the_allocated_size() {
+    // d = 100: n_z = 4 + 2 · 102 + 2 = 210, so F has 2 P · 210 entries and the
+    // largest accepted P is MAX_FREE_RESPONSE_ENTRIES / 420.
+    let model = long_delay_model(100.0);
+    let largest = mpc::MAX_FREE_RESPONSE_ENTRIES / (2 * 210);
+    let accepted = MpcSettings {
+        prediction_horizon: largest,
+        ..MpcSettings::paper(2, 2)
+    };
+    accepted.validate(&model).expect("at the cap");
+    let refused = MpcSettings {
+        prediction_horizon: largest + 1,
+        ..accepted
+    };
+    let error = refused.validate(&model).expect_err("one past the cap");
+    assert_eq!(error.field(), Some("prediction_horizon"), "{error}");
+    assert!(
+        error.to_string().contains(&format!("at most {largest}")),
+        "{error}"
+    );
+    assert!(!error.to_string().contains("no horizon fits"), "{error}");
+}
+
+#[test]
+fn state_maps_too_large_for_memory_are_refused_on_the_control_horizon() {
+    // 1 output, 2000 inputs, longest delay 97: n_z = 2000 + 2000 · 99 + 1 = 200001.
+    // With P = 99 (the total lag is 98), F (99 × n_z = 19.8e6 entries) fits; G F (2000 M × n_z) does not, even at M = 1.
+    let inputs = 2_000;
+    let row: Vec<Fopdt> = (0..inputs)
+        .map(|j| Fopdt {
+            gain: 1.0,
+            time_constant: 3.0,
+            dead_time: if j == 0 { 97.0 } else { 1.0 },
+        })
+        .collect();
+    let model = TransferMatrix::new(vec![row], 1.0)
+        .expect("valid model")
+        .discretize();
+    let settings = MpcSettings {
+        prediction_horizon: 99,
+        control_horizon: 1,
+        ..MpcSettings::paper(1, inputs)
+    };
+    let error = settings.validate(&model).expect_err("G F is too large");
+    assert_eq!(error.field(), Some("control_horizon"), "{error}");
+    let text = error.to_string();
+    for part in ["200001", "d_max = 97", "no control horizon fits"] {
+        assert!(text.contains(part), "{part:?} missing from {text}");
+    }
+}

@@ -1,6 +1,9 @@
 use approx::assert_relative_eq;
 use signal::lag::{lag_columns, lagged};
-use signal::{SignalError, correlation, covariance, demeaned, mean, variance};
+use signal::{
+    SignalError, check_varying, correlation, correlation_named, covariance, demeaned, mean,
+    variance,
+};
 
 #[test]
 fn hand_computed_statistics() {
@@ -48,4 +51,65 @@ fn lagged_columns_align_on_the_estimation_sample() {
         lagged(&x, 4, 3),
         Err(SignalError::LagTooLong { lag: 4, start: 3 })
     ));
+}
+
+#[test]
+fn constant_means_relative_range_or_underflowing_squares() {
+    // Varies: ordinary noise, and a tiny but relatively large spread.
+    assert!(check_varying(&[1.0, -0.5, 0.25], "u_1").is_ok());
+    assert!(check_varying(&[1e-100, 3e-100], "u_1").is_ok());
+    // A large offset with a spread of 1e-13 of it is constant, in any units.
+    for scale in [1e-6, 1.0, 1e6] {
+        let series = [scale, scale * (1.0 + 1e-13), scale];
+        assert!(
+            matches!(
+                check_varying(&series, "ds_2"),
+                Err(SignalError::Constant { what }) if what == "ds_2"
+            ),
+            "scale {scale}"
+        );
+    }
+    // Noise of magnitude 1e-300: squares underflow, so it is constant too.
+    let tiny: Vec<f64> = [0.3, -1.2, 0.7, 2.0, -0.4]
+        .iter()
+        .map(|v| v * 1e-300)
+        .collect();
+    assert!(matches!(
+        check_varying(&tiny, "u_2"),
+        Err(SignalError::Constant { what }) if what == "u_2"
+    ));
+    assert!(matches!(
+        check_varying(&[], "u_3"),
+        Err(SignalError::Constant { what }) if what == "u_3"
+    ));
+    assert!(matches!(
+        check_varying(&[1.0, f64::NAN], "u_4"),
+        Err(SignalError::NonFinite { what, index: 1, .. }) if what == "u_4"
+    ));
+    // A huge spread is not mistaken for a constant by an overflowing square.
+    assert!(check_varying(&[-1e308, 1e308], "u_5").is_ok());
+}
+
+#[test]
+fn named_correlation_names_the_offending_series() {
+    let varying = [1.0, 2.0, 4.0, 3.0, 5.0];
+    let tiny: Vec<f64> = varying.iter().map(|v| v * 1e-300).collect();
+    assert!(matches!(
+        correlation_named(&tiny, "data u_1", &varying, "data ds_1"),
+        Err(SignalError::Constant { what }) if what == "data u_1"
+    ));
+    assert!(matches!(
+        correlation_named(&varying, "data u_1", &[7.0; 5], "data ds_2"),
+        Err(SignalError::Constant { what }) if what == "data ds_2"
+    ));
+    assert!(matches!(
+        correlation_named(&varying, "data u_1", &[1.0; 4], "data ds_2"),
+        Err(SignalError::LengthMismatch { left, right, .. })
+            if left == "data u_1" && right == "data ds_2"
+    ));
+    assert_relative_eq!(
+        correlation_named(&varying, "a", &varying, "b").unwrap(),
+        1.0,
+        max_relative = 1e-12
+    );
 }
