@@ -128,6 +128,22 @@ impl MpcSettings {
                 ),
             });
         }
+        // The dynamic matrix Θ is n_y·P × n_u·M and dense, like the state maps.
+        let theta = (self.prediction_horizon * model.outputs())
+            .saturating_mul(self.control_horizon * model.inputs());
+        if theta > MAX_FREE_RESPONSE_ENTRIES {
+            return Err(MpcError::InvalidHorizon {
+                field: "control_horizon",
+                value: self.control_horizon,
+                expected: format!(
+                    "at most {} with P = {} (the dynamic matrix has n_y·P × n_u·M entries; \
+                     {MAX_FREE_RESPONSE_ENTRIES} keeps it in memory)",
+                    MAX_FREE_RESPONSE_ENTRIES
+                        / (self.prediction_horizon * model.outputs() * model.inputs()).max(1),
+                    self.prediction_horizon
+                ),
+            });
+        }
         self.check_state_maps(model)?;
         self.validate_tunable(model.outputs(), model.inputs())
     }

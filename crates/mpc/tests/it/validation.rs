@@ -57,6 +57,12 @@ fn bad_horizons_are_refused() {
         s.prediction_horizon = 5_000;
         s.control_horizon = 1_001;
     });
+    // Θ of 2·50 000 × 2·500 = 1e8 entries is too large although each horizon alone fits.
+    let error = refused("control_horizon", |s| {
+        s.prediction_horizon = 50_000;
+        s.control_horizon = 500;
+    });
+    assert!(error.to_string().contains("dynamic matrix"), "{error}");
     let mut largest = MpcSettings::paper(2, 2);
     largest.prediction_horizon = mpc::MAX_PREDICTED_VALUES / 2;
     largest
