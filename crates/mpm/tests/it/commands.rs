@@ -280,3 +280,42 @@ fn scenarios_lists_and_shows_the_builtins() {
     let shown = mpm(&["scenarios", "--show", "wood-berry-healthy"]);
     assert!(stdout(&shown).contains("prediction_horizon = 100"));
 }
+
+#[test]
+fn windows_line_endings_and_a_byte_order_mark_read_the_same() {
+    let dir = tempfile::tempdir().unwrap();
+    let data = dir.path().join("data.csv");
+    let model = dir.path().join("model.toml");
+    std::fs::write(
+        &model,
+        stdout(&mpm(&["scenarios", "--show", "wood-berry-g21-gain"])),
+    )
+    .unwrap();
+    let sim = mpm(&[
+        "simulate",
+        "wood-berry-g21-gain",
+        "--samples",
+        "1000",
+        "--out",
+        path(&data),
+    ]);
+    assert!(sim.status.success(), "{}", stderr(&sim));
+    let unix = std::fs::read_to_string(&data).unwrap();
+    let windows = dir.path().join("windows.csv");
+    std::fs::write(&windows, format!("\u{feff}{}", unix.replace('\n', "\r\n"))).unwrap();
+    let diagnose = |file: &std::path::Path| {
+        let out = mpm(&[
+            "diagnose",
+            "--model",
+            path(&model),
+            "--data",
+            path(file),
+            "--skip",
+            "500",
+            "--json",
+        ]);
+        assert!(out.status.success(), "{}", stderr(&out));
+        serde_json::from_str::<Value>(&stdout(&out)).unwrap()
+    };
+    assert_eq!(diagnose(&data)["granger"], diagnose(&windows)["granger"]);
+}

@@ -11,7 +11,12 @@ fn g(output: usize, input: usize) -> Channel {
 fn healthy_plant_locates_nothing_by_granger() {
     let report = builtin("wood-berry-healthy").unwrap().run().unwrap().report;
     assert_eq!(report.located.granger, Some(vec![]), "{:?}", report.located);
-    assert_eq!(report.located.granger_wald, Some(vec![]), "{:?}", report.located);
+    assert_eq!(
+        report.located.granger_wald,
+        Some(vec![]),
+        "{:?}",
+        report.located
+    );
     assert!(report.mismatched_outputs.is_empty());
     assert_eq!(report.truth, Some(vec![]));
     assert_eq!(report.effective_samples, 4980);

@@ -139,7 +139,10 @@ fn a_model_file_with_long_dead_times_needs_no_controller() {
 #[test]
 fn names_that_would_escape_or_clash_are_refused() {
     for bad in ["../../escaped", "", ".hidden", "a/b", "with space"] {
-        let msg = error_of(&G21.replace("name = \"wood-berry-g21-gain\"", &format!("name = \"{bad}\"")));
+        let msg = error_of(&G21.replace(
+            "name = \"wood-berry-g21-gain\"",
+            &format!("name = \"{bad}\""),
+        ));
         assert!(msg.contains("case.toml: name:"), "{bad}: {msg}");
     }
     assert!(Scenario::from_toml(&G21.replace("wood-berry-g21-gain\"", "v1.2\""), "x").is_ok());
@@ -152,11 +155,24 @@ fn names_that_would_escape_or_clash_are_refused() {
 
 #[test]
 fn bounds_are_finite_or_an_infinity_that_means_none() {
-    let with = |line: &str| G21.replace("setpoint = [0.0, 0.0]", &format!("setpoint = [0.0, 0.0]\n{line}"));
-    for bad in ["u_min = [nan, -1.0]", "u_min = [inf, -1.0]", "u_max = [-inf, 1.0]", "du_max = [nan, 1.0]"] {
+    let with = |line: &str| {
+        G21.replace(
+            "setpoint = [0.0, 0.0]",
+            &format!("setpoint = [0.0, 0.0]\n{line}"),
+        )
+    };
+    for bad in [
+        "u_min = [nan, -1.0]",
+        "u_min = [inf, -1.0]",
+        "u_max = [-inf, 1.0]",
+        "du_max = [nan, 1.0]",
+    ] {
         let msg = error_of(&with(bad));
         let key = bad.split(' ').next().unwrap();
-        assert!(msg.contains(&format!("mpc.{key}")) && msg.contains("entry 1"), "{bad}: {msg}");
+        assert!(
+            msg.contains(&format!("mpc.{key}")) && msg.contains("entry 1"),
+            "{bad}: {msg}"
+        );
     }
     let s = Scenario::from_toml(&with("u_min = [-inf, -1.0]\nu_max = [inf, 2.0]"), "x").unwrap();
     assert_eq!(s.mpc.u_min, vec![None, Some(-1.0)]);
@@ -166,7 +182,10 @@ fn bounds_are_finite_or_an_infinity_that_means_none() {
 #[test]
 fn too_few_samples_for_the_regressions_is_a_file_error() {
     let msg = error_of(&G21.replace("samples = 5000", "samples = 100"));
-    assert!(msg.contains("simulation.samples") && msg.contains("need at least"), "{msg}");
+    assert!(
+        msg.contains("simulation.samples") && msg.contains("need at least"),
+        "{msg}"
+    );
     let s = Scenario::from_toml(G21, "g21").unwrap();
     // L = 20, largest model ARX(20, full) has 40 regressors: 20 + 10 · 40.
     assert_eq!(s.minimum_samples(), 420);
@@ -176,13 +195,21 @@ fn too_few_samples_for_the_regressions_is_a_file_error() {
 
 #[test]
 fn a_short_sweep_shortens_the_band_benchmark() {
-    let text = G21.replace("seed = 1", "seed = 1\n\n[analysis]\nmax_order = 3\ntest_order = 3");
+    let text = G21.replace(
+        "seed = 1",
+        "seed = 1\n\n[analysis]\nmax_order = 3\ntest_order = 3",
+    );
     let s = Scenario::from_toml(&text, "x").unwrap();
     assert_eq!(s.model.analysis.granger.band_orders, 3);
 }
 
 #[test]
 fn the_paper_outcome_belongs_to_builtins_only() {
-    assert!(scenarios::builtin("wood-berry-g21-gain").unwrap().paper.is_some());
+    assert!(
+        scenarios::builtin("wood-berry-g21-gain")
+            .unwrap()
+            .paper
+            .is_some()
+    );
     assert!(Scenario::from_toml(G21, "my.toml").unwrap().paper.is_none());
 }
