@@ -133,6 +133,18 @@ fn dispatch(command: Command) -> Result<()> {
     }
 }
 
+/// Writes to standard output. A reader that went away (`mpm run | head`) ends the
+/// program quietly with success, as for any Unix filter, instead of a panic.
+fn emit(text: &str) -> Result<()> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(err) if err.kind() == std::io::ErrorKind::BrokenPipe => std::process::exit(0),
+        Err(err) => Err(anyhow::anyhow!("cannot write to standard output: {err}")),
+    }
+}
+
 /// A built-in name, or a path to a scenario TOML file.
 fn load_scenario(spec: &str, seed: Option<u64>, samples: Option<usize>) -> Result<Scenario> {
     let mut scenario = if spec.ends_with(".toml") || Path::new(spec).is_file() {
@@ -210,13 +222,13 @@ fn run(
         } else {
             serde_json::to_string_pretty(&reports)?
         };
-        println!("{text}");
+        emit(&format!("{text}\n"))?;
         return Ok(());
     }
     for (scenario, report) in scenarios.iter().zip(&reports) {
-        print!("{}", text::scenario_report(scenario, report));
+        emit(&text::scenario_report(scenario, report))?;
     }
-    print!("{}", text::summary_table(&scenarios, &reports));
+    emit(&text::summary_table(&scenarios, &reports))?;
     Ok(())
 }
 
@@ -287,9 +299,9 @@ fn diagnose(
         BadInput::new(format!("{files}: {err}"))
     })?;
     if json {
-        println!("{}", serde_json::to_string_pretty(&report)?);
+        emit(&(serde_json::to_string_pretty(&report)? + "\n"))?;
     } else {
-        print!("{}", text::diagnosis_report(&model, &report));
+        emit(&text::diagnosis_report(&model, &report))?;
     }
     Ok(())
 }
@@ -297,12 +309,12 @@ fn diagnose(
 fn list_scenarios(show: Option<&str>) -> Result<()> {
     if let Some(name) = show {
         let found = scenarios::find_builtin(name)?;
-        print!("{}", found.text);
+        emit(found.text)?;
         return Ok(());
     }
     for builtin in BUILTINS {
         let scenario = Scenario::from_toml(builtin.text, builtin.name)?;
-        println!("{:<30} {}", builtin.name, scenario.description);
+        emit(&format!("{:<30} {}\n", builtin.name, scenario.description))?;
     }
     Ok(())
 }

@@ -319,3 +319,22 @@ fn windows_line_endings_and_a_byte_order_mark_read_the_same() {
     };
     assert_eq!(diagnose(&data)["granger"], diagnose(&windows)["granger"]);
 }
+
+#[test]
+fn a_closed_pipe_ends_the_program_quietly() {
+    use std::io::Read;
+    use std::process::{Command, Stdio};
+    // The JSON report is far larger than a pipe buffer, so the writer meets the
+    // closed pipe (as with `mpm run --json | head`).
+    let mut child = Command::new(env!("CARGO_BIN_EXE_mpm"))
+        .args(["run", "wood-berry-healthy", "--json", "--samples", "1000"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = [0u8; 16];
+    child.stdout.take().unwrap().read_exact(&mut first).unwrap();
+    let output = child.wait_with_output().unwrap();
+    assert!(output.status.success(), "{}", stderr(&output));
+    assert!(!stderr(&output).contains("panicked"), "{}", stderr(&output));
+}
