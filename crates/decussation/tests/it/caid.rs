@@ -1,6 +1,6 @@
 //! CAID equals a direct Pearson computation; identical windows move no column.
 
-use crate::support::{noise, white, wood_berry_noise};
+use crate::support::{analyse_wood_berry, noise, white, wood_berry_noise};
 use approx::assert_relative_eq;
 use decussation::{DecussationSettings, Whitening, analyse};
 
@@ -33,19 +33,7 @@ fn window(seed: u64) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
 fn caid_equals_a_direct_pearson_computation() {
     let (ds, inputs) = window(100);
     let (baseline_ds, baseline_inputs) = window(200);
-    let filters = wood_berry_noise();
-    let result = analyse(
-        &ds,
-        &inputs,
-        &baseline_ds,
-        &baseline_inputs,
-        &Whitening::Configured {
-            filters: &filters,
-            variances: &[1.0, 1.0],
-        },
-        &DecussationSettings::default(),
-    )
-    .unwrap();
+    let result = analyse_wood_berry(&ds, &inputs, &baseline_ds, &baseline_inputs);
     for i in 0..2 {
         for j in 0..2 {
             assert_relative_eq!(

@@ -1,9 +1,8 @@
 //! Differential test against the independent numpy implementation
 //! (`test_data/diagnosis-wood-berry-g21`, tolerance 1e-9 relative).
 
-use crate::support::wood_berry_noise;
+use crate::support::analyse_wood_berry;
 use approx::assert_relative_eq;
-use decussation::{DecussationSettings, Whitening, analyse};
 
 const DATA: &str = include_str!(concat!(
     env!("CARGO_MANIFEST_DIR"),
@@ -47,19 +46,7 @@ fn wood_berry_g21_matches_the_reference() {
     let (inputs, ds) = parse(DATA);
     let (baseline_inputs, baseline_ds) = parse(BASELINE);
     assert_eq!(ds[0].len(), 5000);
-    let filters = wood_berry_noise();
-    let result = analyse(
-        &ds,
-        &inputs,
-        &baseline_ds,
-        &baseline_inputs,
-        &Whitening::Configured {
-            filters: &filters,
-            variances: &[1.0, 1.0],
-        },
-        &DecussationSettings::default(),
-    )
-    .unwrap();
+    let result = analyse_wood_berry(&ds, &inputs, &baseline_ds, &baseline_inputs);
 
     let expected: serde_json::Value = serde_json::from_str(EXPECTED).unwrap();
     let reference = &expected["decussation"];

@@ -26,3 +26,26 @@ pub fn wood_berry_noise() -> Vec<Arma> {
         Arma::autoregressive(vec![0.9]).unwrap(),
     ]
 }
+
+/// `analyse` with Wood-Berry's configured noise (unit innovation variances) and the
+/// default settings, the set-up most tests share.
+pub fn analyse_wood_berry(
+    ds: &[Vec<f64>],
+    inputs: &[Vec<f64>],
+    baseline_ds: &[Vec<f64>],
+    baseline_inputs: &[Vec<f64>],
+) -> decussation::DecussationResult {
+    let filters = wood_berry_noise();
+    decussation::analyse(
+        ds,
+        inputs,
+        baseline_ds,
+        baseline_inputs,
+        &decussation::Whitening::Configured {
+            filters: &filters,
+            variances: &[1.0, 1.0],
+        },
+        &decussation::DecussationSettings::default(),
+    )
+    .unwrap()
+}
