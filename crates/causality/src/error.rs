@@ -86,6 +86,48 @@ pub enum CausalityError {
         /// Input, 1-based.
         input: usize,
     },
+    /// The target is numerically an exact linear function of the regressors, so no
+    /// residual is left to test (noise-free or duplicated data).
+    #[error(
+        "in {model} the target is an exact linear function of the regressors (its residual \
+         norm is {ratio:e} of its norm): noise-free, duplicated or synthetic data without \
+         noise cannot be tested"
+    )]
+    ExactFit {
+        /// The model whose target is explained exactly.
+        model: String,
+        /// `|R_pp| / ‖x‖`, below the tolerance.
+        ratio: f64,
+    },
+    /// A series is so large that its sum of squares overflows `f64`.
+    #[error(
+        "{series} is too large for the regressions (its sum of squares overflows f64, values \
+         up to {largest:e}): rescale it"
+    )]
+    Overflow {
+        /// Which series.
+        series: String,
+        /// Its largest absolute value.
+        largest: f64,
+    },
+    /// A residual sum or a test statistic of a pair is not a finite number; it is
+    /// refused rather than read as "not causal".
+    #[error(
+        "the Granger test of {pair} at order {order} ({window} window) is not a number: \
+         RSS_R = {rss_restricted:e}, RSS_F = {rss_full:e}"
+    )]
+    DegenerateTest {
+        /// The pair, e.g. `ds_2 on u_1`.
+        pair: String,
+        /// The lag window, e.g. `full`.
+        window: &'static str,
+        /// The model order `n`.
+        order: usize,
+        /// Residual sum of the AR model.
+        rss_restricted: f64,
+        /// Residual sum of the ARX model.
+        rss_full: f64,
+    },
     /// The Wald covariance `C` is not positive definite (1-based indices).
     #[error(
         "Wald covariance of output {output}, input {input} is not positive definite \

@@ -11,6 +11,9 @@
 //! is revealed column by column instead: `|R_kk|` is the distance of column `k`
 //! from the span of the earlier ones, and a ratio `|R_kk| / ‖X_k‖` below
 //! [`RANK_TOLERANCE`] is reported as a rank-deficient design naming that column.
+//! The target gets the same test: a residual norm `|R_pp| / ‖x‖` at or below the
+//! tolerance means the data are explained exactly (no noise), and every test
+//! statistic would be a ratio of rounding errors, so it is refused.
 
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::qr::no_pivoting::factor::{
@@ -93,6 +96,18 @@ impl NestedQr {
                     ratio: if ratio.is_nan() { 0.0 } else { ratio },
                 });
             }
+        }
+        let target_norm = target.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let target_ratio = r[(regressors, regressors)].abs() / target_norm;
+        if target_ratio.is_nan() || target_ratio <= RANK_TOLERANCE {
+            return Err(CausalityError::ExactFit {
+                model: model.to_owned(),
+                ratio: if target_ratio.is_nan() {
+                    0.0
+                } else {
+                    target_ratio
+                },
+            });
         }
         Ok(Self {
             r,
@@ -341,7 +356,16 @@ pub(crate) fn prepared(series: &[f64], name: &str) -> Result<Vec<f64>, Causality
         signal::SignalError::Constant { what } => CausalityError::ConstantSeries { series: what },
         other => CausalityError::Signal(other),
     })?;
-    Ok(signal::demeaned(series)?)
+    let x = signal::demeaned(series)?;
+    // Regressions square the data; an overflow there would surface as a misleading
+    // rank deficiency or a NaN statistic, so refuse it by name here.
+    if !x.iter().map(|v| v * v).sum::<f64>().is_finite() {
+        return Err(CausalityError::Overflow {
+            series: name.to_owned(),
+            largest: series.iter().fold(0.0, |m: f64, v| m.max(v.abs())),
+        });
+    }
+    Ok(x)
 }
 
 #[cfg(test)]

@@ -28,6 +28,15 @@ pub enum LagWindow {
 }
 
 impl LagWindow {
+    /// The window's report name: `full`, `paper-1`, `paper-2`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Full => "full",
+            Self::Paper1 => "paper-1",
+            Self::Paper2 => "paper-2",
+        }
+    }
+
     /// First input lag and number of input lags for order `order` and nominal lag `s`.
     pub fn input_lags(self, order: usize, nominal_lag: usize) -> (usize, usize) {
         match self {
@@ -194,7 +203,15 @@ pub(crate) fn sweep_prepared(
             let (_, m) = window.input_lags(n, nominal_lag);
             let rss_r = ar_rss[n - 1];
             let rss_f = qr.rss(n + m);
-            let test = f_test(rss_r, rss_f, n, m, n_eff);
+            let test = f_test(rss_r, rss_f, n, m, n_eff).ok_or_else(|| {
+                CausalityError::DegenerateTest {
+                    pair: format!("{} on {}", names.target, names.input),
+                    window: window.name(),
+                    order: n,
+                    rss_restricted: rss_r,
+                    rss_full: rss_f,
+                }
+            })?;
             sweep.residual_variance.push(rss_f / n_eff as f64);
             sweep.index.push(test.index);
             sweep.f_stat.push(test.f_stat);
@@ -210,16 +227,16 @@ pub(crate) fn sweep_prepared(
             sweep.ar_coefficients.push(ar_part);
             sweep.input_coefficients.push(input_part);
         }
-        sweep
+        Ok::<_, CausalityError>(sweep)
     };
     let sweep = OrderSweep {
         effective_samples: n_eff,
         nominal_lag,
         ar_variance: ar_rss.iter().map(|rss| rss / n_eff as f64).collect(),
         ar_coefficients: orders.iter().map(|&n| ar.qr.coefficients(n)).collect(),
-        full: window_sweep(LagWindow::Full, &full_qr),
-        paper1: window_sweep(LagWindow::Paper1, &paper1_qr),
-        paper2: window_sweep(LagWindow::Paper2, &paper2_qr),
+        full: window_sweep(LagWindow::Full, &full_qr)?,
+        paper1: window_sweep(LagWindow::Paper1, &paper1_qr)?,
+        paper2: window_sweep(LagWindow::Paper2, &paper2_qr)?,
         orders,
     };
     Ok((sweep, full_qr))
@@ -235,15 +252,23 @@ pub(crate) struct FTest {
 
 /// AR(n) against ARX(n) with `m` input lags. The two come from different
 /// factorizations, so when the input adds nothing `RSS_F` may exceed `RSS_R` by a
-/// rounding error; `g` and `F` are then clamped at 0 (their exact values).
-pub(crate) fn f_test(rss_r: f64, rss_f: f64, n: usize, m: usize, n_eff: usize) -> FTest {
+/// rounding error; `g` and `F` are then clamped at 0 (their exact values). A
+/// non-finite or non-positive residual sum is never clamped: it is `None`, and the
+/// caller refuses the pair rather than reading it as "not causal".
+pub(crate) fn f_test(rss_r: f64, rss_f: f64, n: usize, m: usize, n_eff: usize) -> Option<FTest> {
+    let valid = |rss: f64| rss.is_finite() && rss > 0.0;
+    if !valid(rss_r) || !valid(rss_f) {
+        return None;
+    }
     let dof = (n_eff - n - m) as f64;
-    let f_stat = (((rss_r - rss_f) / m as f64) / (rss_f / dof)).max(0.0);
-    FTest {
-        index: (rss_r / rss_f).ln().max(0.0),
+    let at_least_zero = |v: f64| if v < 0.0 { 0.0 } else { v };
+    let f_stat = at_least_zero(((rss_r - rss_f) / m as f64) / (rss_f / dof));
+    let test = FTest {
+        index: at_least_zero((rss_r / rss_f).ln()),
         f_stat,
         p_value: f_survival(f_stat, m as f64, dof),
-    }
+    };
+    (test.index.is_finite() && test.f_stat.is_finite() && !test.p_value.is_nan()).then_some(test)
 }
 
 /// The order sweep of target `x` (an estimated disturbance) on input `z`, orders
@@ -293,4 +318,28 @@ pub fn order_sweep(
 /// has `P + 2`.
 pub(crate) fn largest_regressor_count(max_order: usize) -> usize {
     max_order.saturating_mul(2).max(max_order.saturating_add(2))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn f_test_refuses_nan_and_empty_residuals_instead_of_reading_not_causal() {
+        assert!(f_test(f64::NAN, 1.0, 2, 2, 100).is_none());
+        assert!(f_test(1.0, f64::NAN, 2, 2, 100).is_none());
+        assert!(f_test(0.0, 0.0, 2, 2, 100).is_none());
+        assert!(f_test(1.0, 0.0, 2, 2, 100).is_none());
+        assert!(f_test(f64::INFINITY, 1.0, 2, 2, 100).is_none());
+        // A rounding-level excess of RSS_F over RSS_R is the exact value 0.
+        let test = f_test(1.0, 1.0 + 1e-15, 2, 2, 100).expect("a valid test");
+        assert_eq!(test.f_stat.to_bits(), 0.0f64.to_bits());
+        assert_eq!(test.index.to_bits(), 0.0f64.to_bits());
+        assert!((test.p_value - 1.0).abs() < 1e-12);
+        // Hand value: RSS_R = 2, RSS_F = 1, m = 2, dof = 100 − 2 − 2 = 96:
+        // F = (1/2)/(1/96) = 48, g = ln 2.
+        let test = f_test(2.0, 1.0, 2, 2, 100).expect("a valid test");
+        assert!((test.f_stat - 48.0).abs() < 1e-12);
+        assert!((test.index - std::f64::consts::LN_2).abs() < 1e-15);
+    }
 }

@@ -324,3 +324,59 @@ fn dimensions_and_lags_are_checked() {
         })
     ));
 }
+
+#[test]
+fn a_target_explained_exactly_is_refused_not_read_as_not_causal() {
+    // x(t) = z(t−2) exactly: the paper windows' models ([z(t−2), x(t−1)] and
+    // [z(t−2), z(t−3), x(t−1)], whose last two differ by the constant that demeaning
+    // leaves) explain x to rounding while their columns are independent, so F would
+    // be a ratio of rounding errors (main read it as an enormous F). It is refused by
+    // name.
+    let (_, z) = data(1000);
+    let mut x = vec![0.0; 1000];
+    x[2..].copy_from_slice(&z[..998]);
+    x[0] = 0.3;
+    x[1] = -0.2;
+    match order_sweep(&x, &z, 1, 2, 3).unwrap_err() {
+        CausalityError::ExactFit { model, ratio } => {
+            assert!(model.starts_with("ARX(1, paper-"), "{model}");
+            assert!(ratio < 1e-10, "{ratio}");
+        }
+        other => panic!("unexpected {other:?}"),
+    }
+}
+
+#[test]
+fn data_whose_squares_overflow_are_refused_by_name() {
+    let (x, z) = data(1000);
+    let huge: Vec<f64> = z.iter().map(|v| v * 1e160).collect();
+    match run(x, huge, &GrangerSettings::default()).unwrap_err() {
+        CausalityError::Overflow { series, largest } => {
+            assert_eq!(series, "u_1");
+            assert!(largest > 1e159, "{largest}");
+        }
+        other => panic!("unexpected {other:?}"),
+    }
+}
+
+#[test]
+fn defaults_validate_with_a_short_sweep_and_its_band_averages_every_order() {
+    let settings = GrangerSettings {
+        max_order: 3,
+        test_order: 3,
+        ..GrangerSettings::default()
+    };
+    settings
+        .validate()
+        .expect("the defaults validate at any max_order");
+    assert_eq!(settings.band_orders_used(), 3);
+    assert_eq!(GrangerSettings::default().band_orders_used(), 5);
+    // The band's benchmark is then the mean of σ²_R(1..3).
+    let (x, z) = data(1000);
+    let d = diagnose(&[x], &[z], &[vec![2]], &NoiseReference::None, &settings).unwrap();
+    let p = &d.granger[0];
+    let benchmark = p.sweep.ar_variance.iter().sum::<f64>() / 3.0;
+    let half = 3.0 * (2.0 / d.effective_samples as f64).sqrt();
+    assert!((p.band[0] - benchmark * (1.0 - half)).abs() < 1e-12 * benchmark);
+    assert!((p.band[1] - benchmark * (1.0 + half)).abs() < 1e-12 * benchmark);
+}
