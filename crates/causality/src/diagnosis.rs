@@ -310,10 +310,9 @@ pub fn diagnose(
     let mut full_qrs: Vec<NestedQr> = Vec::with_capacity(n_y * n_u);
     for (i, x) in x_all.iter().enumerate() {
         let ar = ArFamily::new(x, &ds_names[i], max_order, start)?;
-        let benchmark = (1..=settings.band_orders)
-            .map(|n| ar.qr.rss(n))
-            .sum::<f64>()
-            / (settings.band_orders as f64 * n_eff as f64);
+        let band_orders = settings.band_orders_used();
+        let benchmark = (1..=band_orders).map(|n| ar.qr.rss(n)).sum::<f64>()
+            / (band_orders as f64 * n_eff as f64);
         let half_width = settings.band_z * (2.0 / n_eff as f64).sqrt();
         let band = [
             benchmark * (1.0 - half_width),

@@ -23,8 +23,10 @@ pub struct GrangerSettings {
     pub alpha: f64,
     /// Width `z` of the paper's limit band `b (1 ± z √(2/N_eff))`. Default 3.
     pub band_z: f64,
-    /// Orders `1 … band_orders` whose `σ²_R` are averaged into the benchmark `b`.
-    /// Default 5.
+    /// Orders `1 … min(band_orders, max_order)` whose `σ²_R` are averaged into the
+    /// benchmark `b` ([`GrangerSettings::band_orders_used`]): a sweep shorter than 5
+    /// averages all its orders, so the defaults validate with any `max_order`.
+    /// Default 5, at least 1.
     pub band_orders: usize,
     /// Paper rule: a coefficient is "over the limit" when `|α̂_k − α^ref_k|` exceeds
     /// this. Default 0.05.
@@ -49,6 +51,11 @@ impl Default for GrangerSettings {
 }
 
 impl GrangerSettings {
+    /// The orders averaged into the band's benchmark: `min(band_orders, max_order)`.
+    pub fn band_orders_used(&self) -> usize {
+        self.band_orders.min(self.max_order)
+    }
+
     /// `Ok` when every field is in range; otherwise the error names the field.
     pub fn validate(&self) -> Result<(), CausalityError> {
         let invalid = |field, value: String, expected| {
@@ -78,12 +85,8 @@ impl GrangerSettings {
         if !(self.band_z.is_finite() && self.band_z >= 0.0) {
             return invalid("band_z", self.band_z.to_string(), "finite and ≥ 0");
         }
-        if self.band_orders == 0 || self.band_orders > self.max_order {
-            return invalid(
-                "band_orders",
-                self.band_orders.to_string(),
-                "between 1 and max_order",
-            );
+        if self.band_orders == 0 {
+            return invalid("band_orders", self.band_orders.to_string(), "at least 1");
         }
         if !(self.coefficient_tolerance.is_finite() && self.coefficient_tolerance >= 0.0) {
             return invalid(

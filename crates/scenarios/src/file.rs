@@ -767,8 +767,6 @@ impl Context<'_> {
         let g = &mut settings.granger;
         if let Some(v) = r.max_order {
             g.max_order = count(v, "max_order")?;
-            // The band's benchmark averages orders 1..5; fewer when the sweep is shorter.
-            g.band_orders = g.band_orders.min(g.max_order.max(1));
         }
         if let Some(v) = r.test_order {
             g.test_order = count(v, "test_order")?;

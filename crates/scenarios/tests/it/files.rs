@@ -200,7 +200,7 @@ fn a_short_sweep_shortens_the_band_benchmark() {
         "seed = 1\n\n[analysis]\nmax_order = 3\ntest_order = 3",
     );
     let s = Scenario::from_toml(&text, "x").unwrap();
-    assert_eq!(s.model.analysis.granger.band_orders, 3);
+    assert_eq!(s.model.analysis.granger.band_orders_used(), 3);
 }
 
 #[test]
