@@ -101,14 +101,16 @@ impl Fopdt {
         let (delay, fraction) = split_dead_time(self.dead_time, ts);
         let a = (-ts / self.time_constant).exp();
         let c = (-(1.0 - fraction) * ts / self.time_constant).exp();
+        // 1 − c and c − a = c (1 − e^{−f Ts/τ}) through expm1: the direct
+        // differences cancel to a few digits when τ ≫ Ts.
         let b2 = if fraction > 0.0 {
-            self.gain * (c - a)
+            -self.gain * c * (-fraction * ts / self.time_constant).exp_m1()
         } else {
             0.0
         };
         DiscreteChannel {
             a,
-            b1: self.gain * (1.0 - c),
+            b1: -self.gain * (-(1.0 - fraction) * ts / self.time_constant).exp_m1(),
             b2,
             delay,
             fractional: fraction > 0.0,

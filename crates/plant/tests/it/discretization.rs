@@ -116,3 +116,54 @@ proptest! {
         }
     }
 }
+
+/// `1 − e^{−x}` by its Taylor series, exact to f64 for `x ≤ 1e-3`: an independent
+/// value for the slow-channel coefficients.
+fn one_minus_exp_neg(x: f64) -> f64 {
+    let mut term = x;
+    let mut sum = 0.0;
+    for k in 1..30 {
+        sum += term;
+        term *= -x / (k + 1) as f64;
+    }
+    sum
+}
+
+#[test]
+fn slow_channels_keep_every_digit_of_their_zoh_coefficients() {
+    // τ/Ts = 1e6 and 1e9 (the largest allowed): b1 = K (1 − c) and b2 = K (c − a)
+    // are differences of numbers within 1e-6 of 1, which lose digits unless computed
+    // through expm1.
+    for ratio in [1e6, 1e9] {
+        let whole = Fopdt {
+            gain: 2.0,
+            time_constant: ratio,
+            dead_time: 3.0,
+        }
+        .discretize(1.0);
+        let x = 1.0 / ratio;
+        let b1 = 2.0 * one_minus_exp_neg(x);
+        assert!(
+            ((whole.b1 - b1) / b1).abs() < 1e-14,
+            "τ/Ts = {ratio}: b1 {} vs {b1}",
+            whole.b1
+        );
+        // θ = 2.25 Ts: f = 0.25, c = e^{−0.75 x}, c − a = c (1 − e^{−0.25 x}).
+        let fractional = Fopdt {
+            gain: 2.0,
+            time_constant: ratio,
+            dead_time: 2.25,
+        }
+        .discretize(1.0);
+        let c = (-0.75 * x).exp();
+        let b1 = 2.0 * one_minus_exp_neg(0.75 * x);
+        let b2 = 2.0 * c * one_minus_exp_neg(0.25 * x);
+        assert!(((fractional.b1 - b1) / b1).abs() < 1e-14, "τ/Ts = {ratio}");
+        assert!(
+            ((fractional.b2 - b2) / b2).abs() < 1e-14,
+            "τ/Ts = {ratio}: b2 {} vs {b2}",
+            fractional.b2
+        );
+        assert_eq!(fractional.delay, 2);
+    }
+}
