@@ -92,6 +92,20 @@ impl DiscreteModel {
         &self.channels[output * self.inputs + input]
     }
 
+    /// The nominal lags `s_ij = d_ij + 1` (SPEC §4), `[output][input]`: the first
+    /// sample at which input `j` can reach output `i`, where the `paper-1` and
+    /// `paper-2` lag windows of the Granger sweep start. An absent channel gets
+    /// `d + 1 = 1` as well (its delay is 0).
+    pub fn nominal_lags(&self) -> Vec<Vec<usize>> {
+        (0..self.outputs)
+            .map(|i| {
+                (0..self.inputs)
+                    .map(|j| self.channel(i, j).delay + 1)
+                    .collect()
+            })
+            .collect()
+    }
+
     /// The longest total lag of any channel (SPEC §3 validation: `P` must exceed it).
     pub fn max_total_lag(&self) -> usize {
         self.channels

@@ -125,14 +125,7 @@ pub fn diagnose(
     baseline: Option<&Window>,
 ) -> Result<Report, ScenarioError> {
     let settings = &model.analysis;
-    let discrete = model.matrix.discretize();
-    let nominal_lags: Vec<Vec<usize>> = (0..discrete.outputs())
-        .map(|i| {
-            (0..discrete.inputs())
-                .map(|j| discrete.channel(i, j).delay + 1)
-                .collect()
-        })
-        .collect();
+    let nominal_lags = model.matrix.discretize().nominal_lags();
     let mut notes = Vec::new();
     let reference = match (&model.noise, baseline) {
         (Some(noise), _) => NoiseReference::Configured(

@@ -109,3 +109,55 @@ fn an_unstable_loop_is_reported_as_diverged_not_diagnosed() {
     );
     assert!(err.to_string().contains("diverged at sample"), "{err}");
 }
+
+#[test]
+fn paper_cases_are_located_exactly_over_ten_seeds() {
+    for name in [
+        "wood-berry-healthy",
+        "wood-berry-g21-gain",
+        "wood-berry-g12-gain-g21-tau",
+    ] {
+        let mut scenario = builtin(name).unwrap();
+        for seed in 2..=11 {
+            scenario.simulation.seed = seed;
+            let report = scenario.run().unwrap().report;
+            let truth = report.truth.clone();
+            assert_eq!(
+                report.located.granger_wald, truth,
+                "{name}, seed {seed}: Wald"
+            );
+            assert_eq!(
+                report.located.granger, truth,
+                "{name}, seed {seed}: paper rule"
+            );
+        }
+    }
+}
+
+#[test]
+fn two_mismatches_in_one_output_flag_that_output_and_blame_no_other_channel() {
+    let text = include_str!("../../scenarios/wood-berry-g21-gain.toml").replace(
+        "[[mismatch]]                  # plant = model with these changes\n\
+         output = 2\ninput = 1\ngain = 1.5",
+        "[[mismatch]]\noutput = 1\ninput = 1\ngain = 1.5\n\n\
+         [[mismatch]]\noutput = 1\ninput = 2\ngain = 0.6",
+    );
+    let mut scenario = Scenario::from_toml(&text, "two-in-y1").unwrap();
+    assert_eq!(scenario.truth(), vec![g(1, 1), g(1, 2)]);
+    for seed in 1..=3 {
+        scenario.simulation.seed = seed;
+        let report = scenario.run().unwrap().report;
+        assert_eq!(report.mismatched_outputs, vec![0], "seed {seed}");
+        let truth = scenario.truth();
+        for located in [&report.located.granger, &report.located.granger_wald] {
+            let located = located.as_ref().unwrap();
+            assert!(
+                located.iter().all(|c| truth.contains(c)),
+                "seed {seed}: {located:?} blames a healthy channel"
+            );
+        }
+        // The Wald rule names one input of y1 (the smallest W); which one is the
+        // subject of the joint rule, not of this test.
+        assert_eq!(report.located.granger_wald.as_ref().unwrap().len(), 1);
+    }
+}
