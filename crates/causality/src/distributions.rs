@@ -41,39 +41,88 @@ pub fn chi_square_survival(w: f64, k: f64) -> f64 {
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
-    use statrs::distribution::{ChiSquared, ContinuousCDF, FisherSnedecor};
+
+    /// `P(χ²_k > w)` for even `k`: `e^{−w/2} Σ_{i<k/2} (w/2)^i / i!` (a closed form,
+    /// independent of statrs).
+    fn chi_square_even(w: f64, k: u32) -> f64 {
+        let half = w / 2.0;
+        let mut term = 1.0;
+        let mut sum = 0.0;
+        for i in 0..k / 2 {
+            if i > 0 {
+                term *= half / f64::from(i);
+            }
+            sum += term;
+        }
+        (sum.ln() - half).exp()
+    }
+
+    /// `P(F(d₁, d₂) > f)` for even `d₁`: with `x = d₂/(d₂ + d₁ f)`, `a = d₂/2`,
+    /// `b = d₁/2`, `I_x(a, b) = x^a Σ_{i<b} (a)_i/i! (1 − x)^i` (a closed form for
+    /// integer `b`, independent of statrs).
+    fn f_even(f: f64, d1: u32, d2: f64) -> f64 {
+        let x = d2 / (d2 + f64::from(d1) * f);
+        let a = d2 / 2.0;
+        let mut term = 1.0;
+        let mut sum = 0.0;
+        for i in 0..d1 / 2 {
+            if i > 0 {
+                term *= (a + f64::from(i) - 1.0) / f64::from(i) * (1.0 - x);
+            }
+            sum += term;
+        }
+        (a * x.ln() + sum.ln()).exp()
+    }
 
     #[test]
-    fn tails_agree_with_statrs_distributions_where_both_are_accurate() {
-        let f = FisherSnedecor::new(3.0, 40.0).unwrap();
-        for x in [0.1, 0.5, 1.0, 2.5, 6.0] {
-            assert_relative_eq!(f_survival(x, 3.0, 40.0), f.sf(x), max_relative = 1e-10);
+    fn chi_square_tail_matches_the_closed_form_for_even_degrees() {
+        for k in [2, 20, 40] {
+            for w in [0.5, 5.0, 20.0, 35.0, 80.0, 200.0, 600.0] {
+                let want = chi_square_even(w, k);
+                assert_relative_eq!(
+                    chi_square_survival(w, f64::from(k)),
+                    want,
+                    max_relative = 1e-9
+                );
+            }
         }
-        let c = ChiSquared::new(20.0).unwrap();
-        for x in [1.0, 10.0, 20.0, 35.0] {
-            assert_relative_eq!(chi_square_survival(x, 20.0), c.sf(x), max_relative = 1e-10);
+        assert_relative_eq!(
+            chi_square_survival(200.0, 2.0),
+            (-100.0f64).exp(),
+            max_relative = 1e-12
+        );
+    }
+
+    #[test]
+    fn f_tail_matches_the_closed_form_at_the_test_orders_in_use() {
+        // d₁ = m: 2 (paper-2), 20 and 40 (the full window at orders 10 and 20);
+        // d₂ from a short window to N = 100 000.
+        for d1 in [2, 20, 40] {
+            for d2 in [60.0, 960.0, 4_940.0, 99_940.0, 199_940.0] {
+                for f in [0.2, 1.0, 1.5, 3.0, 10.0, 40.0] {
+                    let want = f_even(f, d1, d2);
+                    if want < 1e-290 {
+                        continue;
+                    }
+                    assert_relative_eq!(
+                        f_survival(f, f64::from(d1), d2),
+                        want,
+                        max_relative = 1e-8
+                    );
+                }
+            }
         }
     }
 
     #[test]
-    fn known_values() {
-        // χ²_2 survival is exp(−w/2); F(2, d₂) survival is (1 + 2f/d₂)^(−d₂/2).
-        assert_relative_eq!(
-            chi_square_survival(200.0, 2.0),
-            (-100.0f64).exp(),
-            max_relative = 1e-10
+    fn edges() {
+        assert_eq!(f_survival(0.0, 2.0, 10.0).to_bits(), 1.0f64.to_bits());
+        assert_eq!(
+            f_survival(f64::INFINITY, 2.0, 10.0).to_bits(),
+            0.0f64.to_bits()
         );
-        for (f, d2) in [
-            (30.0, 100.0),
-            (3.0, 4_960.0),
-            (40.0, 4_960.0),
-            (2.0, 199_960.0),
-        ] {
-            assert_relative_eq!(
-                f_survival(f, 2.0, d2),
-                (1.0 + 2.0 * f / d2).powf(-d2 / 2.0),
-                max_relative = 1e-9
-            );
-        }
+        assert!(f_survival(f64::NAN, 2.0, 10.0).is_nan());
+        assert_eq!(chi_square_survival(-1.0, 3.0).to_bits(), 1.0f64.to_bits());
+        assert!(chi_square_survival(f64::NAN, 3.0).is_nan());
     }
 }

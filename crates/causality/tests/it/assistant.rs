@@ -45,7 +45,15 @@ fn quadratic_form(delta: &[f64], c: &[f64]) -> f64 {
     (0..n).map(|i| delta[i] * a[i][n] / a[i][i]).sum()
 }
 
-fn check(reference: &NoiseReference, reference_fits: Option<&[Vec<f64>]>) {
+/// Where the test takes `α^ref` from, independently of the code under test.
+enum Expected<'a> {
+    /// The configured AR coefficients per output, zero-padded here to `n_t`.
+    Configured(&'a [Vec<f64>]),
+    /// Baseline series: `α^ref` and its covariance from a separate AR(n_t) fit.
+    Baseline(&'a [Vec<f64>]),
+}
+
+fn check(reference: &NoiseReference, expected: Expected<'_>) {
     let (ds, inputs) = load("data.csv");
     let settings = GrangerSettings::default();
     let lags = vec![vec![2, 4], vec![8, 4]];
@@ -59,13 +67,18 @@ fn check(reference: &NoiseReference, reference_fits: Option<&[Vec<f64>]>) {
         let mut c: Vec<f64> = (0..n_t * n_t)
             .map(|e| fit.covariance[(e / n_t) * k + e % n_t])
             .collect();
-        let alpha_ref: Vec<f64> = match reference_fits {
-            Some(baseline) => {
+        let alpha_ref: Vec<f64> = match expected {
+            Expected::Baseline(baseline) => {
                 let ar = fit_ar(&baseline[pair.output], n_t, start).unwrap();
                 c.iter_mut().zip(&ar.covariance).for_each(|(c, r)| *c += r);
                 ar.coefficients
             }
-            None => pair.reference.clone(),
+            Expected::Configured(coefficients) => {
+                let mut padded = vec![0.0; n_t];
+                padded[..coefficients[pair.output].len()]
+                    .copy_from_slice(&coefficients[pair.output]);
+                padded
+            }
         };
         for (a, b) in pair.reference.iter().zip(&alpha_ref) {
             assert_relative_eq!(a, b, max_relative = 1e-9, epsilon = 1e-12);
@@ -94,15 +107,16 @@ fn check(reference: &NoiseReference, reference_fits: Option<&[Vec<f64>]>) {
 
 #[test]
 fn wald_with_configured_reference_equals_direct_computation() {
-    let reference = NoiseReference::Configured(vec![vec![0.8], vec![0.9]]);
-    check(&reference, None);
+    let configured = vec![vec![0.8], vec![0.9]];
+    let reference = NoiseReference::Configured(configured.clone());
+    check(&reference, Expected::Configured(&configured));
 }
 
 #[test]
 fn wald_with_baseline_reference_adds_its_covariance() {
     let (baseline, _) = load("baseline.csv");
     let reference = NoiseReference::Baseline(baseline.clone());
-    check(&reference, Some(&baseline));
+    check(&reference, Expected::Baseline(&baseline));
     let (ds, inputs) = load("data.csv");
     let diagnosis = diagnose(
         &ds,
