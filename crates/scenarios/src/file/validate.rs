@@ -1,330 +1,21 @@
-//! The scenario and model TOML formats (SPEC §6): parsing with positions, and
-//! validation that names the key.
+//! Validation of the raw tables into the settings of the scenario: every error
+//! names the key.
 
-use causality::GrangerSettings;
-use decussation::DecussationSettings;
 use mpc::MpcSettings;
 use plant::{Channel, Mismatch, NoiseModel, PlantError, TransferMatrix};
-use serde::Deserialize;
 use signal::Arma;
 use toml::Spanned;
 
-use crate::error::{Location, ScenarioError};
+use crate::error::ScenarioError;
 
-/// What `mpm diagnose` needs to know about a plant: the controller's model, the
-/// signal names that find the CSV columns, the noise model when one is known, and
-/// the analysis settings.
-#[derive(Debug, Clone)]
-pub struct ModelSpec {
-    /// Name for reports (the file's `name`, or the file name).
-    pub name: String,
-    /// The nominal model the controller uses.
-    pub matrix: TransferMatrix,
-    /// Input names, in model column order (CSV column names).
-    pub input_names: Vec<String>,
-    /// Output names, in model row order (CSV column names).
-    pub output_names: Vec<String>,
-    /// The configured noise model, when the file has a `[noise]` table.
-    pub noise: Option<NoiseModel>,
-    /// Granger and decussation settings (`[analysis]`).
-    pub analysis: AnalysisSettings,
-}
-
-/// The `[analysis]` table: settings of every diagnosis method.
-#[derive(Debug, Clone, Default)]
-pub struct AnalysisSettings {
-    /// Granger tests and the assistant noise model (SPEC §4).
-    pub granger: GrangerSettings,
-    /// MQI / CAID decussation (SPEC §5).
-    pub decussation: DecussationSettings,
-}
-
-/// The longest simulation a scenario may ask for, burn-in included: every sample of
-/// every signal is kept in memory.
-pub const MAX_SIMULATED_SAMPLES: usize = 10_000_000;
-
-/// The `[simulation]` table.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct SimulationSettings {
-    /// Analysed samples, after burn-in.
-    pub samples: usize,
-    /// Samples simulated and dropped before the analysis window.
-    pub burn_in: usize,
-    /// Seed of the noise stream; the baseline uses `seed + 1`.
-    pub seed: u64,
-}
-
-impl Default for SimulationSettings {
-    fn default() -> Self {
-        Self {
-            samples: 5000,
-            burn_in: 500,
-            seed: 1,
-        }
-    }
-}
-
-/// A closed-loop experiment: a model, the plant's mismatch, noise, controller
-/// settings and simulation length.
-#[derive(Debug, Clone)]
-pub struct Scenario {
-    /// Short name (`wood-berry-g21-gain`).
-    pub name: String,
-    /// One line for listings.
-    pub description: String,
-    /// The controller's model with names, noise and analysis settings.
-    pub model: ModelSpec,
-    /// Changes that make the plant from the model; empty for a healthy plant.
-    pub mismatches: Vec<Mismatch>,
-    /// Output noise of the simulation.
-    pub noise: NoiseModel,
-    /// Controller settings.
-    pub mpc: MpcSettings,
-    /// Simulation length and seed.
-    pub simulation: SimulationSettings,
-    /// What the paper reports for this case: set only for a built-in scenario
-    /// loaded by name, never for a file (whatever its `name`).
-    pub paper: Option<crate::PaperOutcome>,
-}
-
-impl Scenario {
-    /// Parses and validates a scenario file. `source_name` (a path or built-in
-    /// name) prefixes every error message.
-    pub fn from_toml(text: &str, source_name: &str) -> Result<Self, ScenarioError> {
-        let ctx = Context { text, source_name };
-        let raw: RawFile = ctx.parse()?;
-        let model = ctx.model_spec(&raw)?;
-        let Some(noise) = model.noise.clone() else {
-            return Err(ctx.invalid(
-                "noise",
-                None,
-                "missing table [noise]: a simulation needs a noise model (ar, ma, variance)",
-            ));
-        };
-        let mismatches = ctx.mismatches(&raw, &model.matrix)?;
-        let mpc = ctx.mpc(raw.mpc.as_ref(), &model)?;
-        let simulation = ctx.simulation(raw.simulation.as_ref())?;
-        let scenario = Self {
-            name: model.name.clone(),
-            description: raw.description.clone().unwrap_or_default(),
-            model,
-            mismatches,
-            noise,
-            mpc,
-            simulation,
-            paper: None,
-        };
-        scenario.check_length().map_err(|message| {
-            ctx.invalid(
-                "simulation.samples",
-                raw.simulation.as_ref().map(Spanned::span),
-                message,
-            )
-        })?;
-        Ok(scenario)
-    }
-
-    /// The fewest analysed samples the diagnosis can work with: every regression
-    /// needs `N − L ≥ 10 ×` its regressors (SPEC §4), the largest model having
-    /// `max(2P, P + 2)` of them, and `L` the largest lag of any model.
-    pub fn minimum_samples(&self) -> usize {
-        let order = self.model.analysis.granger.max_order;
-        let discrete = self.model.matrix.discretize();
-        let longest_window_lag = (0..discrete.outputs())
-            .flat_map(|i| (0..discrete.inputs()).map(move |j| (i, j)))
-            .map(|(i, j)| discrete.channel(i, j).delay + 2)
-            .max()
-            .unwrap_or(0);
-        let largest_lag = order.max(longest_window_lag);
-        let regressors = (2 * order).max(order + 2);
-        largest_lag + causality::SAMPLES_PER_REGRESSOR * regressors
-    }
-
-    /// `Ok` when `simulation.samples` is enough for the diagnosis; otherwise a
-    /// message saying how many are needed.
-    pub fn check_length(&self) -> Result<(), String> {
-        let needed = self.minimum_samples();
-        if self.simulation.samples < needed {
-            return Err(format!(
-                "{} analysed samples are too few: regressions up to order {} need at least {needed}",
-                self.simulation.samples, self.model.analysis.granger.max_order
-            ));
-        }
-        Ok(())
-    }
-
-    /// The plant: the model with this scenario's mismatches applied.
-    pub fn plant(&self) -> Result<TransferMatrix, ScenarioError> {
-        Ok(self.model.matrix.with_mismatch(&self.mismatches)?)
-    }
-
-    /// The mismatched channels, sorted.
-    pub fn truth(&self) -> Vec<Channel> {
-        let mut channels: Vec<Channel> = self.mismatches.iter().map(|m| m.channel).collect();
-        channels.sort();
-        channels.dedup();
-        channels
-    }
-}
-
-impl ModelSpec {
-    /// Parses a model file for `mpm diagnose`: `sample_time`, `[model]`, optional
-    /// `[noise]` and `[analysis]`. A whole scenario file is accepted too; its
-    /// `[[mismatch]]`, `[mpc]` and `[simulation]` tables are checked and ignored.
-    pub fn from_toml(text: &str, source_name: &str) -> Result<Self, ScenarioError> {
-        let ctx = Context { text, source_name };
-        let raw: RawFile = ctx.parse()?;
-        let model = ctx.model_spec(&raw)?;
-        ctx.mismatches(&raw, &model.matrix)?;
-        // Controller settings matter only to simulations: checked when present, and
-        // never defaulted here (a model with long dead times needs no horizon).
-        if raw.mpc.is_some() {
-            ctx.mpc(raw.mpc.as_ref(), &model)?;
-        }
-        ctx.simulation(raw.simulation.as_ref())?;
-        Ok(model)
-    }
-}
-
-/// A scenario name becomes file names under `--out`: letters, digits, `-`, `_`
-/// and `.`, not starting with `.`.
-fn check_scenario_name(name: &str) -> Result<(), String> {
-    let allowed = |c: char| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.');
-    if name.is_empty() || name.starts_with('.') || !name.chars().all(allowed) {
-        return Err(format!(
-            "`{name}`: expected letters, digits, `-`, `_` or `.` (not first), since it names \
-             the files `mpm run --out` writes"
-        ));
-    }
-    Ok(())
-}
-
-// ---------------------------------------------------------------------------
-// Raw serde structures: exactly the keys of SPEC §6, unknown keys rejected.
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawFile {
-    name: Option<String>,
-    description: Option<String>,
-    sample_time: Spanned<f64>,
-    model: RawModel,
-    #[serde(default)]
-    mismatch: Vec<Spanned<RawMismatch>>,
-    noise: Option<Spanned<RawNoise>>,
-    mpc: Option<Spanned<RawMpc>>,
-    simulation: Option<Spanned<RawSimulation>>,
-    analysis: Option<Spanned<RawAnalysis>>,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawModel {
-    inputs: Spanned<Vec<String>>,
-    outputs: Spanned<Vec<String>>,
-    gain: Spanned<Vec<Vec<f64>>>,
-    tau: Spanned<Vec<Vec<f64>>>,
-    delay: Spanned<Vec<Vec<f64>>>,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawMismatch {
-    output: i64,
-    input: i64,
-    #[serde(default = "one")]
-    gain: f64,
-    #[serde(default = "one")]
-    tau: f64,
-    #[serde(default)]
-    delay: f64,
-}
-
-fn one() -> f64 {
-    1.0
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawNoise {
-    ar: Vec<Vec<f64>>,
-    #[serde(default)]
-    ma: Option<Vec<Vec<f64>>>,
-    variance: Vec<f64>,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawMpc {
-    prediction_horizon: Option<i64>,
-    control_horizon: Option<i64>,
-    output_weight: Option<Vec<f64>>,
-    move_weight: Option<Vec<f64>>,
-    setpoint: Option<Vec<f64>>,
-    u_min: Option<Vec<f64>>,
-    u_max: Option<Vec<f64>>,
-    du_max: Option<Vec<f64>>,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawSimulation {
-    samples: Option<i64>,
-    burn_in: Option<i64>,
-    seed: Option<i64>,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawAnalysis {
-    max_order: Option<i64>,
-    test_order: Option<i64>,
-    alpha: Option<f64>,
-    band_z: Option<f64>,
-    coefficient_tolerance: Option<f64>,
-    max_over_limit: Option<i64>,
-    mqi_threshold: Option<f64>,
-    caid_threshold: Option<f64>,
-}
-
-// ---------------------------------------------------------------------------
-
-struct Context<'a> {
-    text: &'a str,
-    source_name: &'a str,
-}
+use super::raw::{RawAnalysis, RawFile, RawMpc, RawNoise, RawSimulation};
+use super::spans::Context;
+use super::{
+    AnalysisSettings, MAX_SIMULATED_SAMPLES, ModelSpec, SimulationSettings, check_scenario_name,
+};
 
 impl Context<'_> {
-    fn parse(&self) -> Result<RawFile, ScenarioError> {
-        toml::from_str(self.text).map_err(|err| ScenarioError::Toml {
-            source_name: self.source_name.to_owned(),
-            location: err.span().map(|span| self.locate(span.start)),
-            message: err.message().trim().to_owned(),
-        })
-    }
-
-    fn locate(&self, offset: usize) -> Location {
-        let before = &self.text[..offset.min(self.text.len())];
-        let line = before.matches('\n').count() + 1;
-        let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-        Location { line, column }
-    }
-
-    fn invalid(
-        &self,
-        key: impl Into<String>,
-        span: Option<std::ops::Range<usize>>,
-        message: impl Into<String>,
-    ) -> ScenarioError {
-        ScenarioError::Invalid {
-            source_name: self.source_name.to_owned(),
-            location: span.map(|s| self.locate(s.start)),
-            key: key.into(),
-            message: message.into(),
-        }
-    }
-
-    fn model_spec(&self, raw: &RawFile) -> Result<ModelSpec, ScenarioError> {
+    pub(super) fn model_spec(&self, raw: &RawFile) -> Result<ModelSpec, ScenarioError> {
         let m = &raw.model;
         let matrix = TransferMatrix::from_parameters(
             m.gain.get_ref(),
@@ -387,7 +78,7 @@ impl Context<'_> {
         })
     }
 
-    fn plant_error(&self, raw: &RawFile, err: PlantError) -> ScenarioError {
+    pub(super) fn plant_error(&self, raw: &RawFile, err: PlantError) -> ScenarioError {
         let m = &raw.model;
         let (key, span) = match &err {
             PlantError::InvalidSampleTime { .. } => ("sample_time", raw.sample_time.span()),
@@ -415,7 +106,7 @@ impl Context<'_> {
         self.invalid(key, Some(span), message)
     }
 
-    fn names(
+    pub(super) fn names(
         &self,
         names: &Spanned<Vec<String>>,
         key: &str,
@@ -456,7 +147,7 @@ impl Context<'_> {
         Ok(list.clone())
     }
 
-    fn noise(
+    pub(super) fn noise(
         &self,
         noise: &Spanned<RawNoise>,
         outputs: usize,
@@ -504,7 +195,7 @@ impl Context<'_> {
         })
     }
 
-    fn mismatches(
+    pub(super) fn mismatches(
         &self,
         raw: &RawFile,
         model: &TransferMatrix,
@@ -564,7 +255,7 @@ impl Context<'_> {
         Ok(changes)
     }
 
-    fn mpc(
+    pub(super) fn mpc(
         &self,
         raw: Option<&Spanned<RawMpc>>,
         model: &ModelSpec,
@@ -652,7 +343,7 @@ impl Context<'_> {
     /// Per-input bounds: a finite value, or `unbounded` (`-inf` for `u_min`, `inf`
     /// for `u_max` and `du_max`) for no bound on that input. NaN and an infinity of
     /// the other sign are errors, not silently "no bound".
-    fn bounds(
+    pub(super) fn bounds(
         &self,
         values: Option<Vec<f64>>,
         key: &str,
@@ -685,7 +376,7 @@ impl Context<'_> {
             .collect()
     }
 
-    fn check_mpc(
+    pub(super) fn check_mpc(
         &self,
         settings: &MpcSettings,
         model: &ModelSpec,
@@ -701,7 +392,7 @@ impl Context<'_> {
             })
     }
 
-    fn simulation(
+    pub(super) fn simulation(
         &self,
         raw: Option<&Spanned<RawSimulation>>,
     ) -> Result<SimulationSettings, ScenarioError> {
@@ -747,7 +438,7 @@ impl Context<'_> {
         Ok(settings)
     }
 
-    fn analysis(
+    pub(super) fn analysis(
         &self,
         raw: Option<&Spanned<RawAnalysis>>,
     ) -> Result<AnalysisSettings, ScenarioError> {

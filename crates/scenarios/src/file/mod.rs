@@ -1,0 +1,209 @@
+//! The scenario and model TOML formats (SPEC §6): parsing with positions, and
+//! validation that names the key.
+
+//!
+//! One concern a file: `raw.rs` the serde structures (exactly the TOML keys),
+//! `spans.rs` the positions and error construction, `validate.rs` the checks that
+//! turn raw tables into validated settings.
+
+mod raw;
+mod spans;
+mod validate;
+
+use causality::GrangerSettings;
+use decussation::DecussationSettings;
+use mpc::MpcSettings;
+use plant::{Channel, Mismatch, NoiseModel, TransferMatrix};
+use toml::Spanned;
+
+use crate::error::ScenarioError;
+use raw::RawFile;
+use spans::Context;
+
+/// What `mpm diagnose` needs to know about a plant: the controller's model, the
+/// signal names that find the CSV columns, the noise model when one is known, and
+/// the analysis settings.
+#[derive(Debug, Clone)]
+pub struct ModelSpec {
+    /// Name for reports (the file's `name`, or the file name).
+    pub name: String,
+    /// The nominal model the controller uses.
+    pub matrix: TransferMatrix,
+    /// Input names, in model column order (CSV column names).
+    pub input_names: Vec<String>,
+    /// Output names, in model row order (CSV column names).
+    pub output_names: Vec<String>,
+    /// The configured noise model, when the file has a `[noise]` table.
+    pub noise: Option<NoiseModel>,
+    /// Granger and decussation settings (`[analysis]`).
+    pub analysis: AnalysisSettings,
+}
+
+/// The `[analysis]` table: settings of every diagnosis method.
+#[derive(Debug, Clone, Default)]
+pub struct AnalysisSettings {
+    /// Granger tests and the assistant noise model (SPEC §4).
+    pub granger: GrangerSettings,
+    /// MQI / CAID decussation (SPEC §5).
+    pub decussation: DecussationSettings,
+}
+
+/// The longest simulation a scenario may ask for, burn-in included: every sample of
+/// every signal is kept in memory.
+pub const MAX_SIMULATED_SAMPLES: usize = 10_000_000;
+
+/// The `[simulation]` table.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SimulationSettings {
+    /// Analysed samples, after burn-in.
+    pub samples: usize,
+    /// Samples simulated and dropped before the analysis window.
+    pub burn_in: usize,
+    /// Seed of the noise stream; the baseline uses `seed + 1`.
+    pub seed: u64,
+}
+
+impl Default for SimulationSettings {
+    fn default() -> Self {
+        Self {
+            samples: 5000,
+            burn_in: 500,
+            seed: 1,
+        }
+    }
+}
+
+/// A closed-loop experiment: a model, the plant's mismatch, noise, controller
+/// settings and simulation length.
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    /// Short name (`wood-berry-g21-gain`).
+    pub name: String,
+    /// One line for listings.
+    pub description: String,
+    /// The controller's model with names, noise and analysis settings.
+    pub model: ModelSpec,
+    /// Changes that make the plant from the model; empty for a healthy plant.
+    pub mismatches: Vec<Mismatch>,
+    /// Output noise of the simulation.
+    pub noise: NoiseModel,
+    /// Controller settings.
+    pub mpc: MpcSettings,
+    /// Simulation length and seed.
+    pub simulation: SimulationSettings,
+    /// What the paper reports for this case: set only for a built-in scenario
+    /// loaded by name, never for a file (whatever its `name`).
+    pub paper: Option<crate::PaperOutcome>,
+}
+
+impl Scenario {
+    /// Parses and validates a scenario file. `source_name` (a path or built-in
+    /// name) prefixes every error message.
+    pub fn from_toml(text: &str, source_name: &str) -> Result<Self, ScenarioError> {
+        let ctx = Context { text, source_name };
+        let raw: RawFile = ctx.parse()?;
+        let model = ctx.model_spec(&raw)?;
+        let Some(noise) = model.noise.clone() else {
+            return Err(ctx.invalid(
+                "noise",
+                None,
+                "missing table [noise]: a simulation needs a noise model (ar, ma, variance)",
+            ));
+        };
+        let mismatches = ctx.mismatches(&raw, &model.matrix)?;
+        let mpc = ctx.mpc(raw.mpc.as_ref(), &model)?;
+        let simulation = ctx.simulation(raw.simulation.as_ref())?;
+        let scenario = Self {
+            name: model.name.clone(),
+            description: raw.description.clone().unwrap_or_default(),
+            model,
+            mismatches,
+            noise,
+            mpc,
+            simulation,
+            paper: None,
+        };
+        scenario.check_length().map_err(|message| {
+            ctx.invalid(
+                "simulation.samples",
+                raw.simulation.as_ref().map(Spanned::span),
+                message,
+            )
+        })?;
+        Ok(scenario)
+    }
+
+    /// The fewest analysed samples the diagnosis can work with: every regression
+    /// needs `N − L ≥ 10 ×` its regressors (SPEC §4), the largest model having
+    /// `max(2P, P + 2)` of them, and `L` the largest lag of any model.
+    pub fn minimum_samples(&self) -> usize {
+        let order = self.model.analysis.granger.max_order;
+        let discrete = self.model.matrix.discretize();
+        let longest_window_lag = (0..discrete.outputs())
+            .flat_map(|i| (0..discrete.inputs()).map(move |j| (i, j)))
+            .map(|(i, j)| discrete.channel(i, j).delay + 2)
+            .max()
+            .unwrap_or(0);
+        let largest_lag = order.max(longest_window_lag);
+        let regressors = (2 * order).max(order + 2);
+        largest_lag + causality::SAMPLES_PER_REGRESSOR * regressors
+    }
+
+    /// `Ok` when `simulation.samples` is enough for the diagnosis; otherwise a
+    /// message saying how many are needed.
+    pub fn check_length(&self) -> Result<(), String> {
+        let needed = self.minimum_samples();
+        if self.simulation.samples < needed {
+            return Err(format!(
+                "{} analysed samples are too few: regressions up to order {} need at least {needed}",
+                self.simulation.samples, self.model.analysis.granger.max_order
+            ));
+        }
+        Ok(())
+    }
+
+    /// The plant: the model with this scenario's mismatches applied.
+    pub fn plant(&self) -> Result<TransferMatrix, ScenarioError> {
+        Ok(self.model.matrix.with_mismatch(&self.mismatches)?)
+    }
+
+    /// The mismatched channels, sorted.
+    pub fn truth(&self) -> Vec<Channel> {
+        let mut channels: Vec<Channel> = self.mismatches.iter().map(|m| m.channel).collect();
+        channels.sort();
+        channels.dedup();
+        channels
+    }
+}
+
+impl ModelSpec {
+    /// Parses a model file for `mpm diagnose`: `sample_time`, `[model]`, optional
+    /// `[noise]` and `[analysis]`. A whole scenario file is accepted too; its
+    /// `[[mismatch]]`, `[mpc]` and `[simulation]` tables are checked and ignored.
+    pub fn from_toml(text: &str, source_name: &str) -> Result<Self, ScenarioError> {
+        let ctx = Context { text, source_name };
+        let raw: RawFile = ctx.parse()?;
+        let model = ctx.model_spec(&raw)?;
+        ctx.mismatches(&raw, &model.matrix)?;
+        // Controller settings matter only to simulations: checked when present, and
+        // never defaulted here (a model with long dead times needs no horizon).
+        if raw.mpc.is_some() {
+            ctx.mpc(raw.mpc.as_ref(), &model)?;
+        }
+        ctx.simulation(raw.simulation.as_ref())?;
+        Ok(model)
+    }
+}
+
+/// A scenario name becomes file names under `--out`: letters, digits, `-`, `_`
+/// and `.`, not starting with `.`.
+fn check_scenario_name(name: &str) -> Result<(), String> {
+    let allowed = |c: char| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.');
+    if name.is_empty() || name.starts_with('.') || !name.chars().all(allowed) {
+        return Err(format!(
+            "`{name}`: expected letters, digits, `-`, `_` or `.` (not first), since it names \
+             the files `mpm run --out` writes"
+        ));
+    }
+    Ok(())
+}

@@ -1,0 +1,90 @@
+//! Raw serde structures: exactly the keys of the scenario file, unknown keys
+//! rejected. Validation happens in `validate.rs`.
+
+use serde::Deserialize;
+use toml::Spanned;
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawFile {
+    pub(super) name: Option<String>,
+    pub(super) description: Option<String>,
+    pub(super) sample_time: Spanned<f64>,
+    pub(super) model: RawModel,
+    #[serde(default)]
+    pub(super) mismatch: Vec<Spanned<RawMismatch>>,
+    pub(super) noise: Option<Spanned<RawNoise>>,
+    pub(super) mpc: Option<Spanned<RawMpc>>,
+    pub(super) simulation: Option<Spanned<RawSimulation>>,
+    pub(super) analysis: Option<Spanned<RawAnalysis>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawModel {
+    pub(super) inputs: Spanned<Vec<String>>,
+    pub(super) outputs: Spanned<Vec<String>>,
+    pub(super) gain: Spanned<Vec<Vec<f64>>>,
+    pub(super) tau: Spanned<Vec<Vec<f64>>>,
+    pub(super) delay: Spanned<Vec<Vec<f64>>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawMismatch {
+    pub(super) output: i64,
+    pub(super) input: i64,
+    #[serde(default = "one")]
+    pub(super) gain: f64,
+    #[serde(default = "one")]
+    pub(super) tau: f64,
+    #[serde(default)]
+    pub(super) delay: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawNoise {
+    pub(super) ar: Vec<Vec<f64>>,
+    #[serde(default)]
+    pub(super) ma: Option<Vec<Vec<f64>>>,
+    pub(super) variance: Vec<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawMpc {
+    pub(super) prediction_horizon: Option<i64>,
+    pub(super) control_horizon: Option<i64>,
+    pub(super) output_weight: Option<Vec<f64>>,
+    pub(super) move_weight: Option<Vec<f64>>,
+    pub(super) setpoint: Option<Vec<f64>>,
+    pub(super) u_min: Option<Vec<f64>>,
+    pub(super) u_max: Option<Vec<f64>>,
+    pub(super) du_max: Option<Vec<f64>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawSimulation {
+    pub(super) samples: Option<i64>,
+    pub(super) burn_in: Option<i64>,
+    pub(super) seed: Option<i64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawAnalysis {
+    pub(super) max_order: Option<i64>,
+    pub(super) test_order: Option<i64>,
+    pub(super) alpha: Option<f64>,
+    pub(super) band_z: Option<f64>,
+    pub(super) coefficient_tolerance: Option<f64>,
+    pub(super) max_over_limit: Option<i64>,
+    pub(super) mqi_threshold: Option<f64>,
+    pub(super) caid_threshold: Option<f64>,
+}
