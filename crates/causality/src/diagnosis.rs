@@ -412,7 +412,7 @@ struct AssistantFit {
 
 /// Outputs and inputs present, `nominal_lags` `n_y × n_u` with every `s_ij ≥ 1`, one
 /// reference per output.
-fn check_shapes(
+pub(crate) fn check_shapes(
     ds: &[Vec<f64>],
     inputs: &[Vec<f64>],
     nominal_lags: &[Vec<usize>],
@@ -460,14 +460,14 @@ fn check_shapes(
 }
 
 /// The reference `α^ref` of one output, and its covariance when it was estimated.
-struct OutputReference {
-    coefficients: Vec<f64>,
-    covariance: Option<Vec<f64>>,
+pub(crate) struct OutputReference {
+    pub(crate) coefficients: Vec<f64>,
+    pub(crate) covariance: Option<Vec<f64>>,
 }
 
 /// Per output: the configured coefficients zero-padded or truncated to `n_t`, or the
 /// AR(n_t) fit of the baseline `ds_i` on `t = L … N_b−1`. `None` without a reference.
-fn output_references(
+pub(crate) fn output_references(
     reference: &NoiseReference,
     n_t: usize,
     start: usize,

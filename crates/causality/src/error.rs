@@ -139,4 +139,13 @@ pub enum CausalityError {
         /// Input, 1-based.
         input: usize,
     },
+    /// The Wald covariance of the joint model's AR part is not positive definite.
+    #[error(
+        "Wald covariance of the joint model of output {output} is not positive definite \
+         (its AR part is not identified)"
+    )]
+    JointCovarianceNotPositiveDefinite {
+        /// Output, 1-based.
+        output: usize,
+    },
 }

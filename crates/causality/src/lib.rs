@@ -56,15 +56,22 @@
 mod diagnosis;
 mod distributions;
 mod error;
+mod joint;
 mod least_squares;
 mod settings;
 mod sweep;
+mod verdict;
 
 pub use diagnosis::{
     AssistantPair, Diagnosis, GrangerPair, Located, NotLocated, ReferenceKind, diagnose,
 };
 pub use distributions::{chi_square_survival, f_survival};
 pub use error::CausalityError;
+pub use joint::{JointBlock, JointDiagnosis, JointOutput, joint_diagnose};
 pub use least_squares::{ArFit, ArxFit, RANK_TOLERANCE, SAMPLES_PER_REGRESSOR, fit_ar, fit_arx};
 pub use settings::{GrangerSettings, MAX_ORDER, NoiseReference};
 pub use sweep::{LagWindow, OrderSweep, WindowSweep, order_sweep};
+pub use verdict::{
+    GrangerVerdicts, OutputVerdict, Verdict, VerdictSettings, decades, granger_verdicts,
+    near_threshold, wald_verdict,
+};

@@ -1,0 +1,280 @@
+//! The joint Granger rule: per output one ARX model on its own lags and every
+//! input's block, each block tested given all the others, and the assistant noise
+//! model checked on the joint fit.
+//!
+//! For output `i` at the test order `n = n_t`:
+//! `ds_i(t) = Σ_{k=1}^{n} α_k ds_i(t−k) + Σ_j Σ_{k=1}^{n} β_jk u_j(t−k) + ε(t)`,
+//! on the same sample `t = L … N−1` as [`crate::diagnose`]. Block `j` is tested by
+//! `F_j = ((RSS_{−j} − RSS)/n) / (RSS/(N_eff − n(1 + n_u)))` against
+//! `F(n, N_eff − n(1 + n_u))`, `RSS_{−j}` the fit without block `j`; one QR per
+//! block puts block `j` last, so the restricted model is a prefix. Located:
+//! blocks with `p < α/(n_y n_u)`. The AR part `α̂` of the joint fit is compared
+//! with the noise reference by the same Wald statistic as the pairwise rule: when
+//! every wrong channel of the output is among the blocks, `α̂` estimates the noise
+//! model and `W` does not reject.
+
+use serde::Serialize;
+use serde::ser::{SerializeSeq, Serializer};
+
+use crate::diagnosis::{check_shapes, output_references, wald_statistic};
+use crate::distributions::{chi_square_survival, f_survival};
+use crate::error::CausalityError;
+use crate::least_squares::{NestedQr, check_samples, prepared};
+use crate::settings::{GrangerSettings, NoiseReference};
+use crate::verdict::{OutputVerdict, Verdict, VerdictSettings, decades, near_threshold};
+use signal::lag::lagged;
+
+fn one_based<S: Serializer>(index: &usize, serializer: S) -> Result<S::Ok, S::Error> {
+    serializer.serialize_u64(*index as u64 + 1)
+}
+
+fn one_based_channels<S: Serializer>(
+    channels: &[(usize, usize)],
+    serializer: S,
+) -> Result<S::Ok, S::Error> {
+    let mut seq = serializer.serialize_seq(Some(channels.len()))?;
+    for (output, input) in channels {
+        seq.serialize_element(&[output + 1, input + 1])?;
+    }
+    seq.end()
+}
+
+/// The test of one input's block in the joint model of an output.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct JointBlock {
+    /// Output `i`, 0-based (serialized 1-based).
+    #[serde(serialize_with = "one_based")]
+    pub output: usize,
+    /// Input `j`, 0-based (serialized 1-based).
+    #[serde(serialize_with = "one_based")]
+    pub input: usize,
+    /// `F_j` of the block given the others.
+    pub f_stat: f64,
+    /// `P(F(n, N_eff − n(1 + n_u)) > F_j)`.
+    pub p_value: f64,
+    /// `p < α/(n_y n_u)`.
+    pub causal: bool,
+}
+
+/// The joint model of one output.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct JointOutput {
+    /// Output `i`, 0-based (serialized 1-based).
+    #[serde(serialize_with = "one_based")]
+    pub output: usize,
+    /// `σ² = RSS/N_eff` of the joint model.
+    pub residual_variance: f64,
+    /// `α̂_1 … α̂_n` of the joint model.
+    pub ar_coefficients: Vec<f64>,
+    /// Wald `W = δᵀC⁻¹δ` of `α̂` against the noise reference; `null` without one.
+    pub wald: Option<f64>,
+    /// `P(χ²_n > W)`; `null` without a reference.
+    pub wald_p: Option<f64>,
+    /// One test per input.
+    pub blocks: Vec<JointBlock>,
+}
+
+/// The joint rule on every output.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct JointDiagnosis {
+    /// `N_eff = N − L`.
+    pub effective_samples: usize,
+    /// `α/(n_y n_u)`.
+    pub pair_alpha: f64,
+    /// One joint model per output.
+    pub outputs: Vec<JointOutput>,
+    /// Causal blocks, `(output, input)` 0-based (serialized `[[o, i], …]` 1-based),
+    /// sorted.
+    #[serde(serialize_with = "one_based_channels")]
+    pub located: Vec<(usize, usize)>,
+    /// One verdict per output: **ambiguous** when a block's p-value is within
+    /// `p_factor` of `α/(n_y n_u)`, or when blocks are located but the joint fit's
+    /// AR part still rejects the noise model at `wald_alpha` (the blocks do not
+    /// explain the output's mismatch); **none** without a causal block; else
+    /// **located**. Margin: the smallest `|log10(p/α)|` over the blocks (decades).
+    pub verdicts: Vec<OutputVerdict>,
+}
+
+/// The joint rule (see the module documentation) with the arguments of
+/// [`crate::diagnose`]; the order is `settings.test_order`. It needs
+/// `N − L ≥ 10 n_t (1 + n_u)` samples.
+pub fn joint_diagnose(
+    ds: &[Vec<f64>],
+    inputs: &[Vec<f64>],
+    nominal_lags: &[Vec<usize>],
+    reference: &NoiseReference,
+    settings: &GrangerSettings,
+    verdict_settings: &VerdictSettings,
+) -> Result<JointDiagnosis, CausalityError> {
+    settings.validate()?;
+    check_shapes(ds, inputs, nominal_lags, reference)?;
+    let n_y = ds.len();
+    let n_u = inputs.len();
+    let n = settings.test_order;
+    let samples = ds[0].len();
+    let ds_names: Vec<String> = (1..=n_y).map(|i| format!("ds_{i}")).collect();
+    let u_names: Vec<String> = (1..=n_u).map(|j| format!("u_{j}")).collect();
+    for (series, name) in ds.iter().zip(&ds_names).chain(inputs.iter().zip(&u_names)) {
+        signal::check_same_length(&ds[0], &ds_names[0], series, name)?;
+    }
+    let max_nominal = nominal_lags.iter().flatten().copied().max().unwrap_or(1);
+    let start = settings.max_order.max(max_nominal.saturating_add(1));
+    let regressors = n * (1 + n_u);
+    check_samples(
+        &format!("joint ARX({n}) on {n_u} inputs"),
+        regressors,
+        samples,
+        start,
+    )?;
+    let x_all = ds
+        .iter()
+        .zip(&ds_names)
+        .map(|(s, name)| prepared(s, name))
+        .collect::<Result<Vec<_>, _>>()?;
+    let z_all = inputs
+        .iter()
+        .zip(&u_names)
+        .map(|(s, name)| prepared(s, name))
+        .collect::<Result<Vec<_>, _>>()?;
+    let n_eff = samples - start;
+    let pair_alpha = settings.alpha / (n_y * n_u) as f64;
+    let references = output_references(reference, n, start)?;
+    let denominator_df = (n_eff - regressors) as f64;
+
+    let mut outputs = Vec::with_capacity(n_y);
+    let mut located = Vec::new();
+    let mut verdicts = Vec::with_capacity(n_y);
+    for (i, x) in x_all.iter().enumerate() {
+        let target = &x[start..];
+        let model = format!("joint ARX({n}) of {}", ds_names[i]);
+        let mut blocks = Vec::with_capacity(n_u);
+        let mut joint_fit: Option<(Vec<f64>, Vec<f64>, f64)> = None;
+        for j in 0..n_u {
+            // Own lags, the other blocks in input order, block j last.
+            let order: Vec<usize> = (0..n_u).filter(|&l| l != j).chain([j]).collect();
+            let mut columns: Vec<&[f64]> = Vec::with_capacity(regressors);
+            let mut names: Vec<String> = Vec::with_capacity(regressors);
+            for lag in 1..=n {
+                columns.push(lagged(x, lag, start)?);
+                names.push(format!("{}(t−{lag})", ds_names[i]));
+            }
+            for &l in &order {
+                for lag in 1..=n {
+                    columns.push(lagged(&z_all[l], lag, start)?);
+                    names.push(format!("{}(t−{lag})", u_names[l]));
+                }
+            }
+            let qr = NestedQr::new(&columns, target, &model, &|k| names[k].clone())?;
+            let rss_full = qr.rss(regressors);
+            let rss_restricted = qr.rss(regressors - n);
+            let f_stat = ((rss_restricted - rss_full) / n as f64) / (rss_full / denominator_df);
+            if !(f_stat.is_finite() && rss_full > 0.0) {
+                return Err(CausalityError::DegenerateTest {
+                    pair: format!("{} on {} given the other inputs", ds_names[i], u_names[j]),
+                    window: "joint",
+                    order: n,
+                    rss_restricted,
+                    rss_full,
+                });
+            }
+            // A rounding-level negative F (block adds nothing) is clamped, as in the
+            // pairwise sweep.
+            let f_stat = f_stat.max(0.0);
+            let p_value = f_survival(f_stat, n as f64, denominator_df);
+            let causal = p_value < pair_alpha;
+            if causal {
+                located.push((i, j));
+            }
+            blocks.push(JointBlock {
+                output: i,
+                input: j,
+                f_stat,
+                p_value,
+                causal,
+            });
+            if joint_fit.is_none() {
+                let beta = qr.coefficients(regressors);
+                let unscaled = qr.unscaled_covariance(regressors);
+                let scale = rss_full / denominator_df;
+                let covariance: Vec<f64> = (0..n * n)
+                    .map(|e| scale * unscaled[(e / n) * regressors + e % n])
+                    .collect();
+                joint_fit = Some((beta[..n].to_vec(), covariance, rss_full));
+            }
+        }
+        let (ar_coefficients, mut covariance, rss) =
+            joint_fit.expect("at least one input, checked by check_shapes");
+        let (wald, wald_p) = match &references {
+            Some(references) => {
+                let reference = &references[i];
+                if let Some(extra) = &reference.covariance {
+                    covariance.iter_mut().zip(extra).for_each(|(c, e)| *c += e);
+                }
+                let delta: Vec<f64> = ar_coefficients
+                    .iter()
+                    .zip(&reference.coefficients)
+                    .map(|(a, r)| a - r)
+                    .collect();
+                let w = wald_statistic(&delta, &covariance).ok_or(
+                    CausalityError::JointCovarianceNotPositiveDefinite { output: i + 1 },
+                )?;
+                (Some(w), Some(chi_square_survival(w, n as f64)))
+            }
+            None => (None, None),
+        };
+        verdicts.push(joint_verdict(
+            i,
+            &blocks,
+            wald_p,
+            pair_alpha,
+            verdict_settings,
+        ));
+        outputs.push(JointOutput {
+            output: i,
+            residual_variance: rss / n_eff as f64,
+            ar_coefficients,
+            wald,
+            wald_p,
+            blocks,
+        });
+    }
+    Ok(JointDiagnosis {
+        effective_samples: n_eff,
+        pair_alpha,
+        outputs,
+        located,
+        verdicts,
+    })
+}
+
+/// The joint rule's verdict on one output (see [`JointDiagnosis::verdicts`]).
+pub(crate) fn joint_verdict(
+    output: usize,
+    blocks: &[JointBlock],
+    wald_p: Option<f64>,
+    pair_alpha: f64,
+    settings: &VerdictSettings,
+) -> OutputVerdict {
+    let inputs: Vec<usize> = blocks.iter().filter(|b| b.causal).map(|b| b.input).collect();
+    let near = blocks
+        .iter()
+        .any(|b| near_threshold(b.p_value, pair_alpha, settings.p_factor));
+    let noise_rejects = wald_p.is_some_and(|p| p < settings.wald_alpha);
+    let margin = blocks
+        .iter()
+        .map(|b| decades(b.p_value, pair_alpha))
+        .fold(f64::INFINITY, f64::min);
+    let verdict = if near || (!inputs.is_empty() && noise_rejects) {
+        Verdict::Ambiguous
+    } else if inputs.is_empty() {
+        Verdict::None
+    } else {
+        Verdict::Located
+    };
+    OutputVerdict {
+        output,
+        verdict,
+        inputs,
+        margin: margin.is_finite().then_some(margin),
+    }
+}

@@ -1,0 +1,422 @@
+//! Pre-whitening, partial correlations, Fisher z and the located channels.
+
+use causality::{OutputVerdict, Verdict, decades, near_threshold};
+use serde::Serialize;
+use serde::ser::{SerializeSeq, Serializer};
+use statrs::function::erf::erfc;
+
+use crate::error::PartialCorrelationError;
+use crate::settings::PartialCorrelationSettings;
+
+/// A control whose part not explained by the earlier controls is below this
+/// fraction of its norm makes the regression rank deficient (as in `causality`).
+const RANK_TOLERANCE: f64 = 1e-10;
+
+/// Samples needed per regressor of the control regression (as in `causality`).
+const SAMPLES_PER_REGRESSOR: usize = 10;
+
+fn one_based<S: Serializer>(index: &usize, serializer: S) -> Result<S::Ok, S::Error> {
+    serializer.serialize_u64(*index as u64 + 1)
+}
+
+fn one_based_channels<S: Serializer>(
+    channels: &[(usize, usize)],
+    serializer: S,
+) -> Result<S::Ok, S::Error> {
+    let mut seq = serializer.serialize_seq(Some(channels.len()))?;
+    for (output, input) in channels {
+        seq.serialize_element(&[output + 1, input + 1])?;
+    }
+    seq.end()
+}
+
+/// The test of one channel `(i, j)`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ChannelCorrelation {
+    /// Output `i`, 0-based (serialized 1-based).
+    #[serde(serialize_with = "one_based")]
+    pub output: usize,
+    /// Input `j`, 0-based (serialized 1-based).
+    #[serde(serialize_with = "one_based")]
+    pub input: usize,
+    /// Lag `s_ij` of the whitened input, `u_j(t − s_ij)`.
+    pub lag: usize,
+    /// Partial correlation `r` of whitened `ds_i(t)` and `u_j(t − s_ij)` given the
+    /// controls.
+    pub r: f64,
+    /// Fisher `z = atanh(r) √(n − k − 3)`, `n` samples, `k` controls.
+    pub z: f64,
+    /// Two-sided `p = erfc(|z|/√2)`.
+    pub p_value: f64,
+    /// `p < α/(n_y n_u)`.
+    pub significant: bool,
+}
+
+/// The partial-correlation method on one window.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PartialCorrelationResult {
+    /// `α/(n_y n_u)`.
+    pub pair_alpha: f64,
+    /// Samples in each output's regression, per output.
+    pub samples: Vec<usize>,
+    /// Every channel, row-major over (output, input).
+    pub channels: Vec<ChannelCorrelation>,
+    /// Significant channels `(output, input)`, 0-based (serialized 1-based), sorted.
+    #[serde(serialize_with = "one_based_channels")]
+    pub located: Vec<(usize, usize)>,
+    /// One verdict per output: **ambiguous** when a channel's p-value lies within
+    /// `ambiguity_factor` of `α/(n_y n_u)`, **none** without a significant
+    /// channel, else **located**. Margin: the smallest `|log10(p/α)|` (decades).
+    pub verdicts: Vec<OutputVerdict>,
+}
+
+/// Mean-centred copy.
+fn centred(x: &[f64]) -> Vec<f64> {
+    let mean = x.iter().sum::<f64>() / x.len() as f64;
+    x.iter().map(|v| v - mean).collect()
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// Removes from `v` its projection on the orthonormal `basis`, twice (classical
+/// Gram–Schmidt with re-orthogonalization keeps it orthogonal to rounding).
+fn project_out(v: &mut [f64], basis: &[Vec<f64>]) {
+    for _ in 0..2 {
+        for q in basis {
+            let c = dot(q, v);
+            v.iter_mut().zip(q).for_each(|(x, q)| *x -= c * q);
+        }
+    }
+}
+
+/// The sample partial correlation of `x` and `y` given `controls`: the Pearson
+/// correlation of the residuals of `x` and `y` after least squares on the
+/// controls and a constant. Every slice has the same length, which exceeds
+/// `controls.len() + 3`. `names` names `x`, `y` and the controls in errors.
+pub fn partial_correlation(
+    x: &[f64],
+    y: &[f64],
+    controls: &[&[f64]],
+) -> Result<f64, PartialCorrelationError> {
+    let names: Vec<String> = (0..controls.len()).map(|k| format!("control {}", k + 1)).collect();
+    partial_correlation_named(x, "x", y, "y", controls, &names)
+}
+
+fn partial_correlation_named(
+    x: &[f64],
+    x_name: &str,
+    y: &[f64],
+    y_name: &str,
+    controls: &[&[f64]],
+    control_names: &[String],
+) -> Result<f64, PartialCorrelationError> {
+    signal::check_same_length(x, x_name, y, y_name)?;
+    signal::check_finite(x, x_name)?;
+    signal::check_finite(y, y_name)?;
+    for (c, name) in controls.iter().zip(control_names) {
+        signal::check_same_length(x, x_name, c, name)?;
+        signal::check_finite(c, name)?;
+    }
+    if x.len() < controls.len() + 4 {
+        return Err(PartialCorrelationError::TooFewSamples {
+            what: format!("partial correlation of {x_name} and {y_name}"),
+            samples: x.len(),
+            usable: x.len(),
+            needed: controls.len() + 4,
+        });
+    }
+    let mut basis: Vec<Vec<f64>> = Vec::with_capacity(controls.len());
+    for (c, name) in controls.iter().zip(control_names) {
+        let mut v = centred(c);
+        let norm = dot(&v, &v).sqrt();
+        project_out(&mut v, &basis);
+        let rest = dot(&v, &v).sqrt();
+        if !(rest > RANK_TOLERANCE * norm) {
+            return Err(PartialCorrelationError::Degenerate { what: name.clone() });
+        }
+        v.iter_mut().for_each(|e| *e /= rest);
+        basis.push(v);
+    }
+    let residual = |v: &[f64], name: &str| {
+        let mut r = centred(v);
+        let norm = dot(&r, &r).sqrt();
+        project_out(&mut r, &basis);
+        let rest = dot(&r, &r).sqrt();
+        if rest > RANK_TOLERANCE * norm {
+            Ok((r, rest))
+        } else {
+            Err(PartialCorrelationError::Degenerate {
+                what: name.to_owned(),
+            })
+        }
+    };
+    let (rx, nx) = residual(x, x_name)?;
+    let (ry, ny) = residual(y, y_name)?;
+    Ok((dot(&rx, &ry) / (nx * ny)).clamp(-1.0, 1.0))
+}
+
+/// Fisher's `z = atanh(r) √(n − k − 3)` and its two-sided normal p-value
+/// `erfc(|z|/√2)`, for a partial correlation on `n` samples given `k` controls.
+pub fn fisher_z(r: f64, samples: usize, controls: usize) -> (f64, f64) {
+    let dof = samples as f64 - controls as f64 - 3.0;
+    let z = r.atanh() * dof.max(0.0).sqrt();
+    (z, erfc(z.abs() / std::f64::consts::SQRT_2))
+}
+
+/// `w(t) = x(t) − Σ α_k x(t−k)` for `t = p … N−1` (exact, no start-up transient),
+/// `x` demeaned.
+fn whiten(x: &[f64], ar: &[f64]) -> Vec<f64> {
+    let p = ar.len();
+    (p..x.len())
+        .map(|t| x[t] - ar.iter().enumerate().map(|(k, a)| a * x[t - k - 1]).sum::<f64>())
+        .collect()
+}
+
+/// The partial-correlation method (Badwe et al. 2009, our reading; see the crate
+/// documentation) on one window: `ds[i]` the estimated disturbance of output `i`,
+/// `inputs[j]` the input `u_j`, all of one length; `lags[i][j] = s_ij = d_ij + 1`
+/// (`plant::DiscreteModel::nominal_lags`).
+pub fn analyse(
+    ds: &[Vec<f64>],
+    inputs: &[Vec<f64>],
+    lags: &[Vec<usize>],
+    settings: &PartialCorrelationSettings,
+) -> Result<PartialCorrelationResult, PartialCorrelationError> {
+    settings.validate()?;
+    let n_y = ds.len();
+    let n_u = inputs.len();
+    let dimension = |what: String, got, expected| {
+        if got == expected {
+            Ok(())
+        } else {
+            Err(PartialCorrelationError::Dimension {
+                what,
+                got,
+                expected,
+            })
+        }
+    };
+    if n_y == 0 {
+        dimension("ds (at least one output)".to_owned(), 0, 1)?;
+    }
+    if n_u == 0 {
+        dimension("inputs (at least one)".to_owned(), 0, 1)?;
+    }
+    dimension("lags (outputs)".to_owned(), lags.len(), n_y)?;
+    for (i, row) in lags.iter().enumerate() {
+        dimension(format!("lags[{i}] (inputs of output {})", i + 1), row.len(), n_u)?;
+        if let Some(j) = row.iter().position(|&s| s == 0) {
+            return Err(PartialCorrelationError::InvalidLag {
+                output: i + 1,
+                input: j + 1,
+            });
+        }
+    }
+    let ds_names: Vec<String> = (1..=n_y).map(|i| format!("ds_{i}")).collect();
+    let u_names: Vec<String> = (1..=n_u).map(|j| format!("u_{j}")).collect();
+    for (series, name) in ds.iter().zip(&ds_names).chain(inputs.iter().zip(&u_names)) {
+        signal::check_same_length(&ds[0], &ds_names[0], series, name)?;
+        signal::check_varying(series, name)?;
+    }
+    let samples = ds[0].len();
+    let p = settings.whitening_order;
+    let pair_alpha = settings.alpha / (n_y * n_u) as f64;
+    let centred_inputs: Vec<Vec<f64>> = inputs.iter().map(|u| centred(u)).collect();
+
+    let mut channels = Vec::with_capacity(n_y * n_u);
+    let mut located = Vec::new();
+    let mut verdicts = Vec::with_capacity(n_y);
+    let mut used = Vec::with_capacity(n_y);
+    for (i, disturbance) in ds.iter().enumerate() {
+        let fit = causality::fit_ar(disturbance, p, p).map_err(|source| {
+            PartialCorrelationError::Whitening {
+                series: ds_names[i].clone(),
+                source,
+            }
+        })?;
+        let whitened_ds = whiten(&centred(disturbance), &fit.coefficients);
+        let whitened_u: Vec<Vec<f64>> = centred_inputs
+            .iter()
+            .map(|u| whiten(u, &fit.coefficients))
+            .collect();
+        // Whitened index w = t − p; the regression runs over w = s_max … len−1.
+        let s_max = lags[i].iter().copied().max().unwrap_or(1);
+        let length = whitened_ds.len();
+        let controls_count = if settings.condition_on_other_inputs {
+            n_u - 1
+        } else {
+            0
+        };
+        let needed = SAMPLES_PER_REGRESSOR * (controls_count + 1);
+        let usable = length.saturating_sub(s_max);
+        if usable < needed {
+            return Err(PartialCorrelationError::TooFewSamples {
+                what: format!("output {}", i + 1),
+                samples,
+                usable,
+                needed,
+            });
+        }
+        let at_lag = |series: &[f64], s: usize| -> Vec<f64> { series[s_max - s..length - s].to_vec() };
+        let target = &whitened_ds[s_max..];
+        let lagged_inputs: Vec<Vec<f64>> = (0..n_u)
+            .map(|j| at_lag(&whitened_u[j], lags[i][j]))
+            .collect();
+        let lagged_names: Vec<String> = (0..n_u)
+            .map(|j| format!("whitened {}(t−{})", u_names[j], lags[i][j]))
+            .collect();
+        let first = channels.len();
+        for j in 0..n_u {
+            let (controls, control_names): (Vec<&[f64]>, Vec<String>) =
+                if settings.condition_on_other_inputs {
+                    (0..n_u)
+                        .filter(|&l| l != j)
+                        .map(|l| (lagged_inputs[l].as_slice(), lagged_names[l].clone()))
+                        .unzip()
+                } else {
+                    (Vec::new(), Vec::new())
+                };
+            let r = partial_correlation_named(
+                target,
+                &format!("whitened {}", ds_names[i]),
+                &lagged_inputs[j],
+                &lagged_names[j],
+                &controls,
+                &control_names,
+            )?;
+            let (z, p_value) = fisher_z(r, usable, controls.len());
+            let significant = p_value < pair_alpha;
+            if significant {
+                located.push((i, j));
+            }
+            channels.push(ChannelCorrelation {
+                output: i,
+                input: j,
+                lag: lags[i][j],
+                r,
+                z,
+                p_value,
+                significant,
+            });
+        }
+        verdicts.push(output_verdict(
+            i,
+            &channels[first..],
+            pair_alpha,
+            settings.ambiguity_factor,
+        ));
+        used.push(usable);
+    }
+    Ok(PartialCorrelationResult {
+        pair_alpha,
+        samples: used,
+        channels,
+        located,
+        verdicts,
+    })
+}
+
+/// The verdict of one output (see [`PartialCorrelationResult::verdicts`]).
+pub(crate) fn output_verdict(
+    output: usize,
+    channels: &[ChannelCorrelation],
+    pair_alpha: f64,
+    factor: f64,
+) -> OutputVerdict {
+    let inputs: Vec<usize> = channels
+        .iter()
+        .filter(|c| c.significant)
+        .map(|c| c.input)
+        .collect();
+    let near = channels
+        .iter()
+        .any(|c| near_threshold(c.p_value, pair_alpha, factor));
+    let margin = channels
+        .iter()
+        .map(|c| decades(c.p_value, pair_alpha))
+        .fold(f64::INFINITY, f64::min);
+    let verdict = if near {
+        Verdict::Ambiguous
+    } else if inputs.is_empty() {
+        Verdict::None
+    } else {
+        Verdict::Located
+    };
+    OutputVerdict {
+        output,
+        verdict,
+        inputs,
+        margin: margin.is_finite().then_some(margin),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_abs_diff_eq;
+
+    #[test]
+    fn fisher_z_of_known_values() {
+        // atanh(0.5) = 0.549306…; with n − k − 3 = 100, z = 5.49306.
+        let (z, p) = fisher_z(0.5, 104, 1);
+        assert_abs_diff_eq!(z, 5.493_061_443_340_549, epsilon = 1e-12);
+        // Two-sided normal tail at 5.49306: 3.951e-8.
+        assert!((p - 3.951e-8).abs() < 0.01e-8, "p = {p}");
+        let (z0, p0) = fisher_z(0.0, 50, 0);
+        assert_abs_diff_eq!(z0, 0.0);
+        assert_abs_diff_eq!(p0, 1.0, epsilon = 1e-15);
+    }
+
+    #[test]
+    fn whitening_is_the_exact_ar_residual() {
+        let x = [1.0, 2.0, 0.5, -1.0, 3.0];
+        let w = whiten(&x, &[0.5, -0.25]);
+        assert_eq!(w.len(), 3);
+        assert_abs_diff_eq!(w[0], 0.5 - 0.5 * 2.0 + 0.25 * 1.0, epsilon = 1e-15);
+        assert_abs_diff_eq!(w[2], 3.0 - 0.5 * -1.0 + 0.25 * 0.5, epsilon = 1e-15);
+    }
+
+    #[test]
+    fn a_control_equal_to_another_is_refused_by_name() {
+        let x: Vec<f64> = (0..40).map(|t| (t as f64 * 0.7).sin()).collect();
+        let y: Vec<f64> = (0..40).map(|t| (t as f64 * 1.3).cos()).collect();
+        let c: Vec<f64> = (0..40).map(|t| (t as f64 * 0.3).sin()).collect();
+        let err = partial_correlation(&x, &y, &[&c, &c]).unwrap_err();
+        assert!(err.to_string().contains("control 2"), "{err}");
+    }
+
+    fn channel(input: usize, p_value: f64, alpha: f64) -> ChannelCorrelation {
+        ChannelCorrelation {
+            output: 0,
+            input,
+            lag: 1,
+            r: 0.0,
+            z: 0.0,
+            p_value,
+            significant: p_value < alpha,
+        }
+    }
+
+    #[test]
+    fn verdicts_located_ambiguous_and_none() {
+        let alpha = 1e-3;
+        let clear = [channel(0, 1e-9, alpha), channel(1, 0.5, alpha)];
+        let v = output_verdict(0, &clear, alpha, 10.0);
+        assert_eq!(v.verdict, Verdict::Located);
+        assert_eq!(v.inputs, vec![0]);
+        // min(|log10(1e-9/1e-3)|, |log10(0.5/1e-3)|) = min(6, 2.699)
+        assert_abs_diff_eq!(v.margin.unwrap(), 500f64.log10(), epsilon = 1e-12);
+        // p = 5e-3 is within a factor 10 above α: not significant, but ambiguous.
+        let near = [channel(0, 1e-9, alpha), channel(1, 5e-3, alpha)];
+        assert_eq!(output_verdict(0, &near, alpha, 10.0).verdict, Verdict::Ambiguous);
+        // p = 2e-4 is significant but within a factor 10 below α.
+        let weak = [channel(0, 2e-4, alpha), channel(1, 0.5, alpha)];
+        assert_eq!(output_verdict(0, &weak, alpha, 10.0).verdict, Verdict::Ambiguous);
+        let nothing = [channel(0, 0.3, alpha), channel(1, 0.5, alpha)];
+        let v = output_verdict(0, &nothing, alpha, 10.0);
+        assert_eq!(v.verdict, Verdict::None);
+        assert!(v.inputs.is_empty());
+    }
+}
