@@ -3,9 +3,11 @@
 mod assistant;
 mod common;
 mod errors;
+mod joint;
 mod known_answer;
 mod null_rate;
 mod recovery;
 mod reference;
 mod report;
 mod sweep;
+mod verdicts;
