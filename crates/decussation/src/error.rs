@@ -25,6 +25,14 @@ pub enum DecussationError {
         /// What the regression found.
         source: CausalityError,
     },
+    /// The leave-one-out rule's refit of a disturbance model failed.
+    #[error("AR refit of {series} for the leave-one-out MQI: {source}")]
+    RefitFailed {
+        /// Which series was fitted, e.g. `ds_2 without G21`.
+        series: String,
+        /// What the regression found.
+        source: CausalityError,
+    },
     /// A setting is out of its domain.
     #[error("setting `{field}` = {value}: expected {expected}")]
     InvalidSetting {

@@ -67,11 +67,13 @@ mod analysis;
 mod cross;
 mod error;
 mod indices;
+mod loo;
 mod result;
 mod settings;
 
 pub use analysis::{Whitening, analyse};
 pub use cross::cross;
 pub use error::DecussationError;
+pub use loo::{LeaveOneOut, crossing_verdicts, leave_one_out};
 pub use result::DecussationResult;
 pub use settings::DecussationSettings;

@@ -20,6 +20,15 @@ pub struct DecussationSettings {
     /// Order of the AR fit of the baseline `ds_i` used by
     /// [`crate::Whitening::Baseline`] (default 20). At least 1.
     pub baseline_ar_order: usize,
+    /// Verdicts: a row whose `MQI_i` is within this distance of `mqi_threshold`
+    /// is ambiguous (default 0.01). Finite and ≥ 0.
+    pub mqi_band: f64,
+    /// Verdicts: an abnormal row is ambiguous when some column shift is within this
+    /// distance of `caid_threshold` (default 0.02). Finite and ≥ 0.
+    pub caid_band: f64,
+    /// Leave-one-out rule: ambiguous when the two largest `MQI_i^{(−ij)}` of an
+    /// abnormal row differ by less than this (default 0.01). Finite and ≥ 0.
+    pub loo_band: f64,
 }
 
 impl Default for DecussationSettings {
@@ -29,6 +38,9 @@ impl Default for DecussationSettings {
             caid_threshold: 0.1,
             skip: 20,
             baseline_ar_order: 20,
+            mqi_band: 0.01,
+            caid_band: 0.02,
+            loo_band: 0.01,
         }
     }
 }
@@ -56,6 +68,19 @@ impl DecussationSettings {
                 value: self.baseline_ar_order.to_string(),
                 expected: "an order ≥ 1",
             });
+        }
+        for (field, value) in [
+            ("mqi_band", self.mqi_band),
+            ("caid_band", self.caid_band),
+            ("loo_band", self.loo_band),
+        ] {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(DecussationError::InvalidSetting {
+                    field,
+                    value: value.to_string(),
+                    expected: "a finite number ≥ 0",
+                });
+            }
         }
         Ok(())
     }
@@ -105,6 +130,20 @@ mod tests {
                     ..Default::default()
                 },
                 "baseline_ar_order",
+            ),
+            (
+                DecussationSettings {
+                    loo_band: -1.0,
+                    ..Default::default()
+                },
+                "loo_band",
+            ),
+            (
+                DecussationSettings {
+                    caid_band: f64::INFINITY,
+                    ..Default::default()
+                },
+                "caid_band",
             ),
         ];
         for (settings, name) in cases {

@@ -1,0 +1,212 @@
+//! The leave-one-out MQI rule (Li, Song, Zhang, Ye & Yang, Ind. Eng. Chem. Res.
+//! 2017, in our reading) and the verdicts of both decussation rules.
+//!
+//! For channel `(i, j)` the model's contribution `ĝ_ij u_j` moves into the
+//! disturbance, `ds_i^{(−ij)} = ds_i + ĝ_ij u_j = y_i − Σ_{l≠j} ĝ_il u_l`; the
+//! disturbance model is refitted to it (AR of order `baseline_ar_order`, least
+//! squares on the series itself), and `MQI_i^{(−ij)} = σ²_ref,i / var(ê^{(−ij)})`,
+//! `ê^{(−ij)}` the series whitened by its own fit (first `skip` samples dropped).
+//! The same refit on `ds_i` itself gives `MQI_i^{refit}`, the value each removal is
+//! compared with. In an abnormal row (`MQI_i < mqi_threshold`, the crossing's
+//! rows) the channel whose removal gives the largest `MQI_i^{(−ij)}` is the
+//! deficient one.
+
+use causality::{OutputVerdict, Verdict};
+use serde::Serialize;
+use serde::ser::{SerializeSeq, Serializer};
+use signal::Arma;
+
+use crate::error::DecussationError;
+use crate::indices::{residual_variance, whitened_residual};
+use crate::result::DecussationResult;
+use crate::settings::DecussationSettings;
+
+fn one_based_channels<S: Serializer>(
+    channels: &[(usize, usize)],
+    serializer: S,
+) -> Result<S::Ok, S::Error> {
+    let mut seq = serializer.serialize_seq(Some(channels.len()))?;
+    for (output, input) in channels {
+        seq.serialize_element(&[output + 1, input + 1])?;
+    }
+    seq.end()
+}
+
+/// The leave-one-out MQI of every channel.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct LeaveOneOut {
+    /// `MQI_i^{refit}`: `ds_i` whitened by its own AR fit, one per output.
+    pub mqi_refit: Vec<f64>,
+    /// `MQI_i^{(−ij)}`, `[output][input]`.
+    pub mqi: Vec<Vec<f64>>,
+    /// Per abnormal row, the channel with the largest `MQI_i^{(−ij)}`, 0-based
+    /// (serialized `[[o, i], …]` 1-based), sorted.
+    #[serde(serialize_with = "one_based_channels")]
+    pub located: Vec<(usize, usize)>,
+    /// One verdict per output: **ambiguous** when `MQI_i` is within `mqi_band` of
+    /// the threshold, or (abnormal row) when the two largest `MQI_i^{(−ij)}` are
+    /// within `loo_band`; **none** for a normal row; else **located**. Margin:
+    /// the gap between the two largest `MQI_i^{(−ij)}` in an abnormal row,
+    /// `MQI_i − mqi_threshold` in a normal one.
+    pub verdicts: Vec<OutputVerdict>,
+}
+
+/// `σ²_ref / var(ê)` with `ê` the series whitened by its own AR fit.
+fn refit_mqi(
+    series: &[f64],
+    name: &str,
+    reference_variance: f64,
+    settings: &DecussationSettings,
+) -> Result<f64, DecussationError> {
+    let order = settings.baseline_ar_order;
+    let fit = causality::fit_ar(series, order, order).map_err(|source| {
+        DecussationError::RefitFailed {
+            series: name.to_owned(),
+            source,
+        }
+    })?;
+    let filter = Arma::autoregressive(fit.coefficients)?;
+    let residual = whitened_residual(series, &filter, settings.skip)?;
+    Ok(reference_variance / residual_variance(&residual, name)?)
+}
+
+/// The leave-one-out rule on the data of [`crate::analyse`]: `ds[i]` as given to
+/// it, `contributions[i][j]` the nominal model's contribution `ĝ_ij u_j` over the
+/// same window (zero for an absent channel), and `result` the crossing's result
+/// (its abnormal rows and reference variances).
+pub fn leave_one_out(
+    ds: &[Vec<f64>],
+    contributions: &[Vec<Vec<f64>>],
+    result: &DecussationResult,
+    settings: &DecussationSettings,
+) -> Result<LeaveOneOut, DecussationError> {
+    settings.validate()?;
+    let n_y = ds.len();
+    if contributions.len() != n_y || result.mqi.len() != n_y {
+        return Err(DecussationError::SeriesCount {
+            what: "channel contributions (outputs)",
+            expected: n_y,
+            found: contributions.len(),
+        });
+    }
+    let mut mqi_refit = Vec::with_capacity(n_y);
+    let mut mqi = Vec::with_capacity(n_y);
+    let mut located = Vec::new();
+    let mut verdicts = Vec::with_capacity(n_y);
+    for (i, disturbance) in ds.iter().enumerate() {
+        let reference = result.reference_variance[i];
+        mqi_refit.push(refit_mqi(
+            disturbance,
+            &format!("data ds_{}", i + 1),
+            reference,
+            settings,
+        )?);
+        let mut row = Vec::with_capacity(contributions[i].len());
+        for (j, contribution) in contributions[i].iter().enumerate() {
+            let name = format!("ds_{} without G{}{}", i + 1, i + 1, j + 1);
+            signal::check_same_length(disturbance, "data ds", contribution, &name)?;
+            let moved: Vec<f64> = disturbance
+                .iter()
+                .zip(contribution)
+                .map(|(d, c)| d + c)
+                .collect();
+            row.push(refit_mqi(&moved, &name, reference, settings)?);
+        }
+        let abnormal = result.abnormal_rows.contains(&i);
+        let near_row = (result.mqi[i] - settings.mqi_threshold).abs() < settings.mqi_band;
+        let mut order: Vec<usize> = (0..row.len()).collect();
+        order.sort_by(|&a, &b| row[b].total_cmp(&row[a]).then(a.cmp(&b)));
+        let verdict = if abnormal {
+            let best = order[0];
+            located.push((i, best));
+            let gap = order.get(1).map(|&second| row[best] - row[second]);
+            let tied: Vec<usize> = {
+                let mut t: Vec<usize> = order
+                    .iter()
+                    .copied()
+                    .filter(|&j| row[best] - row[j] < settings.loo_band)
+                    .collect();
+                t.sort_unstable();
+                t
+            };
+            let ambiguous = near_row || tied.len() > 1;
+            OutputVerdict {
+                output: i,
+                verdict: if ambiguous {
+                    Verdict::Ambiguous
+                } else {
+                    Verdict::Located
+                },
+                inputs: if ambiguous { tied } else { vec![best] },
+                margin: gap,
+            }
+        } else {
+            OutputVerdict {
+                output: i,
+                verdict: if near_row {
+                    Verdict::Ambiguous
+                } else {
+                    Verdict::None
+                },
+                inputs: Vec::new(),
+                margin: Some(result.mqi[i] - settings.mqi_threshold),
+            }
+        };
+        verdicts.push(verdict);
+        mqi.push(row);
+    }
+    located.sort_unstable();
+    Ok(LeaveOneOut {
+        mqi_refit,
+        mqi,
+        located,
+        verdicts,
+    })
+}
+
+/// The crossing's verdict per output: the row's located channels; **ambiguous**
+/// when `MQI_i` is within `mqi_band` of the threshold or, in an abnormal row, a
+/// column shift is within `caid_band` of `caid_threshold`; **none** without a
+/// located channel; else **located**. Margin: the smallest of `|MQI_i − mqi_threshold|`
+/// and (abnormal row) `|shift_j − caid_threshold|` over the columns.
+pub fn crossing_verdicts(
+    result: &DecussationResult,
+    settings: &DecussationSettings,
+) -> Vec<OutputVerdict> {
+    (0..result.mqi.len())
+        .map(|i| {
+            let inputs: Vec<usize> = result
+                .located
+                .iter()
+                .filter(|(o, _)| *o == i)
+                .map(|&(_, j)| j)
+                .collect();
+            let row_margin = (result.mqi[i] - settings.mqi_threshold).abs();
+            let abnormal = result.abnormal_rows.contains(&i);
+            let column_margin = result
+                .column_shift
+                .iter()
+                .map(|s| (s - settings.caid_threshold).abs())
+                .fold(f64::INFINITY, f64::min);
+            let near = row_margin < settings.mqi_band
+                || (abnormal && column_margin < settings.caid_band);
+            let margin = if abnormal {
+                row_margin.min(column_margin)
+            } else {
+                row_margin
+            };
+            OutputVerdict {
+                output: i,
+                verdict: if near {
+                    Verdict::Ambiguous
+                } else if inputs.is_empty() {
+                    Verdict::None
+                } else {
+                    Verdict::Located
+                },
+                inputs,
+                margin: Some(margin),
+            }
+        })
+        .collect()
+}
