@@ -215,9 +215,8 @@ pub fn joint_diagnose(
                     .zip(&reference.coefficients)
                     .map(|(a, r)| a - r)
                     .collect();
-                let w = wald_statistic(&delta, &covariance).ok_or(
-                    CausalityError::JointCovarianceNotPositiveDefinite { output: i + 1 },
-                )?;
+                let w = wald_statistic(&delta, &covariance)
+                    .ok_or(CausalityError::JointCovarianceNotPositiveDefinite { output: i + 1 })?;
                 (Some(w), Some(chi_square_survival(w, n as f64)))
             }
             None => (None, None),
@@ -255,7 +254,11 @@ pub(crate) fn joint_verdict(
     pair_alpha: f64,
     settings: &VerdictSettings,
 ) -> OutputVerdict {
-    let inputs: Vec<usize> = blocks.iter().filter(|b| b.causal).map(|b| b.input).collect();
+    let inputs: Vec<usize> = blocks
+        .iter()
+        .filter(|b| b.causal)
+        .map(|b| b.input)
+        .collect();
     let near = blocks
         .iter()
         .any(|b| near_threshold(b.p_value, pair_alpha, settings.p_factor));

@@ -188,8 +188,8 @@ pub fn crossing_verdicts(
                 .iter()
                 .map(|s| (s - settings.caid_threshold).abs())
                 .fold(f64::INFINITY, f64::min);
-            let near = row_margin < settings.mqi_band
-                || (abnormal && column_margin < settings.caid_band);
+            let near =
+                row_margin < settings.mqi_band || (abnormal && column_margin < settings.caid_band);
             let margin = if abnormal {
                 row_margin.min(column_margin)
             } else {

@@ -213,10 +213,198 @@ fn analysis_body(model: &ModelSpec, report: &Report) -> String {
             );
         }
     }
+    out.push_str(&other_methods(report));
+    out.push_str(&verdict_lines(model, report));
     for note in &report.notes {
         let _ = writeln!(out, "Note: {note}");
     }
     out
+}
+
+/// The joint Granger rule, the partial correlation and the leave-one-out MQI.
+fn other_methods(report: &Report) -> String {
+    let mut out = String::new();
+    if let Some(joint) = &report.joint {
+        let _ = writeln!(
+            out,
+            "Joint Granger rule (one ARX per output on every input's block; F of each block given the others, Bonferroni α/{}):",
+            joint.outputs.len() * joint.outputs.first().map_or(0, |o| o.blocks.len())
+        );
+        let mut rows = vec![vec![
+            "channel".to_owned(),
+            "F".to_owned(),
+            "p-value".to_owned(),
+            "causal".to_owned(),
+            "noise check W".to_owned(),
+            "p".to_owned(),
+        ]];
+        for o in &joint.outputs {
+            for b in &o.blocks {
+                rows.push(vec![
+                    Channel::new(b.output, b.input).to_string(),
+                    format!("{:.2}", b.f_stat),
+                    p_value(b.p_value),
+                    yes(b.causal),
+                    o.wald.map_or("-".to_owned(), |w| format!("{w:.2}")),
+                    o.wald_p.map_or("-".to_owned(), p_value),
+                ]);
+            }
+        }
+        out.push_str(&table(&rows));
+    }
+    if let Some(pc) = &report.partial_correlation {
+        let _ = writeln!(
+            out,
+            "Partial correlation (Badwe et al. 2009, our reading: AR pre-whitening by ds_i's filter, u_j at lag d+1 given the other inputs; Fisher z, Bonferroni):"
+        );
+        let mut rows = vec![vec![
+            "channel".to_owned(),
+            "lag".to_owned(),
+            "r".to_owned(),
+            "z".to_owned(),
+            "p-value".to_owned(),
+            "significant".to_owned(),
+        ]];
+        for c in &pc.channels {
+            rows.push(vec![
+                Channel::new(c.output, c.input).to_string(),
+                c.lag.to_string(),
+                format!("{:+.4}", c.r),
+                format!("{:+.2}", c.z),
+                p_value(c.p_value),
+                yes(c.significant),
+            ]);
+        }
+        out.push_str(&table(&rows));
+    }
+    if let Some(loo) = &report.leave_one_out {
+        let _ = writeln!(
+            out,
+            "Leave-one-out MQI (channel moved into the disturbance, disturbance model refitted): MQI refit {}",
+            loo.mqi_refit
+                .iter()
+                .map(|m| format!("{m:.4}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+        let mut rows = vec![vec!["channel".to_owned(), "MQI without it".to_owned()]];
+        for (i, row) in loo.mqi.iter().enumerate() {
+            for (j, m) in row.iter().enumerate() {
+                rows.push(vec![Channel::new(i, j).to_string(), format!("{m:.4}")]);
+            }
+        }
+        out.push_str(&table(&rows));
+    }
+    out
+}
+
+/// `G12` / `G11, G12` from an output and its inputs.
+fn verdict_channels(output: usize, inputs: &[usize]) -> String {
+    let list: Vec<Channel> = inputs.iter().map(|&j| Channel::new(output, j)).collect();
+    channels(&list)
+}
+
+fn verdict_word(v: &causality::OutputVerdict) -> &'static str {
+    match v.verdict {
+        causality::Verdict::Ambiguous => "ambiguous — collect more data",
+        other => other.name(),
+    }
+}
+
+/// One line per output and method: the channels, the margin and the verdict, e.g.
+/// `y1: Wald: G12 (Wald 35.6 vs 35.4 for G11: ambiguous — collect more data)`.
+fn verdict_lines(model: &ModelSpec, report: &Report) -> String {
+    let mut out = String::new();
+    let name = |o: usize| {
+        model
+            .output_names
+            .get(o)
+            .cloned()
+            .unwrap_or_else(|| format!("y{}", o + 1))
+    };
+    let _ = writeln!(
+        out,
+        "Verdicts per output (margins: F-type tests in decades of p from the corrected α; Wald the ratio of the two smallest W; MQI rules in MQI units):"
+    );
+    let v = &report.verdicts;
+    let methods: [(&str, &str, Option<&Vec<causality::OutputVerdict>>); 6] = [
+        ("F-test", "decades", Some(&v.f_test)),
+        ("paper rule", "coefficients", v.granger.as_ref()),
+        ("joint rule", "decades", v.granger_joint.as_ref()),
+        (
+            "partial correlation",
+            "decades",
+            v.partial_correlation.as_ref(),
+        ),
+        ("decussation", "MQI/CAID", v.decussation.as_ref()),
+        ("leave-one-out MQI", "MQI", v.decussation_loo.as_ref()),
+    ];
+    if let Some(wald) = &v.granger_wald {
+        for w in wald {
+            let mut candidates: Vec<&causality::AssistantPair> = report
+                .assistant
+                .iter()
+                .filter(|a| a.output == w.output)
+                .collect();
+            candidates.sort_by(|a, b| a.wald.total_cmp(&b.wald));
+            let detail = match candidates.as_slice() {
+                [best, second, ..] => format!(
+                    "Wald {:.1} vs {:.1} for {}",
+                    best.wald,
+                    second.wald,
+                    Channel::new(second.output, second.input)
+                ),
+                [best] => format!("Wald {:.1}, p {}", best.wald, p_value(best.wald_p)),
+                [] => "no causal input".to_owned(),
+            };
+            let pick = candidates.first().map_or("none".to_owned(), |b| {
+                Channel::new(b.output, b.input).to_string()
+            });
+            let _ = writeln!(
+                out,
+                "  {}: Wald rule: {} ({detail}: {})",
+                name(w.output),
+                if w.verdict == causality::Verdict::Ambiguous {
+                    verdict_channels(w.output, &w.inputs)
+                } else {
+                    pick
+                },
+                verdict_word(w)
+            );
+        }
+    }
+    for (method, unit, verdicts) in methods {
+        for verdict in verdicts.into_iter().flatten() {
+            let _ = writeln!(
+                out,
+                "  {}: {method}: {} ({}{})",
+                name(verdict.output),
+                verdict_channels(verdict.output, &verdict.inputs),
+                verdict_word(verdict),
+                verdict
+                    .margin
+                    .map_or(String::new(), |m| format!(", margin {m:.3} {unit}"))
+            );
+        }
+    }
+    out
+}
+
+/// A located set with `[ambiguous]` when some output's verdict is ambiguous.
+fn located_with_verdict(
+    list: &Option<Vec<Channel>>,
+    verdicts: &Option<Vec<causality::OutputVerdict>>,
+) -> String {
+    let ambiguous = verdicts
+        .iter()
+        .flatten()
+        .any(|v| v.verdict == causality::Verdict::Ambiguous);
+    let base = located(list);
+    if ambiguous {
+        format!("{base} [ambiguous]")
+    } else {
+        base
+    }
 }
 
 /// One scenario of `mpm run`.
@@ -264,7 +452,10 @@ pub fn summary_table(scenarios: &[Scenario], reports: &[&Report]) -> String {
         "truth".to_owned(),
         "Granger+paper".to_owned(),
         "Granger+Wald".to_owned(),
+        "Granger+joint".to_owned(),
+        "partial corr.".to_owned(),
         "decussation".to_owned(),
+        "decussation LOO".to_owned(),
         "paper: Granger".to_owned(),
         "paper: decussation".to_owned(),
     ]];
@@ -273,14 +464,29 @@ pub fn summary_table(scenarios: &[Scenario], reports: &[&Report]) -> String {
         rows.push(vec![
             scenario.name.clone(),
             channels(&scenario.truth()),
-            located(&report.located.granger),
-            located(&report.located.granger_wald),
-            located(&report.located.decussation),
+            located_with_verdict(&report.located.granger, &report.verdicts.granger),
+            located_with_verdict(&report.located.granger_wald, &report.verdicts.granger_wald),
+            located_with_verdict(
+                &report.located.granger_joint,
+                &report.verdicts.granger_joint,
+            ),
+            located_with_verdict(
+                &report.located.partial_correlation,
+                &report.verdicts.partial_correlation,
+            ),
+            located_with_verdict(&report.located.decussation, &report.verdicts.decussation),
+            located_with_verdict(
+                &report.located.decussation_loo,
+                &report.verdicts.decussation_loo,
+            ),
             paper.map_or("-".to_owned(), |p| p.granger.to_owned()),
             paper.map_or("-".to_owned(), |p| p.decussation.to_owned()),
         ]);
     }
-    format!("Summary: located channels by method\n{}", table(&rows))
+    format!(
+        "Summary: located channels by method ([ambiguous]: some output's verdict is ambiguous)\n{}",
+        table(&rows)
+    )
 }
 
 /// `mpm diagnose`.

@@ -100,7 +100,9 @@ pub fn partial_correlation(
     y: &[f64],
     controls: &[&[f64]],
 ) -> Result<f64, PartialCorrelationError> {
-    let names: Vec<String> = (0..controls.len()).map(|k| format!("control {}", k + 1)).collect();
+    let names: Vec<String> = (0..controls.len())
+        .map(|k| format!("control {}", k + 1))
+        .collect();
     partial_correlation_named(x, "x", y, "y", controls, &names)
 }
 
@@ -170,7 +172,13 @@ pub fn fisher_z(r: f64, samples: usize, controls: usize) -> (f64, f64) {
 fn whiten(x: &[f64], ar: &[f64]) -> Vec<f64> {
     let p = ar.len();
     (p..x.len())
-        .map(|t| x[t] - ar.iter().enumerate().map(|(k, a)| a * x[t - k - 1]).sum::<f64>())
+        .map(|t| {
+            x[t] - ar
+                .iter()
+                .enumerate()
+                .map(|(k, a)| a * x[t - k - 1])
+                .sum::<f64>()
+        })
         .collect()
 }
 
@@ -206,7 +214,11 @@ pub fn analyse(
     }
     dimension("lags (outputs)".to_owned(), lags.len(), n_y)?;
     for (i, row) in lags.iter().enumerate() {
-        dimension(format!("lags[{i}] (inputs of output {})", i + 1), row.len(), n_u)?;
+        dimension(
+            format!("lags[{i}] (inputs of output {})", i + 1),
+            row.len(),
+            n_u,
+        )?;
         if let Some(j) = row.iter().position(|&s| s == 0) {
             return Err(PartialCorrelationError::InvalidLag {
                 output: i + 1,
@@ -259,7 +271,8 @@ pub fn analyse(
                 needed,
             });
         }
-        let at_lag = |series: &[f64], s: usize| -> Vec<f64> { series[s_max - s..length - s].to_vec() };
+        let at_lag =
+            |series: &[f64], s: usize| -> Vec<f64> { series[s_max - s..length - s].to_vec() };
         let target = &whitened_ds[s_max..];
         let lagged_inputs: Vec<Vec<f64>> = (0..n_u)
             .map(|j| at_lag(&whitened_u[j], lags[i][j]))
@@ -410,10 +423,16 @@ mod tests {
         assert_abs_diff_eq!(v.margin.unwrap(), 500f64.log10(), epsilon = 1e-12);
         // p = 5e-3 is within a factor 10 above α: not significant, but ambiguous.
         let near = [channel(0, 1e-9, alpha), channel(1, 5e-3, alpha)];
-        assert_eq!(output_verdict(0, &near, alpha, 10.0).verdict, Verdict::Ambiguous);
+        assert_eq!(
+            output_verdict(0, &near, alpha, 10.0).verdict,
+            Verdict::Ambiguous
+        );
         // p = 2e-4 is significant but within a factor 10 below α.
         let weak = [channel(0, 2e-4, alpha), channel(1, 0.5, alpha)];
-        assert_eq!(output_verdict(0, &weak, alpha, 10.0).verdict, Verdict::Ambiguous);
+        assert_eq!(
+            output_verdict(0, &weak, alpha, 10.0).verdict,
+            Verdict::Ambiguous
+        );
         let nothing = [channel(0, 0.3, alpha), channel(1, 0.5, alpha)];
         let v = output_verdict(0, &nothing, alpha, 10.0);
         assert_eq!(v.verdict, Verdict::None);

@@ -64,7 +64,9 @@ pub enum PartialCorrelationError {
     },
     /// A control regressor is (numerically) a combination of the others, or a
     /// residual is zero: the partial correlation is undefined.
-    #[error("{what} is (numerically) explained by the controls: the partial correlation is undefined")]
+    #[error(
+        "{what} is (numerically) explained by the controls: the partial correlation is undefined"
+    )]
     Degenerate {
         /// The series, e.g. `whitened u_2(t−4)`.
         what: String,

@@ -81,6 +81,9 @@ pub enum ScenarioError {
     /// The decussation analysis refused the data.
     #[error(transparent)]
     Decussation(#[from] decussation::DecussationError),
+    /// The partial-correlation analysis refused the data.
+    #[error(transparent)]
+    PartialCorrelation(#[from] partial_correlation::PartialCorrelationError),
 }
 
 fn at(location: &Option<Location>) -> String {

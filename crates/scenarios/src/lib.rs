@@ -27,7 +27,7 @@ mod run;
 mod simulate;
 
 pub use builtin::{BUILTINS, Builtin, PAPER_CASES, PaperOutcome, builtin, find_builtin};
-pub use diagnose::{LocatedReport, Report, Window, diagnose};
+pub use diagnose::{LocatedReport, Report, VerdictsReport, Window, diagnose};
 pub use error::{Location, ScenarioError};
 pub use file::{AnalysisSettings, MAX_SIMULATED_SAMPLES, ModelSpec, Scenario, SimulationSettings};
 pub use run::RunOutcome;

@@ -22,11 +22,26 @@ fn with_one_input_the_joint_test_is_the_pairwise_full_f_test() {
     let s = settings(5);
     let reference = NoiseReference::Configured(vec![vec![0.6]]);
     let pairwise = diagnose(&[x.clone()], &[z.clone()], &[vec![2]], &reference, &s).unwrap();
-    let joint = joint_diagnose(&[x], &[z], &[vec![2]], &reference, &s, &VerdictSettings::default())
-        .unwrap();
+    let joint = joint_diagnose(
+        &[x],
+        &[z],
+        &[vec![2]],
+        &reference,
+        &s,
+        &VerdictSettings::default(),
+    )
+    .unwrap();
     let block = &joint.outputs[0].blocks[0];
-    approx::assert_relative_eq!(block.f_stat, pairwise.granger[0].sweep.full.f_stat[4], max_relative = 1e-9);
-    approx::assert_relative_eq!(block.p_value, pairwise.granger[0].sweep.full.p_value[4], max_relative = 1e-6);
+    approx::assert_relative_eq!(
+        block.f_stat,
+        pairwise.granger[0].sweep.full.f_stat[4],
+        max_relative = 1e-9
+    );
+    approx::assert_relative_eq!(
+        block.p_value,
+        pairwise.granger[0].sweep.full.p_value[4],
+        max_relative = 1e-6
+    );
     approx::assert_relative_eq!(
         joint.outputs[0].wald.unwrap(),
         pairwise.assistant[0].wald,
@@ -56,18 +71,42 @@ fn the_joint_rule_separates_what_pairwise_tests_confound() {
     let reference = NoiseReference::Configured(vec![vec![0.5]]);
     let lags = [vec![1, 1]];
     let (x, z1, z2) = confounded(21, 3000, 0.0);
-    let pairwise = diagnose(&[x.clone()], &[z1.clone(), z2.clone()], &lags, &reference, &s).unwrap();
-    assert!(pairwise.granger[0].causal && pairwise.granger[1].causal, "both pairs test causal");
-    let joint =
-        joint_diagnose(&[x], &[z1, z2], &lags, &reference, &s, &VerdictSettings::default()).unwrap();
+    let pairwise = diagnose(
+        &[x.clone()],
+        &[z1.clone(), z2.clone()],
+        &lags,
+        &reference,
+        &s,
+    )
+    .unwrap();
+    assert!(
+        pairwise.granger[0].causal && pairwise.granger[1].causal,
+        "both pairs test causal"
+    );
+    let joint = joint_diagnose(
+        &[x],
+        &[z1, z2],
+        &lags,
+        &reference,
+        &s,
+        &VerdictSettings::default(),
+    )
+    .unwrap();
     assert_eq!(joint.located, vec![(0, 0)], "{:#?}", joint.outputs);
     assert_eq!(joint.verdicts[0].verdict, Verdict::Located);
     assert!(joint.outputs[0].wald_p.unwrap() > 0.01);
 
     // Both inputs drive x: both blocks located.
     let (x, z1, z2) = confounded(22, 3000, -0.4);
-    let joint =
-        joint_diagnose(&[x], &[z1, z2], &lags, &reference, &s, &VerdictSettings::default()).unwrap();
+    let joint = joint_diagnose(
+        &[x],
+        &[z1, z2],
+        &lags,
+        &reference,
+        &s,
+        &VerdictSettings::default(),
+    )
+    .unwrap();
     assert_eq!(joint.located, vec![(0, 0), (0, 1)]);
 }
 

@@ -68,8 +68,14 @@ fn every_decision_path_of_the_wald_verdict() {
     let best = candidate(0, 10.0, 0.96);
     let outside = candidate(1, 20.5, 0.005);
     let inside = candidate(1, 19.5, 0.005);
-    assert_eq!(wald_verdict(0, &[&best, &outside], &settings).verdict, Verdict::Located);
-    assert_eq!(wald_verdict(0, &[&best, &inside], &settings).verdict, Verdict::Ambiguous);
+    assert_eq!(
+        wald_verdict(0, &[&best, &outside], &settings).verdict,
+        Verdict::Located
+    );
+    assert_eq!(
+        wald_verdict(0, &[&best, &inside], &settings).verdict,
+        Verdict::Ambiguous
+    );
     // No candidate: none.
     assert_eq!(wald_verdict(0, &[], &settings).verdict, Verdict::None);
 }
@@ -84,8 +90,14 @@ fn f_test_verdict_is_ambiguous_near_the_corrected_alpha() {
     let verdicts = VerdictSettings::default();
     // A strong effect: located far from the threshold.
     let (x, z) = simulate_arx(3, 2000, &[0.5], &[0.6], 1, 0.0);
-    let d = diagnose(&[x], &[z], &[vec![1]], &NoiseReference::Configured(vec![vec![0.5]]), &settings)
-        .unwrap();
+    let d = diagnose(
+        &[x],
+        &[z],
+        &[vec![1]],
+        &NoiseReference::Configured(vec![vec![0.5]]),
+        &settings,
+    )
+    .unwrap();
     let v = granger_verdicts(&d, &settings, &verdicts);
     assert_eq!(v.f_test[0].verdict, Verdict::Located);
     assert!(v.f_test[0].margin.unwrap() > 1.0);
@@ -93,8 +105,14 @@ fn f_test_verdict_is_ambiguous_near_the_corrected_alpha() {
     assert_eq!(v.paper[0].verdict, Verdict::Located);
     // No effect: none, and no assistant verdicts (no mismatched output).
     let (x, z) = simulate_arx(4, 2000, &[0.5], &[], 1, 0.0);
-    let d = diagnose(&[x], &[z], &[vec![1]], &NoiseReference::Configured(vec![vec![0.5]]), &settings)
-        .unwrap();
+    let d = diagnose(
+        &[x],
+        &[z],
+        &[vec![1]],
+        &NoiseReference::Configured(vec![vec![0.5]]),
+        &settings,
+    )
+    .unwrap();
     let v = granger_verdicts(&d, &settings, &verdicts);
     let p = d.granger[0].sweep.full.p_value[3];
     let expected = if causality::near_threshold(p, d.pair_alpha, 10.0) {

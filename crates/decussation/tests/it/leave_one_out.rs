@@ -84,7 +84,10 @@ fn crossing_verdicts_on_every_path() {
     let settings = DecussationSettings::default();
     // Row 1 clearly abnormal and column 1 clearly moved; row 2 clearly normal.
     let v = crossing_verdicts(&result(vec![0.80, 1.02], vec![0.30, 0.01]), &settings);
-    assert_eq!((v[0].verdict, v[0].inputs.clone()), (Verdict::Located, vec![0]));
+    assert_eq!(
+        (v[0].verdict, v[0].inputs.clone()),
+        (Verdict::Located, vec![0])
+    );
     approx::assert_abs_diff_eq!(v[0].margin.unwrap(), 0.09, epsilon = 1e-12);
     assert_eq!(v[1].verdict, Verdict::None);
     approx::assert_abs_diff_eq!(v[1].margin.unwrap(), 0.07, epsilon = 1e-12);

@@ -14,7 +14,11 @@ fn open_loop(mismatch: &[Mismatch], samples: usize, seed: u64) -> (Vec<Vec<f64>>
     let plant = model.with_mismatch(mismatch).unwrap().discretize();
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let inputs: Vec<Vec<f64>> = (0..2)
-        .map(|_| (0..samples).map(|_| StandardNormal.sample(&mut rng)).collect())
+        .map(|_| {
+            (0..samples)
+                .map(|_| StandardNormal.sample(&mut rng))
+                .collect()
+        })
         .collect();
     let clean = plant::simulate(&plant, &inputs).unwrap();
     let mut noise = NoiseGenerator::new(&NoiseModel::wood_berry(), seed + 1);
@@ -75,6 +79,12 @@ fn bad_settings_and_lags_are_named() {
     )
     .unwrap_err();
     assert!(err.to_string().contains("output 1, input 2"), "{err}");
-    let err = analyse(&ds, &u, &[vec![1, 1]], &PartialCorrelationSettings::default()).unwrap_err();
+    let err = analyse(
+        &ds,
+        &u,
+        &[vec![1, 1]],
+        &PartialCorrelationSettings::default(),
+    )
+    .unwrap_err();
     assert!(err.to_string().contains("lags"), "{err}");
 }

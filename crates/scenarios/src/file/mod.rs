@@ -46,6 +46,11 @@ pub struct AnalysisSettings {
     pub granger: GrangerSettings,
     /// MQI / CAID decussation (SPEC §5).
     pub decussation: DecussationSettings,
+    /// Partial correlation (Badwe et al. 2009); its whitening order is the Granger
+    /// test order (set by [`crate::diagnose()`]).
+    pub partial_correlation: partial_correlation::PartialCorrelationSettings,
+    /// Ambiguity bands of the Granger rules' verdicts.
+    pub verdicts: causality::VerdictSettings,
 }
 
 /// The longest simulation a scenario may ask for, burn-in included: every sample of
