@@ -135,7 +135,8 @@ fn partial_correlation_named(
         let norm = dot(&v, &v).sqrt();
         project_out(&mut v, &basis);
         let rest = dot(&v, &v).sqrt();
-        if !(rest > RANK_TOLERANCE * norm) {
+        // A zero column gives rest = norm = 0, which must fail too.
+        if rest.is_nan() || rest <= RANK_TOLERANCE * norm {
             return Err(PartialCorrelationError::Degenerate { what: name.clone() });
         }
         v.iter_mut().for_each(|e| *e /= rest);

@@ -1,6 +1,7 @@
 //! Whole runs: simulate under MPC, diagnose by every method.
 
 use plant::Channel;
+use causality::Verdict;
 use scenarios::{Scenario, builtin};
 
 fn g(output: usize, input: usize) -> Channel {
@@ -33,9 +34,46 @@ fn g21_gain_mismatch_is_located_exactly_by_both_granger_rules() {
     let c = report.controller.unwrap();
     assert_eq!((c.fast_path, c.qp_solves, c.failed_steps), (5500, 0, 0));
     // Decussation is computed and reported, whatever it finds.
+    let json = serde_json::to_value(&report).unwrap();
     let d = report.decussation.unwrap();
     assert_eq!(d.mqi.len(), 2);
     assert!(d.mqi.iter().all(|m| m.is_finite() && *m > 0.0));
+
+    // A clear case stays located: W(G21) far below W(G22), and G21 accepts.
+    let wald = report.verdicts.granger_wald.as_ref().unwrap();
+    assert_eq!(wald.len(), 1);
+    assert_eq!(wald[0].verdict, Verdict::Located);
+    assert_eq!(wald[0].inputs, vec![0]);
+    assert!(wald[0].margin.unwrap() > 2.0);
+    // Partial correlation locates G21 too.
+    assert_eq!(report.located.partial_correlation, Some(vec![g(2, 1)]));
+    // The joint design is rank deficient in this closed loop: null with a note.
+    assert!(report.joint.is_none() && report.located.granger_joint.is_none());
+    assert!(report.notes.iter().any(|n| n.contains("rank deficient")));
+    // Leave-one-out MQI: removing G21 does NOT recover MQI(2) the most — removing
+    // a gain-mismatched channel adds the whole true channel 1.5 ĝ21 u1 to ds_2,
+    // removing G22 adds ĝ22 u2 and keeps only the error 0.5 ĝ21 u1 (docs/reproduction.md).
+    let loo = report.leave_one_out.as_ref().unwrap();
+    assert!(loo.mqi[1][0] < loo.mqi[1][1], "{:?}", loo.mqi);
+    assert!(loo.mqi[1].iter().all(|m| *m < loo.mqi_refit[1]));
+    // MQI(2) = 0.952 is within 0.01 of the threshold: both MQI rules say ambiguous.
+    let decussation_verdicts = report.verdicts.decussation.as_ref().unwrap();
+    assert_eq!(decussation_verdicts[1].verdict, Verdict::Ambiguous);
+    // Stable JSON keys, null where a method did not run.
+    for key in [
+        "granger",
+        "granger_wald",
+        "granger_joint",
+        "partial_correlation",
+        "decussation",
+        "decussation_loo",
+    ] {
+        assert!(json["located"].get(key).is_some(), "located.{key}");
+        assert!(json["verdicts"].get(key).is_some(), "verdicts.{key}");
+    }
+    assert!(json["joint"].is_null() && json["verdicts"]["granger_joint"].is_null());
+    assert_eq!(json["verdicts"]["granger_wald"][0]["verdict"], "located");
+    assert_eq!(json["located"]["partial_correlation"], serde_json::json!([[2, 1]]));
 }
 
 #[test]
@@ -159,5 +197,9 @@ fn two_mismatches_in_one_output_flag_that_output_and_blame_no_other_channel() {
         // The Wald rule names one input of y1 (the smallest W); which one is the
         // subject of the joint rule, not of this test.
         assert_eq!(report.located.granger_wald.as_ref().unwrap().len(), 1);
+        // Even the smallest W rejects the noise model: ambiguous, both listed.
+        let wald = &report.verdicts.granger_wald.as_ref().unwrap()[0];
+        assert_eq!(wald.verdict, Verdict::Ambiguous, "seed {seed}");
+        assert_eq!(wald.inputs, vec![0, 1], "seed {seed}");
     }
 }
