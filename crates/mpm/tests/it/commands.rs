@@ -32,7 +32,8 @@ fn run_without_arguments_prints_the_paper_table() {
             .map(str::to_owned)
             .collect()
     };
-    // scenario, truth, Granger+paper, Granger+Wald, decussation, paper: …
+    // scenario, truth, Granger+paper, Granger+Wald, Granger+joint, partial corr.,
+    // decussation, decussation LOO, paper: …
     assert_eq!(cells("wood-berry-healthy")[1..4], ["none", "none", "none"]);
     assert_eq!(cells("wood-berry-g21-gain")[1..4], ["G21", "G21", "G21"]);
     assert_eq!(
@@ -40,9 +41,28 @@ fn run_without_arguments_prints_the_paper_table() {
         ["G12, G21", "G12, G21", "G12, G21"]
     );
     assert_eq!(
-        cells("wood-berry-g21-gain")[5],
+        cells("wood-berry-g21-gain")[8],
         "G21",
         "the paper's Granger outcome"
+    );
+    assert_eq!(
+        cells("wood-berry-g21-gain")[4..8],
+        [
+            "not computed",
+            "G21",
+            "none [ambiguous]",
+            "none [ambiguous]"
+        ]
+    );
+    assert_eq!(cells("wood-berry-g12-gain-g21-tau")[5], "G12, G21");
+    // One verdict line per output and method.
+    assert!(
+        text.contains("y2: Wald rule: G21 (Wald 15.4 vs 201.2 for G22: located)"),
+        "{text}"
+    );
+    assert!(
+        text.contains("y2: decussation: none (ambiguous — collect more data"),
+        "{text}"
     );
 }
 
@@ -61,9 +81,20 @@ fn json_report_has_the_spec_keys() {
         "decussation",
         "located",
         "controller",
+        "joint",
+        "partial_correlation",
+        "leave_one_out",
+        "verdicts",
     ] {
         assert!(report.get(key).is_some(), "missing key {key}");
     }
+    assert_eq!(report["verdicts"]["granger_wald"][0]["verdict"], "located");
+    assert!(
+        report["verdicts"]["granger_wald"][0]["margin"]
+            .as_f64()
+            .unwrap()
+            > 2.0
+    );
     assert_eq!(report["samples"], 2000);
     assert_eq!(report["truth"], serde_json::json!([[2, 1]]));
     assert_eq!(

@@ -1,7 +1,7 @@
 //! Whole runs: simulate under MPC, diagnose by every method.
 
-use plant::Channel;
 use causality::Verdict;
+use plant::Channel;
 use scenarios::{Scenario, builtin};
 
 fn g(output: usize, input: usize) -> Channel {
@@ -73,7 +73,10 @@ fn g21_gain_mismatch_is_located_exactly_by_both_granger_rules() {
     }
     assert!(json["joint"].is_null() && json["verdicts"]["granger_joint"].is_null());
     assert_eq!(json["verdicts"]["granger_wald"][0]["verdict"], "located");
-    assert_eq!(json["located"]["partial_correlation"], serde_json::json!([[2, 1]]));
+    assert_eq!(
+        json["located"]["partial_correlation"],
+        serde_json::json!([[2, 1]])
+    );
 }
 
 #[test]
