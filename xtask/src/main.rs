@@ -2,35 +2,100 @@
 //!
 //! - `cargo xtask ci`: run the CI script `.ci/run` (formatting, lints, docs, the
 //!   README's test command, benchmark compilation) from the workspace root.
+//! - `cargo xtask reproduce-figures [--out DIR] [--quick] [--doc FILE]`: run the
+//!   paper's three Wood-Berry cases and write every figure of §4.1 (SVG and PNG,
+//!   numbered as in the paper) plus our own charts into DIR (default
+//!   `docs/figures/`), and the tables into the marked block of FILE (default
+//!   `docs/reproduction.md` when `--out` is not given; with `--out` and no
+//!   `--doc`, the block goes to `DIR/tables.md`). `--quick` uses fewer samples.
+
+mod reproduce;
+mod tables;
 
 use std::path::PathBuf;
 use std::process::{Command, ExitCode};
+
+use anyhow::{Result, bail};
+
+const USAGE: &str = "usage: cargo xtask ci\n       cargo xtask reproduce-figures [--out DIR] [--quick] [--doc FILE]";
 
 fn workspace_root() -> PathBuf {
     let manifest = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
     manifest.parent().map_or(manifest.clone(), PathBuf::from)
 }
 
+fn ci() -> ExitCode {
+    let root = workspace_root();
+    match Command::new("bash")
+        .arg(root.join(".ci/run"))
+        .current_dir(&root)
+        .status()
+    {
+        Ok(status) if status.success() => ExitCode::SUCCESS,
+        Ok(_) => ExitCode::FAILURE,
+        Err(err) => {
+            eprintln!("xtask: cannot run .ci/run: {err}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn reproduce_options(args: &[String]) -> Result<reproduce::Options> {
+    let root = workspace_root();
+    let mut out = None;
+    let mut doc = None;
+    let mut quick = false;
+    let mut rest = args.iter();
+    while let Some(arg) = rest.next() {
+        match arg.as_str() {
+            "--quick" => quick = true,
+            "--out" | "--doc" => {
+                let Some(value) = rest.next() else {
+                    bail!("{arg} needs a path");
+                };
+                if arg == "--out" {
+                    out = Some(PathBuf::from(value));
+                } else {
+                    doc = Some(PathBuf::from(value));
+                }
+            }
+            other => bail!("unknown argument `{other}`"),
+        }
+    }
+    let doc = match (&out, doc) {
+        (_, Some(doc)) => Some(doc),
+        (None, None) => Some(root.join(reproduce::REPRODUCTION_DOC)),
+        (Some(_), None) => None,
+    };
+    Ok(reproduce::Options {
+        out: out.unwrap_or_else(|| root.join("docs/figures")),
+        quick,
+        doc,
+    })
+}
+
 fn main() -> ExitCode {
-    let task = std::env::args().nth(1);
-    match task.as_deref() {
-        Some("ci") => {
-            let root = workspace_root();
-            match Command::new("bash")
-                .arg(root.join(".ci/run"))
-                .current_dir(&root)
-                .status()
-            {
-                Ok(status) if status.success() => ExitCode::SUCCESS,
-                Ok(_) => ExitCode::FAILURE,
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    match args.first().map(String::as_str) {
+        Some("ci") => ci(),
+        Some("reproduce-figures") => {
+            let options = match reproduce_options(&args[1..]) {
+                Ok(options) => options,
                 Err(err) => {
-                    eprintln!("xtask: cannot run .ci/run: {err}");
+                    eprintln!("xtask: {err}\n{USAGE}");
+                    return ExitCode::from(2);
+                }
+            };
+            match reproduce::reproduce(&options) {
+                Ok(_) => ExitCode::SUCCESS,
+                Err(err) => {
+                    eprintln!("xtask: {err:#}");
                     ExitCode::FAILURE
                 }
             }
         }
         _ => {
-            eprintln!("usage: cargo xtask ci");
+            eprintln!("{USAGE}");
             ExitCode::from(2)
         }
     }

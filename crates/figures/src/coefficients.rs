@@ -108,7 +108,8 @@ fn convergence_panel<DB: DrawingBackend>(
         .x_labels(max_order.min(10))
         .x_label_formatter(&|x| format!("{x:.0}"))
         .y_label_formatter(&|y| format!("{y:.2}"))
-        .light_line_style(RGBColor(238, 238, 238))
+        .light_line_style(WHITE)
+            .bold_line_style(RGBColor(225, 225, 225))
         .draw()?;
     // References first, so the estimates are drawn over them.
     let mut rest_drawn = false;
@@ -256,7 +257,8 @@ impl Figure for CheckFigure<'_> {
             .x_labels(n.min(20))
             .x_label_formatter(&|x| format!("{x:.0}"))
             .y_label_formatter(&|y| format!("{y:.2}"))
-            .light_line_style(RGBColor(238, 238, 238))
+            .light_line_style(WHITE)
+            .bold_line_style(RGBColor(225, 225, 225))
             .draw()?;
         let at = |k: usize| (k + 1) as f64;
         chart.draw_series(reference.iter().enumerate().map(|(k, &r)| {
@@ -265,10 +267,12 @@ impl Figure for CheckFigure<'_> {
                 BAND.filled(),
             )
         }))?;
-        chart.draw_series(LineSeries::new(
-            reference.iter().enumerate().map(|(k, &r)| (at(k), r)),
-            INK.stroke_width(2),
-        ))?;
+        for (k, &r) in reference.iter().enumerate() {
+            chart.draw_series(LineSeries::new(
+                [(at(k) - 0.4, r), (at(k) + 0.4, r)],
+                INK.stroke_width(3),
+            ))?;
+        }
         for (k, (&a, &s)) in c.estimate.iter().zip(se).enumerate() {
             chart.draw_series(LineSeries::new(
                 [(at(k), a - 2.0 * s), (at(k), a + 2.0 * s)],
@@ -297,7 +301,7 @@ impl Figure for CheckFigure<'_> {
                 "no noise reference: limits not drawn",
             ));
         } else {
-            entries.push(Entry::new(Swatch::Line(INK, 2), "reference α_k (noise model)"));
+            entries.push(Entry::new(Swatch::Line(INK, 3), "reference α_k (noise model)"));
             entries.push(Entry::new(
                 Swatch::Fill(BAND),
                 format!("reference ± {}", c.tolerance),

@@ -8,7 +8,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::error::FigureError;
 use crate::layout::{
-    self, BLUE, Entry, GREY, INK, Swatch, VERMILION, axis_font, caption_font, tick_font,
+    self, BLUE, Entry, GREY, INK, PURPLE, Swatch, VERMILION, axis_font, caption_font, tick_font,
 };
 use crate::names::Names;
 use crate::render::{Chart, FAMILY, Figure, render};
@@ -96,11 +96,16 @@ impl Figure for IndicesFigure<'_> {
         layout::legend(
             &legend,
             &[
-                Entry::new(Swatch::Fill(VERMILION), "abnormal row (MQI below threshold)"),
+                Entry::new(Swatch::Fill(PURPLE), "abnormal row (MQI below threshold)"),
                 Entry::new(Swatch::Fill(GREY), "normal row"),
-                Entry::new(Swatch::Dashed(INK, 2), format!("MQI threshold {}", self.thresholds.mqi)),
-                Entry::new(Swatch::Line(INK, 3), "abnormal column (framed)"),
-                Entry::new(Swatch::Fill(BLUE), format!("located by the crossing: {located}")),
+                Entry::new(
+                    Swatch::Dashed(INK, 2),
+                    format!("MQI threshold {}", self.thresholds.mqi),
+                ),
+                Entry::new(Swatch::Fill(BLUE), "CAID below 0"),
+                Entry::new(Swatch::Fill(VERMILION), "CAID above 0 (shade ∝ size)"),
+                Entry::new(Swatch::Line(INK, 3), "abnormal column, framed in (d)"),
+                Entry::new(Swatch::Text, format!("located by the crossing: {located}")),
             ],
         )
     }
@@ -131,11 +136,12 @@ impl IndicesFigure<'_> {
             .x_labels(n)
             .x_label_formatter(&|x| index_label(&labels, *x))
             .y_label_formatter(&|y| format!("{y:.2}"))
-            .light_line_style(RGBColor(238, 238, 238))
+            .light_line_style(WHITE)
+            .bold_line_style(RGBColor(225, 225, 225))
             .draw()?;
         let abnormal = &self.result.abnormal_rows;
         for (i, &value) in mqi.iter().enumerate() {
-            let color = if abnormal.contains(&i) { VERMILION } else { GREY };
+            let color = if abnormal.contains(&i) { PURPLE } else { GREY };
             let x = i as f64;
             chart.draw_series(std::iter::once(Rectangle::new(
                 [(x - 0.3, lo), (x + 0.3, value)],

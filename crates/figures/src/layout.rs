@@ -41,6 +41,8 @@ pub(crate) enum Swatch {
     Fill(RGBColor),
     /// A dot.
     Dot(RGBColor),
+    /// No swatch: the entry is a sentence.
+    Text,
 }
 
 /// One legend entry.
@@ -96,7 +98,10 @@ pub(crate) fn legend<DB: DrawingBackend>(
         .iter()
         .map(|e| {
             area.estimate_text_size(&e.label, &TextStyle::from(font.clone()))
-                .map(|(w, _)| sample + 8 + w as i32)
+                .map(|(w, _)| match e.swatch {
+                    Swatch::Text => w as i32,
+                    _ => sample + 8 + w as i32,
+                })
         })
         .collect::<Result<_, _>>()?;
     // Greedy rows that fit the width.
@@ -145,12 +150,13 @@ pub(crate) fn legend<DB: DrawingBackend>(
                 Swatch::Dot(color) => {
                     area.draw(&Circle::new((x + sample / 2, y), 5, color.filled()))?;
                 }
+                Swatch::Text => {}
             }
-            area.draw(&Text::new(
-                entry.label.clone(),
-                (x + sample + 8, y),
-                text_style.clone(),
-            ))?;
+            let text_x = match entry.swatch {
+                Swatch::Text => x,
+                _ => x + sample + 8,
+            };
+            area.draw(&Text::new(entry.label.clone(), (text_x, y), text_style.clone()))?;
             x += measured[k] + gap;
         }
     }

@@ -59,16 +59,21 @@ impl Figure for TrajectoryFigure<'_> {
                 &ds,
             ),
         ];
-        let mut entries = Vec::new();
-        for (area, (caption, y_desc, series, labels)) in areas.iter().zip(rows) {
+        for (area, (caption, y_desc, series, _)) in areas.iter().zip(&rows) {
             self.panel(area, caption, y_desc, series, &format!("time t ({unit})"))?;
-            for (k, label) in labels.iter().enumerate() {
-                entries.push(Entry::new(
-                    Swatch::Line(SIGNALS[k % SIGNALS.len()], 2),
-                    label.clone(),
-                ));
-            }
         }
+        // One colour per signal index: output 1, input 1 and ds of output 1 share it.
+        let count = outputs.len().max(inputs.len());
+        let mut entries: Vec<Entry> = (0..count)
+            .map(|k| {
+                let label = rows
+                    .iter()
+                    .filter_map(|(_, _, _, labels)| labels.get(k).cloned())
+                    .collect::<Vec<_>>()
+                    .join(", ");
+                Entry::new(Swatch::Line(SIGNALS[k % SIGNALS.len()], 2), label)
+            })
+            .collect();
         entries.push(Entry::new(Swatch::Fill(BAND), "burn-in (not analysed)"));
         layout::legend(&legend, &entries)
     }
@@ -102,8 +107,10 @@ impl TrajectoryFigure<'_> {
             .y_desc(y_desc)
             .axis_desc_style(axis_font())
             .label_style(tick_font())
+            .x_label_formatter(&|t| format!("{t:.0}"))
             .y_label_formatter(&|y| format!("{y:.1}"))
-            .light_line_style(RGBColor(238, 238, 238))
+            .light_line_style(WHITE)
+            .bold_line_style(RGBColor(225, 225, 225))
             .draw()?;
         let burn_end = self.view.burn_in as f64 * ts;
         if burn_end > t0 {

@@ -55,7 +55,7 @@ impl Figure for VarianceFigure<'_> {
             &[
                 Entry::new(Swatch::Line(VERMILION, 3), "σ²_AR(n), AR only"),
                 Entry::new(Swatch::Line(BLUE, 2), "σ²_ARX(n), paper-1: z(t−s)"),
-                Entry::new(Swatch::Line(GREEN, 2), "σ²_ARX(n), paper-2: z(t−s), z(t−s−1)"),
+                Entry::new(Swatch::Line(GREEN, 5), "σ²_ARX(n), paper-2: z(t−s), z(t−s−1)"),
                 Entry::new(Swatch::Line(INK, 2), "σ²_ARX(n), full: z(t−1)…z(t−n) (decides)"),
                 Entry::new(Swatch::Fill(BAND), "limit band of the output"),
             ],
@@ -71,8 +71,8 @@ fn panel<DB: DrawingBackend>(
     let sweep = &pair.sweep;
     let orders: Vec<f64> = sweep.orders.iter().map(|&n| n as f64).collect();
     let curves = [
+        (&sweep.paper2.residual_variance, GREEN, 5),
         (&sweep.paper1.residual_variance, BLUE, 2),
-        (&sweep.paper2.residual_variance, GREEN, 2),
         (&sweep.full.residual_variance, INK, 2),
         (&sweep.ar_variance, VERMILION, 3),
     ];
@@ -99,7 +99,8 @@ fn panel<DB: DrawingBackend>(
         .x_labels(orders.len().min(10))
         .x_label_formatter(&|x| format!("{x:.0}"))
         .y_label_formatter(&|y| format!("{y:.3}"))
-        .light_line_style(RGBColor(238, 238, 238))
+        .light_line_style(WHITE)
+            .bold_line_style(RGBColor(225, 225, 225))
         .draw()?;
     chart.draw_series(std::iter::once(Rectangle::new(
         [(0.5, pair.band[0]), (last + 0.5, pair.band[1])],

@@ -98,7 +98,8 @@ impl Figure for WaldFigure<'_> {
                 }
             })
             .y_label_formatter(&|y| format!("{y}"))
-            .light_line_style(RGBColor(238, 238, 238))
+            .light_line_style(WHITE)
+            .bold_line_style(RGBColor(225, 225, 225))
             .draw()?;
         for (k, pair) in self.pairs.iter().enumerate() {
             let x = k as f64;
