@@ -3,6 +3,7 @@
 //! The command-line program of SPEC §7. All file IO and printing of the project
 //! happen here; the library crates compute.
 
+mod charts;
 mod csv_io;
 mod error;
 mod progress;
@@ -45,7 +46,8 @@ enum Command {
         /// Print the JSON report (an array for several scenarios) instead of text.
         #[arg(long)]
         json: bool,
-        /// Also write each scenario's data CSV, baseline CSV and JSON report here.
+        /// Also write each scenario's data CSV, baseline CSV, JSON report and charts
+        /// (SVG and PNG per pair, named `<scenario>-G21-y2-u1-variance.svg`, …) here.
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
     },
@@ -83,6 +85,11 @@ enum Command {
         /// Print the JSON report instead of text.
         #[arg(long)]
         json: bool,
+        /// Also write the charts of every pair (variance against order, coefficients
+        /// against the noise reference; SVG and PNG, named `G21-y2-u1-variance.svg`, …)
+        /// and of the Wald statistics here.
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
     },
     /// List the built-in scenarios, or print one as TOML to copy and edit.
     Scenarios {
@@ -128,7 +135,8 @@ fn dispatch(command: Command) -> Result<()> {
             baseline,
             skip,
             json,
-        } => diagnose(&model, &data, baseline.as_deref(), skip, json),
+            out,
+        } => diagnose(&model, &data, baseline.as_deref(), skip, json, out.as_deref()),
         Command::Scenarios { show } => list_scenarios(show.as_deref()),
     }
 }
@@ -213,6 +221,7 @@ fn run(
                 &dir.join(format!("{name}.json")),
                 &(serde_json::to_string_pretty(&outcome.report)? + "\n"),
             )?;
+            charts::write_charts(dir, Some(name), &scenario.model, &outcome.report)?;
         }
     }
     let reports: Vec<&Report> = outcomes.iter().map(|o| &o.report).collect();
@@ -282,6 +291,7 @@ fn diagnose(
     baseline: Option<&Path>,
     skip: usize,
     json: bool,
+    out: Option<&Path>,
 ) -> Result<()> {
     let shown = model_path.display().to_string();
     let text = std::fs::read_to_string(model_path)
@@ -298,6 +308,10 @@ fn diagnose(
         };
         BadInput::new(format!("{files}: {err}"))
     })?;
+    if let Some(dir) = out {
+        create_dir(dir)?;
+        charts::write_charts(dir, None, &model, &report)?;
+    }
     if json {
         emit(&(serde_json::to_string_pretty(&report)? + "\n"))?;
     } else {

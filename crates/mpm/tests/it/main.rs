@@ -1,6 +1,7 @@
 //! The `mpm` program tested as a user runs it: the binary is spawned.
 
 mod bad_input;
+mod charts;
 mod commands;
 
 use std::path::Path;

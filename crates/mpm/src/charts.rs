@@ -1,0 +1,161 @@
+//! `--out DIR` charts of a diagnosis: for every (output, input) pair the variance
+//! against order and the AR coefficients against the noise reference, and one
+//! chart of the Wald statistics, each as SVG and PNG, named by channel and tags
+//! (`G21-y2-u1-variance.svg`), so users look at their own plant the way the paper
+//! looks at Wood-Berry. The `figures` crate draws; this module only writes.
+
+use std::fs;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use anyhow::Result;
+use figures::{Chart, CoefficientCheck, Names};
+use plant::Channel;
+use scenarios::{ModelSpec, Report};
+
+use crate::error::BadInput;
+
+/// A tag as a file-name part: letters, digits, `.`, `-` and `_` kept, anything
+/// else `_`.
+fn file_part(tag: &str) -> String {
+    tag.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || matches!(c, '.' | '-' | '_') {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
+
+/// `G21-y2-u1` for output 2 and input 1 (0-based 1 and 0), prefixed when asked.
+pub fn pair_stem(prefix: Option<&str>, model: &ModelSpec, output: usize, input: usize) -> String {
+    let stem = format!(
+        "{}-{}-{}",
+        file_part(&Channel::new(output, input).to_string()),
+        file_part(&model.output_names[output]),
+        file_part(&model.input_names[input])
+    );
+    match prefix {
+        Some(p) => format!("{}-{stem}", file_part(p)),
+        None => stem,
+    }
+}
+
+/// Writes `bytes` to `path` through a temporary file renamed into place, so a
+/// failure leaves no partial chart.
+fn write_bytes(path: &Path, bytes: &[u8]) -> Result<()> {
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let name = path.file_name().map_or_else(String::new, |n| n.to_string_lossy().into_owned());
+    let temp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
+    let result = (|| -> std::io::Result<()> {
+        let mut file = fs::File::create(&temp)?;
+        file.write_all(bytes)?;
+        file.sync_all()?;
+        fs::rename(&temp, path)
+    })();
+    if let Err(err) = result {
+        let _ = fs::remove_file(&temp);
+        return Err(BadInput::new(format!("{}: cannot write: {err}", path.display())).into());
+    }
+    Ok(())
+}
+
+fn write_chart(dir: &Path, stem: &str, chart: &Chart, written: &mut Vec<PathBuf>) -> Result<()> {
+    for (ext, bytes) in [("svg", chart.svg.as_bytes()), ("png", chart.png.as_slice())] {
+        let path = dir.join(format!("{stem}.{ext}"));
+        write_bytes(&path, bytes)?;
+        written.push(path);
+    }
+    Ok(())
+}
+
+/// The reference of `output`: the assistant model's when the output had a causal
+/// pair, else the model's configured noise (the same expansion the diagnosis
+/// uses), else none (a baseline-fitted reference exists only inside the
+/// diagnosis of causal pairs).
+fn reference(model: &ModelSpec, report: &Report, output: usize) -> Option<Vec<f64>> {
+    let test_order = model.analysis.granger.test_order;
+    report
+        .assistant
+        .iter()
+        .find(|a| a.output == output)
+        .map(|a| a.reference.clone())
+        .or_else(|| {
+            model
+                .noise
+                .as_ref()
+                .map(|noise| noise.filters()[output].ar_expansion(test_order))
+        })
+}
+
+/// Writes every chart of `report` into `dir`; file names start with `prefix`
+/// when given (`mpm run` writes several scenarios into one folder). Returns the
+/// files written.
+pub fn write_charts(
+    dir: &Path,
+    prefix: Option<&str>,
+    model: &ModelSpec,
+    report: &Report,
+) -> Result<Vec<PathBuf>> {
+    let names = Names {
+        inputs: &model.input_names,
+        outputs: &model.output_names,
+    };
+    let settings = &model.analysis.granger;
+    let mut written = Vec::new();
+    let references: Vec<Option<Vec<f64>>> = (0..model.output_names.len())
+        .map(|i| reference(model, report, i))
+        .collect();
+    for pair in &report.granger {
+        let (o, i) = (pair.output, pair.input);
+        let stem = pair_stem(prefix, model, o, i);
+        let title = format!("{}: {}", report.scenario, names.channel(o, i));
+        let variance = figures::variance_orders(&title, names, &[pair])?;
+        write_chart(dir, &format!("{stem}-variance"), &variance, &mut written)?;
+        let check = match report
+            .assistant
+            .iter()
+            .find(|a| a.output == o && a.input == i)
+        {
+            Some(a) => CoefficientCheck::from_assistant(a, settings.coefficient_tolerance),
+            None => CoefficientCheck {
+                output: o,
+                input: i,
+                estimate: &pair.sweep.full.ar_coefficients[settings.test_order - 1],
+                reference: references[o].as_deref(),
+                standard_errors: None,
+                tolerance: settings.coefficient_tolerance,
+                over_limit: None,
+                wald: None,
+            },
+        };
+        let coefficients = figures::coefficients_vs_reference(&title, names, check)?;
+        write_chart(dir, &format!("{stem}-coefficients"), &coefficients, &mut written)?;
+    }
+    let wald = figures::wald_statistics(
+        &format!("{}: assistant noise model, Wald rule", report.scenario),
+        names,
+        &report.assistant,
+        settings.alpha,
+    )?;
+    let stem = match prefix {
+        Some(p) => format!("{}-wald", file_part(p)),
+        None => "wald".to_owned(),
+    };
+    write_chart(dir, &stem, &wald, &mut written)?;
+    Ok(written)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::file_part;
+
+    #[test]
+    fn tags_become_safe_file_names() {
+        assert_eq!(file_part("FIC-101.PV"), "FIC-101.PV");
+        assert_eq!(file_part("reflux/flow rate"), "reflux_flow_rate");
+        assert_eq!(file_part("G10,2"), "G10_2");
+    }
+}
