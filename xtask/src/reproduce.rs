@@ -110,7 +110,10 @@ pub fn run_cases(quick: bool) -> Result<Vec<Case>> {
             .collect();
         handles
             .into_iter()
-            .map(|h| h.join().map_err(|_| anyhow!("a simulation thread panicked")))
+            .map(|h| {
+                h.join()
+                    .map_err(|_| anyhow!("a simulation thread panicked"))
+            })
             .collect::<Result<Vec<_>>>()
     })?;
     scenarios
@@ -151,7 +154,10 @@ pub fn figures(cases: &[Case]) -> Result<Vec<(String, Chart)>> {
     out.push((
         "fig5".to_owned(),
         figures::coefficient_convergence(
-            &format!("Figure 5 — {}: AR coefficients of ARX(n) against order", g21.label),
+            &format!(
+                "Figure 5 — {}: AR coefficients of ARX(n) against order",
+                g21.label
+            ),
             g21.names(),
             &[
                 ConvergencePanel {
@@ -194,7 +200,10 @@ pub fn figures(cases: &[Case]) -> Result<Vec<(String, Chart)>> {
     out.push((
         "fig9".to_owned(),
         figures::coefficient_convergence(
-            &format!("Figure 9 — {}: AR coefficients of ARX(n) against order", two.label),
+            &format!(
+                "Figure 9 — {}: AR coefficients of ARX(n) against order",
+                two.label
+            ),
             two.names(),
             &panels,
         )?,
@@ -207,8 +216,10 @@ pub fn figures(cases: &[Case]) -> Result<Vec<(String, Chart)>> {
             format!("trajectories-{name}"),
             figures::trajectories(
                 &format!(
-                    "Closed loop — {}: seed {}",
-                    case.label, case.scenario.simulation.seed
+                    "Closed loop — {}: seed {}, burn-in and {} analysed samples",
+                    case.label,
+                    case.scenario.simulation.seed,
+                    TRAJECTORY_SAMPLES.min(data.len().saturating_sub(burn_in))
                 ),
                 case.names(),
                 TrajectoryView {

@@ -22,7 +22,12 @@ pub fn replace_block(text: &str, block: &str) -> Result<String> {
         .find(END)
         .map(|e| start + e + END.len())
         .ok_or_else(|| anyhow!("the block opened by `{BEGIN}` has no `{END}` line"))?;
-    Ok(format!("{}{}{}", &text[..start], block.trim_end(), &text[end..]))
+    Ok(format!(
+        "{}{}{}",
+        &text[..start],
+        block.trim_end(),
+        &text[end..]
+    ))
 }
 
 fn signed(x: f64) -> String {
@@ -60,7 +65,10 @@ fn table3(out: &mut String, healthy: &Case) -> Result<()> {
         s.name,
         s.simulation.seed
     )?;
-    writeln!(out, "| noise | mean | variance | paper (design) |\n|---|---|---|---|")?;
+    writeln!(
+        out,
+        "| noise | mean | variance | paper (design) |\n|---|---|---|---|"
+    )?;
     for (i, filter) in s.noise.filters().iter().enumerate() {
         let e = filter.inverse_filter(&healthy.outcome.data.noise[i])?;
         let e = &e[window.clone()];
@@ -104,9 +112,18 @@ fn caid_table(out: &mut String, number: usize, case: &Case, paper: &str) -> Resu
     for (i, row) in d.caid.iter().enumerate() {
         let mut line = format!("| ds_{} |", names.output(i));
         for (j, value) in row.iter().enumerate() {
-            write!(line, " {} / {} |", signed(*value), signed(d.caid_baseline[i][j]))?;
+            write!(
+                line,
+                " {} / {} |",
+                signed(*value),
+                signed(d.caid_baseline[i][j])
+            )?;
         }
-        let state = if d.abnormal_rows.contains(&i) { "abnormal" } else { "normal" };
+        let state = if d.abnormal_rows.contains(&i) {
+            "abnormal"
+        } else {
+            "normal"
+        };
         writeln!(out, "{line} {:.4} | {state} |", d.mqi[i])?;
     }
     let columns: Vec<String> = d.abnormal_columns.iter().map(|&j| names.input(j)).collect();
@@ -118,8 +135,16 @@ fn caid_table(out: &mut String, number: usize, case: &Case, paper: &str) -> Resu
     writeln!(
         out,
         "\nAbnormal columns: {}; located by the crossing: {}. Paper: {paper}\n",
-        if columns.is_empty() { "none".to_owned() } else { columns.join(", ") },
-        if located.is_empty() { "none".to_owned() } else { located.join(", ") },
+        if columns.is_empty() {
+            "none".to_owned()
+        } else {
+            columns.join(", ")
+        },
+        if located.is_empty() {
+            "none".to_owned()
+        } else {
+            located.join(", ")
+        },
     )?;
     Ok(())
 }
@@ -179,8 +204,18 @@ fn stated(out: &mut String, cases: &[Case]) -> Result<()> {
         )?;
         Ok(())
     };
-    row("\\|CAID(u1, ds_y1)\\|, healthy (Table 4)", 0.7071, caid(healthy)?, 4)?;
-    row("\\|CAID(u1, ds_y1)\\|, G21 gain (Table 5)", 0.4255, caid(g21)?, 4)?;
+    row(
+        "\\|CAID(u1, ds_y1)\\|, healthy (Table 4)",
+        0.7071,
+        caid(healthy)?,
+        4,
+    )?;
+    row(
+        "\\|CAID(u1, ds_y1)\\|, G21 gain (Table 5)",
+        0.4255,
+        caid(g21)?,
+        4,
+    )?;
     row("MQI(2), G21 gain (Table 5)", 0.9697, mqi2, 4)?;
     row(
         "mean of σ²_AR(1…5) of ds_y2, G21 gain (Fig. 4)",
@@ -194,14 +229,47 @@ fn stated(out: &mut String, cases: &[Case]) -> Result<()> {
         mean_arx,
         4,
     )?;
-    row("AR variance of ds_y1, two mismatches (Fig. 8)", 1.1, benchmark(two, 0)?, 1)?;
-    row("AR variance of ds_y2, healthy (Fig. 3)", 0.9939, benchmark(healthy, 1)?, 4)?;
-    row("AR variance of ds_y2, two mismatches (Fig. 8)", 1.03, benchmark(two, 1)?, 2)?;
-    row("α_1 of ds_y1 ~ u2 at order 20, two mismatches (Fig. 9)", 0.8, alpha1(two, 0, 1)?, 1)?;
-    row("α_1 of ds_y2 ~ u1 at order 20, two mismatches (Fig. 9)", 0.9, alpha1(two, 1, 0)?, 1)?;
+    row(
+        "AR variance of ds_y1, two mismatches (Fig. 8)",
+        1.1,
+        benchmark(two, 0)?,
+        1,
+    )?;
+    row(
+        "AR variance of ds_y2, healthy (Fig. 3)",
+        0.9939,
+        benchmark(healthy, 1)?,
+        4,
+    )?;
+    row(
+        "AR variance of ds_y2, two mismatches (Fig. 8)",
+        1.03,
+        benchmark(two, 1)?,
+        2,
+    )?;
+    row(
+        "α_1 of ds_y1 ~ u2 at order 20, two mismatches (Fig. 9)",
+        0.8,
+        alpha1(two, 0, 1)?,
+        1,
+    )?;
+    row(
+        "α_1 of ds_y2 ~ u1 at order 20, two mismatches (Fig. 9)",
+        0.9,
+        alpha1(two, 1, 0)?,
+        1,
+    )?;
     for (what, paper, input) in [
-        ("coefficients over ±0.05, ds_y2 ~ u1, G21 gain (Fig. 6)", 0usize, 0usize),
-        ("coefficients over ±0.05, ds_y2 ~ u2, G21 gain (Fig. 7)", 8, 1),
+        (
+            "coefficients over ±0.05, ds_y2 ~ u1, G21 gain (Fig. 6)",
+            0usize,
+            0usize,
+        ),
+        (
+            "coefficients over ±0.05, ds_y2 ~ u2, G21 gain (Fig. 7)",
+            8,
+            1,
+        ),
     ] {
         let (ours, verdict) = match over_limit(g21, 1, input) {
             Some(n) if n == paper => (n.to_string(), "match".to_owned()),
@@ -213,9 +281,15 @@ fn stated(out: &mut String, cases: &[Case]) -> Result<()> {
                     "differs, opposite decision".to_owned()
                 },
             ),
-            None => ("— (pair not causal)".to_owned(), "not comparable".to_owned()),
+            None => (
+                "— (pair not causal)".to_owned(),
+                "not comparable".to_owned(),
+            ),
         };
-        writeln!(out, "| {what} | {paper} of 20 | {ours} of {n_t} | {verdict} |")?;
+        writeln!(
+            out,
+            "| {what} | {paper} of 20 | {ours} of {n_t} | {verdict} |"
+        )?;
     }
     out.push('\n');
     Ok(())
@@ -256,4 +330,42 @@ pub fn block(cases: &[Case], quick: bool) -> Result<String> {
     out.push_str(END);
     out.push('\n');
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{BEGIN, END, replace_block, verdict};
+
+    #[test]
+    fn the_marked_block_is_replaced_and_the_rest_kept() {
+        let doc = format!("# Title\n\nintro\n\n{BEGIN}\nold table\n{END}\n\n## After\n");
+        let block = format!("{BEGIN}\nnew table\n{END}\n");
+        let updated = replace_block(&doc, &block).unwrap();
+        assert_eq!(
+            updated,
+            format!("# Title\n\nintro\n\n{BEGIN}\nnew table\n{END}\n\n## After\n")
+        );
+        // Idempotent: a second run gives the same text.
+        assert_eq!(replace_block(&updated, &block).unwrap(), updated);
+    }
+
+    #[test]
+    fn a_document_without_markers_is_an_error() {
+        let block = format!("{BEGIN}\n{END}\n");
+        let err = replace_block("no markers here", &block).unwrap_err();
+        assert!(
+            err.to_string().contains("reproduce-figures: begin"),
+            "{err}"
+        );
+        let open_only = format!("{BEGIN}\nnever closed");
+        let err = replace_block(&open_only, &block).unwrap_err();
+        assert!(err.to_string().contains("has no"), "{err}");
+    }
+
+    #[test]
+    fn verdicts_follow_the_relative_difference() {
+        assert_eq!(verdict(1.0, 1.049), "match (within 5 %)");
+        assert_eq!(verdict(1.0, 0.9), "close (within 15 %)");
+        assert_eq!(verdict(0.4255, 0.6828), "differs");
+    }
 }

@@ -44,7 +44,11 @@ impl Figure for ConvergenceFigure<'_> {
             let pair = panel.pair;
             let caption = format!(
                 "{} {}, {}",
-                if self.panels.len() > 1 { letter(k) } else { String::new() },
+                if self.panels.len() > 1 {
+                    letter(k)
+                } else {
+                    String::new()
+                },
                 self.names.regression(pair.output, pair.input),
                 self.names.channel(pair.output, pair.input),
             );
@@ -65,7 +69,11 @@ impl Figure for ConvergenceFigure<'_> {
 }
 
 fn dashed<DB: DrawingBackend>(
-    chart: &mut ChartContext<'_, DB, Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>>,
+    chart: &mut ChartContext<
+        '_,
+        DB,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
     from: (f64, f64),
     to: (f64, f64),
     color: RGBColor,
@@ -108,8 +116,8 @@ fn convergence_panel<DB: DrawingBackend>(
         .x_labels(max_order.min(10))
         .x_label_formatter(&|x| format!("{x:.0}"))
         .y_label_formatter(&|y| format!("{y:.2}"))
-        .light_line_style(WHITE)
-            .bold_line_style(RGBColor(225, 225, 225))
+        .max_light_lines(0)
+        .bold_line_style(RGBColor(225, 225, 225))
         .draw()?;
     // References first, so the estimates are drawn over them.
     let mut rest_drawn = false;
@@ -238,7 +246,13 @@ impl Figure for CheckFigure<'_> {
         let limits = reference
             .iter()
             .flat_map(|r| [r - c.tolerance, r + c.tolerance]);
-        let values: Vec<f64> = c.estimate.iter().copied().chain(bars).chain(limits).collect();
+        let values: Vec<f64> = c
+            .estimate
+            .iter()
+            .copied()
+            .chain(bars)
+            .chain(limits)
+            .collect();
         let Some((lo, hi)) = layout::padded_range(&values, 0.06) else {
             return layout::note(&panel, &format!("{caption}: no coefficient to draw"));
         };
@@ -257,13 +271,16 @@ impl Figure for CheckFigure<'_> {
             .x_labels(n.min(20))
             .x_label_formatter(&|x| format!("{x:.0}"))
             .y_label_formatter(&|y| format!("{y:.2}"))
-            .light_line_style(WHITE)
+            .max_light_lines(0)
             .bold_line_style(RGBColor(225, 225, 225))
             .draw()?;
         let at = |k: usize| (k + 1) as f64;
         chart.draw_series(reference.iter().enumerate().map(|(k, &r)| {
             Rectangle::new(
-                [(at(k) - 0.5, r - c.tolerance), (at(k) + 0.5, r + c.tolerance)],
+                [
+                    (at(k) - 0.5, r - c.tolerance),
+                    (at(k) + 0.5, r + c.tolerance),
+                ],
                 BAND.filled(),
             )
         }))?;
@@ -301,7 +318,10 @@ impl Figure for CheckFigure<'_> {
                 "no noise reference: limits not drawn",
             ));
         } else {
-            entries.push(Entry::new(Swatch::Line(INK, 3), "reference α_k (noise model)"));
+            entries.push(Entry::new(
+                Swatch::Line(INK, 3),
+                "reference α_k (noise model)",
+            ));
             entries.push(Entry::new(
                 Swatch::Fill(BAND),
                 format!("reference ± {}", c.tolerance),
@@ -325,7 +345,10 @@ pub fn coefficients_vs_reference(
             reason: "no coefficient".to_owned(),
         });
     }
-    if check.reference.is_some_and(|r| r.len() != check.estimate.len()) {
+    if check
+        .reference
+        .is_some_and(|r| r.len() != check.estimate.len())
+    {
         return Err(FigureError::Data {
             chart: "coefficients against the reference",
             reason: "the reference and the estimate differ in length".to_owned(),

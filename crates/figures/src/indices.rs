@@ -72,8 +72,20 @@ impl Figure for IndicesFigure<'_> {
             .zip(&r.caid_baseline)
             .map(|(now, base)| now.iter().zip(base).map(|(a, b)| a - b).collect())
             .collect();
-        self.heat_map(&areas[1], "(b) CAID = corr(u_j, ds_i) on the data", &r.caid, 1.0, false)?;
-        self.heat_map(&areas[2], "(c) CAID on the baseline", &r.caid_baseline, 1.0, false)?;
+        self.heat_map(
+            &areas[1],
+            "(b) CAID = corr(u_j, ds_i) on the data",
+            &r.caid,
+            1.0,
+            false,
+        )?;
+        self.heat_map(
+            &areas[2],
+            "(c) CAID on the baseline",
+            &r.caid_baseline,
+            1.0,
+            false,
+        )?;
         self.heat_map(
             &areas[3],
             &format!(
@@ -112,7 +124,10 @@ impl Figure for IndicesFigure<'_> {
 }
 
 impl IndicesFigure<'_> {
-    fn mqi_panel<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<(), FigureError> {
+    fn mqi_panel<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+    ) -> Result<(), FigureError> {
         let mqi = &self.result.mqi;
         let n = mqi.len();
         let labels: Vec<String> = (0..n).map(|i| self.names.output(i)).collect();
@@ -136,7 +151,7 @@ impl IndicesFigure<'_> {
             .x_labels(n)
             .x_label_formatter(&|x| index_label(&labels, *x))
             .y_label_formatter(&|y| format!("{y:.2}"))
-            .light_line_style(WHITE)
+            .max_light_lines(0)
             .bold_line_style(RGBColor(225, 225, 225))
             .draw()?;
         let abnormal = &self.result.abnormal_rows;
@@ -157,7 +172,10 @@ impl IndicesFigure<'_> {
             )))?;
         }
         chart.draw_series(DashedLineSeries::new(
-            [(-0.5, self.thresholds.mqi), (n as f64 - 0.5, self.thresholds.mqi)],
+            [
+                (-0.5, self.thresholds.mqi),
+                (n as f64 - 0.5, self.thresholds.mqi),
+            ],
             10,
             6,
             INK.stroke_width(2),
@@ -177,7 +195,9 @@ impl IndicesFigure<'_> {
         let nu = matrix.first().map_or(0, Vec::len);
         let inputs: Vec<String> = (0..nu).map(|j| self.names.input(j)).collect();
         // Row 0 at the top: y runs from ny − 0.5 (bottom) to −0.5 (top) in reverse.
-        let outputs: Vec<String> = (0..ny).map(|i| format!("ds_{}", self.names.output(i))).collect();
+        let outputs: Vec<String> = (0..ny)
+            .map(|i| format!("ds_{}", self.names.output(i)))
+            .collect();
         let mut chart = ChartBuilder::on(area)
             .caption(caption, caption_font())
             .margin(12)

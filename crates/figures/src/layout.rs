@@ -121,7 +121,8 @@ pub(crate) fn legend<DB: DrawingBackend>(
         .color(&INK)
         .pos(Pos::new(HPos::Left, VPos::Center));
     for (r, row) in rows.iter().enumerate() {
-        let total: i32 = row.iter().map(|&k| measured[k]).sum::<i32>() + gap * (row.len() as i32 - 1);
+        let total: i32 =
+            row.iter().map(|&k| measured[k]).sum::<i32>() + gap * (row.len() as i32 - 1);
         let mut x = (width as i32 - total) / 2;
         let y = 5 + LEGEND_ROW as i32 * r as i32 + LEGEND_ROW as i32 / 2;
         for &k in row {
@@ -156,7 +157,11 @@ pub(crate) fn legend<DB: DrawingBackend>(
                 Swatch::Text => x,
                 _ => x + sample + 8,
             };
-            area.draw(&Text::new(entry.label.clone(), (text_x, y), text_style.clone()))?;
+            area.draw(&Text::new(
+                entry.label.clone(),
+                (text_x, y),
+                text_style.clone(),
+            ))?;
             x += measured[k] + gap;
         }
     }

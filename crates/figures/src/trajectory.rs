@@ -45,13 +45,27 @@ impl Figure for TrajectoryFigure<'_> {
         let (panels, legend) = layout::frame(root, &self.title, 2)?;
         let areas = panels.split_evenly((3, 1));
         let data = self.view.data;
-        let outputs: Vec<String> = (0..data.outputs.len()).map(|i| self.names.output(i)).collect();
-        let inputs: Vec<String> = (0..data.inputs.len()).map(|j| self.names.input(j)).collect();
+        let outputs: Vec<String> = (0..data.outputs.len())
+            .map(|i| self.names.output(i))
+            .collect();
+        let inputs: Vec<String> = (0..data.inputs.len())
+            .map(|j| self.names.input(j))
+            .collect();
         let ds: Vec<String> = outputs.iter().map(|y| format!("ds_{y}")).collect();
         let unit = self.view.time_unit;
         let rows = [
-            ("(a) measured outputs y", "y (deviation, model units)", &data.outputs, &outputs),
-            ("(b) controller inputs u", "u (deviation, model units)", &data.inputs, &inputs),
+            (
+                "(a) measured outputs y",
+                "y (deviation, model units)",
+                &data.outputs,
+                &outputs,
+            ),
+            (
+                "(b) controller inputs u",
+                "u (deviation, model units)",
+                &data.inputs,
+                &inputs,
+            ),
             (
                 "(c) estimated disturbances ds = y − Ĝu",
                 "ds (output units)",
@@ -109,7 +123,7 @@ impl TrajectoryFigure<'_> {
             .label_style(tick_font())
             .x_label_formatter(&|t| format!("{t:.0}"))
             .y_label_formatter(&|y| format!("{y:.1}"))
-            .light_line_style(WHITE)
+            .max_light_lines(0)
             .bold_line_style(RGBColor(225, 225, 225))
             .draw()?;
         let burn_end = self.view.burn_in as f64 * ts;

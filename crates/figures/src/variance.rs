@@ -43,7 +43,11 @@ impl Figure for VarianceFigure<'_> {
         for (k, (pair, area)) in self.pairs.iter().zip(&areas).enumerate() {
             let caption = format!(
                 "{} {}, {}: {}",
-                if self.pairs.len() > 1 { letter(k) } else { String::new() },
+                if self.pairs.len() > 1 {
+                    letter(k)
+                } else {
+                    String::new()
+                },
                 self.names.regression(pair.output, pair.input),
                 self.names.channel(pair.output, pair.input),
                 if pair.causal { "causal" } else { "not causal" }
@@ -55,8 +59,14 @@ impl Figure for VarianceFigure<'_> {
             &[
                 Entry::new(Swatch::Line(VERMILION, 3), "σ²_AR(n), AR only"),
                 Entry::new(Swatch::Line(BLUE, 2), "σ²_ARX(n), paper-1: z(t−s)"),
-                Entry::new(Swatch::Line(GREEN, 5), "σ²_ARX(n), paper-2: z(t−s), z(t−s−1)"),
-                Entry::new(Swatch::Line(INK, 2), "σ²_ARX(n), full: z(t−1)…z(t−n) (decides)"),
+                Entry::new(
+                    Swatch::Line(GREEN, 5),
+                    "σ²_ARX(n), paper-2: z(t−s), z(t−s−1)",
+                ),
+                Entry::new(
+                    Swatch::Line(INK, 2),
+                    "σ²_ARX(n), full: z(t−1)…z(t−n) (decides)",
+                ),
                 Entry::new(Swatch::Fill(BAND), "limit band of the output"),
             ],
         )
@@ -99,8 +109,8 @@ fn panel<DB: DrawingBackend>(
         .x_labels(orders.len().min(10))
         .x_label_formatter(&|x| format!("{x:.0}"))
         .y_label_formatter(&|y| format!("{y:.3}"))
-        .light_line_style(WHITE)
-            .bold_line_style(RGBColor(225, 225, 225))
+        .max_light_lines(0)
+        .bold_line_style(RGBColor(225, 225, 225))
         .draw()?;
     chart.draw_series(std::iter::once(Rectangle::new(
         [(0.5, pair.band[0]), (last + 0.5, pair.band[1])],

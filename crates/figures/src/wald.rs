@@ -7,7 +7,9 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::error::FigureError;
-use crate::layout::{self, Entry, GREEN, GREY, INK, Swatch, VERMILION, axis_font, caption_font, tick_font};
+use crate::layout::{
+    self, Entry, GREEN, GREY, INK, Swatch, VERMILION, axis_font, caption_font, tick_font,
+};
 use crate::names::Names;
 use crate::render::{Chart, FAMILY, Figure, render};
 
@@ -98,7 +100,7 @@ impl Figure for WaldFigure<'_> {
                 }
             })
             .y_label_formatter(&|y| format!("{y}"))
-            .light_line_style(WHITE)
+            .max_light_lines(0)
             .bold_line_style(RGBColor(225, 225, 225))
             .draw()?;
         for (k, pair) in self.pairs.iter().enumerate() {
@@ -127,7 +129,10 @@ impl Figure for WaldFigure<'_> {
         layout::legend(
             &legend,
             &[
-                Entry::new(Swatch::Fill(GREEN), "located by the Wald rule (smallest W of its output)"),
+                Entry::new(
+                    Swatch::Fill(GREEN),
+                    "located by the Wald rule (smallest W of its output)",
+                ),
                 Entry::new(Swatch::Fill(GREY), "not located"),
                 Entry::new(
                     Swatch::Dashed(VERMILION, 2),

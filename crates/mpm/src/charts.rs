@@ -47,7 +47,9 @@ pub fn pair_stem(prefix: Option<&str>, model: &ModelSpec, output: usize, input: 
 /// failure leaves no partial chart.
 fn write_bytes(path: &Path, bytes: &[u8]) -> Result<()> {
     let dir = path.parent().unwrap_or(Path::new("."));
-    let name = path.file_name().map_or_else(String::new, |n| n.to_string_lossy().into_owned());
+    let name = path
+        .file_name()
+        .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
     let temp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
     let result = (|| -> std::io::Result<()> {
         let mut file = fs::File::create(&temp)?;
@@ -132,7 +134,12 @@ pub fn write_charts(
             },
         };
         let coefficients = figures::coefficients_vs_reference(&title, names, check)?;
-        write_chart(dir, &format!("{stem}-coefficients"), &coefficients, &mut written)?;
+        write_chart(
+            dir,
+            &format!("{stem}-coefficients"),
+            &coefficients,
+            &mut written,
+        )?;
     }
     let wald = figures::wald_statistics(
         &format!("{}: assistant noise model, Wald rule", report.scenario),

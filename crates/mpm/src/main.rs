@@ -136,7 +136,14 @@ fn dispatch(command: Command) -> Result<()> {
             skip,
             json,
             out,
-        } => diagnose(&model, &data, baseline.as_deref(), skip, json, out.as_deref()),
+        } => diagnose(
+            &model,
+            &data,
+            baseline.as_deref(),
+            skip,
+            json,
+            out.as_deref(),
+        ),
         Command::Scenarios { show } => list_scenarios(show.as_deref()),
     }
 }

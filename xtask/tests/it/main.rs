@@ -29,21 +29,127 @@ fn shared_run() -> &'static Path {
 
 /// Every figure with text its SVG must hold: the case in the title and the axes.
 const FIGURES: &[(&str, &[&str])] = &[
-    ("fig3", &["Figure 3", "healthy plant", "model order n (lags, samples)", "residual variance σ² (ds units²)"]),
-    ("fig4", &["Figure 4", "G21 gain 50 % high", "model order n (lags, samples)", "ds_y2 ~ u1"]),
-    ("fig5", &["Figure 5", "G21 gain 50 % high", "AR coefficient α_k (dimensionless)", "ds_y2 ~ u2"]),
-    ("fig6", &["Figure 6", "ds_y2 ~ u1 against the noise model", "coefficient index k (lag, samples)"]),
-    ("fig7", &["Figure 7", "ds_y2 ~ u2 against the noise model", "coefficient index k (lag, samples)"]),
-    ("fig8", &["Figure 8", "G12 gain 50 % high, G21 τ doubled", "model order n (lags, samples)"]),
-    ("fig9", &["Figure 9", "G12 gain 50 % high, G21 τ doubled", "AR coefficient α_k (dimensionless)", "ds_y1 ~ u2"]),
-    ("trajectories-wood-berry-healthy", &["Closed loop", "healthy plant", "time t (min)", "y (deviation, model units)"]),
-    ("trajectories-wood-berry-g21-gain", &["Closed loop", "G21 gain 50 % high", "time t (min)", "ds (output units)"]),
-    ("trajectories-wood-berry-g12-gain-g21-tau", &["Closed loop", "G21 τ doubled", "time t (min)", "u (deviation, model units)"]),
-    ("wald-wood-berry-g21-gain", &["Wald rule", "G21 gain 50 % high", "Wald statistic W (dimensionless, log scale)", "critical value"]),
-    ("wald-wood-berry-g12-gain-g21-tau", &["Wald rule", "G21 τ doubled", "causal pair (channel: input → output)"]),
-    ("decussation-wood-berry-healthy", &["Decussation", "healthy plant", "MQI (dimensionless)", "input u_j"]),
-    ("decussation-wood-berry-g21-gain", &["Decussation", "G21 gain 50 % high", "CAID on the baseline"]),
-    ("decussation-wood-berry-g12-gain-g21-tau", &["Decussation", "G21 τ doubled", "disturbance ds_i"]),
+    (
+        "fig3",
+        &[
+            "Figure 3",
+            "healthy plant",
+            "model order n (lags, samples)",
+            "residual variance σ² (ds units²)",
+        ],
+    ),
+    (
+        "fig4",
+        &[
+            "Figure 4",
+            "G21 gain 50 % high",
+            "model order n (lags, samples)",
+            "ds_y2 ~ u1",
+        ],
+    ),
+    (
+        "fig5",
+        &[
+            "Figure 5",
+            "G21 gain 50 % high",
+            "AR coefficient α_k (dimensionless)",
+            "ds_y2 ~ u2",
+        ],
+    ),
+    (
+        "fig6",
+        &[
+            "Figure 6",
+            "ds_y2 ~ u1 against the noise model",
+            "coefficient index k (lag, samples)",
+        ],
+    ),
+    (
+        "fig7",
+        &[
+            "Figure 7",
+            "ds_y2 ~ u2 against the noise model",
+            "coefficient index k (lag, samples)",
+        ],
+    ),
+    (
+        "fig8",
+        &[
+            "Figure 8",
+            "G12 gain 50 % high, G21 τ doubled",
+            "model order n (lags, samples)",
+        ],
+    ),
+    (
+        "fig9",
+        &[
+            "Figure 9",
+            "G12 gain 50 % high, G21 τ doubled",
+            "AR coefficient α_k (dimensionless)",
+            "ds_y1 ~ u2",
+        ],
+    ),
+    (
+        "trajectories-wood-berry-healthy",
+        &[
+            "Closed loop",
+            "healthy plant",
+            "time t (min)",
+            "y (deviation, model units)",
+        ],
+    ),
+    (
+        "trajectories-wood-berry-g21-gain",
+        &[
+            "Closed loop",
+            "G21 gain 50 % high",
+            "time t (min)",
+            "ds (output units)",
+        ],
+    ),
+    (
+        "trajectories-wood-berry-g12-gain-g21-tau",
+        &[
+            "Closed loop",
+            "G21 τ doubled",
+            "time t (min)",
+            "u (deviation, model units)",
+        ],
+    ),
+    (
+        "wald-wood-berry-g21-gain",
+        &[
+            "Wald rule",
+            "G21 gain 50 % high",
+            "Wald statistic W (dimensionless, log scale)",
+            "critical value",
+        ],
+    ),
+    (
+        "wald-wood-berry-g12-gain-g21-tau",
+        &[
+            "Wald rule",
+            "G21 τ doubled",
+            "causal pair (channel: input → output)",
+        ],
+    ),
+    (
+        "decussation-wood-berry-healthy",
+        &[
+            "Decussation",
+            "healthy plant",
+            "MQI (dimensionless)",
+            "input u_j",
+        ],
+    ),
+    (
+        "decussation-wood-berry-g21-gain",
+        &["Decussation", "G21 gain 50 % high", "CAID on the baseline"],
+    ),
+    (
+        "decussation-wood-berry-g12-gain-g21-tau",
+        &["Decussation", "G21 τ doubled", "disturbance ds_i"],
+    ),
 ];
 
 fn read(path: PathBuf) -> Vec<u8> {
@@ -57,7 +163,10 @@ fn quick_run_writes_every_figure_as_svg_and_png_with_titles_and_axes() {
         let svg = read(dir.join(format!("{stem}.svg")));
         let text = String::from_utf8(svg).expect("SVG is UTF-8");
         assert!(text.starts_with("<svg"), "{stem}.svg: no SVG header");
-        assert!(text.trim_end().ends_with("</svg>"), "{stem}.svg: not closed");
+        assert!(
+            text.trim_end().ends_with("</svg>"),
+            "{stem}.svg: not closed"
+        );
         for needle in *needles {
             assert!(text.contains(needle), "{stem}.svg lacks `{needle}`");
         }
@@ -78,7 +187,11 @@ fn quick_run_writes_every_figure_as_svg_and_png_with_titles_and_axes() {
 
     let tables = String::from_utf8(read(dir.join("tables.md"))).unwrap();
     assert!(tables.starts_with("<!-- reproduce-figures: begin"));
-    assert!(tables.trim_end().ends_with("<!-- reproduce-figures: end -->"));
+    assert!(
+        tables
+            .trim_end()
+            .ends_with("<!-- reproduce-figures: end -->")
+    );
     for needle in [
         "Quick run",
         "### Table 3",

@@ -51,7 +51,10 @@ fn chi_square_critical_values_match_tables() {
     // Standard tables: χ²_1(0.95) = 3.8415, χ²_10(0.95) = 18.3070, χ²_20(0.99) = 37.5662.
     for (dof, alpha, expected) in [(1, 0.05, 3.8415), (10, 0.05, 18.3070), (20, 0.01, 37.5662)] {
         let got = chi_square_critical(dof, alpha);
-        assert!((got - expected).abs() < 1e-3, "χ²_{dof}: {got} vs {expected}");
+        assert!(
+            (got - expected).abs() < 1e-3,
+            "χ²_{dof}: {got} vs {expected}"
+        );
     }
 }
 
@@ -59,7 +62,10 @@ fn chi_square_critical_values_match_tables() {
 fn variance_chart_names_the_case_the_pairs_and_the_axes() {
     let d = diagnosis();
     let (inputs, outputs) = tags();
-    let names = Names { inputs: &inputs, outputs: &outputs };
+    let names = Names {
+        inputs: &inputs,
+        outputs: &outputs,
+    };
     let pairs: Vec<_> = d.granger.iter().collect();
     let chart = variance_orders("my column", names, &pairs).unwrap();
     assert!(chart.svg.starts_with("<svg"));
@@ -84,7 +90,10 @@ fn variance_chart_names_the_case_the_pairs_and_the_axes() {
 fn the_same_data_give_the_same_bytes() {
     let d = diagnosis();
     let (inputs, outputs) = tags();
-    let names = Names { inputs: &inputs, outputs: &outputs };
+    let names = Names {
+        inputs: &inputs,
+        outputs: &outputs,
+    };
     let pairs: Vec<_> = d.granger.iter().collect();
     let a = variance_orders("case", names, &pairs).unwrap();
     let b = variance_orders("case", names, &pairs).unwrap();
@@ -115,7 +124,10 @@ fn check<'a>(estimate: &'a [f64], reference: &'a [f64]) -> CoefficientCheck<'a> 
 #[test]
 fn coefficients_over_the_limit_are_marked() {
     let (inputs, outputs) = tags();
-    let names = Names { inputs: &inputs, outputs: &outputs };
+    let names = Names {
+        inputs: &inputs,
+        outputs: &outputs,
+    };
     let reference = [0.5, 0.0, 0.0, 0.0];
     let inside = [0.52, 0.01, -0.03, 0.0];
     let three_out = [0.60, 0.2, -0.3, 0.0];
@@ -130,17 +142,27 @@ fn coefficients_over_the_limit_are_marked() {
 fn assistant_pairs_draw_their_counts_and_wald_statistics() {
     let d = diagnosis();
     let (inputs, outputs) = tags();
-    let names = Names { inputs: &inputs, outputs: &outputs };
+    let names = Names {
+        inputs: &inputs,
+        outputs: &outputs,
+    };
     assert!(!d.assistant.is_empty(), "u1 → ds is causal");
     let a = &d.assistant[0];
     let chart =
         coefficients_vs_reference("t", names, CoefficientCheck::from_assistant(a, 0.05)).unwrap();
-    assert!(chart.svg.contains(&format!("{} of 6 over ±0.05", a.over_limit)));
+    assert!(
+        chart
+            .svg
+            .contains(&format!("{} of 6 over ±0.05", a.over_limit))
+    );
     assert!(chart.svg.contains("±2 standard errors"));
 
     let wald = wald_statistics("t", names, &d.assistant, 0.01).unwrap();
     assert!(wald.svg.contains(&format!("W = {:.1}", a.wald)));
-    assert!(wald.svg.contains(&format!("critical value {:.2}", chi_square_critical(6, 0.01))));
+    assert!(wald.svg.contains(&format!(
+        "critical value {:.2}",
+        chi_square_critical(6, 0.01)
+    )));
     assert!(matches!(
         wald_statistics("t", names, &d.assistant, 1.5),
         Err(FigureError::Data { .. })
@@ -159,7 +181,10 @@ fn polylines(svg: &str, color: &str, width: u32) -> usize {
 fn convergence_draws_one_line_per_coefficient() {
     let d = diagnosis();
     let (inputs, outputs) = tags();
-    let names = Names { inputs: &inputs, outputs: &outputs };
+    let names = Names {
+        inputs: &inputs,
+        outputs: &outputs,
+    };
     let reference = [0.5, 0.0, 0.0, 0.0, 0.0, 0.0];
     let panel = ConvergencePanel {
         pair: &d.granger[0],
@@ -177,7 +202,10 @@ fn convergence_draws_one_line_per_coefficient() {
 #[test]
 fn inconsistent_data_are_errors_not_panics() {
     let (inputs, outputs) = tags();
-    let names = Names { inputs: &inputs, outputs: &outputs };
+    let names = Names {
+        inputs: &inputs,
+        outputs: &outputs,
+    };
     let bad = CoefficientCheck {
         output: 0,
         input: 0,

@@ -52,8 +52,11 @@ fn diagnose_out_writes_one_chart_set_per_pair_on_the_reference_data() {
     let dir = tempfile::tempdir().unwrap();
     let data = reference_data_with_outputs(dir.path());
     let model = dir.path().join("model.toml");
-    std::fs::write(&model, crate::stdout(&mpm(&["scenarios", "--show", "wood-berry-g21-gain"])))
-        .unwrap();
+    std::fs::write(
+        &model,
+        crate::stdout(&mpm(&["scenarios", "--show", "wood-berry-g21-gain"])),
+    )
+    .unwrap();
     let charts = dir.path().join("charts");
     let output = mpm(&[
         "diagnose",
@@ -70,25 +73,45 @@ fn diagnose_out_writes_one_chart_set_per_pair_on_the_reference_data() {
     let pairs = report["granger"].as_array().unwrap();
     assert_eq!(pairs.len(), 4);
     for pair in pairs {
-        let (o, i) = (pair["output"].as_u64().unwrap(), pair["input"].as_u64().unwrap());
+        let (o, i) = (
+            pair["output"].as_u64().unwrap(),
+            pair["input"].as_u64().unwrap(),
+        );
         let stem = format!("G{o}{i}-y{o}-u{i}");
         let channel = format!("G{o}{i} (u{i} → y{o})");
         let regression = format!("ds_y{o} ~ u{i}");
         assert_chart(
             dir.path().join("charts").as_path(),
             &format!("{stem}-variance"),
-            &[&channel, &regression, "model order n (lags, samples)", "wood-berry-g21-gain"],
+            &[
+                &channel,
+                &regression,
+                "model order n (lags, samples)",
+                "wood-berry-g21-gain",
+            ],
         );
         assert_chart(
             &charts,
             &format!("{stem}-coefficients"),
-            &[&channel, "coefficient index k (lag, samples)", "reference α_k (noise model)"],
+            &[
+                &channel,
+                "coefficient index k (lag, samples)",
+                "reference α_k (noise model)",
+            ],
         );
     }
     // The Wald chart has a bar per causal pair: G21 and G22 in the reference data.
-    assert_chart(&charts, "wald", &["G21 (u1 → y2)", "G22 (u2 → y2)", "critical value"]);
+    assert_chart(
+        &charts,
+        "wald",
+        &["G21 (u1 → y2)", "G22 (u2 → y2)", "critical value"],
+    );
     let files = std::fs::read_dir(&charts).unwrap().count();
-    assert_eq!(files, 2 * (2 * 4 + 1), "variance + coefficients per pair, one Wald chart");
+    assert_eq!(
+        files,
+        2 * (2 * 4 + 1),
+        "variance + coefficients per pair, one Wald chart"
+    );
 }
 
 #[test]
