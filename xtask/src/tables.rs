@@ -163,6 +163,9 @@ fn over_limit(case: &Case, output: usize, input: usize) -> Option<usize> {
 }
 
 /// The numbers the paper states in §4.1, beside ours.
+// The paper prints |CAID| = 0.7071: a measured correlation that happens to equal
+// 1/√2 to four digits, kept as printed.
+#[allow(clippy::approx_constant)]
 fn stated(out: &mut String, cases: &[Case]) -> Result<()> {
     let [healthy, g21, two] = cases else {
         return Err(anyhow!("expected the three paper cases"));

@@ -63,13 +63,16 @@ impl Entry {
 /// Height of one legend row.
 pub(crate) const LEGEND_ROW: u32 = 28;
 
+/// An area of a chart, in pixels relative to its parent.
+pub(crate) type Area<DB> = DrawingArea<DB, Shift>;
+
 /// Splits `root` into a title strip (with `title` drawn), the panel area and a
 /// legend strip of `legend_rows` rows at the bottom.
 pub(crate) fn frame<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     title: &str,
     legend_rows: u32,
-) -> Result<(DrawingArea<DB, Shift>, DrawingArea<DB, Shift>), FigureError> {
+) -> Result<(Area<DB>, Area<DB>), FigureError> {
     let (width, height) = root.dim_in_pixel();
     let (top, rest) = root.split_vertically(40);
     let style = TextStyle::from((FAMILY, TITLE_SIZE).into_font())
