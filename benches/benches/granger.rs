@@ -4,7 +4,7 @@
 use std::hint::black_box;
 
 use causality::{GrangerSettings, NoiseReference, diagnose};
-use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use criterion::{BenchmarkId, Criterion, criterion_group};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
@@ -94,4 +94,11 @@ fn granger(c: &mut Criterion) {
 }
 
 criterion_group!(benches, granger);
-criterion_main!(benches);
+/// `criterion_main!` with one step first: the workspace turns on plotters' `ab_glyph`
+/// text (for `figures`), and then criterion's plots find no font unless one is
+/// registered.
+fn main() {
+    figures::register_font().expect("the embedded font loads");
+    benches();
+    Criterion::default().configure_from_args().final_summary();
+}

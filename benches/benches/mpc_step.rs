@@ -7,7 +7,7 @@
 
 use std::hint::black_box;
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{Criterion, criterion_group};
 use mpc::{Mpc, MpcSettings, SolvePath};
 use plant::{Channel, DiscreteModel, DiscretePlant, Mismatch, TransferMatrix};
 use rand::SeedableRng;
@@ -91,4 +91,11 @@ fn mpc_step(c: &mut Criterion) {
 }
 
 criterion_group!(benches, mpc_step);
-criterion_main!(benches);
+/// `criterion_main!` with one step first: the workspace turns on plotters' `ab_glyph`
+/// text (for `figures`), and then criterion's plots find no font unless one is
+/// registered.
+fn main() {
+    figures::register_font().expect("the embedded font loads");
+    benches();
+    Criterion::default().configure_from_args().final_summary();
+}

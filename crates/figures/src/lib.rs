@@ -55,7 +55,7 @@ pub use coefficients::{
 pub use error::FigureError;
 pub use indices::{DecussationThresholds, decussation_indices};
 pub use names::Names;
-pub use render::Chart;
+pub use render::{Chart, register_font};
 pub use trajectory::{TrajectoryView, trajectories};
 pub use variance::variance_orders;
 pub use wald::{chi_square_critical, wald_statistics};

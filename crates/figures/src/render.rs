@@ -4,7 +4,7 @@ use std::sync::OnceLock;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use plotters::style::{FontStyle, register_font};
+use plotters::style::FontStyle;
 
 use crate::error::FigureError;
 
@@ -16,9 +16,14 @@ const FONT: &[u8] = include_bytes!("../fonts/DejaVuSans.ttf");
 /// viewer has.
 pub(crate) const FAMILY: &str = "sans-serif";
 
-fn register() -> Result<(), FigureError> {
+/// Registers the embedded font as plotters' `sans-serif` (once; later calls are
+/// free). Every chart function calls it; a program that draws with plotters
+/// itself in the same build (criterion's plots, for one) calls it first, since
+/// with the `ab_glyph` feature plotters has no other font.
+pub fn register_font() -> Result<(), FigureError> {
     static REGISTERED: OnceLock<bool> = OnceLock::new();
-    let ok = *REGISTERED.get_or_init(|| register_font(FAMILY, FontStyle::Normal, FONT).is_ok());
+    let ok = *REGISTERED
+        .get_or_init(|| plotters::style::register_font(FAMILY, FontStyle::Normal, FONT).is_ok());
     if ok { Ok(()) } else { Err(FigureError::Font) }
 }
 
@@ -41,7 +46,7 @@ pub(crate) trait Figure {
 
 /// Draws `figure` as SVG and as PNG.
 pub(crate) fn render(figure: &impl Figure) -> Result<Chart, FigureError> {
-    register()?;
+    register_font()?;
     let (width, height) = figure.size();
     let mut svg = String::new();
     {
