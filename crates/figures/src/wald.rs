@@ -36,6 +36,20 @@ pub fn chi_square_critical(dof: usize, alpha: f64) -> f64 {
     0.5 * (lo + hi)
 }
 
+/// A log-axis tick label, written only for 1, 2 and 5 times a power of ten so
+/// the labels do not crowd.
+fn one_two_five(y: f64) -> String {
+    let decade = 10f64.powf(y.log10().floor());
+    let lead = (y / decade).round();
+    if [1.0, 2.0, 5.0].iter().any(|&d| (lead - d).abs() < 1e-9)
+        && ((y / decade) - lead).abs() < 1e-6
+    {
+        format!("{y}")
+    } else {
+        String::new()
+    }
+}
+
 struct WaldFigure<'a> {
     title: String,
     names: Names<'a>,
@@ -99,7 +113,8 @@ impl Figure for WaldFigure<'_> {
                     String::new()
                 }
             })
-            .y_label_formatter(&|y| format!("{y}"))
+            .y_labels(20)
+            .y_label_formatter(&|y| one_two_five(*y))
             .max_light_lines(0)
             .bold_line_style(RGBColor(225, 225, 225))
             .draw()?;
@@ -111,14 +126,37 @@ impl Figure for WaldFigure<'_> {
                 [(x - 0.3, lo), (x + 0.3, top)],
                 color.filled(),
             )))?;
-            let style = TextStyle::from((FAMILY, layout::TICK_SIZE).into_font())
-                .color(&INK)
-                .pos(Pos::new(HPos::Center, VPos::Bottom));
-            chart.draw_series(std::iter::once(Text::new(
-                format!("W = {:.1}, p = {}", pair.wald, crate::format_p(pair.wald_p)),
-                (x, top * 1.08),
-                style,
-            )))?;
+            // Two lines above the bar; inside its top instead when the critical
+            // line runs just above it, so text and line never cross.
+            let inside = critical >= top && critical <= top * 2.5;
+            let (at, first, second) = if inside {
+                (top / 1.08, VPos::Top, VPos::Top)
+            } else {
+                (top * 1.08, VPos::Bottom, VPos::Bottom)
+            };
+            let lines = [
+                format!("W = {:.1}", pair.wald),
+                format!("p = {}", crate::format_p(pair.wald_p)),
+            ];
+            let (upper, lower) = if inside { (0, 1) } else { (1, 0) };
+            let line_factor = (hi / lo).powf(0.045);
+            for (k, v, y) in [
+                (upper, first, at),
+                (
+                    lower,
+                    second,
+                    if inside {
+                        at / line_factor
+                    } else {
+                        at * line_factor
+                    },
+                ),
+            ] {
+                let style = TextStyle::from((FAMILY, layout::TICK_SIZE).into_font())
+                    .color(&INK)
+                    .pos(Pos::new(HPos::Center, v));
+                chart.draw_series(std::iter::once(Text::new(lines[k].clone(), (x, y), style)))?;
+            }
         }
         chart.draw_series(DashedLineSeries::new(
             [(-0.5, critical), (n as f64 - 0.5, critical)],
@@ -167,4 +205,18 @@ pub fn wald_statistics(
         pairs,
         alpha,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::one_two_five;
+
+    #[test]
+    fn log_ticks_are_labelled_at_one_two_five_only() {
+        assert_eq!(one_two_five(10.0), "10");
+        assert_eq!(one_two_five(200.0), "200");
+        assert_eq!(one_two_five(0.5), "0.5");
+        assert_eq!(one_two_five(30.0), "");
+        assert_eq!(one_two_five(90.0), "");
+    }
 }
