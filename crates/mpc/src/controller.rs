@@ -15,7 +15,10 @@ use crate::solver::{QpFailure, QpSolver, QpStatus};
 pub enum SolvePath {
     /// The unconstrained optimum `−H⁻¹g`, which met every constraint.
     FastPath,
-    /// Clarabel, on the constrained QP.
+    /// The constrained QP's optimum on the previous sample's active set, accepted
+    /// because its KKT conditions hold (no Clarabel call).
+    WarmStart,
+    /// Clarabel, on the constrained QP, then polished to its exact optimum.
     Clarabel,
 }
 
@@ -24,8 +27,17 @@ pub enum SolvePath {
 pub struct Counters {
     /// Steps answered by the fast path.
     pub fast_path: u64,
-    /// Steps handed to Clarabel (solved or not): `fast_path + qp_solves` = steps.
+    /// Steps whose unconstrained optimum broke a bound, so the constrained QP was
+    /// solved (warm start or Clarabel, solved or not): `fast_path + qp_solves` = steps.
     pub qp_solves: u64,
+    /// Part of `qp_solves`: steps answered by the warm start (the previous sample's
+    /// active set met the KKT conditions); the other `qp_solves − warm_starts` went to
+    /// Clarabel.
+    pub warm_starts: u64,
+    /// Part of the Clarabel steps: solved by Clarabel, but the polish to the exact
+    /// optimum gave up, so Clarabel's own answer (first move clipped into its bounds,
+    /// accurate to Clarabel's tolerances only) was applied.
+    pub polish_fallbacks: u64,
     /// Steps whose QP was not solved; the previous input was held. Part of `qp_solves`
     /// (or of `fast_path` in the rare case of a non-finite unconstrained optimum).
     pub failed_steps: u64,
@@ -40,7 +52,7 @@ pub struct StepOutcome<'a> {
     pub path: SolvePath,
     /// How the QP ended (`Solved` on the fast path).
     pub status: QpStatus,
-    /// Clarabel's iterations (0 on the fast path).
+    /// Clarabel's iterations (0 on the fast path and on a warm start).
     pub iterations: u32,
 }
 
@@ -59,6 +71,7 @@ pub struct Mpc {
     solver: QpSolver,
     polisher: Polisher,
     fast_path_enabled: bool,
+    warm_start_enabled: bool,
     /// Prediction state `z`: the model's channel states and input history, then
     /// `d̂_i − r_i` (see [`CondensedQp`]).
     state: Vec<f64>,
@@ -116,7 +129,7 @@ impl Mpc {
         let qp = CondensedQp::new(model, &settings, basis)?;
         let constraints = Constraints::new(&settings, inputs);
         let solver = QpSolver::new(qp.hessian(), &constraints)?;
-        let polisher = Polisher::new(&qp, &constraints);
+        let polisher = Polisher::new(qp.inverse_hessian(), inputs, &constraints);
         let size = qp.size();
         Ok(Mpc {
             state: vec![0.0; model_states + outputs],
@@ -129,6 +142,7 @@ impl Mpc {
             model_output: vec![0.0; outputs],
             counters: Counters::default(),
             fast_path_enabled: true,
+            warm_start_enabled: true,
             settings,
             outputs,
             inputs,
@@ -163,10 +177,17 @@ impl Mpc {
         }
         self.qp.gradient(&self.state, &mut self.gradient);
 
-        let (path, status, iterations) = self.solve();
+        let (path, status, iterations, polished) = self.solve();
         match path {
             SolvePath::FastPath => self.counters.fast_path += 1,
+            SolvePath::WarmStart => {
+                self.counters.qp_solves += 1;
+                self.counters.warm_starts += 1;
+            }
             SolvePath::Clarabel => self.counters.qp_solves += 1,
+        }
+        if !polished {
+            self.counters.polish_fallbacks += 1;
         }
         if !status.is_solved() {
             self.counters.failed_steps += 1;
@@ -184,10 +205,11 @@ impl Mpc {
         })
     }
 
-    /// Fills `self.moves` with `ΔU*` (on the Clarabel path polished to its active set
-    /// and the first move clipped into its bounds); on failure `self.moves` is left
-    /// for the caller to zero.
-    fn solve(&mut self) -> (SolvePath, QpStatus, u32) {
+    /// Fills `self.moves` with `ΔU*` (off the fast path the exact optimum, from the
+    /// warm start or Clarabel polished, first move clipped into its bounds); on
+    /// failure `self.moves` is left for the caller to zero. The last flag is `false`
+    /// when Clarabel's answer could not be polished.
+    fn solve(&mut self) -> (SolvePath, QpStatus, u32, bool) {
         let predictor = &self.predictor;
         self.constraints.update(|j| predictor.last_input(j));
         self.qp.unconstrained(&self.state, &mut self.unconstrained);
@@ -196,16 +218,28 @@ impl Mpc {
                 SolvePath::FastPath,
                 QpStatus::Failed(QpFailure::Numerical),
                 0,
+                true,
             );
         }
         if self.fast_path_enabled && self.constraints.satisfied(&self.unconstrained) {
             self.moves.copy_from_slice(&self.unconstrained);
-            return (SolvePath::FastPath, QpStatus::Solved, 0);
+            self.polisher.clear_previous();
+            return (SolvePath::FastPath, QpStatus::Solved, 0, true);
+        }
+        if self.warm_start_enabled
+            && self
+                .polisher
+                .warm_start(&self.constraints, &self.unconstrained, &mut self.moves)
+        {
+            self.constraints
+                .clip_first_move(&mut self.moves[..self.inputs], |j| predictor.last_input(j));
+            return (SolvePath::WarmStart, QpStatus::Solved, 0, true);
         }
         let (status, iterations) = self.solver.solve(&self.gradient, self.constraints.bound());
+        let mut polished = true;
         if status.is_solved() {
             self.moves.copy_from_slice(self.solver.solution());
-            self.polisher.polish(
+            polished = self.polisher.polish(
                 &self.constraints,
                 &self.unconstrained,
                 self.solver.slacks(),
@@ -215,7 +249,7 @@ impl Mpc {
             self.constraints
                 .clip_first_move(&mut self.moves[..self.inputs], |j| predictor.last_input(j));
         }
-        (SolvePath::Clarabel, status, iterations)
+        (SolvePath::Clarabel, status, iterations, polished)
     }
 
     /// Event counts since construction.
@@ -283,7 +317,7 @@ impl Mpc {
         qp.set_weights(&settings.output_weight, &settings.move_weight)?;
         let constraints = Constraints::new(&settings, self.inputs);
         let solver = QpSolver::new(qp.hessian(), &constraints)?;
-        self.polisher = Polisher::new(&qp, &constraints);
+        self.polisher = Polisher::new(qp.inverse_hessian(), self.inputs, &constraints);
         self.qp = qp;
         self.constraints = constraints;
         self.solver = solver;
@@ -296,6 +330,19 @@ impl Mpc {
     /// way, to the solver's tolerance.
     pub fn set_fast_path(&mut self, enabled: bool) {
         self.fast_path_enabled = enabled;
+    }
+
+    /// Turns the warm start off (`false`: every constrained step goes to Clarabel, as
+    /// before the warm start existed) or back on. For the differential test and the
+    /// benchmarks; the answer is the same either way, to round-off.
+    pub fn set_warm_start(&mut self, enabled: bool) {
+        self.warm_start_enabled = enabled;
+    }
+
+    /// Caps the polisher's correction rounds (tests of the give-up path).
+    #[cfg(test)]
+    pub(crate) fn set_polish_round_limit(&mut self, limit: usize) {
+        self.polisher.set_round_limit(limit);
     }
 
     /// Solves the last step's QP again, with Clarabel, whatever path the step took:
@@ -314,6 +361,7 @@ impl Mpc {
             solver: &self.solver,
             polisher: &self.polisher,
             gradient: &self.gradient,
+            unconstrained: &self.unconstrained,
         }
     }
 }
@@ -325,6 +373,7 @@ pub(crate) struct Internals<'a> {
     pub(crate) solver: &'a QpSolver,
     pub(crate) polisher: &'a Polisher,
     pub(crate) gradient: &'a [f64],
+    pub(crate) unconstrained: &'a [f64],
 }
 
 fn check_signal(what: &'static str, expected: usize, values: &[f64]) -> Result<(), MpcError> {

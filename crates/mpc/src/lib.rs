@@ -19,19 +19,24 @@
 //! - applied input `u(k) = u(k−1) + Δu*(k)`, then the model advances with `u(k)`.
 //!
 //! **Fast path**: `ΔU = −H⁻¹g` (Cholesky of `H` once); if it meets every bound it is
-//! the QP's optimum. **Clarabel path**: one solver built at construction, per sample
-//! only `q` and `b` updated, then its answer is *polished*: the equality-constrained
-//! QP on the rows Clarabel found active is solved exactly and corrected by a few
-//! active-set rounds until the KKT conditions hold to round-off (an interior-point
-//! `ΔU` on this ill-conditioned `H` is otherwise off by up to 1e-3); the first move is
-//! then clipped into its own bounds so the applied input meets them exactly. A QP that
-//! does not solve is a [`QpStatus`], not an error: the previous input is held and
-//! counted in [`Counters::failed_steps`].
+//! the QP's optimum. **Warm start**: otherwise the equality-constrained QP on the
+//! previous sample's active set is solved exactly and accepted when its KKT
+//! conditions hold ([`SolvePath::WarmStart`], [`Counters::warm_starts`]).
+//! **Clarabel path**: else one solver built at construction, per sample only `q` and
+//! `b` updated, then its answer is *polished*: the equality-constrained QP on the rows
+//! Clarabel found active is solved exactly and corrected by a dual active-set method
+//! that cannot cycle until the KKT conditions hold to round-off (an interior-point
+//! `ΔU` on this ill-conditioned `H` is otherwise off by up to 1e-3); a polish that
+//! gives up leaves Clarabel's answer, counted in [`Counters::polish_fallbacks`]. The
+//! first move is then clipped into its own bounds so the applied input meets them
+//! exactly. A QP that does not solve is a [`QpStatus`], not an error: the previous
+//! input is held and counted in [`Counters::failed_steps`].
 //!
 //! Cost per step: the free response is linear in the model's state (channel states,
 //! input history) and in `d̂ − r`, so `g` and `−H⁻¹g` are two precomputed
 //! `n_u M × n_z` products (Wood-Berry: 20 × 24), about 0.3 µs; no simulation over the
-//! horizon. `step` allocates nothing itself; Clarabel 0.11's `solve` makes one small
+//! horizon; a warm-start hit adds an equality-constrained solve on the active rows.
+//! `step` allocates nothing itself; Clarabel 0.11's `solve` makes one small
 //! allocation per call for its internal timers, which cannot be turned off.
 //!
 //! ```
@@ -76,6 +81,7 @@ mod tests;
 pub use controller::{Counters, Mpc, SolvePath, StepOutcome};
 pub use error::MpcError;
 pub use settings::{
-    MAX_DECISION_VARIABLES, MAX_FREE_RESPONSE_ENTRIES, MAX_PREDICTED_VALUES, MpcSettings,
+    MAX_CONSTRAINT_ENTRIES, MAX_DECISION_VARIABLES, MAX_FREE_RESPONSE_ENTRIES,
+    MAX_PREDICTED_VALUES, MpcSettings,
 };
 pub use solver::{QpFailure, QpStatus};

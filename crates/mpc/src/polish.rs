@@ -1,105 +1,270 @@
-//! Polishing Clarabel's answer to the exact optimum of the QP.
+//! The exact optimum of the constrained QP by a dual active-set method, started from
+//! a guess of the active rows: Clarabel's (polishing) or the previous sample's (warm
+//! start).
 //!
 //! An interior-point solution sits a barrier's width inside the feasible set: on
 //! Wood-Berry with output noise of unit variance and a tight `du_max`, `H` has a
 //! condition number near 1e5 and Clarabel's `ΔU` (default tolerances) is off the true
 //! optimum by up to 1e-3, though its stationarity residual is 1e-8. Clarabel does
-//! tell which rows are active (`z_r > s_r`), so we take those as the working set,
-//! solve the equality-constrained QP on them exactly, and correct the set with a few
-//! active-set rounds (drop the most negative multiplier, else add the most violated
-//! row) until the KKT conditions hold to round-off. If they do not within
-//! [`MAX_ROUNDS`], Clarabel's answer stands.
+//! tell which rows are active (`z_r > s_r`), so we take those as the working set `W`,
+//! solve the equality-constrained QP on them exactly and correct `W` until the KKT
+//! conditions hold to round-off.
 //!
-//! With `x₀ = −H⁻¹g` and working rows `A_w x = b_w`:
-//! `(A_w H⁻¹ A_wᵀ) z = A_w x₀ − b_w`, `x = x₀ − H⁻¹ A_wᵀ z`.
+//! With `x₀ = −H⁻¹g` and working rows `A_W x = b_W`:
+//! `(A_W H⁻¹ A_Wᵀ) z = A_W x₀ − b_W`, `x = x₀ − H⁻¹ A_Wᵀ z`, so stationarity
+//! `Hx + g + A_Wᵀ z = 0` and complementarity hold by construction; what is left to
+//! check is `z ≥ 0` (dual) and `A x ≤ b` (primal feasibility).
+//!
+//! **The correction cannot cycle.** First every row with a negative multiplier is
+//! dropped, most negative first, re-solving each time: `W` only shrinks, and ends
+//! dual feasible (the empty set is). From there the correction is Goldfarb and
+//! Idnani's dual method (Math. Programming 27, 1983): the most violated row `p` is
+//! added with a step along the dual direction, and when a multiplier of `W` reaches
+//! zero first that row is dropped and the step goes on (a *partial* step). Every full
+//! step strictly increases `½xᵀHx + gᵀx`, and each `W` after a full step is the
+//! optimal active set of the QP restricted to its own rows, so no `W` can come back:
+//! the method ends after finitely many steps at the optimum, or with a row that no
+//! step can satisfy (the QP is infeasible). Round-off is the only way to stray, so
+//! the rounds are also capped ([`Polisher::round_limit`]).
+//!
+//! **Giving up.** When the rows cannot all hold, when the cap is reached or when the
+//! answer is not finite, [`Polisher::solve`] returns `false` and leaves the caller's
+//! `moves` untouched: after Clarabel the controller then applies Clarabel's own
+//! answer (first move clipped into its bounds) and counts a
+//! [`crate::Counters::polish_fallbacks`]; a warm start that gives up hands the step
+//! to Clarabel.
+//!
+//! **Structure of the rows.** Every row is `±e_c` (a move bound) or `±Σ_{m' ≤ m}
+//! e_{m' n_u + j}` (an input bound: a prefix sum of one input's moves). So `H⁻¹ a_r`
+//! is a row of `H⁻¹` or of its prefix sum over moves `P`, and every Gram entry
+//! `a_r H⁻¹ a_s` an entry of `H⁻¹`, `P` or its double prefix sum `D` — three
+//! `n × n` tables built once, each entry O(1) to read; Gram entries are formed only
+//! for the working set, while it is factored. Memory is `4 n²` (with the working
+//! set's factor) plus O(rows), whatever the number of rows.
 
-use crate::qp::{CondensedQp, Constraints};
+use crate::qp::{Constraints, RowShape};
 
 /// Tolerance of the KKT check, relative to `max(1, |b_r|)` for feasibility and to
 /// `max(1, max z)` for the multipliers' sign.
 const ACCEPT: f64 = 1e-9;
-
-/// Active-set corrections tried after Clarabel's guess.
-pub(crate) const MAX_ROUNDS: usize = 8;
 
 /// A row whose Schur pivot falls below this share of its own `a H⁻¹ aᵀ` depends on
 /// the rows already in the working set (e.g. `u_max` at moves m−1 and m with `du_max`
 /// at move m) and is left out.
 const DEPENDENT: f64 = 1e-10;
 
-/// Buffers for [`Polisher::polish`], allocated once.
+/// How a call of [`Polisher::solve`] may correct its starting set.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Corrections {
+    /// None: the equality-constrained optimum on the starting set is accepted when
+    /// its KKT conditions hold, else the call returns `false` (the warm start).
+    None,
+    /// Drop and add rows as the dual active-set method says, up to the round limit.
+    Repair,
+}
+
+/// The QP's structure, buffers for [`Polisher::solve`] and the last active set, all
+/// allocated once.
 #[derive(Debug, Clone)]
 pub(crate) struct Polisher {
     size: usize,
-    rows: usize,
-    /// `A`, dense row-major (`rows × size`).
-    dense_rows: Vec<f64>,
-    /// `H⁻¹ a_r` for every row r, row-major (`rows × size`).
-    inverse_rows: Vec<f64>,
-    /// `a_r H⁻¹ a_s`, row-major (`rows × rows`).
-    gram: Vec<f64>,
-    /// Working set as asked for, and the independent rows actually used.
-    wanted: Vec<bool>,
+    /// Every row's shape, in the order of [`Constraints`].
+    shapes: Vec<RowShape>,
+    /// `H⁻¹`, row-major `n × n` (symmetric).
+    inverse: Vec<f64>,
+    /// `P[c][a] = Σ_{m' ≤ m} H⁻¹[m' n_u + j][a]` for `c = m n_u + j`: row c of `P` is
+    /// `H⁻¹ a` for the input-bound row of `c` (sign +).
+    prefix: Vec<f64>,
+    /// `D[c][c'] = Σ_{m' ≤ m} P[c][m' n_u + j']` for `c' = m n_u + j'`.
+    double: Vec<f64>,
+    /// Working set `W`: row indices, in factor order.
     working: Vec<usize>,
-    /// Cholesky factor of `A_w H⁻¹ A_wᵀ`, row-major with stride `size`.
+    /// Membership of `W`, per row.
+    in_working: Vec<bool>,
+    /// Cholesky factor of `A_W H⁻¹ A_Wᵀ`, row-major lower with stride `n`.
     factor: Vec<f64>,
+    /// `z_W`, in the order of `working`.
     multipliers: Vec<f64>,
+    /// The iterate `x`.
     candidate: Vec<f64>,
+    /// Scratch: `A_W H⁻¹ a_p`, then `r = (A_W H⁻¹ A_Wᵀ)⁻¹ A_W H⁻¹ a_p`.
+    direction: Vec<f64>,
+    /// Scratch: prefix sums of `x` per input (`Σ_{m' ≤ m} x_{m' n_u + j}`).
+    cumulative: Vec<f64>,
+    inputs: usize,
+    /// The active set of the last successful solve (empty after a fast-path step).
+    previous: Vec<usize>,
+    round_limit: usize,
 }
 
 impl Polisher {
-    /// Buffers for `qp` with `constraints`.
-    pub(crate) fn new(qp: &CondensedQp, constraints: &Constraints) -> Self {
-        let size = qp.size();
-        let rows = constraints.len();
-        let mut dense_rows = vec![0.0; rows * size];
-        let mut unit = vec![0.0; size];
-        let mut column = vec![0.0; rows];
-        for c in 0..size {
-            unit[c] = 1.0;
-            constraints.times(&unit, &mut column);
-            unit[c] = 0.0;
-            for (r, &value) in column.iter().enumerate() {
-                dense_rows[r * size + c] = value;
+    /// Tables and buffers for `constraints` with `H⁻¹` (row-major `n × n`, `n` = the
+    /// number of decision variables, `inputs` = `n_u`). Allocates `4 n²` entries and
+    /// O(rows).
+    pub(crate) fn new(inverse: Vec<f64>, inputs: usize, constraints: &Constraints) -> Self {
+        let size = (inverse.len() as f64).sqrt().round() as usize;
+        debug_assert_eq!(size * size, inverse.len());
+        let prefix_rows = |table: &[f64]| -> Vec<f64> {
+            // Row c = m n_u + j of the result: Σ_{m' ≤ m} row m' n_u + j of `table`.
+            let mut out = table.to_vec();
+            for c in inputs..size {
+                let (done, rest) = out.split_at_mut(c * size);
+                let before = &done[(c - inputs) * size..(c - inputs + 1) * size];
+                for (x, y) in rest[..size].iter_mut().zip(before) {
+                    *x += y;
+                }
             }
-        }
-        let inverse = qp.inverse_hessian();
-        let mut inverse_rows = vec![0.0; rows * size];
-        for r in 0..rows {
+            out
+        };
+        let prefix = prefix_rows(&inverse);
+        // D[c][c'] = Σ_{m' ≤ m(c')} P[c][m' n_u + j(c')]: P's columns prefix-summed,
+        // i.e. the prefix over rows of Pᵀ, transposed back (P's rows are those of Pᵀ's
+        // columns by the symmetry of H⁻¹: D is symmetric).
+        let mut transposed = vec![0.0; size * size];
+        for r in 0..size {
             for c in 0..size {
-                inverse_rows[r * size + c] = dot(
-                    &inverse[c * size..(c + 1) * size],
-                    &dense_rows[r * size..(r + 1) * size],
-                );
+                transposed[c * size + r] = prefix[r * size + c];
             }
         }
-        let mut gram = vec![0.0; rows * rows];
-        for r in 0..rows {
-            for t in 0..rows {
-                gram[r * rows + t] = dot(
-                    &dense_rows[r * size..(r + 1) * size],
-                    &inverse_rows[t * size..(t + 1) * size],
-                );
+        let summed = prefix_rows(&transposed);
+        let mut double = vec![0.0; size * size];
+        for r in 0..size {
+            for c in 0..size {
+                double[r * size + c] = summed[c * size + r];
             }
         }
+        let rows = constraints.len();
         Self {
             size,
-            rows,
-            dense_rows,
-            inverse_rows,
-            gram,
-            wanted: vec![false; rows],
+            shapes: (0..rows).map(|r| constraints.shape(r)).collect(),
+            inverse,
+            prefix,
+            double,
             working: Vec::with_capacity(size),
+            in_working: vec![false; rows],
             factor: vec![0.0; size * size],
             multipliers: vec![0.0; size],
             candidate: vec![0.0; size],
+            direction: vec![0.0; size],
+            cumulative: vec![0.0; size],
+            inputs,
+            previous: Vec::with_capacity(size),
+            round_limit: 2 * (rows + size) + 8,
         }
     }
 
-    /// Replaces `moves` by the exact QP optimum, starting from the rows Clarabel found
-    /// active (`z_r > s_r`), when the KKT check passes within [`MAX_ROUNDS`]
-    /// corrections; returns whether it did. `unconstrained` is `−H⁻¹g`. Does not
-    /// allocate.
+    /// Entries of `f64` the polisher holds (tables, factor and buffers), for the size
+    /// test.
+    #[cfg(test)]
+    pub(crate) fn allocated_entries(&self) -> usize {
+        self.inverse.len()
+            + self.prefix.len()
+            + self.double.len()
+            + self.factor.len()
+            + self.multipliers.len()
+            + self.candidate.len()
+            + self.direction.len()
+            + self.cumulative.len()
+            + self.shapes.len() * 3
+            + self.in_working.len()
+            + self.working.capacity()
+            + self.previous.capacity()
+    }
+
+    /// Caps the correction rounds (tests of the give-up path).
+    #[cfg(test)]
+    pub(crate) fn set_round_limit(&mut self, limit: usize) {
+        self.round_limit = limit;
+    }
+
+    /// `a_r H⁻¹ a_s`, read from the tables.
+    pub(crate) fn gram(&self, r: usize, s: usize) -> f64 {
+        let (a, b) = (self.shapes[r], self.shapes[s]);
+        let n = self.size;
+        let value = match (a.cumulative, b.cumulative) {
+            (false, false) => self.inverse[a.column * n + b.column],
+            (false, true) => self.prefix[b.column * n + a.column],
+            (true, false) => self.prefix[a.column * n + b.column],
+            (true, true) => self.double[b.column * n + a.column],
+        };
+        a.sign * b.sign * value
+    }
+
+    /// `H⁻¹ a_r` up to the sign `shapes[r].sign`.
+    fn inverse_row(&self, r: usize) -> &[f64] {
+        let shape = self.shapes[r];
+        let table = if shape.cumulative {
+            &self.prefix
+        } else {
+            &self.inverse
+        };
+        &table[shape.column * self.size..(shape.column + 1) * self.size]
+    }
+
+    /// `a_r x`, with `cumulative` holding the prefix sums of `x`.
+    fn row_value(shape: RowShape, x: &[f64], cumulative: &[f64]) -> f64 {
+        shape.sign
+            * if shape.cumulative {
+                cumulative[shape.column]
+            } else {
+                x[shape.column]
+            }
+    }
+
+    fn accumulate(inputs: usize, x: &[f64], cumulative: &mut [f64]) {
+        for c in 0..x.len() {
+            cumulative[c] = if c < inputs {
+                x[c]
+            } else {
+                cumulative[c - inputs] + x[c]
+            };
+        }
+    }
+
+    /// Forgets the last active set (a fast-path step: none was active).
+    pub(crate) fn clear_previous(&mut self) {
+        self.previous.clear();
+    }
+
+    /// Replaces the last active set by the rows with `z_r > s_r` (Clarabel's guess,
+    /// kept after a polish that gave up).
+    pub(crate) fn set_previous_from(&mut self, slacks: &[f64], multipliers: &[f64]) {
+        self.previous.clear();
+        for (r, (z, s)) in multipliers.iter().zip(slacks).enumerate() {
+            if z > s && self.previous.len() < self.size {
+                self.previous.push(r);
+            }
+        }
+    }
+
+    /// The warm start: the equality-constrained optimum on the last active set,
+    /// written to `moves` when its KKT conditions hold (returns `true`); otherwise
+    /// `moves` is untouched and `false` returned. Does not allocate.
+    pub(crate) fn warm_start(
+        &mut self,
+        constraints: &Constraints,
+        unconstrained: &[f64],
+        moves: &mut [f64],
+    ) -> bool {
+        let start = std::mem::take(&mut self.previous);
+        let solved = self.solve(
+            constraints,
+            unconstrained,
+            &mut start.iter().copied(),
+            Corrections::None,
+            moves,
+        );
+        self.previous = start;
+        if solved {
+            self.remember();
+        }
+        solved
+    }
+
+    /// Polishing: replaces `moves` by the exact QP optimum, starting from the rows
+    /// Clarabel found active (`z_r > s_r`), when the correction succeeds; returns
+    /// whether it did (see the module docs for what giving up leaves). `unconstrained`
+    /// is `−H⁻¹g`. Does not allocate.
     pub(crate) fn polish(
         &mut self,
         constraints: &Constraints,
@@ -108,121 +273,320 @@ impl Polisher {
         multipliers: &[f64],
         moves: &mut [f64],
     ) -> bool {
-        for (wanted, (z, s)) in self.wanted.iter_mut().zip(multipliers.iter().zip(slacks)) {
-            *wanted = z > s;
+        let mut guess = multipliers
+            .iter()
+            .zip(slacks)
+            .enumerate()
+            .filter(|(_, (z, s))| z > s)
+            .map(|(r, _)| r);
+        let solved = self.solve(
+            constraints,
+            unconstrained,
+            &mut guess,
+            Corrections::Repair,
+            moves,
+        );
+        if solved {
+            self.remember();
+        } else {
+            self.set_previous_from(slacks, multipliers);
         }
-        for _ in 0..=MAX_ROUNDS {
-            self.solve_working_set(constraints, unconstrained);
-            let k = self.working.len();
-
-            // Dual feasibility: drop the most negative multiplier.
-            let largest = self.multipliers[..k].iter().fold(1.0f64, |m, z| m.max(*z));
-            let most_negative = (0..k)
-                .filter(|&p| self.multipliers[p] < -ACCEPT * largest)
-                .min_by(|&a, &b| self.multipliers[a].total_cmp(&self.multipliers[b]));
-            if let Some(p) = most_negative {
-                self.wanted[self.working[p]] = false;
-                continue;
-            }
-            // Primal feasibility: add the most violated row.
-            let bound = constraints.bound();
-            let mut worst: Option<(usize, f64)> = None;
-            for (r, &b) in bound.iter().enumerate() {
-                let excess = (dot(self.row(r), &self.candidate) - b) / b.abs().max(1.0);
-                if excess > ACCEPT && worst.is_none_or(|(_, e)| excess > e) {
-                    worst = Some((r, excess));
-                }
-            }
-            match worst {
-                Some((r, _)) if !self.wanted[r] => self.wanted[r] = true,
-                // A violated row already wanted was dropped as dependent: give up.
-                Some(_) => return false,
-                None => {
-                    if !self.candidate.iter().all(|x| x.is_finite()) {
-                        return false;
-                    }
-                    moves.copy_from_slice(&self.candidate);
-                    return true;
-                }
-            }
-        }
-        false
+        solved
     }
 
-    /// The multipliers of the last polish, one per constraint row (zero off the
+    fn remember(&mut self) {
+        self.previous.clear();
+        self.previous.extend_from_slice(&self.working);
+    }
+
+    /// The multipliers of the last solve, one per constraint row (zero off the
     /// working set).
     #[cfg(test)]
     pub(crate) fn row_multipliers(&self) -> Vec<f64> {
-        let mut z = vec![0.0; self.rows];
+        let mut z = vec![0.0; self.shapes.len()];
         for (&r, &value) in self.working.iter().zip(&self.multipliers) {
             z[r] = value;
         }
         z
     }
 
-    fn row(&self, r: usize) -> &[f64] {
-        &self.dense_rows[r * self.size..(r + 1) * self.size]
-    }
-
-    /// The equality-constrained optimum on the wanted rows (dependent ones left out):
-    /// fills `working`, `multipliers[..k]` and `candidate`.
-    fn solve_working_set(&mut self, constraints: &Constraints, unconstrained: &[f64]) {
-        let n = self.size;
+    /// The exact optimum from the starting rows `start` (dependent ones left out),
+    /// corrected as `corrections` allows; on success written to `moves`.
+    pub(crate) fn solve(
+        &mut self,
+        constraints: &Constraints,
+        unconstrained: &[f64],
+        start: &mut dyn Iterator<Item = usize>,
+        corrections: Corrections,
+        moves: &mut [f64],
+    ) -> bool {
         let bound = constraints.bound();
+        for &r in &self.working {
+            self.in_working[r] = false;
+        }
         self.working.clear();
-        for r in 0..self.wanted.len() {
-            if !self.wanted[r] || self.working.len() == n {
+        for r in start {
+            if self.working.len() < self.size && !self.in_working[r] {
+                self.push_row(r);
+            }
+        }
+        self.solve_equality(bound, unconstrained);
+        let mut rounds = 0;
+        loop {
+            // Dual feasibility: drop the most negative multiplier.
+            let k = self.working.len();
+            let largest = self.multipliers[..k].iter().fold(1.0f64, |m, z| m.max(*z));
+            let most_negative = (0..k)
+                .filter(|&p| self.multipliers[p] < -ACCEPT * largest)
+                .min_by(|&a, &b| self.multipliers[a].total_cmp(&self.multipliers[b]));
+            if let Some(p) = most_negative {
+                if corrections == Corrections::None || rounds >= self.round_limit {
+                    return false;
+                }
+                rounds += 1;
+                self.remove_at(p);
+                self.solve_equality(bound, unconstrained);
                 continue;
             }
-            let p = self.working.len();
-            // Row p of the Cholesky factor of A_w H⁻¹ A_wᵀ, grown by one row.
-            let gram = &self.gram[r * self.rows..(r + 1) * self.rows];
+            // Primal feasibility: the most violated row.
+            let Some(p) = self.most_violated(bound) else {
+                if !self.candidate.iter().all(|x| x.is_finite()) {
+                    return false;
+                }
+                moves.copy_from_slice(&self.candidate);
+                return true;
+            };
+            if corrections == Corrections::None || self.in_working[p] {
+                // A violated working row: round-off beyond the tolerance.
+                return false;
+            }
+            // Add p by full and partial dual steps.
+            let mut added = 0.0;
+            loop {
+                if rounds >= self.round_limit {
+                    return false;
+                }
+                rounds += 1;
+                let Some(step) = self.dual_step(p, bound) else {
+                    // No step satisfies row p: the rows cannot all hold.
+                    return false;
+                };
+                let k = self.working.len();
+                let row = self.shapes[p];
+                // x −= t (H⁻¹ a_p − Σ r_i H⁻¹ a_i); z_W −= t r; z_p += t.
+                let t = step.length;
+                let sign = row.sign;
+                for c in 0..self.size {
+                    let mut s = sign * self.inverse_row(p)[c];
+                    for q in 0..k {
+                        let w = self.working[q];
+                        s -= self.direction[q] * self.shapes[w].sign * self.inverse_row(w)[c];
+                    }
+                    self.candidate[c] -= t * s;
+                }
+                for q in 0..k {
+                    self.multipliers[q] = (self.multipliers[q] - t * self.direction[q]).max(0.0);
+                }
+                added += t;
+                match step.blocking {
+                    Some(q) => {
+                        // Partial step: row q's multiplier reached zero; drop it and
+                        // go on towards p.
+                        self.multipliers[q] = 0.0;
+                        self.remove_at(q);
+                    }
+                    None => {
+                        if !self.push_row(p) {
+                            return false;
+                        }
+                        // The same point (z_p = the steps' total), solved afresh on W:
+                        // no drift from the steps.
+                        debug_assert!(added > 0.0);
+                        self.solve_equality(bound, unconstrained);
+                        break;
+                    }
+                }
+            }
+        }
+    }
+
+    /// The most violated row at `candidate` (relative excess over [`ACCEPT`]).
+    fn most_violated(&mut self, bound: &[f64]) -> Option<usize> {
+        Self::accumulate(self.inputs, &self.candidate, &mut self.cumulative);
+        let mut worst: Option<(usize, f64)> = None;
+        for (r, (&shape, &b)) in self.shapes.iter().zip(bound).enumerate() {
+            let value = Self::row_value(shape, &self.candidate, &self.cumulative);
+            let excess = (value - b) / b.abs().max(1.0);
+            if excess > ACCEPT && worst.is_none_or(|(_, e)| excess > e) {
+                worst = Some((r, excess));
+            }
+        }
+        worst.map(|(r, _)| r)
+    }
+
+    /// The dual step towards adding row `p`: fills `direction[..k]` with
+    /// `r = (A_W H⁻¹ A_Wᵀ)⁻¹ A_W H⁻¹ a_p` and returns the step length and the blocking
+    /// working row (position in `working`) for a partial step; `None` when no step
+    /// can satisfy `p`.
+    fn dual_step(&mut self, p: usize, bound: &[f64]) -> Option<Step> {
+        let k = self.working.len();
+        for q in 0..k {
+            self.direction[q] = self.gram(self.working[q], p);
+        }
+        self.solve_factor(k);
+        let diagonal = self.gram(p, p);
+        let schur = diagonal
+            - (0..k)
+                .map(|q| self.gram(self.working[q], p) * self.direction[q])
+                .sum::<f64>();
+        Self::accumulate(self.inputs, &self.candidate, &mut self.cumulative);
+        let violation =
+            Self::row_value(self.shapes[p], &self.candidate, &self.cumulative) - bound[p];
+        let full = (schur > DEPENDENT * diagonal).then(|| violation / schur);
+        let partial = (0..k)
+            .filter(|&q| self.direction[q] > 0.0)
+            .map(|q| (q, self.multipliers[q] / self.direction[q]))
+            .min_by(|a, b| a.1.total_cmp(&b.1));
+        match (full, partial) {
+            (None, None) => None,
+            (Some(length), None) => Some(Step {
+                length,
+                blocking: None,
+            }),
+            (None, Some((q, length))) => Some(Step {
+                length,
+                blocking: Some(q),
+            }),
+            (Some(f), Some((q, d))) if d < f => Some(Step {
+                length: d,
+                blocking: Some(q),
+            }),
+            (Some(length), Some(_)) => Some(Step {
+                length,
+                blocking: None,
+            }),
+        }
+    }
+
+    /// Appends row `r` to the working set and its row to the factor; `false` (and
+    /// nothing changed) when it depends on the rows already there.
+    fn push_row(&mut self, r: usize) -> bool {
+        let n = self.size;
+        let p = self.working.len();
+        for q in 0..p {
+            let entry = self.gram(r, self.working[q]);
+            let sum = dot(
+                &self.factor[p * n..p * n + q],
+                &self.factor[q * n..q * n + q],
+            );
+            self.factor[p * n + q] = (entry - sum) / self.factor[q * n + q];
+        }
+        let diagonal = self.gram(r, r);
+        let pivot = diagonal
+            - dot(
+                &self.factor[p * n..p * n + p],
+                &self.factor[p * n..p * n + p],
+            );
+        if pivot <= DEPENDENT * diagonal {
+            return false;
+        }
+        self.factor[p * n + p] = pivot.sqrt();
+        self.working.push(r);
+        self.in_working[r] = true;
+        true
+    }
+
+    /// Removes the working row at position `q` (its multiplier too) and rebuilds the
+    /// factor from row `q` on (a subset of independent rows stays independent).
+    fn remove_at(&mut self, q: usize) {
+        let r = self.working.remove(q);
+        self.in_working[r] = false;
+        let k = self.working.len();
+        self.multipliers.copy_within(q + 1..k + 1, q);
+        self.refactor_from(q);
+    }
+
+    /// Rebuilds factor rows `from..k` for the current `working`.
+    fn refactor_from(&mut self, from: usize) {
+        let n = self.size;
+        let k = self.working.len();
+        for p in from..k {
+            let r = self.working[p];
             for q in 0..p {
-                let entry = gram[self.working[q]];
+                let entry = self.gram(r, self.working[q]);
                 let sum = dot(
                     &self.factor[p * n..p * n + q],
                     &self.factor[q * n..q * n + q],
                 );
                 self.factor[p * n + q] = (entry - sum) / self.factor[q * n + q];
             }
-            let diagonal = gram[r];
+            let diagonal = self.gram(r, r);
             let pivot = diagonal
                 - dot(
                     &self.factor[p * n..p * n + p],
                     &self.factor[p * n..p * n + p],
                 );
-            if pivot <= DEPENDENT * diagonal {
-                continue;
-            }
-            self.factor[p * n + p] = pivot.sqrt();
-            self.multipliers[p] = dot(self.row(r), unconstrained) - bound[r];
-            self.working.push(r);
+            self.factor[p * n + p] = pivot.max(f64::MIN_POSITIVE).sqrt();
         }
-        let k = self.working.len();
-        // Forward and back substitution for z.
+    }
+
+    /// `direction[..k] ← (L Lᵀ)⁻¹ direction[..k]` with the working set's factor.
+    fn solve_factor(&mut self, k: usize) {
+        let n = self.size;
         for p in 0..k {
-            let sum = dot(&self.factor[p * n..p * n + p], &self.multipliers[..p]);
-            self.multipliers[p] = (self.multipliers[p] - sum) / self.factor[p * n + p];
+            let sum = dot(&self.factor[p * n..p * n + p], &self.direction[..p]);
+            self.direction[p] = (self.direction[p] - sum) / self.factor[p * n + p];
         }
         for p in (0..k).rev() {
-            let mut sum = self.multipliers[p];
+            let mut sum = self.direction[p];
             for t in p + 1..k {
-                sum -= self.factor[t * n + p] * self.multipliers[t];
+                sum -= self.factor[t * n + p] * self.direction[t];
             }
-            self.multipliers[p] = sum / self.factor[p * n + p];
+            self.direction[p] = sum / self.factor[p * n + p];
         }
-        // x = x₀ − Σ_p z_p H⁻¹ a_p
+    }
+
+    /// The equality-constrained optimum on `working`: fills `multipliers[..k]` and
+    /// `candidate`.
+    fn solve_equality(&mut self, bound: &[f64], unconstrained: &[f64]) {
+        let k = self.working.len();
+        Self::accumulate(self.inputs, unconstrained, &mut self.cumulative);
+        for q in 0..k {
+            let r = self.working[q];
+            self.direction[q] =
+                Self::row_value(self.shapes[r], unconstrained, &self.cumulative) - bound[r];
+        }
+        self.solve_factor(k);
+        self.multipliers[..k].copy_from_slice(&self.direction[..k]);
+        // x = x₀ − Σ_q z_q H⁻¹ a_q
         self.candidate.copy_from_slice(unconstrained);
-        for (&r, &z) in self.working.iter().zip(&self.multipliers[..k]) {
+        for q in 0..k {
+            let r = self.working[q];
+            let z = self.multipliers[q] * self.shapes[r].sign;
+            let n = self.size;
+            let shape = self.shapes[r];
+            let table = if shape.cumulative {
+                &self.prefix
+            } else {
+                &self.inverse
+            };
             for (x, h) in self
                 .candidate
                 .iter_mut()
-                .zip(&self.inverse_rows[r * n..(r + 1) * n])
+                .zip(&table[shape.column * n..(shape.column + 1) * n])
             {
                 *x -= z * h;
             }
         }
     }
+}
+
+/// A dual step: its length and, for a partial step, the working row (position) whose
+/// multiplier it brings to zero.
+#[derive(Debug, Clone, Copy)]
+struct Step {
+    length: f64,
+    blocking: Option<usize>,
 }
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {

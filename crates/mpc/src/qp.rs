@@ -232,6 +232,18 @@ enum RowKind {
     InputLower,
 }
 
+/// Row `r` of `A` as `sign · e_c` (a move bound) or `sign · Σ_{m' ≤ m} e_{m' n_u + j}`
+/// (an input bound, `cumulative`), with `c = m n_u + j`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct RowShape {
+    /// `+1` or `−1`.
+    pub(crate) sign: f64,
+    /// The column `c = m n_u + j` of the row's move (the last one of a prefix sum).
+    pub(crate) column: usize,
+    /// Whether the row sums the moves `m' ≤ m` of input `j`.
+    pub(crate) cumulative: bool,
+}
+
 #[derive(Debug, Clone, Copy)]
 struct Row {
     kind: RowKind,
@@ -316,30 +328,69 @@ impl Constraints {
         }
     }
 
-    /// Row `r` of `A` times `ΔU`.
-    fn row_times(&self, row: &Row, moves: &[f64]) -> f64 {
-        let at = |m: usize| moves[m * self.inputs + row.input];
-        match row.kind {
-            RowKind::MoveUpper => at(row.step),
-            RowKind::MoveLower => -at(row.step),
-            RowKind::InputUpper => (0..=row.step).map(at).sum(),
-            RowKind::InputLower => -(0..=row.step).map(at).sum::<f64>(),
+    /// Row `r` of `A` as a [`RowShape`].
+    pub(crate) fn shape(&self, r: usize) -> RowShape {
+        let row = self.rows[r];
+        let (sign, cumulative) = match row.kind {
+            RowKind::MoveUpper => (1.0, false),
+            RowKind::MoveLower => (-1.0, false),
+            RowKind::InputUpper => (1.0, true),
+            RowKind::InputLower => (-1.0, true),
+        };
+        RowShape {
+            sign,
+            column: row.step * self.inputs + row.input,
+            cumulative,
+        }
+    }
+
+    /// Calls `each(r, a_r ΔU)` for every row in order, in O(rows + n): the rows of an
+    /// input come in increasing move order, so one running prefix sum serves them.
+    fn for_each_value(&self, moves: &[f64], mut each: impl FnMut(usize, f64)) {
+        let (mut input, mut summed, mut sum) = (usize::MAX, 0, 0.0);
+        for (r, row) in self.rows.iter().enumerate() {
+            if row.input != input {
+                (input, summed, sum) = (row.input, 0, 0.0);
+            }
+            let at = |m: usize| moves[m * self.inputs + row.input];
+            while summed <= row.step {
+                sum += at(summed);
+                summed += 1;
+            }
+            each(
+                r,
+                match row.kind {
+                    RowKind::MoveUpper => at(row.step),
+                    RowKind::MoveLower => -at(row.step),
+                    RowKind::InputUpper => sum,
+                    RowKind::InputLower => -sum,
+                },
+            );
         }
     }
 
     /// `A ΔU` into `out` (one entry per row).
+    #[cfg(test)]
     pub(crate) fn times(&self, moves: &[f64], out: &mut [f64]) {
-        for (value, row) in out.iter_mut().zip(&self.rows) {
-            *value = self.row_times(row, moves);
-        }
+        self.for_each_value(moves, |r, value| out[r] = value);
     }
 
     /// Whether `A ΔU ≤ b` holds exactly, row by row.
     pub(crate) fn satisfied(&self, moves: &[f64]) -> bool {
-        self.rows
-            .iter()
-            .zip(&self.bound)
-            .all(|(row, &b)| self.row_times(row, moves) <= b)
+        let mut all = true;
+        self.for_each_value(moves, |r, value| all &= value <= self.bound[r]);
+        all
+    }
+
+    /// A copy with every `b_r` replaced by `bound(shape_r, b_r)` (tests of
+    /// infeasible rows).
+    #[cfg(test)]
+    pub(crate) fn with_bound_for_test(&self, bound: impl Fn(RowShape, f64) -> f64) -> Self {
+        let mut changed = self.clone();
+        for (r, b) in changed.bound.iter_mut().enumerate() {
+            *b = bound(self.shape(r), *b);
+        }
+        changed
     }
 
     /// Clips the first move `Δu(k)` into its own feasible interval

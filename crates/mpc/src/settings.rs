@@ -20,6 +20,14 @@ pub const MAX_DECISION_VARIABLES: usize = 2_000;
 /// its square even when `P · n_y` ≤ [`MAX_PREDICTED_VALUES`].
 pub const MAX_FREE_RESPONSE_ENTRIES: usize = 20_000_000;
 
+/// Largest `rows · n_u M` the constrained path accepts, with `rows` the number of
+/// constraint rows (`M` per input for each of `u_min`, `u_max`, and `2M` for
+/// `du_max`). It bounds Clarabel's constraint matrix and the coupling block of its
+/// KKT factor: an input-bound row sums up to `M` moves, so the matrix holds up to
+/// `rows · M` entries. The polisher needs only `4 (n_u M)²`, already bounded by
+/// [`MAX_DECISION_VARIABLES`]; nothing holds `rows²`. 4·10⁶ entries are 32 MB.
+pub const MAX_CONSTRAINT_ENTRIES: usize = 4_000_000;
+
 /// Settings of the dynamic-matrix controller.
 ///
 /// Two kinds of field:
@@ -76,7 +84,8 @@ impl MpcSettings {
     /// than the longest total lag, finite weights `≥ 0` with some `q_i > 0`, finite
     /// set-points and bounds, `u_min ≤ u_max`, `du_max > 0`, and one entry per output
     /// or input; and sizes that fit in memory ([`MAX_PREDICTED_VALUES`],
-    /// [`MAX_DECISION_VARIABLES`], [`MAX_FREE_RESPONSE_ENTRIES`]). The error names the
+    /// [`MAX_DECISION_VARIABLES`], [`MAX_FREE_RESPONSE_ENTRIES`],
+    /// [`MAX_CONSTRAINT_ENTRIES`]). The error names the
     /// first offending field.
     pub fn validate(&self, model: &DiscreteModel) -> Result<(), MpcError> {
         if self.control_horizon == 0 {
@@ -146,6 +155,44 @@ impl MpcSettings {
         }
         self.check_state_maps(model)?;
         self.validate_tunable(model.outputs(), model.inputs())
+    }
+
+    /// Constraint rows `A ΔU ≤ b` the bounds make: per input, `M` for each of `u_min`
+    /// and `u_max`, `2M` for `du_max`.
+    pub fn constraint_rows(&self, inputs: usize) -> usize {
+        let per_move: usize = (0..inputs)
+            .map(|j| {
+                2 * usize::from(bound(&self.du_max, j).is_some())
+                    + usize::from(bound(&self.u_min, j).is_some())
+                    + usize::from(bound(&self.u_max, j).is_some())
+            })
+            .sum();
+        per_move.saturating_mul(self.control_horizon)
+    }
+
+    /// [`MAX_CONSTRAINT_ENTRIES`] on `rows · n_u M`.
+    fn check_constraint_rows(&self, inputs: usize) -> Result<(), MpcError> {
+        let rows = self.constraint_rows(inputs);
+        let size = self.control_horizon.saturating_mul(inputs);
+        let entries = rows.saturating_mul(size);
+        if entries <= MAX_CONSTRAINT_ENTRIES {
+            return Ok(());
+        }
+        // rows · n = c M² with c = rows per move × n_u.
+        let per_move_squared = (rows / self.control_horizon.max(1)).saturating_mul(inputs);
+        let most = ((MAX_CONSTRAINT_ENTRIES / per_move_squared.max(1)) as f64)
+            .sqrt()
+            .floor() as usize;
+        Err(MpcError::InvalidHorizon {
+            field: "control_horizon",
+            value: self.control_horizon,
+            expected: format!(
+                "at most {most} with these bounds: u_min, u_max and du_max make {rows} \
+                 constraint rows on n_u · M = {size} moves, and rows · n_u · M = {entries} \
+                 must stay ≤ {MAX_CONSTRAINT_ENTRIES} to keep the constrained QP in memory \
+                 (drop bounds that never bind, or shorten control_horizon)"
+            ),
+        })
     }
 
     /// [`MAX_FREE_RESPONSE_ENTRIES`] for `F` (on `P`) and for `G F` (on `M`), with
@@ -283,7 +330,8 @@ impl MpcSettings {
                 ));
             }
         }
-        Ok(())
+        // Bounds are tunable, so a running controller's new bounds are checked too.
+        self.check_constraint_rows(inputs)
     }
 
     /// Whether any input has any bound (only then can the fast path be refused).

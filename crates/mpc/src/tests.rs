@@ -117,6 +117,8 @@ fn constrained_solutions_meet_the_kkt_conditions_with_active_bounds() {
     let mut checked = 0;
     for seed in 0..12 {
         let mut mpc = driven(settings.clone(), seed, 15, 2.0);
+        // Clarabel's raw answer is checked below: no warm start for this step.
+        mpc.set_warm_start(false);
         let outcome = mpc.step(&[1.5, -1.0]).expect("finite");
         if outcome.path != SolvePath::Clarabel {
             continue;
@@ -158,4 +160,218 @@ fn constrained_solutions_meet_the_kkt_conditions_with_active_bounds() {
         }
     }
     assert!(checked >= 8, "only {checked} states had active bounds");
+}
+
+/// The active-set repair reaches the optimum from any starting guess, however far
+/// from the optimal active set (random subsets of the rows, all rows, none): it may
+/// neither cycle nor stop early on a solvable QP.
+#[test]
+fn polishing_reaches_the_optimum_from_any_starting_guess() {
+    let settings = MpcSettings {
+        u_min: vec![Some(-0.3), Some(-0.2)],
+        u_max: vec![Some(0.25), Some(0.3)],
+        du_max: vec![Some(0.03), Some(0.05)],
+        ..MpcSettings::paper(2, 2)
+    };
+    let mut rng = ChaCha8Rng::seed_from_u64(99);
+    let mut checked = 0;
+    for seed in 0..6 {
+        let mut mpc = driven(settings.clone(), seed, 15, 2.0);
+        mpc.set_warm_start(false);
+        let outcome = mpc.step(&[1.5, -1.0]).expect("finite");
+        if outcome.path == SolvePath::FastPath {
+            continue;
+        }
+        let internals = mpc.internals();
+        let rows = internals.constraints.len();
+        let optimum = mpc.planned_moves().to_vec();
+        for guess in 0..24 {
+            let wanted: Vec<bool> = match guess {
+                0 => vec![true; rows],
+                1 => vec![false; rows],
+                _ => (0..rows).map(|_| rng.random_bool(0.3)).collect(),
+            };
+            // The polisher reads its guess as the rows with z_r > s_r.
+            let slacks = vec![0.5; rows];
+            let multipliers: Vec<f64> = wanted.iter().map(|&w| if w { 1.0 } else { 0.0 }).collect();
+            let mut polisher = internals.polisher.clone();
+            let mut moves = internals.solver.solution().to_vec();
+            let polished = polisher.polish(
+                internals.constraints,
+                internals.unconstrained,
+                &slacks,
+                &multipliers,
+                &mut moves,
+            );
+            assert!(polished, "seed {seed}, guess {guess}: the repair gave up");
+            for (a, b) in moves.iter().zip(&optimum) {
+                assert_abs_diff_eq!(a, b, epsilon = 1e-9);
+            }
+            checked += 1;
+        }
+    }
+    assert!(checked >= 72, "only {checked} guesses checked");
+}
+
+fn all_bounds(prediction_horizon: usize, control_horizon: usize) -> MpcSettings {
+    MpcSettings {
+        prediction_horizon,
+        control_horizon,
+        u_min: vec![Some(-0.3), Some(-0.2)],
+        u_max: vec![Some(0.25), Some(0.3)],
+        du_max: vec![Some(0.03), Some(0.05)],
+        ..MpcSettings::paper(2, 2)
+    }
+}
+
+/// The Gram entries read from the ±1 / prefix-sum tables equal `a_r H⁻¹ a_s` formed
+/// from dense rows and `H⁻¹`, for every pair of row kinds.
+#[test]
+fn gram_entries_from_the_structured_tables_equal_the_dense_products() {
+    let model = TransferMatrix::wood_berry().discretize();
+    let mpc = Mpc::new(&model, all_bounds(30, 6)).expect("valid settings");
+    let internals = mpc.internals();
+    let (constraints, n) = (internals.constraints, internals.qp.size());
+    let rows = constraints.len();
+    assert_eq!(rows, 4 * n);
+    let inverse = internals.qp.inverse_hessian();
+    let mut dense = vec![vec![0.0; n]; rows];
+    let mut unit = vec![0.0; n];
+    let mut column = vec![0.0; rows];
+    for c in 0..n {
+        unit[c] = 1.0;
+        constraints.times(&unit, &mut column);
+        unit[c] = 0.0;
+        for r in 0..rows {
+            dense[r][c] = column[r];
+        }
+    }
+    let mut largest = 0.0f64;
+    for r in 0..rows {
+        let h_a: Vec<f64> = (0..n)
+            .map(|a| (0..n).map(|b| inverse[a * n + b] * dense[r][b]).sum())
+            .collect();
+        for s in 0..rows {
+            let expected: f64 = dense[s].iter().zip(&h_a).map(|(x, y)| x * y).sum();
+            let got = internals.polisher.gram(s, r);
+            largest = largest.max(expected.abs());
+            assert!(
+                (got - expected).abs() <= 1e-12 * expected.abs().max(1.0),
+                "rows {s}, {r}: {got} vs {expected}"
+            );
+        }
+    }
+    assert!(largest > 0.1, "the check saw real entries: {largest}");
+}
+
+/// Issue 9: the polisher held a dense `rows × rows` Gram and two `rows × n` tables
+/// (P = M = 1 000 with all bounds: 1.27 GB). Now its memory is `4 n²` plus O(rows).
+#[test]
+fn the_polisher_holds_no_table_of_rows_squared() {
+    let model = TransferMatrix::wood_berry().discretize();
+    let mpc = Mpc::new(&model, all_bounds(60, 40)).expect("valid settings");
+    let internals = mpc.internals();
+    let (n, rows) = (internals.qp.size(), internals.constraints.len());
+    assert_eq!((n, rows), (80, 320));
+    let held = internals.polisher.allocated_entries();
+    assert!(held <= 4 * n * n + 4 * n + 8 * rows, "{held} entries");
+    assert!(held < rows * rows, "{held} entries");
+}
+
+/// A fixed input (`u_min = u_max`, a degenerate QP: two opposite rows per move) makes
+/// Clarabel's guess of the active set need corrections. The repair finds the exact
+/// optimum; with the corrections cut off it gives up, and the step applies
+/// Clarabel's answer with the first move clipped, counted as a polish fallback.
+#[test]
+fn a_polish_that_gives_up_applies_clarabels_answer_and_is_counted() {
+    let model = TransferMatrix::wood_berry().discretize();
+    let settings = MpcSettings {
+        u_min: vec![None, Some(0.0)],
+        u_max: vec![None, Some(0.0)],
+        du_max: vec![Some(0.05), Some(0.05)],
+        ..MpcSettings::paper(2, 2)
+    };
+    let run = |round_limit: Option<usize>| {
+        let mut mpc = Mpc::new(&model, settings.clone()).expect("valid settings");
+        mpc.set_warm_start(false);
+        if let Some(limit) = round_limit {
+            mpc.set_polish_round_limit(limit);
+        }
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let mut fallbacks = Vec::new();
+        for k in 0..60 {
+            let y = [rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)];
+            let before = mpc.counters().polish_fallbacks;
+            let last = mpc.input().to_vec();
+            let outcome = mpc.step(&y).expect("finite");
+            assert!(outcome.status.is_solved(), "{:?}", outcome.status);
+            assert_eq!(outcome.input[1], 0.0, "u2 is fixed at 0");
+            let path = outcome.path;
+            if mpc.counters().polish_fallbacks > before {
+                assert_eq!(path, SolvePath::Clarabel);
+                // Clarabel's answer, the first move clipped into its bounds.
+                let raw = mpc.internals().solver.solution().to_vec();
+                let planned = mpc.planned_moves();
+                assert_eq!(&planned[2..], &raw[2..]);
+                assert_eq!(planned[0], raw[0].clamp(-0.05, 0.05));
+                assert_eq!(planned[1], 0.0);
+                assert_eq!(mpc.input()[0], last[0] + planned[0]);
+                fallbacks.push(k);
+            }
+        }
+        (fallbacks, mpc.counters())
+    };
+    let (fallbacks, counters) = run(None);
+    assert!(fallbacks.is_empty(), "the repair gave up at {fallbacks:?}");
+    assert!(counters.qp_solves > 30, "{counters:?}");
+    let (fallbacks, counters) = run(Some(0));
+    assert!(!fallbacks.is_empty(), "no polish needed a correction");
+    assert_eq!(counters.polish_fallbacks, fallbacks.len() as u64);
+    assert_eq!(counters.failed_steps, 0);
+}
+
+/// Giving up leaves the caller's moves as they were: a start far from the optimum
+/// with too few rounds to reach it, and rows that cannot all hold.
+#[test]
+fn a_polish_that_gives_up_leaves_the_moves_untouched() {
+    let mut mpc = driven(all_bounds(100, 10), 3, 15, 2.0);
+    mpc.set_warm_start(false);
+    let outcome = mpc.step(&[1.5, -1.0]).expect("finite");
+    assert_eq!(outcome.path, SolvePath::Clarabel);
+    let internals = mpc.internals();
+    let rows = internals.constraints.len();
+    let active = internals.polisher.row_multipliers().iter().filter(|&&z| z > 0.0).count();
+    assert!(active >= 2, "{active} active rows");
+    let mut polisher = internals.polisher.clone();
+    polisher.set_round_limit(1);
+    let original = vec![0.125; internals.qp.size()];
+    let mut moves = original.clone();
+    // The empty guess: reaching `active` rows takes more than one round.
+    let polished = polisher.polish(
+        internals.constraints,
+        internals.unconstrained,
+        &vec![1.0; rows],
+        &vec![0.0; rows],
+        &mut moves,
+    );
+    assert!(!polished);
+    assert_eq!(moves, original);
+
+    // Infeasible rows: u_max below u_min − du_max · M would be refused by
+    // validation; here b is set by hand so that u(k) ≤ −1 and u(k) ≥ 0 conflict.
+    let mut constraints = internals.constraints.clone();
+    constraints.update(|_| 0.0);
+    let mut polisher = internals.polisher.clone();
+    let conflicting = constraints.with_bound_for_test(|shape, b| {
+        if shape.cumulative && shape.sign > 0.0 { -1.0 } else { b }
+    });
+    let polished = polisher.polish(
+        &conflicting,
+        internals.unconstrained,
+        &vec![1.0; rows],
+        &vec![0.0; rows],
+        &mut moves,
+    );
+    assert!(!polished);
+    assert_eq!(moves, original);
 }

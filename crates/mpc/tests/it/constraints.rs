@@ -354,7 +354,7 @@ fn the_constrained_optimum_agrees_with_a_brute_force_reference() {
         let (reference, active) = Reference::new(&replica, &y, &settings, last).solve();
         let outcome = mpc.step(&y).expect("finite");
         assert!(outcome.status.is_solved(), "{:?}", outcome.status);
-        if outcome.path == SolvePath::Clarabel {
+        if outcome.path != SolvePath::FastPath {
             clarabel_steps += 1;
             assert!(active > 0);
         }

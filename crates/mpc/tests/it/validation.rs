@@ -309,3 +309,42 @@ fn state_maps_too_large_for_memory_are_refused_on_the_control_horizon() {
         assert!(text.contains(part), "{part:?} missing from {text}");
     }
 }
+
+/// Every input with all three bounds: four constraint rows per input and move.
+fn all_bounds(settings: &mut MpcSettings) {
+    settings.u_min = vec![Some(-1.0), Some(-1.0)];
+    settings.u_max = vec![Some(1.0), Some(1.0)];
+    settings.du_max = vec![Some(0.1), Some(0.1)];
+}
+
+#[test]
+fn a_constrained_qp_too_large_for_memory_is_refused_on_the_control_horizon() {
+    // Issue 9: P = M = 1 000 with all bounds passed validation, then the polisher's
+    // dense tables took 1.27 GB. 8 000 rows × 2 000 moves = 1.6e7 > the cap.
+    let error = refused("control_horizon", |s| {
+        s.prediction_horizon = 1_000;
+        s.control_horizon = 1_000;
+        all_bounds(s);
+    });
+    let text = error.to_string();
+    assert!(text.contains("8000 constraint rows"), "{text}");
+    assert!(text.contains("memory"), "{text}");
+    // The largest M it names passes, one more does not: rows · n = 16 M² ≤ 4e6.
+    let most = (mpc::MAX_CONSTRAINT_ENTRIES as f64 / 16.0).sqrt().floor() as usize;
+    assert!(text.contains(&format!("at most {most} ")), "{text}");
+    let mut settings = MpcSettings::paper(2, 2);
+    all_bounds(&mut settings);
+    settings.prediction_horizon = 1_000;
+    settings.control_horizon = most;
+    settings.validate(&wood_berry()).expect("at the cap");
+    settings.control_horizon = most + 1;
+    settings.validate(&wood_berry()).expect_err("past the cap");
+    // Without bounds the same horizons are fine: the cap is on the constrained path.
+    let free = MpcSettings {
+        prediction_horizon: 1_000,
+        control_horizon: 1_000,
+        ..MpcSettings::paper(2, 2)
+    };
+    free.validate(&wood_berry()).expect("no constraint rows");
+    assert_eq!(free.constraint_rows(2), 0);
+}
