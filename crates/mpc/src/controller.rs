@@ -72,6 +72,7 @@ pub struct Mpc {
     polisher: Polisher,
     fast_path_enabled: bool,
     warm_start_enabled: bool,
+    warm_start_rounds: usize,
     /// Prediction state `z`: the model's channel states and input history, then
     /// `d̂_i − r_i` (see [`CondensedQp`]).
     state: Vec<f64>,
@@ -143,6 +144,7 @@ impl Mpc {
             counters: Counters::default(),
             fast_path_enabled: true,
             warm_start_enabled: true,
+            warm_start_rounds: crate::polish::WARM_START_ROUNDS,
             settings,
             outputs,
             inputs,
@@ -318,6 +320,7 @@ impl Mpc {
         let constraints = Constraints::new(&settings, self.inputs);
         let solver = QpSolver::new(qp.hessian(), &constraints)?;
         self.polisher = Polisher::new(qp.inverse_hessian(), self.inputs, &constraints);
+        self.polisher.set_warm_start_rounds(self.warm_start_rounds);
         self.qp = qp;
         self.constraints = constraints;
         self.solver = solver;
@@ -337,6 +340,16 @@ impl Mpc {
     /// benchmarks; the answer is the same either way, to round-off.
     pub fn set_warm_start(&mut self, enabled: bool) {
         self.warm_start_enabled = enabled;
+    }
+
+    /// Sets how many active-set corrections a warm start may make from the previous
+    /// sample's active set before the step goes to Clarabel (default 12; `0`: only
+    /// the previous set itself, unchanged, is tried). For tests and benchmarks of the
+    /// paths; the answer is the same either way, to round-off. Kept across
+    /// [`Mpc::update_settings`].
+    pub fn set_warm_start_rounds(&mut self, rounds: usize) {
+        self.warm_start_rounds = rounds;
+        self.polisher.set_warm_start_rounds(rounds);
     }
 
     /// Caps the polisher's correction rounds (tests of the give-up path).

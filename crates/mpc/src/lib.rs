@@ -50,9 +50,10 @@
 //! let mut mpc = Mpc::new(&model, settings)?;
 //! let mut plant = DiscretePlant::new(model);
 //! let mut y = [0.0; 2];
-//! // The first move wants more than du_max: Clarabel answers, within the bound.
+//! // The first move wants more than du_max: the active-set solve answers (from the
+//! // empty set: nothing was active before), within the bound; Clarabel is not needed.
 //! let outcome = mpc.step(&y)?;
-//! assert_eq!(outcome.path, SolvePath::Clarabel);
+//! assert_eq!(outcome.path, SolvePath::WarmStart);
 //! assert!(outcome.status.is_solved());
 //! assert!(outcome.input.iter().all(|u| u.abs() <= 0.05));
 //! // Closed loop, noise-free: y1 settles on its set-point, y2 comes back to 0.

@@ -53,15 +53,10 @@ const ACCEPT: f64 = 1e-9;
 /// at move m) and is left out.
 const DEPENDENT: f64 = 1e-10;
 
-/// How a call of [`Polisher::solve`] may correct its starting set.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum Corrections {
-    /// None: the equality-constrained optimum on the starting set is accepted when
-    /// its KKT conditions hold, else the call returns `false` (the warm start).
-    None,
-    /// Drop and add rows as the dual active-set method says, up to the round limit.
-    Repair,
-}
+/// Correction rounds a warm start may take from the previous active set before the
+/// step goes to Clarabel: each costs O(|W| n + rows), so even the worst accepted warm
+/// start stays well below one Clarabel solve.
+pub(crate) const WARM_START_ROUNDS: usize = 12;
 
 /// The QP's structure, buffers for [`Polisher::solve`] and the last active set, all
 /// allocated once.
@@ -94,7 +89,10 @@ pub(crate) struct Polisher {
     inputs: usize,
     /// The active set of the last successful solve (empty after a fast-path step).
     previous: Vec<usize>,
+    /// Correction rounds allowed to the polish of Clarabel's guess (round-off only
+    /// can use them up) and to the warm start (past them, Clarabel takes over).
     round_limit: usize,
+    warm_start_rounds: usize,
 }
 
 impl Polisher {
@@ -150,6 +148,7 @@ impl Polisher {
             inputs,
             previous: Vec::with_capacity(size),
             round_limit: 2 * (rows + size) + 8,
+            warm_start_rounds: WARM_START_ROUNDS,
         }
     }
 
@@ -171,10 +170,15 @@ impl Polisher {
             + self.previous.capacity()
     }
 
-    /// Caps the correction rounds (tests of the give-up path).
+    /// Caps the correction rounds of the polish (tests of the give-up path).
     #[cfg(test)]
     pub(crate) fn set_round_limit(&mut self, limit: usize) {
         self.round_limit = limit;
+    }
+
+    /// Sets the correction rounds a warm start may take.
+    pub(crate) fn set_warm_start_rounds(&mut self, rounds: usize) {
+        self.warm_start_rounds = rounds;
     }
 
     /// `a_r H⁻¹ a_s`, read from the tables.
@@ -238,8 +242,9 @@ impl Polisher {
     }
 
     /// The warm start: the equality-constrained optimum on the last active set,
-    /// written to `moves` when its KKT conditions hold (returns `true`); otherwise
-    /// `moves` is untouched and `false` returned. Does not allocate.
+    /// corrected by at most [`WARM_START_ROUNDS`] rounds of the dual active-set
+    /// method, written to `moves` when its KKT conditions hold (returns `true`);
+    /// otherwise `moves` is untouched and `false` returned. Does not allocate.
     pub(crate) fn warm_start(
         &mut self,
         constraints: &Constraints,
@@ -247,11 +252,12 @@ impl Polisher {
         moves: &mut [f64],
     ) -> bool {
         let start = std::mem::take(&mut self.previous);
+        let limit = self.warm_start_rounds;
         let solved = self.solve(
             constraints,
             unconstrained,
             &mut start.iter().copied(),
-            Corrections::None,
+            limit,
             moves,
         );
         self.previous = start;
@@ -279,13 +285,8 @@ impl Polisher {
             .enumerate()
             .filter(|(_, (z, s))| z > s)
             .map(|(r, _)| r);
-        let solved = self.solve(
-            constraints,
-            unconstrained,
-            &mut guess,
-            Corrections::Repair,
-            moves,
-        );
+        let limit = self.round_limit;
+        let solved = self.solve(constraints, unconstrained, &mut guess, limit, moves);
         if solved {
             self.remember();
         } else {
@@ -311,13 +312,13 @@ impl Polisher {
     }
 
     /// The exact optimum from the starting rows `start` (dependent ones left out),
-    /// corrected as `corrections` allows; on success written to `moves`.
+    /// corrected in at most `limit` rounds; on success written to `moves`.
     pub(crate) fn solve(
         &mut self,
         constraints: &Constraints,
         unconstrained: &[f64],
         start: &mut dyn Iterator<Item = usize>,
-        corrections: Corrections,
+        limit: usize,
         moves: &mut [f64],
     ) -> bool {
         let bound = constraints.bound();
@@ -340,7 +341,7 @@ impl Polisher {
                 .filter(|&p| self.multipliers[p] < -ACCEPT * largest)
                 .min_by(|&a, &b| self.multipliers[a].total_cmp(&self.multipliers[b]));
             if let Some(p) = most_negative {
-                if corrections == Corrections::None || rounds >= self.round_limit {
+                if rounds >= limit {
                     return false;
                 }
                 rounds += 1;
@@ -356,14 +357,14 @@ impl Polisher {
                 moves.copy_from_slice(&self.candidate);
                 return true;
             };
-            if corrections == Corrections::None || self.in_working[p] {
+            if rounds >= limit || self.in_working[p] {
                 // A violated working row: round-off beyond the tolerance.
                 return false;
             }
             // Add p by full and partial dual steps.
             let mut added = 0.0;
             loop {
-                if rounds >= self.round_limit {
+                if rounds >= limit {
                     return false;
                 }
                 rounds += 1;

@@ -251,8 +251,8 @@ fn gram_entries_from_the_structured_tables_equal_the_dense_products() {
         let h_a: Vec<f64> = (0..n)
             .map(|a| (0..n).map(|b| inverse[a * n + b] * dense[r][b]).sum())
             .collect();
-        for s in 0..rows {
-            let expected: f64 = dense[s].iter().zip(&h_a).map(|(x, y)| x * y).sum();
+        for (s, row) in dense.iter().enumerate() {
+            let expected: f64 = row.iter().zip(&h_a).map(|(x, y)| x * y).sum();
             let got = internals.polisher.gram(s, r);
             largest = largest.max(expected.abs());
             assert!(
@@ -305,7 +305,8 @@ fn a_polish_that_gives_up_applies_clarabels_answer_and_is_counted() {
             let last = mpc.input().to_vec();
             let outcome = mpc.step(&y).expect("finite");
             assert!(outcome.status.is_solved(), "{:?}", outcome.status);
-            assert_eq!(outcome.input[1], 0.0, "u2 is fixed at 0");
+            // u2 is fixed at 0, exactly.
+            assert_abs_diff_eq!(outcome.input[1], 0.0, epsilon = 0.0);
             let path = outcome.path;
             if mpc.counters().polish_fallbacks > before {
                 assert_eq!(path, SolvePath::Clarabel);
@@ -313,9 +314,9 @@ fn a_polish_that_gives_up_applies_clarabels_answer_and_is_counted() {
                 let raw = mpc.internals().solver.solution().to_vec();
                 let planned = mpc.planned_moves();
                 assert_eq!(&planned[2..], &raw[2..]);
-                assert_eq!(planned[0], raw[0].clamp(-0.05, 0.05));
-                assert_eq!(planned[1], 0.0);
-                assert_eq!(mpc.input()[0], last[0] + planned[0]);
+                assert_abs_diff_eq!(planned[0], raw[0].clamp(-0.05, 0.05), epsilon = 0.0);
+                assert_abs_diff_eq!(planned[1], 0.0, epsilon = 0.0);
+                assert_abs_diff_eq!(mpc.input()[0], last[0] + planned[0], epsilon = 0.0);
                 fallbacks.push(k);
             }
         }
@@ -340,7 +341,12 @@ fn a_polish_that_gives_up_leaves_the_moves_untouched() {
     assert_eq!(outcome.path, SolvePath::Clarabel);
     let internals = mpc.internals();
     let rows = internals.constraints.len();
-    let active = internals.polisher.row_multipliers().iter().filter(|&&z| z > 0.0).count();
+    let active = internals
+        .polisher
+        .row_multipliers()
+        .iter()
+        .filter(|&&z| z > 0.0)
+        .count();
     assert!(active >= 2, "{active} active rows");
     let mut polisher = internals.polisher.clone();
     polisher.set_round_limit(1);
@@ -363,7 +369,11 @@ fn a_polish_that_gives_up_leaves_the_moves_untouched() {
     constraints.update(|_| 0.0);
     let mut polisher = internals.polisher.clone();
     let conflicting = constraints.with_bound_for_test(|shape, b| {
-        if shape.cumulative && shape.sign > 0.0 { -1.0 } else { b }
+        if shape.cumulative && shape.sign > 0.0 {
+            -1.0
+        } else {
+            b
+        }
     });
     let polished = polisher.polish(
         &conflicting,

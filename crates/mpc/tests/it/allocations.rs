@@ -5,6 +5,9 @@
 use allocation_counter::measure;
 use mpc::{Mpc, MpcSettings, SolvePath};
 use plant::{DiscretePlant, Fopdt, TransferMatrix};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, StandardNormal};
 
 #[test]
 fn the_counter_sees_an_allocation() {
@@ -66,19 +69,24 @@ fn the_fast_path_allocates_nothing() {
 
 #[test]
 fn a_warm_start_hit_allocates_nothing() {
+    // The `wood-berry-constrained` loop: du_max = 0.6 binds in about half the steps.
     let model = TransferMatrix::wood_berry().discretize();
     let settings = MpcSettings {
-        du_max: vec![Some(0.05), Some(0.05)],
-        u_max: vec![Some(0.4), None],
+        du_max: vec![Some(0.6), Some(0.6)],
         ..MpcSettings::paper(2, 2)
     };
     let mut mpc = Mpc::new(&model, settings).expect("valid settings");
     let mut plant = DiscretePlant::new(model);
-    let mut y = [0.0; 2];
+    let mut rng = ChaCha8Rng::seed_from_u64(2);
+    let (mut v, mut y) = ([0.0; 2], [0.0; 2]);
     let (mut hits, mut hit_allocations) = (0, 0);
-    for k in 0..300 {
+    for _ in 0..300 {
+        for (vi, phi) in v.iter_mut().zip([0.8, 0.9]) {
+            let e: f64 = StandardNormal.sample(&mut rng);
+            *vi = phi * *vi + e;
+        }
         plant.output(&mut y).expect("two outputs");
-        let measured = [y[0] + 0.3 * (k as f64 * 0.3).sin() - 1.0, y[1] + 0.5];
+        let measured = [y[0] + v[0], y[1] + v[1]];
         let mut path = SolvePath::FastPath;
         let info = measure(|| path = mpc.step(&measured).expect("finite").path);
         if path == SolvePath::WarmStart {

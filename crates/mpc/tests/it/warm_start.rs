@@ -7,13 +7,13 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 
+/// Inputs, measured outputs, paths and counters of a run.
+type Run = (Vec<[f64; 2]>, Vec<[f64; 2]>, Vec<SolvePath>, Counters);
+
 /// The `wood-berry-constrained` built-in's loop: plant with G21's gain × 1.5,
 /// AR(1) output noise (φ = 0.8, 0.9, unit innovations), `du_max = 0.6`; the
 /// controller's inputs and the measured outputs of `samples` steps.
-pub(crate) fn constrained_run(
-    warm_start: bool,
-    samples: usize,
-) -> (Vec<[f64; 2]>, Vec<[f64; 2]>, Vec<SolvePath>, Counters) {
+pub(crate) fn constrained_run(warm_start: Option<usize>, samples: usize) -> Run {
     let nominal = TransferMatrix::wood_berry();
     let plant_model = nominal
         .with_mismatch(&[Mismatch {
@@ -27,7 +27,10 @@ pub(crate) fn constrained_run(
         ..MpcSettings::paper(2, 2)
     };
     let mut mpc = Mpc::new(&nominal.discretize(), settings).expect("valid settings");
-    mpc.set_warm_start(warm_start);
+    mpc.set_warm_start(warm_start.is_some());
+    if let Some(rounds) = warm_start {
+        mpc.set_warm_start_rounds(rounds);
+    }
     let mut plant = DiscretePlant::new(plant_model);
     let mut rng = ChaCha8Rng::seed_from_u64(1);
     let (mut v, mut y) = ([0.0; 2], [0.0; 2]);
@@ -50,40 +53,53 @@ pub(crate) fn constrained_run(
     (inputs, outputs, paths, mpc.counters())
 }
 
-#[test]
-fn the_warm_start_gives_the_clarabel_trajectory_to_round_off() {
-    let samples = 800;
-    let (u_warm, y_warm, paths, warm) = constrained_run(true, samples);
-    let (u_clarabel, y_clarabel, _, clarabel) = constrained_run(false, samples);
+fn largest_relative_difference(a: &[[f64; 2]], b: &[[f64; 2]]) -> f64 {
     let mut worst = 0.0f64;
-    for (a, b) in u_warm.iter().zip(&u_clarabel).chain(y_warm.iter().zip(&y_clarabel)) {
+    for (a, b) in a.iter().zip(b) {
         for i in 0..2 {
             worst = worst.max((a[i] - b[i]).abs() / b[i].abs().max(1.0));
         }
     }
-    assert!(worst <= 1e-9, "largest relative difference {worst:e}");
+    worst
+}
 
-    // Both paths were exercised: hits, and misses that went on to Clarabel.
+/// Default warm start, warm start without corrections (so that misses go on to
+/// Clarabel), and Clarabel alone (the controller before the warm start): one
+/// trajectory, to 1e-9 relative.
+#[test]
+fn the_warm_start_gives_the_clarabel_trajectory_to_round_off() {
+    let samples = 800;
+    let (u_clarabel, y_clarabel, _, clarabel) = constrained_run(None, samples);
     assert_eq!(clarabel.warm_starts, 0);
-    assert_eq!(
-        (warm.fast_path, warm.qp_solves),
-        (clarabel.fast_path, clarabel.qp_solves)
-    );
     assert!(
-        warm.qp_solves > samples as u64 / 5,
+        clarabel.qp_solves > samples as u64 / 5,
         "constraints active in {} steps",
-        warm.qp_solves
+        clarabel.qp_solves
     );
-    assert!(
-        warm.warm_starts * 2 > warm.qp_solves,
-        "hits {} of {} constrained steps",
-        warm.warm_starts,
-        warm.qp_solves
-    );
-    assert!(warm.warm_starts < warm.qp_solves, "no miss: {warm:?}");
-    let hits = paths.iter().filter(|&&p| p == SolvePath::WarmStart).count();
-    assert_eq!(hits as u64, warm.warm_starts);
-    assert_eq!(warm.fast_path + warm.qp_solves, samples as u64);
-    assert_eq!((warm.polish_fallbacks, clarabel.polish_fallbacks), (0, 0));
-    assert_eq!((warm.failed_steps, clarabel.failed_steps), (0, 0));
+    for rounds in [12, 0] {
+        let (u, y, paths, warm) = constrained_run(Some(rounds), samples);
+        let worst = largest_relative_difference(&u, &u_clarabel)
+            .max(largest_relative_difference(&y, &y_clarabel));
+        assert!(
+            worst <= 1e-9,
+            "{rounds} rounds: relative difference {worst:e}"
+        );
+        assert_eq!(
+            (warm.fast_path, warm.qp_solves),
+            (clarabel.fast_path, clarabel.qp_solves)
+        );
+        let hits = paths.iter().filter(|&&p| p == SolvePath::WarmStart).count();
+        assert_eq!(hits as u64, warm.warm_starts);
+        assert_eq!(warm.fast_path + warm.qp_solves, samples as u64);
+        assert_eq!((warm.polish_fallbacks, warm.failed_steps), (0, 0));
+        if rounds == 0 {
+            // The previous set as it is: some hits, many misses on to Clarabel.
+            assert!(warm.warm_starts > 10, "{warm:?}");
+            assert!(warm.warm_starts * 2 < warm.qp_solves, "{warm:?}");
+        } else {
+            // With corrections nearly every constrained step is a warm start.
+            assert!(warm.warm_starts * 10 >= warm.qp_solves * 9, "{warm:?}");
+        }
+    }
+    assert_eq!((clarabel.polish_fallbacks, clarabel.failed_steps), (0, 0));
 }
