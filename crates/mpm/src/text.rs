@@ -236,11 +236,14 @@ pub fn scenario_report(scenario: &Scenario, report: &Report) -> String {
     if let Some(c) = &report.controller {
         let _ = writeln!(
             out,
-            "controller (P = {}, M = {}): {} fast-path steps, {} QP solves, {} failed steps",
+            "controller (P = {}, M = {}): {} fast-path steps, {} QP solves ({} warm starts, \
+             {} polish fallbacks), {} failed steps",
             scenario.mpc.prediction_horizon,
             scenario.mpc.control_horizon,
             c.fast_path,
             c.qp_solves,
+            c.warm_starts,
+            c.polish_fallbacks,
             c.failed_steps
         );
     }

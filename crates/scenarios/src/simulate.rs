@@ -12,8 +12,14 @@ use crate::file::Scenario;
 pub struct ControllerReport {
     /// Steps whose unconstrained optimum was feasible (no QP solved).
     pub fast_path: u64,
-    /// Steps solved by Clarabel.
+    /// Steps whose unconstrained optimum broke a bound, so the constrained QP was
+    /// solved (warm start or Clarabel).
     pub qp_solves: u64,
+    /// Of `qp_solves`: answered by the active-set warm start, without Clarabel.
+    pub warm_starts: u64,
+    /// Of the Clarabel steps: the polish to the exact optimum gave up and Clarabel's
+    /// own answer (accurate to its tolerances only) was applied.
+    pub polish_fallbacks: u64,
     /// Steps whose QP did not solve; the previous input was held.
     pub failed_steps: u64,
 }
@@ -117,6 +123,8 @@ pub fn simulate(
     data.controller = ControllerReport {
         fast_path: counters.fast_path,
         qp_solves: counters.qp_solves,
+        warm_starts: counters.warm_starts,
+        polish_fallbacks: counters.polish_fallbacks,
         failed_steps: counters.failed_steps,
     };
     Ok(data)

@@ -88,7 +88,13 @@ fn json_report_has_the_spec_keys() {
     ] {
         assert!(pair.get(key).is_some(), "granger pair lacks {key}");
     }
-    for key in ["qp_solves", "fast_path", "failed_steps"] {
+    for key in [
+        "qp_solves",
+        "fast_path",
+        "warm_starts",
+        "polish_fallbacks",
+        "failed_steps",
+    ] {
         assert!(
             report["controller"].get(key).is_some(),
             "controller lacks {key}"

@@ -64,7 +64,8 @@ fn constrained_scenario_makes_clarabel_work_and_still_locates_g21() {
         "constraints active in only {:.1} % of samples",
         100.0 * share
     );
-    assert_eq!(c.failed_steps, 0);
+    assert_eq!((c.failed_steps, c.polish_fallbacks), (0, 0));
+    assert!(c.warm_starts * 2 > c.qp_solves, "{c:?}");
     assert_eq!(report.located.granger_wald, Some(vec![g(2, 1)]));
     assert_eq!(report.located.granger, Some(vec![g(2, 1)]));
 }
