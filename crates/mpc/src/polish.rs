@@ -357,12 +357,11 @@ impl Polisher {
                 moves.copy_from_slice(&self.candidate);
                 return true;
             };
+            // A violated working row means round-off beyond the tolerance.
             if rounds >= limit || self.in_working[p] {
-                // A violated working row: round-off beyond the tolerance.
                 return false;
             }
             // Add p by full and partial dual steps.
-            let mut added = 0.0;
             loop {
                 if rounds >= limit {
                     return false;
@@ -388,7 +387,6 @@ impl Polisher {
                 for q in 0..k {
                     self.multipliers[q] = (self.multipliers[q] - t * self.direction[q]).max(0.0);
                 }
-                added += t;
                 match step.blocking {
                     Some(q) => {
                         // Partial step: row q's multiplier reached zero; drop it and
@@ -400,9 +398,8 @@ impl Polisher {
                         if !self.push_row(p) {
                             return false;
                         }
-                        // The same point (z_p = the steps' total), solved afresh on W:
-                        // no drift from the steps.
-                        debug_assert!(added > 0.0);
+                        // The same point (z_p = the steps' total length), solved
+                        // afresh on W: no drift from the steps.
                         self.solve_equality(bound, unconstrained);
                         break;
                     }
