@@ -130,7 +130,7 @@ impl Mpc {
         let qp = CondensedQp::new(model, &settings, basis)?;
         let constraints = Constraints::new(&settings, inputs);
         let solver = QpSolver::new(qp.hessian(), &constraints)?;
-        let polisher = Polisher::new(qp.inverse_hessian(), inputs, &constraints);
+        let polisher = Polisher::new(&qp, &constraints);
         let size = qp.size();
         Ok(Mpc {
             state: vec![0.0; model_states + outputs],
@@ -319,7 +319,7 @@ impl Mpc {
         qp.set_weights(&settings.output_weight, &settings.move_weight)?;
         let constraints = Constraints::new(&settings, self.inputs);
         let solver = QpSolver::new(qp.hessian(), &constraints)?;
-        self.polisher = Polisher::new(qp.inverse_hessian(), self.inputs, &constraints);
+        self.polisher = Polisher::new(&qp, &constraints);
         self.polisher.set_warm_start_rounds(self.warm_start_rounds);
         self.qp = qp;
         self.constraints = constraints;

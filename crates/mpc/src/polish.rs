@@ -42,7 +42,7 @@
 //! for the working set, while it is factored. Memory is `4 n²` (with the working
 //! set's factor) plus O(rows), whatever the number of rows.
 
-use crate::qp::{Constraints, RowShape};
+use crate::qp::{CondensedQp, Constraints, RowShape};
 
 /// Tolerance of the KKT check, relative to `max(1, |b_r|)` for feasibility and to
 /// `max(1, max z)` for the multipliers' sign.
@@ -96,12 +96,12 @@ pub(crate) struct Polisher {
 }
 
 impl Polisher {
-    /// Tables and buffers for `constraints` with `H⁻¹` (row-major `n × n`, `n` = the
-    /// number of decision variables, `inputs` = `n_u`). Allocates `4 n²` entries and
-    /// O(rows).
-    pub(crate) fn new(inverse: Vec<f64>, inputs: usize, constraints: &Constraints) -> Self {
-        let size = (inverse.len() as f64).sqrt().round() as usize;
-        debug_assert_eq!(size * size, inverse.len());
+    /// Tables and buffers for `qp` with `constraints`. Allocates `4 n²` entries
+    /// (`n = n_u M`) and O(rows).
+    pub(crate) fn new(qp: &CondensedQp, constraints: &Constraints) -> Self {
+        let size = qp.size();
+        let inputs = constraints.inputs();
+        let inverse = qp.inverse_hessian();
         let prefix_rows = |table: &[f64]| -> Vec<f64> {
             // Row c = m n_u + j of the result: Σ_{m' ≤ m} row m' n_u + j of `table`.
             let mut out = table.to_vec();

@@ -306,6 +306,11 @@ impl Constraints {
         constraints
     }
 
+    /// Number of inputs `n_u`.
+    pub(crate) fn inputs(&self) -> usize {
+        self.inputs
+    }
+
     /// Number of rows.
     pub(crate) fn len(&self) -> usize {
         self.rows.len()
