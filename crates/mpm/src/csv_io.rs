@@ -10,7 +10,8 @@ use scenarios::{ClosedLoopData, ModelSpec};
 use crate::error::BadInput;
 
 /// The CSV text of a simulated run: `t`, `r_<output>`, `<input>`, `<output>`,
-/// `v_<output>`, `ds_<output>`, one row per sample from k = 0. Numbers are written
+/// `v_<output>`, `ds_<output>`, `dither_<input>`, `load_<output>`, one row per
+/// sample from k = 0 (the dither and load columns are zero without those tables). Numbers are written
 /// in Rust's shortest round-trip form, so reading them back gives the same bits.
 pub fn format_run(model: &ModelSpec, run: &ClosedLoopData) -> String {
     let outputs = &model.output_names;
@@ -20,6 +21,8 @@ pub fn format_run(model: &ModelSpec, run: &ClosedLoopData) -> String {
     header.extend(outputs.iter().cloned());
     header.extend(outputs.iter().map(|y| format!("v_{y}")));
     header.extend(outputs.iter().map(|y| format!("ds_{y}")));
+    header.extend(model.input_names.iter().map(|u| format!("dither_{u}")));
+    header.extend(outputs.iter().map(|y| format!("load_{y}")));
     let mut text = header.join(",");
     text.push('\n');
     let groups = [
@@ -28,6 +31,8 @@ pub fn format_run(model: &ModelSpec, run: &ClosedLoopData) -> String {
         &run.outputs,
         &run.noise,
         &run.disturbance,
+        &run.dither,
+        &run.load,
     ];
     let mut line = String::new();
     for k in 0..run.len() {

@@ -48,6 +48,10 @@ enum Command {
         /// Also write each scenario's data CSV, baseline CSV and JSON report here.
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
+        /// Samples to drop before the diagnosed window (data and baseline). Default:
+        /// the burn-in, or the latest mismatch onset `at` when that is later.
+        #[arg(long)]
+        skip: Option<usize>,
     },
     /// Simulate one scenario and write the closed-loop data CSV.
     Simulate {
@@ -114,7 +118,8 @@ fn dispatch(command: Command) -> Result<()> {
             samples,
             json,
             out,
-        } => run(&scenarios, seed, samples, json, out.as_deref()),
+            skip,
+        } => run(&scenarios, seed, samples, skip, json, out.as_deref()),
         Command::Simulate {
             scenario,
             out,
@@ -178,6 +183,7 @@ fn run(
     specs: &[String],
     seed: Option<u64>,
     samples: Option<usize>,
+    skip: Option<usize>,
     json: bool,
     out: Option<&Path>,
 ) -> Result<()> {
@@ -189,7 +195,16 @@ fn run(
     };
     let scenarios = names
         .iter()
-        .map(|n| load_scenario(n, seed, samples))
+        .map(|n| {
+            let mut scenario = load_scenario(n, seed, samples)?;
+            if let Some(skip) = skip {
+                scenario.simulation.skip = Some(skip);
+                scenario.check_length().map_err(|message| {
+                    BadInput::new(format!("{}: --skip {skip}: {message}", scenario.name))
+                })?;
+            }
+            Ok(scenario)
+        })
         .collect::<Result<Vec<_>>>()?;
     if let Some(dir) = out {
         create_dir(dir)?;
@@ -247,12 +262,12 @@ fn simulate(
     };
     write_atomically(out, &format_run(&scenario.model, &data))?;
     eprintln!(
-        "mpm: wrote {} ({} samples: {} burn-in + {} analysed; diagnose with --skip {})",
+        "mpm: wrote {} ({} samples: {} burn-in + {} after it; diagnose with --skip {})",
         out.display(),
         data.len(),
         scenario.simulation.burn_in,
         scenario.simulation.samples,
-        scenario.simulation.burn_in
+        scenario.window_start()
     );
     Ok(())
 }
@@ -310,6 +325,7 @@ fn list_scenarios(show: Option<&str>) -> Result<()> {
     if let Some(name) = show {
         let found = scenarios::find_builtin(name)?;
         emit(found.text)?;
+        emit(scenarios::TABLES_HELP)?;
         return Ok(());
     }
     for builtin in BUILTINS {

@@ -59,7 +59,31 @@ pub const BUILTINS: &[Builtin] = &[
         text: include_str!("../scenarios/wood-berry-constrained.toml"),
         paper: None,
     },
+    Builtin {
+        name: "wood-berry-noise-change",
+        text: include_str!("../scenarios/wood-berry-noise-change.toml"),
+        paper: None,
+    },
+    Builtin {
+        name: "wood-berry-setpoint-steps",
+        text: include_str!("../scenarios/wood-berry-setpoint-steps.toml"),
+        paper: None,
+    },
+    Builtin {
+        name: "wood-berry-g21-onset",
+        text: include_str!("../scenarios/wood-berry-g21-onset.toml"),
+        paper: None,
+    },
+    Builtin {
+        name: "siso-dither",
+        text: include_str!("../scenarios/siso-dither.toml"),
+        paper: None,
+    },
 ];
+
+/// The documentation of every scenario table, as TOML comments: `mpm scenarios
+/// --show` prints it after the built-in's text, which stays a valid scenario.
+pub const TABLES_HELP: &str = include_str!("../scenarios/tables-help.toml");
 
 /// The three cases of the paper, as `mpm run` without arguments runs them.
 pub const PAPER_CASES: [&str; 3] = [

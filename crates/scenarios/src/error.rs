@@ -53,8 +53,9 @@ pub enum ScenarioError {
     },
     /// The closed loop became unstable: stops before any statistics are computed.
     #[error(
-        "the closed loop diverged at sample {sample}: {signal} = {value:e} (limit {limit:e}); \
-         the mismatch makes this MPC loop unstable, so no diagnosis is computed"
+        "the closed loop diverged at sample {sample}: {signal} = {value:e} (limit {limit:e}, \
+         10^6 × the scale of the scenario's own signals); {}, so no diagnosis is computed",
+        diverged_cause(*.mismatched)
     )]
     Diverged {
         /// 0-based sample index.
@@ -65,6 +66,9 @@ pub enum ScenarioError {
         value: f64,
         /// The bound it passed.
         limit: f64,
+        /// Whether the simulated plant differs from the model: only then is the
+        /// mismatch blamed.
+        mismatched: bool,
     },
     /// Recorded data do not fit the model (missing column, too short, non-finite).
     #[error("{0}")]
@@ -81,6 +85,15 @@ pub enum ScenarioError {
     /// The decussation analysis refused the data.
     #[error(transparent)]
     Decussation(#[from] decussation::DecussationError),
+}
+
+fn diverged_cause(mismatched: bool) -> &'static str {
+    if mismatched {
+        "the mismatch makes this MPC loop unstable"
+    } else {
+        "the plant equals the model here, so no mismatch is to blame: the controller \
+         tuning or the scenario's signals (set-points, loads, dither) drive it"
+    }
 }
 
 fn at(location: &Option<Location>) -> String {

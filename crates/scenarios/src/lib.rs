@@ -22,13 +22,19 @@
 mod builtin;
 mod diagnose;
 mod error;
+mod excitation;
 mod file;
 mod run;
 mod simulate;
 
-pub use builtin::{BUILTINS, Builtin, PAPER_CASES, PaperOutcome, builtin, find_builtin};
+pub use builtin::{
+    BUILTINS, Builtin, PAPER_CASES, PaperOutcome, TABLES_HELP, builtin, find_builtin,
+};
 pub use diagnose::{LocatedReport, Report, Window, diagnose};
 pub use error::{Location, ScenarioError};
+pub use excitation::{
+    Dither, DitherSignal, Excitation, Load, LoadShape, Prbs, SetpointPrbs, SetpointStep, sample_at,
+};
 pub use file::{AnalysisSettings, MAX_SIMULATED_SAMPLES, ModelSpec, Scenario, SimulationSettings};
 pub use run::RunOutcome;
 pub use simulate::{ClosedLoopData, ControllerReport, simulate};

@@ -3,7 +3,7 @@
 use crate::diagnose::{Report, Window, diagnose};
 use crate::error::ScenarioError;
 use crate::file::Scenario;
-use crate::simulate::{ClosedLoopData, simulate};
+use crate::simulate::{ClosedLoopData, simulate_healthy, simulate_scenario_plant};
 
 /// Everything one `mpm run` of a scenario produces.
 #[derive(Debug, Clone)]
@@ -17,23 +17,49 @@ pub struct RunOutcome {
 }
 
 impl Scenario {
-    /// Simulates the closed loop on this scenario's plant with its seed.
+    /// Simulates the closed loop on this scenario's plant with its seed: each
+    /// mismatch from its onset, the plant noise (`[plant_noise]`, else `[noise]`).
     pub fn simulate_data(&self) -> Result<ClosedLoopData, ScenarioError> {
-        simulate(self, &self.plant()?, self.simulation.seed)
+        simulate_scenario_plant(self, self.simulation.seed)
     }
 
-    /// Simulates the baseline: the healthy plant (the model itself) with `seed + 1`.
+    /// Simulates the baseline: the healthy plant (the model itself) with the
+    /// model's `[noise]` and `seed + 1`; set-points, dither and loads as in the data.
     pub fn simulate_baseline(&self) -> Result<ClosedLoopData, ScenarioError> {
-        simulate(
-            self,
-            &self.model.matrix,
-            self.simulation.seed.wrapping_add(1),
-        )
+        simulate_healthy(self, self.simulation.seed.wrapping_add(1))
     }
 
-    /// The analysis window (after burn-in) of a run of this scenario.
+    /// The analysis window of a run of this scenario: from
+    /// [`Scenario::window_start`] (the burn-in, the latest mismatch onset, or
+    /// `simulation.skip`) to the end.
     pub fn window(&self, run: &ClosedLoopData) -> Window {
-        Window::from_record(&run.inputs, &run.disturbance, self.simulation.burn_in)
+        Window::from_record(&run.inputs, &run.disturbance, self.window_start())
+    }
+
+    /// What a report says about the window choice, when there is one to explain.
+    pub fn window_notes(&self) -> Vec<String> {
+        let ts = self.model.matrix.sample_time();
+        let Some((_, onset)) = self.latest_onset() else {
+            return Vec::new();
+        };
+        let start = self.window_start();
+        let length = self.total_samples().saturating_sub(start);
+        let when = format!(
+            "the plant changes at t = {} (sample {onset})",
+            onset as f64 * ts
+        );
+        vec![match self.simulation.skip {
+            Some(skip) => format!(
+                "{when}; --skip {skip} was given, so the diagnosed window is samples \
+                 {skip} to {} ({length} samples) whatever the onset",
+                self.total_samples()
+            ),
+            None => format!(
+                "{when}: the diagnosed window starts there, samples {start} to {} \
+                 ({length} samples); give --skip to choose another",
+                self.total_samples()
+            ),
+        }]
     }
 
     /// Diagnoses `data` against `baseline`, both runs of this scenario, and fills
@@ -49,6 +75,7 @@ impl Scenario {
             Some(&self.window(baseline)),
         )?;
         report.scenario = self.name.clone();
+        report.notes.extend(self.window_notes());
         report.truth = Some(self.truth());
         report.controller = Some(data.controller);
         Ok(report)

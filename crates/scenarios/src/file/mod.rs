@@ -4,9 +4,11 @@
 //!
 //! One concern a file: `raw.rs` the serde structures (exactly the TOML keys),
 //! `spans.rs` the positions and error construction, `validate.rs` the checks that
-//! turn raw tables into validated settings.
+//! turn raw tables into validated settings, `signals.rs` those of the known
+//! signals (set-points, dither, loads), `[plant_noise]` and mismatch onsets.
 
 mod raw;
+mod signals;
 mod spans;
 mod validate;
 
@@ -17,6 +19,7 @@ use plant::{Channel, Mismatch, NoiseModel, TransferMatrix};
 use toml::Spanned;
 
 use crate::error::ScenarioError;
+use crate::excitation::{Excitation, sample_at};
 use raw::RawFile;
 use spans::Context;
 
@@ -61,6 +64,9 @@ pub struct SimulationSettings {
     pub burn_in: usize,
     /// Seed of the noise stream; the baseline uses `seed + 1`.
     pub seed: u64,
+    /// Samples dropped before the analysis window instead of the default (the
+    /// burn-in, or the latest mismatch onset): `mpm run --skip`; not a TOML key.
+    pub skip: Option<usize>,
 }
 
 impl Default for SimulationSettings {
@@ -69,6 +75,7 @@ impl Default for SimulationSettings {
             samples: 5000,
             burn_in: 500,
             seed: 1,
+            skip: None,
         }
     }
 }
@@ -85,8 +92,18 @@ pub struct Scenario {
     pub model: ModelSpec,
     /// Changes that make the plant from the model; empty for a healthy plant.
     pub mismatches: Vec<Mismatch>,
-    /// Output noise of the simulation.
+    /// When each entry of `mismatches` starts (same order; `None`: from sample 0,
+    /// else the time `at`, before which that channel is the model's).
+    pub mismatch_onsets: Vec<Option<f64>>,
+    /// The noise model of the controller's `[noise]` table: the baseline's noise,
+    /// and the data's unless `plant_noise` is given.
     pub noise: NoiseModel,
+    /// `[plant_noise]`: the noise acting in the plant of the data run when it
+    /// differs from the model's (a changed disturbance, not a wrong model).
+    pub plant_noise: Option<NoiseModel>,
+    /// Set-point steps and PRBS, dither and loads (empty: a regulator at fixed
+    /// set-points).
+    pub excitation: Excitation,
     /// Controller settings.
     pub mpc: MpcSettings,
     /// Simulation length and seed.
@@ -111,6 +128,9 @@ impl Scenario {
             ));
         };
         let mismatches = ctx.mismatches(&raw, &model.matrix)?;
+        let mismatch_onsets = ctx.mismatch_onsets(&raw)?;
+        let plant_noise = ctx.plant_noise(&raw, model.matrix.outputs())?;
+        let excitation = ctx.excitation(&raw, &model.matrix)?;
         let mpc = ctx.mpc(raw.mpc.as_ref(), &model)?;
         let simulation = ctx.simulation(raw.simulation.as_ref())?;
         let scenario = Self {
@@ -118,17 +138,24 @@ impl Scenario {
             description: raw.description.clone().unwrap_or_default(),
             model,
             mismatches,
+            mismatch_onsets,
             noise,
+            plant_noise,
+            excitation,
             mpc,
             simulation,
             paper: None,
         };
         scenario.check_length().map_err(|message| {
-            ctx.invalid(
-                "simulation.samples",
-                raw.simulation.as_ref().map(Spanned::span),
-                message,
-            )
+            let key = match scenario.latest_onset() {
+                Some((index, _)) => signals::onset_key(index),
+                None => "simulation.samples".to_owned(),
+            };
+            let span = match scenario.latest_onset() {
+                Some((index, _)) => Some(raw.mismatch[index].span()),
+                None => raw.simulation.as_ref().map(Spanned::span),
+            };
+            ctx.invalid(key, span, message)
         })?;
         Ok(scenario)
     }
@@ -149,17 +176,56 @@ impl Scenario {
         largest_lag + causality::SAMPLES_PER_REGRESSOR * regressors
     }
 
-    /// `Ok` when `simulation.samples` is enough for the diagnosis; otherwise a
-    /// message saying how many are needed.
+    /// `Ok` when the analysis window is long enough for the diagnosis; otherwise a
+    /// message saying how many samples are needed.
     pub fn check_length(&self) -> Result<(), String> {
         let needed = self.minimum_samples();
-        if self.simulation.samples < needed {
+        let analysed = self.total_samples().saturating_sub(self.window_start());
+        if analysed < needed {
+            let after = match (self.simulation.skip, self.latest_onset()) {
+                (Some(skip), _) => format!(" after the {skip} skipped samples"),
+                (None, Some((_, sample))) if sample > self.simulation.burn_in => format!(
+                    " after the mismatch starts at sample {sample} (the window a run diagnoses)"
+                ),
+                _ => String::new(),
+            };
             return Err(format!(
-                "{} analysed samples are too few: regressions up to order {} need at least {needed}",
-                self.simulation.samples, self.model.analysis.granger.max_order
+                "{analysed} analysed samples{after} are too few: regressions up to order {} need \
+                 at least {needed}",
+                self.model.analysis.granger.max_order
             ));
         }
         Ok(())
+    }
+
+    /// Samples simulated, burn-in included.
+    pub fn total_samples(&self) -> usize {
+        self.simulation.burn_in + self.simulation.samples
+    }
+
+    /// The latest mismatch onset given with `at`: its entry index in `mismatches`
+    /// and its sample `k = ⌈at / Ts⌉`.
+    pub fn latest_onset(&self) -> Option<(usize, usize)> {
+        let ts = self.model.matrix.sample_time();
+        self.mismatch_onsets
+            .iter()
+            .enumerate()
+            .filter_map(|(index, at)| at.map(|t| (index, sample_at(t, ts))))
+            .max_by_key(|&(index, sample)| (sample, index))
+    }
+
+    /// The first sample of the analysis window of a run: `simulation.skip` when
+    /// given (`mpm run --skip`), else the burn-in, or the latest mismatch onset
+    /// when that comes later, so a run diagnoses the plant after it changed.
+    pub fn window_start(&self) -> usize {
+        match self.simulation.skip {
+            Some(skip) => skip,
+            None => self
+                .latest_onset()
+                .map_or(self.simulation.burn_in, |(_, sample)| {
+                    sample.max(self.simulation.burn_in)
+                }),
+        }
     }
 
     /// The plant: the model with this scenario's mismatches applied.
@@ -179,12 +245,16 @@ impl Scenario {
 impl ModelSpec {
     /// Parses a model file for `mpm diagnose`: `sample_time`, `[model]`, optional
     /// `[noise]` and `[analysis]`. A whole scenario file is accepted too; its
-    /// `[[mismatch]]`, `[mpc]` and `[simulation]` tables are checked and ignored.
+    /// `[[mismatch]]`, `[mpc]`, `[simulation]`, `[plant_noise]` and known-signal
+    /// tables are checked and ignored.
     pub fn from_toml(text: &str, source_name: &str) -> Result<Self, ScenarioError> {
         let ctx = Context { text, source_name };
         let raw: RawFile = ctx.parse()?;
         let model = ctx.model_spec(&raw)?;
         ctx.mismatches(&raw, &model.matrix)?;
+        ctx.mismatch_onsets(&raw)?;
+        ctx.plant_noise(&raw, model.matrix.outputs())?;
+        ctx.excitation(&raw, &model.matrix)?;
         // Controller settings matter only to simulations: checked when present, and
         // never defaulted here (a model with long dead times needs no horizon).
         if raw.mpc.is_some() {

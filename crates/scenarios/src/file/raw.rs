@@ -14,6 +14,15 @@ pub(super) struct RawFile {
     #[serde(default)]
     pub(super) mismatch: Vec<Spanned<RawMismatch>>,
     pub(super) noise: Option<Spanned<RawNoise>>,
+    pub(super) plant_noise: Option<Spanned<RawNoise>>,
+    #[serde(default)]
+    pub(super) setpoint: Vec<Spanned<RawSetpointStep>>,
+    #[serde(default)]
+    pub(super) setpoint_prbs: Vec<Spanned<RawSetpointPrbs>>,
+    #[serde(default)]
+    pub(super) dither: Vec<Spanned<RawDither>>,
+    #[serde(default)]
+    pub(super) load: Vec<Spanned<RawLoad>>,
     pub(super) mpc: Option<Spanned<RawMpc>>,
     pub(super) simulation: Option<Spanned<RawSimulation>>,
     pub(super) analysis: Option<Spanned<RawAnalysis>>,
@@ -40,6 +49,46 @@ pub(super) struct RawMismatch {
     pub(super) tau: f64,
     #[serde(default)]
     pub(super) delay: f64,
+    pub(super) at: Option<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawSetpointStep {
+    pub(super) output: i64,
+    pub(super) at: f64,
+    pub(super) value: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawSetpointPrbs {
+    pub(super) output: i64,
+    pub(super) amplitude: f64,
+    pub(super) hold: Option<i64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawDither {
+    pub(super) input: i64,
+    pub(super) signal: String,
+    pub(super) amplitude: f64,
+    pub(super) hold: Option<i64>,
+    pub(super) at: Option<f64>,
+    pub(super) until: Option<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawLoad {
+    pub(super) output: i64,
+    pub(super) at: f64,
+    pub(super) shape: Option<String>,
+    pub(super) size: f64,
+    pub(super) gain: Option<f64>,
+    pub(super) tau: Option<f64>,
+    pub(super) delay: Option<f64>,
 }
 
 fn one() -> f64 {

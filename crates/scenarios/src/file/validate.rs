@@ -35,11 +35,16 @@ impl Context<'_> {
                 ),
             ));
         }
-        let generated = std::iter::once("t".to_owned()).chain(
-            outputs
-                .iter()
-                .flat_map(|y| [format!("r_{y}"), format!("v_{y}"), format!("ds_{y}")]),
-        );
+        let generated = std::iter::once("t".to_owned())
+            .chain(outputs.iter().flat_map(|y| {
+                [
+                    format!("r_{y}"),
+                    format!("v_{y}"),
+                    format!("ds_{y}"),
+                    format!("load_{y}"),
+                ]
+            }))
+            .chain(inputs.iter().map(|u| format!("dither_{u}")));
         for column in generated {
             if inputs.contains(&column) || outputs.contains(&column) {
                 return Err(self.invalid(
@@ -47,14 +52,14 @@ impl Context<'_> {
                     Some(m.inputs.span()),
                     format!(
                         "signal name `{column}` is also a column the data CSV generates \
-                         (t, r_<output>, v_<output>, ds_<output>); rename the signal"
+                         (t, r_<output>, v_<output>, ds_<output>, load_<output>, dither_<input>); rename the signal"
                     ),
                 ));
             }
         }
         let noise = match &raw.noise {
             None => None,
-            Some(noise) => Some(self.noise(noise, matrix.outputs())?),
+            Some(noise) => Some(self.noise(noise, matrix.outputs(), "noise")?),
         };
         let analysis = self.analysis(raw.analysis.as_ref())?;
         if let Some(name) = &raw.name {
@@ -151,14 +156,15 @@ impl Context<'_> {
         &self,
         noise: &Spanned<RawNoise>,
         outputs: usize,
+        table: &str,
     ) -> Result<NoiseModel, ScenarioError> {
         let span = Some(noise.span());
         let raw = noise.get_ref();
         let ma = raw.ma.clone().unwrap_or_else(|| vec![Vec::new(); outputs]);
         for (key, len) in [
-            ("noise.ar", raw.ar.len()),
-            ("noise.ma", ma.len()),
-            ("noise.variance", raw.variance.len()),
+            (format!("{table}.ar"), raw.ar.len()),
+            (format!("{table}.ma"), ma.len()),
+            (format!("{table}.variance"), raw.variance.len()),
         ] {
             if len != outputs {
                 return Err(self.invalid(
@@ -172,14 +178,14 @@ impl Context<'_> {
         for (i, (ar, ma)) in raw.ar.iter().zip(&ma).enumerate() {
             let filter = Arma::new(ar.clone(), ma.clone()).map_err(|err| {
                 self.invalid(
-                    format!("noise (output {})", i + 1),
+                    format!("{table} (output {})", i + 1),
                     span.clone(),
                     err.to_string(),
                 )
             })?;
             filter.check_invertible().map_err(|err| {
                 self.invalid(
-                    format!("noise.ma (output {})", i + 1),
+                    format!("{table}.ma (output {})", i + 1),
                     span.clone(),
                     err.to_string(),
                 )
@@ -188,8 +194,8 @@ impl Context<'_> {
         }
         NoiseModel::new(filters, raw.variance.clone()).map_err(|err| {
             let key = match err {
-                PlantError::InvalidVariance { .. } => "noise.variance",
-                _ => "noise.ar",
+                PlantError::InvalidVariance { .. } => format!("{table}.variance"),
+                _ => format!("{table}.ar"),
             };
             self.invalid(key, span, err.to_string())
         })
