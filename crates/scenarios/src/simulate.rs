@@ -97,7 +97,13 @@ pub(crate) fn simulate_scenario_plant(
     }
     let process = Process::Switching(SwitchingPlant::new(scenario)?);
     let noise = scenario.plant_noise.as_ref().unwrap_or(&scenario.noise);
-    closed_loop(scenario, process, noise, seed, !scenario.mismatches.is_empty())
+    closed_loop(
+        scenario,
+        process,
+        noise,
+        seed,
+        !scenario.mismatches.is_empty(),
+    )
 }
 
 /// The baseline run: the model as plant, the model's `[noise]`, the same known
@@ -118,7 +124,10 @@ fn closed_loop(
     mismatched: bool,
 ) -> Result<ClosedLoopData, ScenarioError> {
     let total = scenario.total_samples();
-    let (ny, nu) = (scenario.model.matrix.outputs(), scenario.model.matrix.inputs());
+    let (ny, nu) = (
+        scenario.model.matrix.outputs(),
+        scenario.model.matrix.inputs(),
+    );
     let series = excitation::series(
         &scenario.excitation,
         &scenario.mpc.setpoint,
@@ -160,7 +169,13 @@ fn closed_loop(
                 *yi += load[k];
             }
         }
-        check_bounded(&y, &scenario.model.output_names, k, limits.output, mismatched)?;
+        check_bounded(
+            &y,
+            &scenario.model.output_names,
+            k,
+            limits.output,
+            mismatched,
+        )?;
         let changed = data
             .setpoints
             .iter()
@@ -250,7 +265,11 @@ pub(crate) fn divergence_limits(
         })
         .collect();
     let dither_effect = (0..ny)
-        .map(|i| (0..nu).map(|j| gains[(i, j)].abs() * dither_peak[j]).sum::<f64>())
+        .map(|i| {
+            (0..nu)
+                .map(|j| gains[(i, j)].abs() * dither_peak[j])
+                .sum::<f64>()
+        })
         .fold(0.0, f64::max);
     let mut output = noise_scale(noise)
         .max(peak(&series.setpoints))
@@ -271,7 +290,13 @@ pub(crate) fn divergence_limits(
     } else {
         output
     };
-    for bound in scenario.mpc.u_min.iter().chain(&scenario.mpc.u_max).flatten() {
+    for bound in scenario
+        .mpc
+        .u_min
+        .iter()
+        .chain(&scenario.mpc.u_max)
+        .flatten()
+    {
         input = input.max(bound.abs());
     }
     input = dither_peak.iter().fold(input, |m, &d| m.max(d));
@@ -372,10 +397,16 @@ impl SwitchingPlant {
                     .filter(|(_, at)| onset(at) <= start)
                     .map(|(m, _)| *m)
                     .collect();
-                Ok((start, scenario.model.matrix.with_mismatch(&changes)?.discretize()))
+                Ok((
+                    start,
+                    scenario.model.matrix.with_mismatch(&changes)?.discretize(),
+                ))
             })
             .collect::<Result<Vec<_>, ScenarioError>>()?;
-        let (ny, nu) = (scenario.model.matrix.outputs(), scenario.model.matrix.inputs());
+        let (ny, nu) = (
+            scenario.model.matrix.outputs(),
+            scenario.model.matrix.inputs(),
+        );
         Ok(Self {
             phases,
             phase: 0,

@@ -146,7 +146,10 @@ fn simulate_then_diagnose_reproduces_run() {
         .next()
         .unwrap()
         .to_owned();
-    assert_eq!(header, "t,r_y1,r_y2,u1,u2,y1,y2,v_y1,v_y2,ds_y1,ds_y2");
+    assert_eq!(
+        header,
+        "t,r_y1,r_y2,u1,u2,y1,y2,v_y1,v_y2,ds_y1,ds_y2,dither_u1,dither_u2,load_y1,load_y2"
+    );
 
     let diagnosed = mpm(&[
         "diagnose",
@@ -275,10 +278,116 @@ fn run_out_writes_data_baseline_and_report() {
 #[test]
 fn scenarios_lists_and_shows_the_builtins() {
     let list = stdout(&mpm(&["scenarios"]));
-    assert_eq!(list.lines().count(), 4, "{list}");
-    assert!(list.contains("wood-berry-constrained"));
-    let shown = mpm(&["scenarios", "--show", "wood-berry-healthy"]);
-    assert!(stdout(&shown).contains("prediction_horizon = 100"));
+    assert_eq!(list.lines().count(), 8, "{list}");
+    for name in [
+        "wood-berry-constrained",
+        "wood-berry-noise-change",
+        "wood-berry-setpoint-steps",
+        "wood-berry-g21-onset",
+        "siso-dither",
+    ] {
+        assert!(list.contains(name), "{name} missing from {list}");
+    }
+    let shown = stdout(&mpm(&["scenarios", "--show", "wood-berry-healthy"]));
+    assert!(shown.contains("prediction_horizon = 100"));
+    // The shown text documents every table and is still a valid scenario.
+    for table in [
+        "[plant_noise]",
+        "[[setpoint]]",
+        "[[setpoint_prbs]]",
+        "[[dither]]",
+        "[[load]]",
+        "[[mismatch]]",
+    ] {
+        assert!(shown.contains(table), "{table} undocumented in --show");
+    }
+    scenarios::Scenario::from_toml(&shown, "shown.toml").unwrap();
+}
+
+#[test]
+fn simulate_writes_the_dither_and_load_columns() {
+    let dir = tempfile::tempdir().unwrap();
+    let data = dir.path().join("siso.csv");
+    let sim = mpm(&[
+        "simulate",
+        "siso-dither",
+        "--out",
+        path(&data),
+        "--samples",
+        "500",
+    ]);
+    assert!(sim.status.success(), "{}", stderr(&sim));
+    let text = std::fs::read_to_string(&data).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next(),
+        Some("t,r_y1,u1,y1,v_y1,ds_y1,dither_u1,load_y1")
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 1000);
+    // PRBS of amplitude 2 in blocks of 5 samples; no load.
+    assert!(rows.iter().all(|r| r[6].abs() == 2.0 && r[7] == 0.0));
+    assert!(rows.chunks(5).all(|b| b.iter().all(|r| r[6] == b[0][6])));
+}
+
+#[test]
+fn an_onset_run_diagnoses_the_window_after_at_and_diagnose_skip_reproduces_it() {
+    let run = mpm(&["run", "wood-berry-g21-onset", "--json"]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    let report: Value = serde_json::from_str(&stdout(&run)).unwrap();
+    assert_eq!(report["samples"], 5000);
+    assert_eq!(
+        report["located"]["granger_wald"],
+        serde_json::json!([[2, 1]])
+    );
+    let notes = report["notes"].to_string();
+    assert!(notes.contains("sample 3000"), "{notes}");
+
+    let dir = tempfile::tempdir().unwrap();
+    let (data, healthy, model) = (
+        dir.path().join("data.csv"),
+        dir.path().join("healthy.csv"),
+        dir.path().join("model.toml"),
+    );
+    let shown = mpm(&["scenarios", "--show", "wood-berry-g21-onset"]);
+    std::fs::write(&model, stdout(&shown)).unwrap();
+    let sim = mpm(&["simulate", "wood-berry-g21-onset", "--out", path(&data)]);
+    assert!(stderr(&sim).contains("--skip 3000"), "{}", stderr(&sim));
+    let base = [
+        "simulate",
+        "wood-berry-g21-onset",
+        "--baseline",
+        "--out",
+        path(&healthy),
+    ];
+    assert!(mpm(&base).status.success());
+    let diagnosed = mpm(&[
+        "diagnose",
+        "--model",
+        path(&model),
+        "--data",
+        path(&data),
+        "--baseline",
+        path(&healthy),
+        "--skip",
+        "3000",
+        "--json",
+    ]);
+    assert!(diagnosed.status.success(), "{}", stderr(&diagnosed));
+    let from_files: Value = serde_json::from_str(&stdout(&diagnosed)).unwrap();
+    assert_eq!(from_files["granger"], report["granger"]);
+    assert_eq!(from_files["located"], report["located"]);
+
+    // --skip overrides the onset, and the report says so.
+    let skipped = mpm(&["run", "wood-berry-g21-onset", "--skip", "500", "--json"]);
+    assert!(skipped.status.success(), "{}", stderr(&skipped));
+    let report: Value = serde_json::from_str(&stdout(&skipped)).unwrap();
+    assert_eq!(report["samples"], 7500);
+    assert!(report["notes"].to_string().contains("--skip 500"));
+    let too_late = mpm(&["run", "wood-berry-g21-onset", "--skip", "7900"]);
+    assert_eq!(too_late.status.code(), Some(2), "{}", stderr(&too_late));
 }
 
 #[test]

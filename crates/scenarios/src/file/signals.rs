@@ -53,7 +53,11 @@ impl Context<'_> {
         if value.is_finite() {
             Ok(value)
         } else {
-            Err(self.invalid(key, span.clone(), format!("{value}: expected a finite number")))
+            Err(self.invalid(
+                key,
+                span.clone(),
+                format!("{value}: expected a finite number"),
+            ))
         }
     }
 
@@ -147,7 +151,10 @@ impl Context<'_> {
             return Err(self.invalid(
                 key,
                 span,
-                format!("input {} already has a dither; give each input one", input + 1),
+                format!(
+                    "input {} already has a dither; give each input one",
+                    input + 1
+                ),
             ));
         }
         let amplitude = self.positive(&format!("{key}.amplitude"), &span, d.amplitude)?;

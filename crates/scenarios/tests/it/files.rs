@@ -213,3 +213,143 @@ fn the_paper_outcome_belongs_to_builtins_only() {
     );
     assert!(Scenario::from_toml(G21, "my.toml").unwrap().paper.is_none());
 }
+
+#[test]
+fn the_new_tables_name_their_key_when_wrong() {
+    let with =
+        |table: &str| error_of(&G21.replace("[simulation]", &format!("{table}\n[simulation]")));
+    let cases = [
+        (
+            "[[setpoint]]\noutput = 3\nat = 1.0\nvalue = 1.0\n",
+            "setpoint[1].output",
+        ),
+        (
+            "[[setpoint]]\noutput = 1\nat = -1.0\nvalue = 1.0\n",
+            "setpoint[1].at",
+        ),
+        (
+            "[[setpoint_prbs]]\noutput = 1\namplitude = 0.0\n",
+            "setpoint_prbs[1].amplitude",
+        ),
+        (
+            "[[setpoint_prbs]]\noutput = 1\namplitude = 1.0\nhold = 0\n",
+            "setpoint_prbs[1].hold",
+        ),
+        (
+            "[[dither]]\ninput = 1\nsignal = \"pink\"\namplitude = 1.0\n",
+            "dither[1].signal",
+        ),
+        (
+            "[[dither]]\ninput = 1\nsignal = \"gaussian\"\namplitude = 1.0\nhold = 3\n",
+            "dither[1].hold",
+        ),
+        (
+            "[[dither]]\ninput = 1\nsignal = \"prbs\"\namplitude = 1.0\nat = 5.0\nuntil = 5.0\n",
+            "dither[1].until",
+        ),
+        (
+            "[[dither]]\ninput = 1\nsignal = \"prbs\"\namplitude = 1.0\n[[dither]]\ninput = 1\nsignal = \"prbs\"\namplitude = 1.0\n",
+            "dither[2]",
+        ),
+        (
+            "[[load]]\noutput = 1\nat = 0.0\nsize = 1.0\nshape = \"wave\"\n",
+            "load[1].shape",
+        ),
+        (
+            "[[load]]\noutput = 1\nat = 0.0\nsize = 1.0\ngain = 2.0\n",
+            "load[1].tau",
+        ),
+        (
+            "[[load]]\noutput = 1\nat = 0.0\nsize = 1.0\ntau = -2.0\n",
+            "load[1]",
+        ),
+        (
+            "[[load]]\noutput = 1\nat = 0.0\nsize = inf\n",
+            "load[1].size",
+        ),
+        (
+            "[plant_noise]\nar = [[0.8]]\nma = [[], []]\nvariance = [1.0, 1.0]\n",
+            "plant_noise.ar",
+        ),
+        (
+            "[plant_noise]\nar = [[1.2], [0.9]]\nvariance = [1.0, 1.0]\n",
+            "plant_noise",
+        ),
+    ];
+    for (table, key) in cases {
+        let msg = with(table);
+        assert!(msg.contains(&format!("{key}")), "{key}: {msg}");
+        assert!(msg.contains("line "), "no position for {key}: {msg}");
+    }
+    let msg = error_of(&G21.replace("gain = 1.5\n", "gain = 1.5\nat = -3.0\n"));
+    assert!(msg.contains("mismatch[1].at"), "{msg}");
+    // An onset that leaves too short a window after it names `at`.
+    let msg = error_of(&G21.replace("gain = 1.5\n", "gain = 1.5\nat = 5300.0\n"));
+    assert!(
+        msg.contains("mismatch[1].at") && msg.contains("too few"),
+        "{msg}"
+    );
+    let msg = error_of(&G21.replace(
+        "[simulation]",
+        "[[load]]\noutput = 1\nat = 0.0\nsize = 1.0\ncolour = 1\n[simulation]",
+    ));
+    assert!(msg.contains("colour"), "{msg}");
+}
+
+#[test]
+fn a_scenario_with_every_table_parses_and_means_what_it_says() {
+    let text = format!(
+        "{}{}",
+        scenarios::find_builtin("wood-berry-healthy").unwrap().text,
+        scenarios::TABLES_HELP
+    );
+    let s = Scenario::from_toml(&text, "shown").unwrap();
+    assert!(s.excitation.is_empty() && s.plant_noise.is_none());
+    let text = G21
+        .replace("gain = 1.5\n", "gain = 1.5\nat = 100.0\n")
+        .replace(
+            "[simulation]",
+            "[[setpoint]]\noutput = 2\nat = 10.0\nvalue = 3.0\n\
+             [[setpoint_prbs]]\noutput = 1\namplitude = 0.5\nhold = 7\n\
+             [[dither]]\ninput = 2\nsignal = \"gaussian\"\namplitude = 0.2\n\
+             [[load]]\noutput = 1\nat = 4.0\nsize = 1.0\nshape = \"ramp\"\ntau = 3.0\n\
+             [plant_noise]\nar = [[0.5], [0.5]]\nvariance = [2.0, 2.0]\n\
+             [simulation]",
+        );
+    let s = Scenario::from_toml(&text, "all").unwrap();
+    assert_eq!(s.mismatch_onsets, vec![Some(100.0)]);
+    assert_eq!(s.latest_onset(), Some((0, 100)));
+    assert_eq!(s.window_start(), 500, "the burn-in is later than the onset");
+    let e = &s.excitation;
+    assert_eq!(e.setpoint_steps[0].output, 1);
+    assert_eq!(e.setpoint_prbs[0].prbs.hold, 7);
+    assert_eq!(e.dither[0].input, 1);
+    assert_eq!(
+        e.dither[0].signal,
+        scenarios::DitherSignal::Gaussian { std_dev: 0.2 }
+    );
+    let load = e.loads[0];
+    assert_eq!(load.shape, scenarios::LoadShape::Ramp);
+    let channel = load.channel.unwrap();
+    assert_eq!(
+        (channel.gain, channel.time_constant, channel.dead_time),
+        (1.0, 3.0, 0.0)
+    );
+    assert_eq!(s.plant_noise.unwrap().variances(), &[2.0, 2.0]);
+    // A model file may carry them all: validated and ignored.
+    ModelSpec::from_toml(&text, "all").unwrap();
+}
+
+#[test]
+fn signal_names_may_not_take_the_new_generated_columns() {
+    let msg = error_of(&G21.replace(
+        "inputs  = [\"u1\", \"u2\"]",
+        "inputs  = [\"u1\", \"load_y1\"]",
+    ));
+    assert!(msg.contains("load_y1"), "{msg}");
+    let msg = error_of(&G21.replace(
+        "outputs = [\"y1\", \"y2\"]",
+        "outputs = [\"y1\", \"dither_u1\"]",
+    ));
+    assert!(msg.contains("dither_u1"), "{msg}");
+}

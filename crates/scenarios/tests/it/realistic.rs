@@ -100,7 +100,10 @@ fn an_onset_at_zero_is_the_fixed_plant_and_an_onset_after_the_end_is_the_model()
     let mut late = shortened(scenario(G21), 100, 1000);
     late.mismatch_onsets = vec![Some(9000.0)];
     let healthy = scenarios::simulate(&late, &late.model.matrix, 1).unwrap();
-    assert!(same_bits(&late.simulate_data().unwrap().outputs, &healthy.outputs));
+    assert!(same_bits(
+        &late.simulate_data().unwrap().outputs,
+        &healthy.outputs
+    ));
 }
 
 // --- issue 9, defect 1: the divergence rule ---------------------------------
@@ -153,7 +156,10 @@ fn a_truly_unstable_mismatch_still_stops_naming_the_sample_and_the_mismatch() {
         text.contains(&format!("diverged at sample {sample}")),
         "{text}"
     );
-    assert!(text.contains("the mismatch makes this MPC loop unstable"), "{text}");
+    assert!(
+        text.contains("the mismatch makes this MPC loop unstable"),
+        "{text}"
+    );
     // The same unstable loop with huge set-points still diverges: the scale grows
     // with the set-points, not without bound.
     let s = scenario(
@@ -203,7 +209,10 @@ fn a_noise_free_loop_tracks_each_setpoint_step_within_1e_6() {
     );
     let data = shortened(scenario(&text), 0, 1100).simulate_data().unwrap();
     let r = &data.setpoints;
-    assert_eq!((r[0][99], r[0][100], r[1][599], r[1][600]), (0.0, 1.0, 0.0, -1.0));
+    assert_eq!(
+        (r[0][99], r[0][100], r[1][599], r[1][600]),
+        (0.0, 1.0, 0.0, -1.0)
+    );
     // Settled before the next step, and at the end.
     for (k, expected) in [(550, [1.0, 0.0]), (1099, [1.0, -1.0])] {
         for i in 0..2 {
@@ -245,11 +254,17 @@ hold = 15
     let excited = shortened(scenario(&with_tables(HEALTHY, prbs)), 0, 1000);
     let a = plain.simulate_data().unwrap();
     let b = excited.simulate_data().unwrap();
-    assert!(same_bits(&a.noise, &b.noise), "the PRBS changed the noise draws");
+    assert!(
+        same_bits(&a.noise, &b.noise),
+        "the PRBS changed the noise draws"
+    );
     let r = &b.setpoints[1];
     assert!(r.iter().all(|&x| x == 0.5 || x == -0.5));
     for block in r.chunks(15) {
-        assert!(block.iter().all(|&x| x == block[0]), "a level changed inside a hold block");
+        assert!(
+            block.iter().all(|&x| x == block[0]),
+            "a level changed inside a hold block"
+        );
     }
     let highs = r.iter().filter(|&&x| x > 0.0).count();
     assert!((300..700).contains(&highs), "{highs} of 1000 samples high");
@@ -353,7 +368,11 @@ delay = 3.0
     for k in 0..800 {
         let step = if k >= 200 { 2.0 } else { 0.0 };
         assert_eq!(data.load[1][k], step, "step load at k = {k}");
-        let ramp = if k >= 300 { 0.001 * (k - 300) as f64 } else { 0.0 };
+        let ramp = if k >= 300 {
+            0.001 * (k - 300) as f64
+        } else {
+            0.0
+        };
         // ZOH of K e^{-3s}/(5s + 1) on a step of 1.5 from k = 100: the output
         // reacts from k = 100 + 3 + 1 on, 1.5 K (1 − a^{k − 103}).
         let filtered = if k > 103 {
@@ -452,7 +471,10 @@ fn g21_onset_is_located_in_the_window_after_at() {
         &[data.outputs[1][..=3000].to_vec()],
         &[healthy.outputs[1][..=3000].to_vec()]
     ));
-    assert_ne!(data.outputs[1][3020].to_bits(), healthy.outputs[1][3020].to_bits());
+    assert_ne!(
+        data.outputs[1][3020].to_bits(),
+        healthy.outputs[1][3020].to_bits()
+    );
 }
 
 #[test]
