@@ -397,6 +397,18 @@ fn located(data: &Option<Vec<Channel>>) -> &[Channel] {
     data.as_deref().unwrap_or(&[])
 }
 
+/// `G21, G12` (1-based, as reports print them), or `none`.
+fn names(channels: &[Channel]) -> String {
+    if channels.is_empty() {
+        return "none".to_owned();
+    }
+    channels
+        .iter()
+        .map(ToString::to_string)
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 #[test]
 fn noise_change_twenty_seeds_granger_rules_raise_no_false_location() {
     let mut s = builtin("wood-berry-noise-change").unwrap();
@@ -408,10 +420,10 @@ fn noise_change_twenty_seeds_granger_rules_raise_no_false_location() {
         let report = s.run().unwrap().report;
         let d = report.decussation.as_ref().unwrap();
         println!(
-            "seed {seed:2}: granger {:?}, granger_wald {:?}, decussation {:?}, MQI {:.3?}",
-            located(&report.located.granger),
-            located(&report.located.granger_wald),
-            located(&report.located.decussation),
+            "seed {seed:2}: granger {}, granger_wald {}, decussation {}, MQI {:.3?}",
+            names(located(&report.located.granger)),
+            names(located(&report.located.granger_wald)),
+            names(located(&report.located.decussation)),
             d.mqi
         );
         clean_paper += usize::from(located(&report.located.granger).is_empty());
