@@ -187,9 +187,8 @@ pub(crate) fn series(
         let until = entry
             .until
             .map_or(total, |t| sample_at(t, sample_time).min(total));
-        for k in from..until.max(from) {
-            dither[entry.input][k] = signal[k];
-        }
+        let active = from..until.max(from);
+        dither[entry.input][active.clone()].copy_from_slice(&signal[active]);
     }
 
     let mut load = vec![vec![0.0; total]; initial.len()];

@@ -328,8 +328,15 @@ fn simulate_writes_the_dither_and_load_columns() {
         .collect();
     assert_eq!(rows.len(), 1000);
     // PRBS of amplitude 2 in blocks of 5 samples; no load.
-    assert!(rows.iter().all(|r| r[6].abs() == 2.0 && r[7] == 0.0));
-    assert!(rows.chunks(5).all(|b| b.iter().all(|r| r[6] == b[0][6])));
+    let bits = |x: f64| x.to_bits();
+    assert!(
+        rows.iter()
+            .all(|r| bits(r[6].abs()) == bits(2.0) && bits(r[7]) == bits(0.0))
+    );
+    assert!(
+        rows.chunks(5)
+            .all(|b| b.iter().all(|r| bits(r[6]) == bits(b[0][6])))
+    );
 }
 
 #[test]

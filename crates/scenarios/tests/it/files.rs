@@ -278,7 +278,7 @@ fn the_new_tables_name_their_key_when_wrong() {
     ];
     for (table, key) in cases {
         let msg = with(table);
-        assert!(msg.contains(&format!("{key}")), "{key}: {msg}");
+        assert!(msg.contains(key), "{key}: {msg}");
         assert!(msg.contains("line "), "no position for {key}: {msg}");
     }
     let msg = error_of(&G21.replace("gain = 1.5\n", "gain = 1.5\nat = -3.0\n"));

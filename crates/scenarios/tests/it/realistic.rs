@@ -47,7 +47,9 @@ fn variance(x: &[f64]) -> f64 {
 
 /// The closed loop of SPEC §2.4 and §3 written out with the plant, noise and mpc
 /// crates alone, as `simulate` did before issue 13.
-fn todays_loop(s: &Scenario, seed: u64) -> (Vec<Vec<f64>>, Vec<Vec<f64>>, Vec<Vec<f64>>) {
+type Record = Vec<Vec<f64>>;
+
+fn todays_loop(s: &Scenario, seed: u64) -> (Record, Record, Record) {
     let mut process = DiscretePlant::new(s.plant().unwrap().discretize());
     let mut noise = NoiseGenerator::new(&s.noise, seed);
     let mut mpc = Mpc::new(&s.model.matrix.discretize(), s.mpc.clone()).unwrap();
@@ -215,13 +217,12 @@ fn a_noise_free_loop_tracks_each_setpoint_step_within_1e_6() {
     );
     // Settled before the next step, and at the end.
     for (k, expected) in [(550, [1.0, 0.0]), (1099, [1.0, -1.0])] {
-        for i in 0..2 {
-            let y = data.outputs[i][k];
+        for (i, (output, r)) in data.outputs.iter().zip(expected).enumerate() {
+            let y = output[k];
             assert!(
-                (y - expected[i]).abs() < 1e-6,
-                "y{} = {y} at k = {k}, set-point {}",
-                i + 1,
-                expected[i]
+                (y - r).abs() < 1e-6,
+                "y{} = {y} at k = {k}, set-point {r}",
+                i + 1
             );
         }
     }
@@ -259,10 +260,11 @@ hold = 15
         "the PRBS changed the noise draws"
     );
     let r = &b.setpoints[1];
-    assert!(r.iter().all(|&x| x == 0.5 || x == -0.5));
+    let bits = |x: f64| x.to_bits();
+    assert!(r.iter().all(|&x| bits(x.abs()) == bits(0.5)));
     for block in r.chunks(15) {
         assert!(
-            block.iter().all(|&x| x == block[0]),
+            block.iter().all(|&x| bits(x) == bits(block[0])),
             "a level changed inside a hold block"
         );
     }
@@ -367,7 +369,11 @@ delay = 3.0
     let a = (-1.0_f64 / 5.0).exp();
     for k in 0..800 {
         let step = if k >= 200 { 2.0 } else { 0.0 };
-        assert_eq!(data.load[1][k], step, "step load at k = {k}");
+        assert_eq!(
+            data.load[1][k].to_bits(),
+            f64::to_bits(step),
+            "step load at k = {k}"
+        );
         let ramp = if k >= 300 {
             0.001 * (k - 300) as f64
         } else {
