@@ -514,3 +514,25 @@ fn setpoint_steps_builtin_locates_g21_with_the_whole_window() {
     assert_eq!(report.located.granger_wald, Some(vec![g(2, 1)]));
     assert_eq!(report.located.granger, Some(vec![g(2, 1)]));
 }
+
+#[test]
+fn setpoint_steps_on_a_healthy_plant_raise_no_granger_location() {
+    // The window choice of docs/method.md: whole window, no set-point regressor.
+    // Steps move u, but ds = v carries none of them, so no pair turns causal.
+    let text = include_str!("../../scenarios/wood-berry-setpoint-steps.toml");
+    let start = text.find("[[mismatch]]").unwrap();
+    let end = text.find("[noise]").unwrap();
+    let mut s = scenario(&format!("{}{}", &text[..start], &text[end..]));
+    assert!(s.mismatches.is_empty());
+    for seed in 1..=3 {
+        s.simulation.seed = seed;
+        let report = s.run().unwrap().report;
+        assert_eq!(
+            report.mismatched_outputs,
+            Vec::<usize>::new(),
+            "seed {seed}"
+        );
+        assert_eq!(report.located.granger, Some(vec![]), "seed {seed}");
+        assert_eq!(report.located.granger_wald, Some(vec![]), "seed {seed}");
+    }
+}
