@@ -536,3 +536,15 @@ fn setpoint_steps_on_a_healthy_plant_raise_no_granger_location() {
         assert_eq!(report.located.granger_wald, Some(vec![]), "seed {seed}");
     }
 }
+
+#[test]
+fn a_load_step_on_a_healthy_plant_raises_no_granger_location() {
+    // A deterministic part in ds (a step of about two noise standard deviations on
+    // y2) is a disturbance, not a model error. Holds with the window demeaned or
+    // with an intercept (issue 9 item 7): p-values here are 0.17 to 0.43.
+    let text = with_tables(HEALTHY, "[[load]]\noutput = 2\nat = 3000.0\nsize = 5.0\n");
+    let report = scenario(&text).run().unwrap().report;
+    assert_eq!(report.located.granger, Some(vec![]));
+    assert_eq!(report.located.granger_wald, Some(vec![]));
+    assert!(report.mismatched_outputs.is_empty());
+}
