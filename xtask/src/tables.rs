@@ -69,7 +69,9 @@ fn table3(out: &mut String, healthy: &Case) -> Result<()> {
         out,
         "| noise | mean | variance | paper (design) |\n|---|---|---|---|"
     )?;
-    for (i, filter) in s.noise.filters().iter().enumerate() {
+    // The data run's noise: the plant's own when the scenario sets one.
+    let noise = s.plant_noise.as_ref().unwrap_or(&s.noise);
+    for (i, filter) in noise.filters().iter().enumerate() {
         let e = filter.inverse_filter(&healthy.outcome.data.noise[i])?;
         let e = &e[window.clone()];
         writeln!(
@@ -78,7 +80,7 @@ fn table3(out: &mut String, healthy: &Case) -> Result<()> {
             s.model.output_names[i],
             signed(signal::mean(e)?),
             signal::variance(e)?,
-            s.noise.variances()[i]
+            noise.variances()[i]
         )?;
     }
     out.push('\n');
