@@ -3,6 +3,7 @@
 //! The command-line program of SPEC §7. All file IO and printing of the project
 //! happen here; the library crates compute.
 
+mod charts;
 mod csv_io;
 mod error;
 mod progress;
@@ -45,9 +46,14 @@ enum Command {
         /// Print the JSON report (an array for several scenarios) instead of text.
         #[arg(long)]
         json: bool,
-        /// Also write each scenario's data CSV, baseline CSV and JSON report here.
+        /// Also write each scenario's data CSV, baseline CSV, JSON report and charts
+        /// (SVG and PNG per pair, named `<scenario>-G21-y2-u1-variance.svg`, …) here.
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
+        /// Samples to drop before the diagnosed window (data and baseline). Default:
+        /// the burn-in, or the latest mismatch onset `at` when that is later.
+        #[arg(long)]
+        skip: Option<usize>,
     },
     /// Simulate one scenario and write the closed-loop data CSV.
     Simulate {
@@ -83,6 +89,11 @@ enum Command {
         /// Print the JSON report instead of text.
         #[arg(long)]
         json: bool,
+        /// Also write the charts of every pair (variance against order, coefficients
+        /// against the noise reference; SVG and PNG, named `G21-y2-u1-variance.svg`, …)
+        /// and of the Wald statistics here.
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
     },
     /// List the built-in scenarios, or print one as TOML to copy and edit.
     Scenarios {
@@ -114,7 +125,8 @@ fn dispatch(command: Command) -> Result<()> {
             samples,
             json,
             out,
-        } => run(&scenarios, seed, samples, json, out.as_deref()),
+            skip,
+        } => run(&scenarios, seed, samples, skip, json, out.as_deref()),
         Command::Simulate {
             scenario,
             out,
@@ -128,7 +140,15 @@ fn dispatch(command: Command) -> Result<()> {
             baseline,
             skip,
             json,
-        } => diagnose(&model, &data, baseline.as_deref(), skip, json),
+            out,
+        } => diagnose(
+            &model,
+            &data,
+            baseline.as_deref(),
+            skip,
+            json,
+            out.as_deref(),
+        ),
         Command::Scenarios { show } => list_scenarios(show.as_deref()),
     }
 }
@@ -178,6 +198,7 @@ fn run(
     specs: &[String],
     seed: Option<u64>,
     samples: Option<usize>,
+    skip: Option<usize>,
     json: bool,
     out: Option<&Path>,
 ) -> Result<()> {
@@ -189,7 +210,16 @@ fn run(
     };
     let scenarios = names
         .iter()
-        .map(|n| load_scenario(n, seed, samples))
+        .map(|n| {
+            let mut scenario = load_scenario(n, seed, samples)?;
+            if let Some(skip) = skip {
+                scenario.simulation.skip = Some(skip);
+                scenario.check_length().map_err(|message| {
+                    BadInput::new(format!("{}: --skip {skip}: {message}", scenario.name))
+                })?;
+            }
+            Ok(scenario)
+        })
         .collect::<Result<Vec<_>>>()?;
     if let Some(dir) = out {
         create_dir(dir)?;
@@ -213,6 +243,7 @@ fn run(
                 &dir.join(format!("{name}.json")),
                 &(serde_json::to_string_pretty(&outcome.report)? + "\n"),
             )?;
+            charts::write_charts(dir, Some(name), &scenario.model, &outcome.report)?;
         }
     }
     let reports: Vec<&Report> = outcomes.iter().map(|o| &o.report).collect();
@@ -247,12 +278,12 @@ fn simulate(
     };
     write_atomically(out, &format_run(&scenario.model, &data))?;
     eprintln!(
-        "mpm: wrote {} ({} samples: {} burn-in + {} analysed; diagnose with --skip {})",
+        "mpm: wrote {} ({} samples: {} burn-in + {} after it; diagnose with --skip {})",
         out.display(),
         data.len(),
         scenario.simulation.burn_in,
         scenario.simulation.samples,
-        scenario.simulation.burn_in
+        scenario.window_start()
     );
     Ok(())
 }
@@ -282,6 +313,7 @@ fn diagnose(
     baseline: Option<&Path>,
     skip: usize,
     json: bool,
+    out: Option<&Path>,
 ) -> Result<()> {
     let shown = model_path.display().to_string();
     let text = std::fs::read_to_string(model_path)
@@ -298,6 +330,10 @@ fn diagnose(
         };
         BadInput::new(format!("{files}: {err}"))
     })?;
+    if let Some(dir) = out {
+        create_dir(dir)?;
+        charts::write_charts(dir, None, &model, &report)?;
+    }
     if json {
         emit(&(serde_json::to_string_pretty(&report)? + "\n"))?;
     } else {
@@ -310,6 +346,7 @@ fn list_scenarios(show: Option<&str>) -> Result<()> {
     if let Some(name) = show {
         let found = scenarios::find_builtin(name)?;
         emit(found.text)?;
+        emit(scenarios::TABLES_HELP)?;
         return Ok(());
     }
     for builtin in BUILTINS {
