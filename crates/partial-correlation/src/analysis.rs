@@ -389,7 +389,7 @@ mod tests {
         let w = whiten(&x, &[0.5, -0.25]);
         assert_eq!(w.len(), 3);
         assert_abs_diff_eq!(w[0], 0.5 - 0.5 * 2.0 + 0.25 * 1.0, epsilon = 1e-15);
-        assert_abs_diff_eq!(w[2], 3.0 - 0.5 * -1.0 + 0.25 * 0.5, epsilon = 1e-15);
+        assert_abs_diff_eq!(w[2], 3.0 + 0.5 + 0.25 * 0.5, epsilon = 1e-15);
     }
 
     #[test]

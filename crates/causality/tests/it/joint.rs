@@ -21,7 +21,14 @@ fn with_one_input_the_joint_test_is_the_pairwise_full_f_test() {
     let (x, z) = simulate_arx(11, 1500, &[0.6], &[0.3], 2, 0.5);
     let s = settings(5);
     let reference = NoiseReference::Configured(vec![vec![0.6]]);
-    let pairwise = diagnose(&[x.clone()], &[z.clone()], &[vec![2]], &reference, &s).unwrap();
+    let pairwise = diagnose(
+        std::slice::from_ref(&x),
+        std::slice::from_ref(&z),
+        &[vec![2]],
+        &reference,
+        &s,
+    )
+    .unwrap();
     let joint = joint_diagnose(
         &[x],
         &[z],
@@ -72,7 +79,7 @@ fn the_joint_rule_separates_what_pairwise_tests_confound() {
     let lags = [vec![1, 1]];
     let (x, z1, z2) = confounded(21, 3000, 0.0);
     let pairwise = diagnose(
-        &[x.clone()],
+        std::slice::from_ref(&x),
         &[z1.clone(), z2.clone()],
         &lags,
         &reference,

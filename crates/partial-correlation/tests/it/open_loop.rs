@@ -23,11 +23,12 @@ fn open_loop(mismatch: &[Mismatch], samples: usize, seed: u64) -> (Vec<Vec<f64>>
     let clean = plant::simulate(&plant, &inputs).unwrap();
     let mut noise = NoiseGenerator::new(&NoiseModel::wood_berry(), seed + 1);
     let mut v = [0.0; 2];
-    let mut outputs = clean.clone();
-    for t in 0..samples {
+    let mut outputs = clean;
+    let (first, second) = outputs.split_at_mut(1);
+    for (y1, y2) in first[0].iter_mut().zip(second[0].iter_mut()) {
         noise.next_sample(&mut v);
-        outputs[0][t] += v[0];
-        outputs[1][t] += v[1];
+        *y1 += v[0];
+        *y2 += v[1];
     }
     let ds = plant::estimated_disturbance(&model.discretize(), &inputs, &outputs).unwrap();
     (ds, inputs)
