@@ -226,7 +226,13 @@ pub fn diagnose(
             ));
             None
         }
-        Err(other) => return Err(other.into()),
+        // The pairwise diagnosis has accepted the data, so what is left is specific
+        // to the joint model (e.g. a Wald covariance that is not positive definite
+        // on nearly noise-free data): a note, not a failed report.
+        Err(other) => {
+            notes.push(format!("the joint Granger rule was not computed: {other}"));
+            None
+        }
     };
     let partial_settings = partial_correlation::PartialCorrelationSettings {
         whitening_order: settings.granger.test_order,
@@ -243,6 +249,10 @@ pub fn diagnose(
             notes.push(format!(
                 "partial correlation: the window is too short for {what}, so it was not computed"
             ));
+            None
+        }
+        Err(other @ PartialCorrelationError::Degenerate { .. }) => {
+            notes.push(format!("partial correlation was not computed: {other}"));
             None
         }
         Err(other) => return Err(other.into()),

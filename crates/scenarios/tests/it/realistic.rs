@@ -119,6 +119,17 @@ fn a_stable_loop_with_large_setpoints_and_tiny_noise_runs_and_tracks() {
         .replace("setpoint = [0.0, 0.0]", "setpoint = [5.0, 0.0]");
     let s = scenario(&text);
     let outcome = s.run().unwrap();
+    // The joint model fails on this nearly noise-free loop: a note, not an error.
+    assert!(outcome.report.joint.is_none());
+    assert!(
+        outcome
+            .report
+            .notes
+            .iter()
+            .any(|n| n.contains("joint Granger rule")),
+        "{:?}",
+        outcome.report.notes
+    );
     let y1 = &outcome.data.outputs[0];
     let y2 = &outcome.data.outputs[1];
     let last = y1.len() - 1;
