@@ -181,6 +181,27 @@ impl DiscretePlant {
         self.head = 0;
     }
 
+    /// The steady state of a constant input `u`: every delay line holds `u_j`
+    /// and every channel state its fixed point `x_ij = (b1 + b2) u_j / (1 − a)`
+    /// (that is `K_ij u_j`), so with `u` held the output stays at `Σ_j K_ij u_j`.
+    /// The initial condition of `lsim` started "from steady state".
+    pub fn set_steady_state(&mut self, u: &[f64]) -> Result<(), PlantError> {
+        check_length("u", self.model.inputs, u.len())?;
+        let ring = self.ring_len;
+        for (j, &value) in u.iter().enumerate() {
+            self.history[j * ring..(j + 1) * ring].fill(value);
+        }
+        for (index, channel) in self.model.channels.iter().enumerate() {
+            let j = index % self.model.inputs;
+            self.states[index] = if channel.is_absent() {
+                0.0
+            } else {
+                (channel.b1 + channel.b2) * u[j] / (1.0 - channel.a)
+            };
+        }
+        Ok(())
+    }
+
     /// Copies the state of `other` (same model shape) without allocating: used to
     /// predict ahead from the current state.
     pub fn copy_state_from(&mut self, other: &DiscretePlant) {
@@ -240,11 +261,37 @@ fn check_length(what: &str, expected: usize, found: usize) -> Result<(), PlantEr
     }
 }
 
+/// Where a simulation of the model on recorded inputs starts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum InitialCondition {
+    /// Zero state and `u(k < 0) = 0` (SPEC §2.4): right for data that started at
+    /// rest, as `mpm run`'s simulations do.
+    #[default]
+    Rest,
+    /// The steady state of the first input sample `u(0)` ([`DiscretePlant::set_steady_state`]):
+    /// right for recorded data that start at an operating point, in engineering
+    /// units. `ŷ(0) = Σ_j K_ij u_j(0)`.
+    SteadyAtFirstInput,
+}
+
 /// Runs the model from zero state on recorded inputs: `ŷ(k)` for every k, with
 /// `ŷ(0) = 0` and `ŷ(k+1)` from `u(0..=k)`. `inputs[j]` is the series of input j.
 pub fn simulate(model: &DiscreteModel, inputs: &[Vec<f64>]) -> Result<Vec<Vec<f64>>, PlantError> {
+    simulate_from(model, inputs, InitialCondition::Rest)
+}
+
+/// [`simulate`] from the given initial condition.
+pub fn simulate_from(
+    model: &DiscreteModel,
+    inputs: &[Vec<f64>],
+    initial: InitialCondition,
+) -> Result<Vec<Vec<f64>>, PlantError> {
     let samples = check_series(inputs, model.inputs, "input")?;
     let mut plant = DiscretePlant::new(model.clone());
+    if initial == InitialCondition::SteadyAtFirstInput && samples > 0 {
+        let first: Vec<f64> = inputs.iter().map(|s| s[0]).collect();
+        plant.set_steady_state(&first)?;
+    }
     let mut outputs = vec![vec![0.0; samples]; model.outputs];
     let mut u = vec![0.0; model.inputs];
     let mut y = vec![0.0; model.outputs];
@@ -268,6 +315,19 @@ pub fn estimated_disturbance(
     inputs: &[Vec<f64>],
     outputs: &[Vec<f64>],
 ) -> Result<Vec<Vec<f64>>, PlantError> {
+    estimated_disturbance_from(model, inputs, outputs, InitialCondition::Rest)
+}
+
+/// [`estimated_disturbance`] with `ŷ` simulated from the given initial condition.
+/// From [`InitialCondition::SteadyAtFirstInput`], `ds` of a healthy plant recorded
+/// at an operating point is the output's offset from `Σ_j K_ij u_j` plus noise, with
+/// no start-up transient.
+pub fn estimated_disturbance_from(
+    model: &DiscreteModel,
+    inputs: &[Vec<f64>],
+    outputs: &[Vec<f64>],
+    initial: InitialCondition,
+) -> Result<Vec<Vec<f64>>, PlantError> {
     let samples = check_series(inputs, model.inputs, "input")?;
     let output_samples = check_series(outputs, model.outputs, "output")?;
     if samples != output_samples {
@@ -277,7 +337,7 @@ pub fn estimated_disturbance(
             found: output_samples,
         });
     }
-    let predicted = simulate(model, inputs)?;
+    let predicted = simulate_from(model, inputs, initial)?;
     Ok(outputs
         .iter()
         .zip(&predicted)

@@ -34,7 +34,8 @@ mod model;
 mod noise;
 
 pub use discrete::{
-    DiscreteChannel, DiscreteModel, DiscretePlant, estimated_disturbance, simulate,
+    DiscreteChannel, DiscreteModel, DiscretePlant, InitialCondition, estimated_disturbance,
+    estimated_disturbance_from, simulate, simulate_from,
 };
 pub use error::PlantError;
 pub use model::{

@@ -92,3 +92,99 @@ fn recorded_series_are_checked() {
         })
     ));
 }
+
+/// A plant that has sat at the operating point `u0` long enough to settle, then is
+/// recorded while the inputs move about `u0`: from the steady state of `u(0)`, `ds`
+/// is the noise plus the outputs' offset, with no start-up ramp. From rest it is not.
+#[test]
+fn from_the_steady_state_of_the_first_input_ds_has_no_start_up_transient() {
+    // Fractional dead times and one absent channel on purpose.
+    let matrix = TransferMatrix::new(
+        vec![
+            vec![
+                plant::Fopdt {
+                    gain: 1.7,
+                    time_constant: 6.0,
+                    dead_time: 2.5,
+                },
+                plant::Fopdt {
+                    gain: 0.0,
+                    time_constant: 1.0,
+                    dead_time: 0.0,
+                },
+            ],
+            vec![
+                plant::Fopdt {
+                    gain: -0.8,
+                    time_constant: 11.0,
+                    dead_time: 0.0,
+                },
+                plant::Fopdt {
+                    gain: 2.4,
+                    time_constant: 4.0,
+                    dead_time: 4.3,
+                },
+            ],
+        ],
+        1.0,
+    )
+    .unwrap();
+    let model = matrix.discretize();
+    let u0 = [45.0, 85.0];
+    let offset = [3.0, -12.0];
+    let settle = 2000;
+    let n = 300;
+    let inputs: Vec<Vec<f64>> = (0..2)
+        .map(|j| (0..n).map(|k| u0[j] + excitation(k, j)).collect())
+        .collect();
+    // Settled at the first recorded input.
+    let mut plant = DiscretePlant::new(model.clone());
+    for _ in 0..settle {
+        plant.advance(&[inputs[0][0], inputs[1][0]]);
+    }
+    let mut outputs = vec![vec![0.0; n]; 2];
+    let mut y = [0.0; 2];
+    for k in 0..n {
+        plant.output(&mut y).unwrap();
+        for i in 0..2 {
+            outputs[i][k] = y[i] + offset[i];
+        }
+        plant.advance(&[inputs[0][k], inputs[1][k]]);
+    }
+    let steady = plant::estimated_disturbance_from(
+        &model,
+        &inputs,
+        &outputs,
+        plant::InitialCondition::SteadyAtFirstInput,
+    )
+    .unwrap();
+    for i in 0..2 {
+        for k in 0..n {
+            assert_abs_diff_eq!(steady[i][k], offset[i], epsilon = 1e-9);
+        }
+    }
+    // From rest, ŷ ramps up from 0: ds starts at the whole operating point.
+    let rest = estimated_disturbance(&model, &inputs, &outputs).unwrap();
+    let k_u0 = 1.7 * inputs[0][0];
+    assert_abs_diff_eq!(rest[0][0], offset[0] + k_u0, epsilon = 1e-9);
+}
+
+#[test]
+fn a_plant_set_to_steady_state_stays_there() {
+    let model = TransferMatrix::wood_berry().discretize();
+    let mut plant = DiscretePlant::new(model);
+    let u = [2.0, -1.5];
+    plant.set_steady_state(&u).unwrap();
+    let expected = [12.8 * 2.0 - 18.9 * -1.5, 6.6 * 2.0 - 19.4 * -1.5];
+    let mut y = [0.0; 2];
+    for _ in 0..50 {
+        plant.step(&u, &mut y).unwrap();
+        for i in 0..2 {
+            assert_abs_diff_eq!(y[i], expected[i], epsilon = 1e-9);
+        }
+    }
+    assert!(matches!(
+        plant.set_steady_state(&[1.0]),
+        Err(PlantError::Length { .. })
+    ));
+}
