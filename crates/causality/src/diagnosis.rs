@@ -10,11 +10,10 @@ use serde::ser::{SerializeSeq, Serializer};
 
 use crate::distributions::chi_square_survival;
 use crate::error::CausalityError;
-use crate::least_squares::{NestedQr, check_samples, fit_ar_named, prepared};
+use crate::least_squares::{NestedQr, check_design, fit_ar_segments, sub_block};
+use crate::sample::{Design, MeanHandling, Segments, demeaned_by_segment};
 use crate::settings::{GrangerSettings, NoiseReference};
-use crate::sweep::{
-    ArFamily, OrderSweep, PairNames, WindowSweep, largest_regressor_count, sweep_prepared,
-};
+use crate::sweep::{ArFamily, OrderSweep, PairNames, WindowSweep, largest_regressor_count, sweep_prepared};
 
 /// `[(output, input), …]` 0-based as `[[output, input], …]` 1-based.
 fn one_based_channels<S: Serializer>(
@@ -258,16 +257,70 @@ fn dimension(what: String, got: usize, expected: usize) -> Result<(), CausalityE
     }
 }
 
+/// `L = max(max_order, max s_ij + 1)`, the largest lag of any model of a
+/// diagnosis: every model is fitted on `t = L … N−1` (of each segment).
+pub fn largest_lag(settings: &GrangerSettings, nominal_lags: &[Vec<usize>]) -> usize {
+    let max_nominal = nominal_lags.iter().flatten().copied().max().unwrap_or(1);
+    settings.max_order.max(max_nominal.saturating_add(1))
+}
+
 /// The Granger diagnosis (SPEC §4).
 ///
 /// `ds[i]` is the estimated disturbance of output `i` over the analysis window,
 /// `inputs[j]` the input `u_j` over the same window, `nominal_lags[i][j]` the start
 /// lag `s_ij = d_ij + 1` of the `paper-1`/`paper-2` windows. Series are named
-/// `ds_<i>` and `u_<j>` (1-based) in errors. All series are demeaned; every model
-/// uses `t = L … N−1` with `L = max(max_order, max s_ij + 1)`.
+/// `ds_<i>` and `u_<j>` (1-based) in errors. Every model uses `t = L … N−1` with
+/// `L = max(max_order, max s_ij + 1)` ([`largest_lag`]); the means are handled as
+/// `settings.mean` says. [`diagnose_segments`] for data in segments.
 pub fn diagnose(
     ds: &[Vec<f64>],
     inputs: &[Vec<f64>],
+    nominal_lags: &[Vec<usize>],
+    reference: &NoiseReference,
+    settings: &GrangerSettings,
+) -> Result<Diagnosis, CausalityError> {
+    let samples = ds.first().map_or(0, Vec::len);
+    diagnose_segments(
+        ds,
+        inputs,
+        &Segments::whole(samples),
+        &SeriesNames::numbered(ds.len(), inputs.len()),
+        nominal_lags,
+        reference,
+        settings,
+    )
+}
+
+/// The names of the series in error messages.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct SeriesNames {
+    /// One per output, e.g. `ds_1` or a tag name.
+    pub ds: Vec<String>,
+    /// One per input.
+    pub inputs: Vec<String>,
+}
+
+impl SeriesNames {
+    /// `ds_1 … ds_ny` and `u_1 … u_nu`.
+    pub fn numbered(outputs: usize, inputs: usize) -> Self {
+        Self {
+            ds: (1..=outputs).map(|i| format!("ds_{i}")).collect(),
+            inputs: (1..=inputs).map(|j| format!("u_{j}")).collect(),
+        }
+    }
+}
+
+/// [`diagnose`] on data in segments: the series have one length, and only the
+/// samples inside `segments` are read. Every regression uses the rows whose whole
+/// lag window lies inside one segment (`t = a + L … b − 1` of each segment
+/// `[a, b)`), stacked; each series is demeaned per segment, and with
+/// [`MeanHandling::Intercept`] every regression has one intercept per segment.
+/// `names` name the series in errors.
+pub fn diagnose_segments(
+    ds: &[Vec<f64>],
+    inputs: &[Vec<f64>],
+    segments: &Segments,
+    names: &SeriesNames,
     nominal_lags: &[Vec<usize>],
     reference: &NoiseReference,
     settings: &GrangerSettings,
@@ -276,42 +329,54 @@ pub fn diagnose(
     check_shapes(ds, inputs, nominal_lags, reference)?;
     let n_y = ds.len();
     let n_u = inputs.len();
-    let ds_names: Vec<String> = (1..=n_y).map(|i| format!("ds_{i}")).collect();
-    let u_names: Vec<String> = (1..=n_u).map(|j| format!("u_{j}")).collect();
-    let samples = ds[0].len();
-    for (series, name) in ds.iter().zip(&ds_names).chain(inputs.iter().zip(&u_names)) {
+    dimension("series names (outputs)".to_owned(), names.ds.len(), n_y)?;
+    dimension("series names (inputs)".to_owned(), names.inputs.len(), n_u)?;
+    let ds_names = &names.ds;
+    let u_names = &names.inputs;
+    for (series, name) in ds.iter().zip(ds_names).chain(inputs.iter().zip(u_names)) {
         signal::check_same_length(&ds[0], &ds_names[0], series, name)?;
     }
-    let max_nominal = nominal_lags.iter().flatten().copied().max().unwrap_or(1);
-    let start = settings.max_order.max(max_nominal.saturating_add(1));
+    if ds[0].len() != segments.series_len() {
+        return Err(CausalityError::Dimension {
+            what: "samples of the series (against the segments)".to_owned(),
+            got: ds[0].len(),
+            expected: segments.series_len(),
+        });
+    }
+    let samples = segments.samples();
+    let start = largest_lag(settings, nominal_lags);
     let max_order = settings.max_order;
-    check_samples(
+    let design = Design::new(segments, start, settings.mean);
+    check_design(
         &format!("ARX({max_order}, full)"),
         largest_regressor_count(max_order),
-        samples,
+        segments,
         start,
+        &design,
     )?;
     let x_all = ds
         .iter()
-        .zip(&ds_names)
-        .map(|(s, name)| prepared(s, name))
+        .zip(ds_names)
+        .map(|(s, name)| demeaned_by_segment(s, segments, name))
         .collect::<Result<Vec<_>, _>>()?;
     let z_all = inputs
         .iter()
-        .zip(&u_names)
-        .map(|(s, name)| prepared(s, name))
+        .zip(u_names)
+        .map(|(s, name)| demeaned_by_segment(s, segments, name))
         .collect::<Result<Vec<_>, _>>()?;
-    let n_eff = samples - start;
+    let n_eff = design.effective_samples;
     let pair_alpha = settings.alpha / (n_y * n_u) as f64;
     let n_t = settings.test_order;
-    let references = output_references(reference, n_t, start)?;
+    let references = output_references(reference, n_t, start, settings.mean)?;
 
     let mut granger = Vec::with_capacity(n_y * n_u);
     let mut full_qrs: Vec<NestedQr> = Vec::with_capacity(n_y * n_u);
     for (i, x) in x_all.iter().enumerate() {
-        let ar = ArFamily::new(x, &ds_names[i], max_order, start)?;
+        let ar = ArFamily::new(x, &ds_names[i], max_order, &design)?;
         let band_orders = settings.band_orders_used();
-        let benchmark = (1..=band_orders).map(|n| ar.qr.rss(n)).sum::<f64>()
+        let benchmark = (1..=band_orders)
+            .map(|n| ar.qr.rss(design.intercepts + n))
+            .sum::<f64>()
             / (band_orders as f64 * n_eff as f64);
         let half_width = settings.band_z * (2.0 / n_eff as f64).sqrt();
         let band = [
@@ -323,7 +388,8 @@ pub fn diagnose(
                 target: &ds_names[i],
                 input: &u_names[j],
             };
-            let (sweep, full_qr) = sweep_prepared(&ar, x, z, nominal_lags[i][j], start, &names)?;
+            let (sweep, full_qr) =
+                sweep_prepared(&ar, x, z, nominal_lags[i][j], &design, &names)?;
             let causal = sweep.full.p_value[n_t - 1] < pair_alpha;
             let band_causal = sweep.full.residual_variance[n_t - 1] < band[0];
             granger.push(GrangerPair {
@@ -344,7 +410,9 @@ pub fn diagnose(
 
     let reference_kind = match reference {
         NoiseReference::Configured(_) => ReferenceKind::Configured,
-        NoiseReference::Baseline(_) => ReferenceKind::Baseline,
+        NoiseReference::Baseline(_) | NoiseReference::BaselineSegments { .. } => {
+            ReferenceKind::Baseline
+        }
         NoiseReference::None => ReferenceKind::None,
     };
     let mut assistant = Vec::new();
@@ -356,6 +424,7 @@ pub fn diagnose(
             for j in (0..n_u).filter(|&j| granger[i * n_u + j].causal) {
                 assistant.push(assistant_pair(
                     &full_qrs[i * n_u + j],
+                    design.intercepts,
                     &references[i],
                     (i, j),
                     settings,
@@ -452,7 +521,9 @@ fn check_shapes(
         NoiseReference::Configured(r) => {
             dimension("configured noise reference".to_owned(), r.len(), n_y)?
         }
-        NoiseReference::Baseline(r) => dimension("baseline ds".to_owned(), r.len(), n_y)?,
+        NoiseReference::Baseline(r) | NoiseReference::BaselineSegments { ds: r, .. } => {
+            dimension("baseline ds".to_owned(), r.len(), n_y)?
+        }
         NoiseReference::None => {}
     }
 
@@ -471,7 +542,30 @@ fn output_references(
     reference: &NoiseReference,
     n_t: usize,
     start: usize,
+    mean: MeanHandling,
 ) -> Result<Option<Vec<OutputReference>>, CausalityError> {
+    let baseline = |series: &[Vec<f64>], segments: Option<&Segments>| {
+        series
+            .iter()
+            .enumerate()
+            .map(|(i, s)| {
+                let whole = Segments::whole(s.len());
+                let fit = fit_ar_segments(
+                    s,
+                    &format!("baseline ds_{}", i + 1),
+                    n_t,
+                    start,
+                    segments.unwrap_or(&whole),
+                    mean,
+                )?;
+                Ok(OutputReference {
+                    coefficients: fit.coefficients,
+                    covariance: Some(fit.covariance),
+                })
+            })
+            .collect::<Result<Vec<_>, _>>()
+            .map(Some)
+    };
     match reference {
         NoiseReference::None => Ok(None),
         NoiseReference::Configured(coefficients) => coefficients
@@ -491,18 +585,8 @@ fn output_references(
             })
             .collect::<Result<Vec<_>, _>>()
             .map(Some),
-        NoiseReference::Baseline(series) => series
-            .iter()
-            .enumerate()
-            .map(|(i, s)| {
-                let fit = fit_ar_named(s, &format!("baseline ds_{}", i + 1), n_t, start)?;
-                Ok(OutputReference {
-                    coefficients: fit.coefficients,
-                    covariance: Some(fit.covariance),
-                })
-            })
-            .collect::<Result<Vec<_>, _>>()
-            .map(Some),
+        NoiseReference::Baseline(series) => baseline(series, None),
+        NoiseReference::BaselineSegments { ds, segments } => baseline(ds, Some(segments)),
     }
 }
 
@@ -510,12 +594,13 @@ fn output_references(
 /// later, across the output's causal pairs.
 fn assistant_pair(
     full_qr: &NestedQr,
+    intercepts: usize,
     reference: &OutputReference,
     (output, input): (usize, usize),
     settings: &GrangerSettings,
 ) -> Result<AssistantPair, CausalityError> {
     let n_t = settings.test_order;
-    let fit = assistant_fit(full_qr, n_t);
+    let fit = assistant_fit(full_qr, intercepts, n_t);
     let standard_errors = (0..n_t)
         .map(|k| fit.covariance[k * n_t + k].sqrt())
         .collect();
@@ -553,19 +638,18 @@ fn assistant_pair(
     })
 }
 
-/// ARX(n_t, full) from the pair's interleaved QR: its first `2 n_t` columns, AR
-/// coefficients at the even positions; `σ̂² = RSS/(N_eff − 2 n_t)`.
-fn assistant_fit(full_qr: &NestedQr, n_t: usize) -> AssistantFit {
-    let k = 2 * n_t;
+/// ARX(n_t, full) from the pair's interleaved QR: its first `c + 2 n_t` columns
+/// (`c` intercepts first), AR coefficients at the even positions after them;
+/// `σ̂² = RSS/(N_eff − c − 2 n_t)`.
+fn assistant_fit(full_qr: &NestedQr, intercepts: usize, n_t: usize) -> AssistantFit {
+    let k = intercepts + 2 * n_t;
     let beta = full_qr.coefficients(k);
     let scale = full_qr.rss(k) / (full_qr.effective_samples() - k) as f64;
-    let unscaled = full_qr.unscaled_covariance(k);
-    let covariance: Vec<f64> = (0..n_t * n_t)
-        .map(|e| scale * unscaled[(2 * (e / n_t)) * k + 2 * (e % n_t)])
-        .collect();
+    let positions: Vec<usize> = (0..n_t).map(|e| intercepts + 2 * e).collect();
+    let covariance = sub_block(&full_qr.unscaled_covariance(k), k, &positions);
     AssistantFit {
-        coefficients: beta.iter().step_by(2).copied().collect(),
-        covariance,
+        coefficients: positions.iter().map(|&p| beta[p]).collect(),
+        covariance: covariance.iter().map(|c| c * scale).collect(),
     }
 }
 

@@ -59,6 +59,38 @@ pub enum CausalityError {
         /// Minimum series length `start + needed_effective`.
         needed_samples: usize,
     },
+    /// Data in segments give too few estimation rows for the requested model.
+    #[error(
+        "too few estimation rows for {model}: {regressors} regressors need at least \
+         {needed} rows, but the {segments} usable segments give {rows} (each segment \
+         loses its first {largest_lag} samples to the lag window)"
+    )]
+    TooFewRows {
+        /// The model that needs the rows.
+        model: String,
+        /// Its number of lag regressors.
+        regressors: usize,
+        /// Estimation rows available, summed over the segments.
+        rows: usize,
+        /// Rows needed.
+        needed: usize,
+        /// Segments contributing rows.
+        segments: usize,
+        /// The largest lag `L`.
+        largest_lag: usize,
+    },
+    /// A segment range is empty, overlaps the previous one or leaves the series.
+    #[error("segment {index} is {start}..{end}: segments must be non-empty, sorted, disjoint and inside 0..{len}")]
+    InvalidSegment {
+        /// 1-based segment number.
+        index: usize,
+        /// First sample.
+        start: usize,
+        /// One past the last sample.
+        end: usize,
+        /// Series length.
+        len: usize,
+    },
     /// A series does not vary over the window, so it cannot enter a regression.
     #[error("{series} is constant over the analysis window, so it cannot be a regressor")]
     ConstantSeries {

@@ -19,10 +19,9 @@ use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::qr::no_pivoting::factor::{
     qr_in_place, qr_in_place_scratch, recommended_block_size,
 };
-use faer::{ColRef, Mat, Par};
-use signal::lag::lag_columns;
-
+use faer::{Mat, Par};
 use crate::error::CausalityError;
+use crate::sample::{Column, Design, MeanHandling, Segments, demeaned_by_segment};
 
 /// A regressor whose residual norm after projecting out the earlier columns is below
 /// this fraction of its own norm makes the design rank-deficient. (Closed-loop
@@ -43,26 +42,32 @@ pub(crate) struct NestedQr {
 }
 
 impl NestedQr {
-    /// Factorizes `[columns | target]`. Every slice has the same length `N_eff`,
-    /// and `N_eff > columns.len()` (callers check the sample count first).
+    /// Factorizes `[columns | target]` over the estimation rows of `design`
+    /// (stacked), with `N_eff > columns.len()` (callers check the sample count first).
     pub(crate) fn new(
-        columns: &[&[f64]],
-        target: &[f64],
+        columns: &[Column<'_>],
+        target: Column<'_>,
+        design: &Design,
         model: &str,
         column_name: &dyn Fn(usize) -> String,
     ) -> Result<Self, CausalityError> {
-        let effective_samples = target.len();
+        let effective_samples = design.effective_samples;
         let regressors = columns.len();
         let width = regressors + 1;
         debug_assert!(effective_samples > regressors);
-        let mut design = Mat::<f64>::zeros(effective_samples, width);
+        let mut matrix = Mat::<f64>::zeros(effective_samples, width);
         for (c, column) in columns.iter().chain(std::iter::once(&target)).enumerate() {
-            design.col_mut(c).copy_from(ColRef::from_slice(column));
+            let dest = matrix
+                .col_mut(c)
+                .try_as_col_major_mut()
+                .expect("a faer column is contiguous")
+                .as_slice_mut();
+            column.fill(&design.rows, dest);
         }
-        let norms: Vec<f64> = columns
-            .iter()
-            .map(|column| column.iter().map(|v| v * v).sum::<f64>().sqrt())
+        let norms: Vec<f64> = (0..regressors)
+            .map(|c| matrix.col(c).norm_l2())
             .collect();
+        let mut design = matrix;
 
         let block_size = recommended_block_size::<f64>(effective_samples, width);
         let mut householder = Mat::<f64>::zeros(block_size, width);
@@ -231,6 +236,25 @@ pub(crate) fn fit_ar_named(
     order: usize,
     start: usize,
 ) -> Result<ArFit, CausalityError> {
+    fit_ar_segments(
+        series,
+        name,
+        order,
+        start,
+        &Segments::whole(series.len()),
+        MeanHandling::Demean,
+    )
+}
+
+/// [`fit_ar`] on the estimation rows of `segments` with the given mean handling.
+pub(crate) fn fit_ar_segments(
+    series: &[f64],
+    name: &str,
+    order: usize,
+    start: usize,
+    segments: &Segments,
+    mean: MeanHandling,
+) -> Result<ArFit, CausalityError> {
     if order == 0 {
         return Err(CausalityError::InvalidSetting {
             field: "order",
@@ -239,27 +263,61 @@ pub(crate) fn fit_ar_named(
         });
     }
     check_start(start, order)?;
-    check_samples(
-        &format!("AR({order}) of {name}"),
-        order,
-        series.len(),
-        start,
+    if series.len() != segments.series_len() {
+        return Err(CausalityError::Dimension {
+            what: format!("{name} (samples, against the segments' series)"),
+            got: series.len(),
+            expected: segments.series_len(),
+        });
+    }
+    let model = format!("AR({order}) of {name}");
+    let design = Design::new(segments, start, mean);
+    check_design(&model, order, segments, start, &design)?;
+    let x = demeaned_by_segment(series, segments, name)?;
+    let c = design.intercepts;
+    let mut columns: Vec<Column<'_>> = (0..c).map(Column::Intercept).collect();
+    columns.extend((1..=order).map(|lag| Column::Lag { series: &x, lag }));
+    let qr = NestedQr::new(
+        &columns,
+        Column::Lag { series: &x, lag: 0 },
+        &design,
+        &model,
+        &|k| column_label(k, c, &|lag| format!("{name}(t−{lag})"), 1),
     )?;
-    let x = prepared(series, name)?;
-    let target = &x[start..];
-    let columns = lag_columns(&x, 1, order, start)?;
-    let qr = NestedQr::new(&columns, target, &format!("AR({order}) of {name}"), &|k| {
-        format!("{name}(t−{})", k + 1)
-    })?;
+    let k = c + order;
     let n_eff = qr.effective_samples();
-    let rss = qr.rss(order);
-    let scale = rss / (n_eff - order) as f64;
+    let rss = qr.rss(k);
+    let scale = rss / (n_eff - k) as f64;
+    let positions: Vec<usize> = (c..k).collect();
     Ok(ArFit {
-        coefficients: qr.coefficients(order),
-        covariance: scaled(qr.unscaled_covariance(order), scale),
+        coefficients: qr.coefficients(k)[c..].to_vec(),
+        covariance: scaled(sub_block(&qr.unscaled_covariance(k), k, &positions), scale),
         residual_variance: rss / n_eff as f64,
         effective_samples: n_eff,
     })
+}
+
+/// The name of design column `k` when `intercepts` indicator columns come first and
+/// the rest are lags `first, first + 1, …` named by `lag_name`.
+pub(crate) fn column_label(
+    k: usize,
+    intercepts: usize,
+    lag_name: &dyn Fn(usize) -> String,
+    first: usize,
+) -> String {
+    if k < intercepts {
+        format!("the intercept of segment {}", k + 1)
+    } else {
+        lag_name(k - intercepts + first)
+    }
+}
+
+/// The rows and columns `positions` of a `k × k` row-major matrix.
+pub(crate) fn sub_block(matrix: &[f64], k: usize, positions: &[usize]) -> Vec<f64> {
+    let n = positions.len();
+    (0..n * n)
+        .map(|e| matrix[positions[e / n] * k + positions[e % n]])
+        .collect()
 }
 
 /// ARX least-squares fit of `target` on its own lags `1 … order` and the input lags
@@ -290,15 +348,30 @@ pub fn fit_arx(
     check_samples("the ARX model", regressors, target.len(), start)?;
     let x = prepared(target, "target")?;
     let z = prepared(input, "input")?;
-    let mut columns = lag_columns(&x, 1, order, start)?;
-    columns.extend(lag_columns(&z, first_input_lag, input_lags, start)?);
-    let qr = NestedQr::new(&columns, &x[start..], "the ARX model", &|k| {
-        if k < order {
-            format!("x(t−{})", k + 1)
-        } else {
-            format!("z(t−{})", first_input_lag + k - order)
-        }
-    })?;
+    let mut columns: Vec<Column<'_>> = (1..=order)
+        .map(|lag| Column::Lag { series: &x, lag })
+        .collect();
+    columns.extend(
+        (first_input_lag..first_input_lag + input_lags).map(|lag| Column::Lag { series: &z, lag }),
+    );
+    let design = Design::new(
+        &Segments::whole(target.len()),
+        start,
+        MeanHandling::Demean,
+    );
+    let qr = NestedQr::new(
+        &columns,
+        Column::Lag { series: &x, lag: 0 },
+        &design,
+        "the ARX model",
+        &|k| {
+            if k < order {
+                format!("x(t−{})", k + 1)
+            } else {
+                format!("z(t−{})", first_input_lag + k - order)
+            }
+        },
+    )?;
     let n_eff = qr.effective_samples();
     let rss = qr.rss(regressors);
     let scale = rss / (n_eff - regressors) as f64;
@@ -349,6 +422,38 @@ pub(crate) fn check_samples(
     }
 }
 
+/// The sample-count rule on the estimation rows of `design`: `N_eff ≥ 10 ×` the
+/// lag regressors (intercepts not counted), and at least one residual degree of
+/// freedom beyond the regressors and intercepts. One whole segment reports
+/// [`CausalityError::TooFewSamples`] (in samples), several
+/// [`CausalityError::TooFewRows`] (in estimation rows).
+pub(crate) fn check_design(
+    model: &str,
+    regressors: usize,
+    segments: &Segments,
+    start: usize,
+    design: &Design,
+) -> Result<(), CausalityError> {
+    let whole = segments.ranges().len() == 1 && segments.ranges()[0] == (0..segments.series_len());
+    if whole {
+        check_samples(model, regressors, segments.series_len(), start)?;
+    }
+    let needed = SAMPLES_PER_REGRESSOR
+        .saturating_mul(regressors)
+        .max(regressors.saturating_add(design.intercepts).saturating_add(1));
+    if design.effective_samples < needed {
+        return Err(CausalityError::TooFewRows {
+            model: model.to_owned(),
+            regressors,
+            rows: design.effective_samples,
+            needed,
+            segments: design.rows.len(),
+            largest_lag: start,
+        });
+    }
+    Ok(())
+}
+
 /// Checks that `series` is finite and not constant ([`signal::check_varying`], the
 /// rule every crate shares), and demeans it.
 pub(crate) fn prepared(series: &[f64], name: &str) -> Result<Vec<f64>, CausalityError> {
@@ -372,6 +477,33 @@ pub(crate) fn prepared(series: &[f64], name: &str) -> Result<Vec<f64>, Causality
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
+
+    /// The QR of plain columns over all their rows.
+    fn whole_qr(
+        columns: &[&[f64]],
+        target: &[f64],
+        name: &dyn Fn(usize) -> String,
+    ) -> Result<NestedQr, CausalityError> {
+        let design = Design::new(
+            &Segments::whole(target.len()),
+            0,
+            MeanHandling::Demean,
+        );
+        let columns: Vec<Column<'_>> = columns
+            .iter()
+            .map(|c| Column::Lag { series: c, lag: 0 })
+            .collect();
+        NestedQr::new(
+            &columns,
+            Column::Lag {
+                series: target,
+                lag: 0,
+            },
+            &design,
+            "test",
+            name,
+        )
+    }
 
     /// Normal equations solved by Gaussian elimination, for comparison.
     fn normal_equations(columns: &[&[f64]], target: &[f64]) -> (Vec<f64>, f64) {
@@ -418,7 +550,7 @@ mod tests {
             .collect();
         let target: Vec<f64> = (0..n).map(|t| (t as f64 * 0.11).cos()).collect();
         let columns: Vec<&[f64]> = columns_owned.iter().map(Vec::as_slice).collect();
-        let qr = NestedQr::new(&columns, &target, "test", &|k| k.to_string()).unwrap();
+        let qr = whole_qr(&columns, &target, &|k| k.to_string()).unwrap();
         for k in 1..=4 {
             let (beta, rss) = normal_equations(&columns[..k], &target);
             assert_relative_eq!(qr.rss(k), rss, max_relative = 1e-10);
@@ -436,7 +568,7 @@ mod tests {
         let c0: Vec<f64> = (0..n).map(|t| (t as f64 * 0.3).sin()).collect();
         let c1: Vec<f64> = (0..n).map(|t| (t as f64 * 0.7).cos() + 0.2).collect();
         let y: Vec<f64> = (0..n).map(|t| t as f64 * 0.01).collect();
-        let qr = NestedQr::new(&[&c0, &c1], &y, "test", &|k| k.to_string()).unwrap();
+        let qr = whole_qr(&[&c0, &c1], &y, &|k| k.to_string()).unwrap();
         let inv = qr.unscaled_covariance(2);
         let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
         let gram = [dot(&c0, &c0), dot(&c0, &c1), dot(&c1, &c0), dot(&c1, &c1)];
@@ -455,7 +587,7 @@ mod tests {
         let c0: Vec<f64> = (0..30).map(|t| (t as f64).sin()).collect();
         let c1: Vec<f64> = c0.iter().map(|v| 2.0 * v).collect();
         let y: Vec<f64> = (0..30).map(|t| (t as f64).cos()).collect();
-        let err = NestedQr::new(&[&c0, &c1], &y, "m", &|k| format!("col{k}")).unwrap_err();
+        let err = whole_qr(&[&c0, &c1], &y, &|k| format!("col{k}")).unwrap_err();
         match err {
             CausalityError::RankDeficient { column, .. } => assert_eq!(column, "col1"),
             other => panic!("unexpected {other:?}"),

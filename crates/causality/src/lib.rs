@@ -57,14 +57,17 @@ mod diagnosis;
 mod distributions;
 mod error;
 mod least_squares;
+mod sample;
 mod settings;
 mod sweep;
 
 pub use diagnosis::{
-    AssistantPair, Diagnosis, GrangerPair, Located, NotLocated, ReferenceKind, diagnose,
+    AssistantPair, Diagnosis, GrangerPair, Located, NotLocated, ReferenceKind, SeriesNames,
+    diagnose, diagnose_segments, largest_lag,
 };
 pub use distributions::{chi_square_survival, f_survival};
 pub use error::CausalityError;
 pub use least_squares::{ArFit, ArxFit, RANK_TOLERANCE, SAMPLES_PER_REGRESSOR, fit_ar, fit_arx};
+pub use sample::{MeanHandling, Segments};
 pub use settings::{GrangerSettings, MAX_ORDER, NoiseReference};
 pub use sweep::{LagWindow, OrderSweep, WindowSweep, order_sweep};

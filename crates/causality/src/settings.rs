@@ -1,6 +1,7 @@
 //! Settings of the Granger diagnosis and the assistant noise model's reference.
 
 use crate::error::CausalityError;
+use crate::sample::{MeanHandling, Segments};
 
 /// The largest `max_order` (and so test order) [`GrangerSettings::validate`] accepts.
 /// Callers size buffers by the order (e.g. `signal::Arma::ar_expansion(test_order)`,
@@ -34,6 +35,10 @@ pub struct GrangerSettings {
     /// Paper rule: a causal pair is located when at most this many coefficients are
     /// over the limit. Default 2.
     pub max_over_limit: usize,
+    /// How series means enter the regressions: demeaned per segment, or also an
+    /// intercept per segment in every regression. Default
+    /// [`MeanHandling::Intercept`].
+    pub mean: MeanHandling,
 }
 
 impl Default for GrangerSettings {
@@ -46,6 +51,7 @@ impl Default for GrangerSettings {
             band_orders: 5,
             coefficient_tolerance: 0.05,
             max_over_limit: 2,
+            mean: MeanHandling::Intercept,
         }
     }
 }
@@ -108,6 +114,15 @@ pub enum NoiseReference {
     /// The baseline data's estimated disturbance `ds_i` (raw; demeaned here). Its
     /// AR(n_t) fit is the reference, and that fit's covariance enters the Wald `C`.
     Baseline(Vec<Vec<f64>>),
+    /// [`NoiseReference::Baseline`] for baseline data in segments: the AR(n_t) fit
+    /// uses the estimation rows of `segments` only.
+    BaselineSegments {
+        /// `ds_i` of the baseline, whole series (samples outside the segments are
+        /// never read).
+        ds: Vec<Vec<f64>>,
+        /// The baseline's segments.
+        segments: Segments,
+    },
     /// No reference: the assistant rules do not run.
     None,
 }

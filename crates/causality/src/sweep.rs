@@ -9,11 +9,11 @@
 //! - ARX `paper-2`: `z(t−s), z(t−s−1), x(t−1), …`; ARX(n) is the first `n + 2`.
 
 use serde::Serialize;
-use signal::lag::lagged;
 
 use crate::distributions::f_survival;
 use crate::error::CausalityError;
-use crate::least_squares::{NestedQr, check_samples, check_start, prepared};
+use crate::least_squares::{NestedQr, check_samples, check_start, column_label, prepared};
+use crate::sample::{Column, Design, MeanHandling, Segments};
 
 /// Which lags of the input enter the ARX model of order `n` (SPEC §4).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -105,21 +105,23 @@ pub(crate) struct ArFamily {
 }
 
 impl ArFamily {
-    /// One QR of `[x(t−1) … x(t−P) | x(t)]`; `x` already checked and demeaned.
+    /// One QR of `[1_1 … 1_c | x(t−1) … x(t−P) | x(t)]` over the rows of `design`
+    /// (`c` intercepts first); `x` already checked and demeaned.
     pub(crate) fn new(
         x: &[f64],
         x_name: &str,
         max_order: usize,
-        start: usize,
+        design: &Design,
     ) -> Result<Self, CausalityError> {
-        let columns = (1..=max_order)
-            .map(|lag| lagged(x, lag, start))
-            .collect::<Result<Vec<_>, _>>()?;
+        let c = design.intercepts;
+        let mut columns: Vec<Column<'_>> = (0..c).map(Column::Intercept).collect();
+        columns.extend((1..=max_order).map(|lag| Column::Lag { series: x, lag }));
         let qr = NestedQr::new(
             &columns,
-            &x[start..],
+            Column::Lag { series: x, lag: 0 },
+            design,
             &format!("AR({max_order}) of {x_name}"),
-            &|k| format!("{x_name}(t−{})", k + 1),
+            &|k| column_label(k, c, &|lag| format!("{x_name}(t−{lag})"), 1),
         )?;
         Ok(Self { qr, max_order })
     }
@@ -132,22 +134,25 @@ pub(crate) struct PairNames<'a> {
 }
 
 /// The ARX sweeps of one pair on prepared (checked, demeaned) series, with the QR of
-/// the `full` family kept for the assistant fit.
+/// the `full` family kept for the assistant fit. Every design starts with the
+/// `design.intercepts` intercept columns.
 pub(crate) fn sweep_prepared(
     ar: &ArFamily,
     x: &[f64],
     z: &[f64],
     nominal_lag: usize,
-    start: usize,
+    design: &Design,
     names: &PairNames<'_>,
 ) -> Result<(OrderSweep, NestedQr), CausalityError> {
     let max_order = ar.max_order;
+    let c = design.intercepts;
     let n_eff = ar.qr.effective_samples();
-    let target = &x[start..];
-    let x_lag = |lag| lagged(x, lag, start);
-    let z_lag = |lag| lagged(z, lag, start);
+    let target = Column::Lag { series: x, lag: 0 };
+    let x_lag = |lag| Column::Lag { series: x, lag };
+    let z_lag = |lag| Column::Lag { series: z, lag };
     let x_name = |lag: usize| format!("{}(t−{lag})", names.target);
     let z_name = |lag: usize| format!("{}(t−{lag})", names.input);
+    let intercept_name = |k: usize| format!("the intercept of segment {}", k + 1);
     let model = |window: &str| {
         format!(
             "ARX({max_order}, {window}) of {} on {}",
@@ -155,32 +160,36 @@ pub(crate) fn sweep_prepared(
         )
     };
 
-    let mut full_columns = Vec::with_capacity(2 * max_order);
+    let mut full_columns: Vec<Column<'_>> = (0..c).map(Column::Intercept).collect();
     for lag in 1..=max_order {
-        full_columns.push(x_lag(lag)?);
-        full_columns.push(z_lag(lag)?);
+        full_columns.push(x_lag(lag));
+        full_columns.push(z_lag(lag));
     }
-    let full_qr = NestedQr::new(&full_columns, target, &model("full"), &|k| {
-        if k % 2 == 0 {
-            x_name(k / 2 + 1)
+    let full_qr = NestedQr::new(&full_columns, target, design, &model("full"), &|k| {
+        if k < c {
+            intercept_name(k)
+        } else if (k - c) % 2 == 0 {
+            x_name((k - c) / 2 + 1)
         } else {
-            z_name(k / 2 + 1)
+            z_name((k - c) / 2 + 1)
         }
     })?;
 
     let paper_qr = |input_lags: usize, label: &str| -> Result<NestedQr, CausalityError> {
-        let mut columns = Vec::with_capacity(input_lags + max_order);
+        let mut columns: Vec<Column<'_>> = (0..c).map(Column::Intercept).collect();
         for l in 0..input_lags {
-            columns.push(z_lag(nominal_lag + l)?);
+            columns.push(z_lag(nominal_lag + l));
         }
         for lag in 1..=max_order {
-            columns.push(x_lag(lag)?);
+            columns.push(x_lag(lag));
         }
-        NestedQr::new(&columns, target, &model(label), &|k| {
-            if k < input_lags {
-                z_name(nominal_lag + k)
+        NestedQr::new(&columns, target, design, &model(label), &|k| {
+            if k < c {
+                intercept_name(k)
+            } else if k - c < input_lags {
+                z_name(nominal_lag + k - c)
             } else {
-                x_name(k - input_lags + 1)
+                x_name(k - c - input_lags + 1)
             }
         })
     };
@@ -188,7 +197,7 @@ pub(crate) fn sweep_prepared(
     let paper2_qr = paper_qr(2, "paper-2")?;
 
     let orders: Vec<usize> = (1..=max_order).collect();
-    let ar_rss: Vec<f64> = orders.iter().map(|&n| ar.qr.rss(n)).collect();
+    let ar_rss: Vec<f64> = orders.iter().map(|&n| ar.qr.rss(c + n)).collect();
     let window_sweep = |window: LagWindow, qr: &NestedQr| {
         let mut sweep = WindowSweep {
             window,
@@ -202,8 +211,8 @@ pub(crate) fn sweep_prepared(
         for &n in &orders {
             let (_, m) = window.input_lags(n, nominal_lag);
             let rss_r = ar_rss[n - 1];
-            let rss_f = qr.rss(n + m);
-            let test = f_test(rss_r, rss_f, n, m, n_eff).ok_or_else(|| {
+            let rss_f = qr.rss(c + n + m);
+            let test = f_test(rss_r, rss_f, n + c, m, n_eff).ok_or_else(|| {
                 CausalityError::DegenerateTest {
                     pair: format!("{} on {}", names.target, names.input),
                     window: window.name(),
@@ -216,7 +225,7 @@ pub(crate) fn sweep_prepared(
             sweep.index.push(test.index);
             sweep.f_stat.push(test.f_stat);
             sweep.p_value.push(test.p_value);
-            let beta = qr.coefficients(n + m);
+            let beta = qr.coefficients(c + n + m).split_off(c);
             let (ar_part, input_part) = match window {
                 LagWindow::Full => (
                     beta.iter().step_by(2).copied().collect(),
@@ -233,7 +242,10 @@ pub(crate) fn sweep_prepared(
         effective_samples: n_eff,
         nominal_lag,
         ar_variance: ar_rss.iter().map(|rss| rss / n_eff as f64).collect(),
-        ar_coefficients: orders.iter().map(|&n| ar.qr.coefficients(n)).collect(),
+        ar_coefficients: orders
+            .iter()
+            .map(|&n| ar.qr.coefficients(c + n).split_off(c))
+            .collect(),
         full: window_sweep(LagWindow::Full, &full_qr)?,
         paper1: window_sweep(LagWindow::Paper1, &paper1_qr)?,
         paper2: window_sweep(LagWindow::Paper2, &paper2_qr)?,
@@ -250,7 +262,8 @@ pub(crate) struct FTest {
     pub(crate) p_value: f64,
 }
 
-/// AR(n) against ARX(n) with `m` input lags. The two come from different
+/// AR(n) against ARX(n) with `m` input lags; `n` counts every parameter of the
+/// restricted model (AR lags plus intercepts). The two come from different
 /// factorizations, so when the input adds nothing `RSS_F` may exceed `RSS_R` by a
 /// rounding error; `g` and `F` are then clamped at 0 (their exact values). A
 /// non-finite or non-positive residual sum is never clamped: it is `None`, and the
@@ -306,12 +319,17 @@ pub fn order_sweep(
     )?;
     let x = prepared(target, "target")?;
     let z = prepared(input, "input")?;
-    let ar = ArFamily::new(&x, "x", max_order, start)?;
+    let design = Design::new(
+        &Segments::whole(target.len()),
+        start,
+        MeanHandling::Demean,
+    );
+    let ar = ArFamily::new(&x, "x", max_order, &design)?;
     let names = PairNames {
         target: "x",
         input: "z",
     };
-    Ok(sweep_prepared(&ar, &x, &z, nominal_lag, start, &names)?.0)
+    Ok(sweep_prepared(&ar, &x, &z, nominal_lag, &design, &names)?.0)
 }
 
 /// Regressors of the largest model in a sweep: ARX(P, full) has `2P`, ARX(P, paper-2)

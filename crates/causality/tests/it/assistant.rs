@@ -55,7 +55,11 @@ enum Expected<'a> {
 
 fn check(reference: &NoiseReference, expected: Expected<'_>) {
     let (ds, inputs) = load("data.csv");
-    let settings = GrangerSettings::default();
+    // The direct fits below demean and fit no intercept.
+    let settings = GrangerSettings {
+        mean: causality::MeanHandling::Demean,
+        ..GrangerSettings::default()
+    };
     let lags = vec![vec![2, 4], vec![8, 4]];
     let diagnosis = diagnose(&ds, &inputs, &lags, reference, &settings).unwrap();
     let n_t = settings.test_order;
@@ -123,7 +127,10 @@ fn wald_with_baseline_reference_adds_its_covariance() {
         &inputs,
         &[vec![2, 4], vec![8, 4]],
         &reference,
-        &GrangerSettings::default(),
+        &GrangerSettings {
+            mean: causality::MeanHandling::Demean,
+            ..GrangerSettings::default()
+        },
     )
     .unwrap();
     assert_eq!(diagnosis.reference, ReferenceKind::Baseline);

@@ -2,7 +2,7 @@
 //! Wood-Berry G21-gain data (test_data/diagnosis-wood-berry-g21, README there).
 
 use approx::assert_relative_eq;
-use causality::{GrangerSettings, NoiseReference, diagnose};
+use causality::{GrangerSettings, MeanHandling, NoiseReference, diagnose};
 use serde_json::Value;
 
 use crate::common::{column, read_csv};
@@ -62,7 +62,11 @@ fn diagnosis_matches_reference_implementation() {
         &inputs,
         &nominal_lags(),
         &reference,
-        &GrangerSettings::default(),
+        // The reference implementation demeans and fits no intercept.
+        &GrangerSettings {
+            mean: MeanHandling::Demean,
+            ..GrangerSettings::default()
+        },
     )
     .expect("diagnosis");
 
@@ -114,6 +118,47 @@ fn diagnosis_matches_reference_implementation() {
             want["wald_p"].as_f64().unwrap(),
             max_relative = 1e-6
         );
+    }
+    assert_eq!(
+        diagnosis.located.granger,
+        channels(&expected["located"]["granger"])
+    );
+    assert_eq!(
+        diagnosis.located.granger_wald,
+        channels(&expected["located"]["granger_wald"])
+    );
+}
+
+/// On these stationary data the default, an intercept per segment, moves the
+/// statistics by far less than their sampling error and changes no decision.
+#[test]
+fn intercept_default_keeps_the_reference_decisions_on_stationary_data() {
+    let expected: Value = serde_json::from_str(
+        &std::fs::read_to_string(format!("{DIR}expected.json")).expect("expected.json"),
+    )
+    .expect("valid json");
+    let (ds, inputs) = data();
+    let reference = NoiseReference::Configured(vec![vec![0.8], vec![0.9]]);
+    let settings = GrangerSettings::default();
+    assert_eq!(settings.mean, MeanHandling::Intercept);
+    let diagnosis =
+        diagnose(&ds, &inputs, &nominal_lags(), &reference, &settings).expect("diagnosis");
+    let pairs = expected["granger"].as_array().unwrap();
+    for (got, want) in diagnosis.granger.iter().zip(pairs) {
+        for (values, key) in [
+            (&got.sweep.ar_variance, "var_ar"),
+            (&got.sweep.full.residual_variance, "var_arx"),
+        ] {
+            for (g, w) in values.iter().zip(floats(&want[key])) {
+                assert_relative_eq!(*g, w, max_relative = 1e-4);
+            }
+        }
+        assert_eq!(got.causal, want["causal"].as_bool().unwrap());
+        assert_eq!(got.band_causal, want["band_causal"].as_bool().unwrap());
+    }
+    for (got, want) in diagnosis.assistant.iter().zip(expected["assistant"].as_array().unwrap()) {
+        assert_eq!(got.over_limit as u64, want["over_limit"].as_u64().unwrap());
+        assert_relative_eq!(got.wald, want["wald"].as_f64().unwrap(), max_relative = 1e-2);
     }
     assert_eq!(
         diagnosis.located.granger,

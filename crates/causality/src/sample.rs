@@ -1,0 +1,251 @@
+//! The estimation sample of a regression on data in segments, and how the mean of
+//! each segment is handled.
+//!
+//! Recorded data come in segments of consecutive samples (a gap in the time stamps
+//! or a row with a missing value ends one). A lag window must not reach across a
+//! border, so with the largest lag `L` the estimation rows of segment `[a, b)` are
+//! `t = a + L … b − 1`, and the design of every model stacks these rows over the
+//! segments. A single segment `[0, N)` gives the usual `t = L … N − 1`.
+
+use std::ops::Range;
+
+use serde::Serialize;
+
+use crate::error::CausalityError;
+
+/// How the mean of the series enters the regressions (the `mean` setting).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum MeanHandling {
+    /// Every series is demeaned over each segment; no intercept is fitted (SPEC §4
+    /// as written, and the numpy reference implementation).
+    Demean,
+    /// Every series is demeaned over each segment and every regression also has
+    /// one intercept column per segment, so the offsets are fitted on exactly the
+    /// estimation rows. The default: a `ds` with a step (a load change, or a
+    /// mismatch seen through a set-point step) otherwise leaves a constant in the
+    /// lagged columns that a regressor with a step of its own can pick up.
+    #[default]
+    Intercept,
+}
+
+impl MeanHandling {
+    /// The setting's name as written in model files and reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Demean => "demean",
+            Self::Intercept => "intercept",
+        }
+    }
+}
+
+/// Segments of consecutive samples, `[start, end)` index ranges into series of
+/// length `len`: sorted, disjoint and non-empty.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Segments {
+    ranges: Vec<Range<usize>>,
+    len: usize,
+}
+
+impl Segments {
+    /// One segment holding every sample.
+    pub fn whole(len: usize) -> Self {
+        Self {
+            ranges: if len == 0 { Vec::new() } else { vec![0..len] },
+            len,
+        }
+    }
+
+    /// Segments of series of length `len`; refused unless sorted, disjoint,
+    /// non-empty and inside `0 … len`.
+    pub fn new(ranges: Vec<Range<usize>>, len: usize) -> Result<Self, CausalityError> {
+        let mut previous_end = 0;
+        for (index, range) in ranges.iter().enumerate() {
+            if range.start >= range.end || range.start < previous_end || range.end > len {
+                return Err(CausalityError::InvalidSegment {
+                    index: index + 1,
+                    start: range.start,
+                    end: range.end,
+                    len,
+                });
+            }
+            previous_end = range.end;
+        }
+        Ok(Self { ranges, len })
+    }
+
+    /// The segments.
+    pub fn ranges(&self) -> &[Range<usize>] {
+        &self.ranges
+    }
+
+    /// Length of the series the segments index.
+    pub fn series_len(&self) -> usize {
+        self.len
+    }
+
+    /// Samples inside the segments.
+    pub fn samples(&self) -> usize {
+        self.ranges.iter().map(|r| r.end - r.start).sum()
+    }
+
+    /// The estimation rows with largest lag `start`: `a + start … b − 1` of every
+    /// segment `[a, b)` longer than `start`; shorter segments contribute nothing.
+    pub fn estimation_rows(&self, start: usize) -> Vec<Range<usize>> {
+        self.ranges
+            .iter()
+            .filter(|r| r.end - r.start > start)
+            .map(|r| r.start + start..r.end)
+            .collect()
+    }
+}
+
+/// The rows of one estimation sample and the intercept columns of its designs.
+#[derive(Clone, Debug)]
+pub(crate) struct Design {
+    /// Estimation rows, stacked in this order.
+    pub(crate) rows: Vec<Range<usize>>,
+    /// Number of intercept columns leading every design: one per row range with
+    /// [`MeanHandling::Intercept`], none with [`MeanHandling::Demean`].
+    pub(crate) intercepts: usize,
+    /// `N_eff`, the stacked row count.
+    pub(crate) effective_samples: usize,
+}
+
+impl Design {
+    pub(crate) fn new(segments: &Segments, start: usize, mean: MeanHandling) -> Self {
+        let rows = segments.estimation_rows(start);
+        let effective_samples = rows.iter().map(|r| r.end - r.start).sum();
+        let intercepts = match mean {
+            MeanHandling::Demean => 0,
+            MeanHandling::Intercept => rows.len(),
+        };
+        Self {
+            rows,
+            intercepts,
+            effective_samples,
+        }
+    }
+}
+
+/// One column of a design: `series(t − lag)` over the estimation rows, or the
+/// indicator of one row range (an intercept).
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Column<'a> {
+    Lag { series: &'a [f64], lag: usize },
+    Intercept(usize),
+}
+
+impl Column<'_> {
+    /// Writes the column over `rows` (stacked) into `out` (length `N_eff`).
+    /// Every `series(t − lag)` lies inside the segment of `t` because rows start
+    /// `start ≥ lag` samples after the segment's first.
+    pub(crate) fn fill(&self, rows: &[Range<usize>], out: &mut [f64]) {
+        let mut at = 0;
+        for (index, range) in rows.iter().enumerate() {
+            let len = range.end - range.start;
+            let dest = &mut out[at..at + len];
+            match *self {
+                Column::Lag { series, lag } => {
+                    dest.copy_from_slice(&series[range.start - lag..range.end - lag]);
+                }
+                Column::Intercept(which) => dest.fill(if which == index { 1.0 } else { 0.0 }),
+            }
+            at += len;
+        }
+    }
+}
+
+/// `series` demeaned over each segment; samples outside every segment are set to 0
+/// (they are never read). Fails on a non-finite sample inside a segment, and when
+/// the samples inside the segments are constant ([`signal::check_varying`]).
+pub(crate) fn demeaned_by_segment(
+    series: &[f64],
+    segments: &Segments,
+    name: &str,
+) -> Result<Vec<f64>, CausalityError> {
+    let mut out = vec![0.0; series.len()];
+    let mut inside = Vec::with_capacity(segments.samples());
+    for range in segments.ranges() {
+        inside.extend_from_slice(&series[range.clone()]);
+    }
+    signal::check_varying(&inside, name).map_err(|error| match error {
+        signal::SignalError::Constant { what } => CausalityError::ConstantSeries { series: what },
+        other => CausalityError::Signal(other),
+    })?;
+    for range in segments.ranges() {
+        let part = &series[range.clone()];
+        let mean = signal::mean(part)?;
+        for (o, v) in out[range.clone()].iter_mut().zip(part) {
+            *o = v - mean;
+        }
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn estimation_rows_start_a_lag_window_after_each_border() {
+        let segments = Segments::new(vec![0..10, 12..15, 20..30], 30).unwrap();
+        // L = 4: [0,10) gives 4..10; [12,15) is too short; [20,30) gives 24..30.
+        assert_eq!(segments.estimation_rows(4), vec![4..10, 24..30]);
+        assert_eq!(segments.samples(), 23);
+        let design = Design::new(&segments, 4, MeanHandling::Intercept);
+        assert_eq!(design.effective_samples, 12);
+        assert_eq!(design.intercepts, 2);
+        assert_eq!(Design::new(&segments, 4, MeanHandling::Demean).intercepts, 0);
+    }
+
+    #[test]
+    fn lagged_columns_never_cross_a_border() {
+        // The series value is its index; segment borders at 10 and 20.
+        let series: Vec<f64> = (0..30).map(|t| t as f64).collect();
+        let segments = Segments::new(vec![0..10, 20..30], 30).unwrap();
+        let start = 3;
+        let design = Design::new(&segments, start, MeanHandling::Intercept);
+        for lag in 0..=start {
+            let mut out = vec![f64::NAN; design.effective_samples];
+            Column::Lag {
+                series: &series,
+                lag,
+            }
+            .fill(&design.rows, &mut out);
+            let expected: Vec<f64> = (3..10).chain(23..30).map(|t| (t - lag) as f64).collect();
+            assert_eq!(out.len(), expected.len());
+            for (got, want) in out.iter().zip(&expected) {
+                assert!((got - want).abs() < 1e-12, "lag {lag}: {out:?}");
+            }
+            // Every value comes from the row's own segment.
+            for (row, value) in out.iter().enumerate() {
+                let own = if row < 7 { 0.0..10.0 } else { 20.0..30.0 };
+                assert!(own.contains(value), "lag {lag} row {row}: {value}");
+            }
+        }
+        let mut second = vec![f64::NAN; design.effective_samples];
+        Column::Intercept(1).fill(&design.rows, &mut second);
+        let ones: Vec<f64> = (0..14).map(|r| if r < 7 { 0.0 } else { 1.0 }).collect();
+        assert_eq!(second.len(), ones.len());
+        assert!(second.iter().zip(&ones).all(|(a, b)| (a - b).abs() < 1e-15));
+    }
+
+    #[test]
+    fn segments_must_be_sorted_disjoint_and_inside() {
+        assert!(Segments::new(vec![0..5, 4..8], 10).is_err());
+        assert!(Segments::new(vec![3..3], 10).is_err());
+        assert!(Segments::new(vec![0..11], 10).is_err());
+        assert!(Segments::new(vec![5..8, 0..2], 10).is_err());
+        assert!(Segments::new(vec![0..2, 2..10], 10).is_ok());
+    }
+
+    #[test]
+    fn each_segment_is_demeaned_on_its_own() {
+        let series = [1.0, 2.0, 3.0, f64::NAN, 10.0, 14.0];
+        let segments = Segments::new(vec![0..3, 4..6], 6).unwrap();
+        let d = demeaned_by_segment(&series, &segments, "x").unwrap();
+        let want = [-1.0, 0.0, 1.0, 0.0, -2.0, 2.0];
+        assert!(d.iter().zip(&want).all(|(a, b)| (a - b).abs() < 1e-12));
+    }
+}
