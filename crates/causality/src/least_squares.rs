@@ -64,9 +64,9 @@ impl NestedQr {
                 .as_slice_mut();
             column.fill(&design.rows, dest);
         }
-        let norms: Vec<f64> = (0..regressors)
-            .map(|c| matrix.col(c).norm_l2())
-            .collect();
+        // Regressor norms, then the target's.
+        let mut norms: Vec<f64> = (0..width).map(|c| matrix.col(c).norm_l2()).collect();
+        let target_norm = norms.pop().unwrap_or(0.0);
         let mut design = matrix;
 
         let block_size = recommended_block_size::<f64>(effective_samples, width);
@@ -102,7 +102,6 @@ impl NestedQr {
                 });
             }
         }
-        let target_norm = target.iter().map(|v| v * v).sum::<f64>().sqrt();
         let target_ratio = r[(regressors, regressors)].abs() / target_norm;
         if target_ratio.is_nan() || target_ratio <= RANK_TOLERANCE {
             return Err(CausalityError::ExactFit {

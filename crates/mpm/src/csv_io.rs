@@ -5,7 +5,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Result, anyhow};
-use scenarios::{ClosedLoopData, ModelSpec};
+use scenarios::{ClosedLoopData, ModelSpec, RecordedData};
 
 use crate::error::BadInput;
 
@@ -50,6 +50,36 @@ pub fn format_run(model: &ModelSpec, run: &ClosedLoopData) -> String {
     text
 }
 
+/// The analysed `ds` series as CSV: the file line, the time column (when the data
+/// have one), the segment number and `ds_<output>`, one row per analysed sample.
+pub fn format_ds(model: &ModelSpec, recorded: &Recorded, window: &scenarios::Window) -> String {
+    let mut header = vec!["line".to_owned()];
+    if let Some(name) = &recorded.time_name {
+        header.push(name.clone());
+    }
+    header.push("segment".to_owned());
+    header.extend(model.output_names.iter().map(|y| format!("ds_{y}")));
+    let mut text = header.join(",");
+    text.push('\n');
+    for (number, range) in window.segments.ranges().iter().enumerate() {
+        for row in range.clone() {
+            text.push_str(&recorded.data.lines[row].to_string());
+            if let Some(times) = &recorded.time_text {
+                text.push(',');
+                text.push_str(&times[row]);
+            }
+            text.push(',');
+            text.push_str(&(number + 1).to_string());
+            for series in &window.disturbance {
+                text.push(',');
+                text.push_str(&series[row].to_string());
+            }
+            text.push('\n');
+        }
+    }
+    text
+}
+
 /// Writes `contents` to `path` so that a failure leaves no partial file: the text
 /// goes to a temporary file beside it, which is renamed into place at the end.
 pub fn write_atomically(path: &Path, contents: &str) -> Result<()> {
@@ -78,26 +108,114 @@ pub fn write_atomically(path: &Path, contents: &str) -> Result<()> {
     Ok(())
 }
 
-/// Inputs and outputs read from a data CSV, `[signal][row]`.
-#[derive(Debug)]
-pub struct Recorded {
-    pub inputs: Vec<Vec<f64>>,
-    pub outputs: Vec<Vec<f64>>,
+/// How to read a data file.
+#[derive(Debug, Clone, Default)]
+pub struct ReadOptions {
+    /// `--time-column`: that column must exist. `None`: `t` when present.
+    pub time_column: Option<String>,
+    /// `--delimiter`; `None`: `,`, or `;` / tab when the header is one column
+    /// that contains them.
+    pub delimiter: Option<u8>,
+    /// `--from`, `--to` as typed (numbers or date-times).
+    pub from: Option<String>,
+    /// See `from`.
+    pub to: Option<String>,
 }
 
-/// Reads the model's input and output columns (found by name) from a CSV file.
-/// Every error names the file, and where it applies the line, column and name.
-pub fn read_recorded(path: &Path, model: &ModelSpec) -> Result<Recorded> {
-    let shown = path.display().to_string();
-    let text = fs::read_to_string(path)
-        .map_err(|err| BadInput::new(format!("{shown}: cannot read: {err}")))?;
-    parse_recorded(&text, &shown, model)
+/// A data file as read: the rows, and what the reader noticed.
+#[derive(Debug)]
+pub struct Recorded {
+    /// Rows for the segmentation (NaN for a missing or bad cell).
+    pub data: RecordedData,
+    /// The time column's text of each row, when there is one.
+    pub time_text: Option<Vec<String>>,
+    /// What a user should know: delimiter guessed, bad cells, repeated rows.
+    pub notes: Vec<String>,
+    /// `ds` CSV / report: the time column's name.
+    pub time_name: Option<String>,
+}
+
+/// The text of a file, or of standard input for `-`.
+pub fn read_source(path: &Path) -> Result<String> {
+    use std::io::Read;
+    if path.as_os_str() == "-" {
+        let mut text = String::new();
+        std::io::stdin()
+            .read_to_string(&mut text)
+            .map_err(|err| BadInput::new(format!("standard input: cannot read: {err}")))?;
+        return Ok(text);
+    }
+    fs::read_to_string(path)
+        .map_err(|err| BadInput::new(format!("{}: cannot read: {err}", path.display())).into())
+}
+
+/// The name of a path in messages: `standard input` for `-`.
+pub fn shown(path: &Path) -> String {
+    if path.as_os_str() == "-" {
+        "standard input".to_owned()
+    } else {
+        path.display().to_string()
+    }
+}
+
+/// Reads the model's input and output columns (found by name) and the time column
+/// from a CSV file (`-` for standard input). Every error names the file, and where
+/// it applies the line, column and name.
+pub fn read_recorded(path: &Path, model: &ModelSpec, options: &ReadOptions) -> Result<Recorded> {
+    let text = read_source(path)?;
+    parse_recorded(&text, &shown(path), model, options)
+}
+
+/// `,`, or the delimiter the header line shows when it has no comma.
+fn guess_delimiter(text: &str) -> (u8, Option<&'static str>) {
+    let header = text.lines().next().unwrap_or("");
+    if header.contains(',') {
+        (b',', None)
+    } else if header.contains(';') {
+        (b';', Some("semicolon"))
+    } else if header.contains('\t') {
+        (b'\t', Some("tab"))
+    } else {
+        (b',', None)
+    }
+}
+
+/// Looks like a number written with a decimal comma: `12,5`, `-0,25`.
+fn decimal_comma(raw: &str) -> bool {
+    let body = raw.strip_prefix(['-', '+']).unwrap_or(raw);
+    let mut parts = body.split(',');
+    let (Some(a), Some(b), None) = (parts.next(), parts.next(), parts.next()) else {
+        return false;
+    };
+    !a.is_empty()
+        && !b.is_empty()
+        && a.bytes().all(|c| c.is_ascii_digit())
+        && b.bytes().all(|c| c.is_ascii_digit())
 }
 
 /// [`read_recorded`] on text already in memory; `shown` names it in messages.
-pub fn parse_recorded(text: &str, shown: &str, model: &ModelSpec) -> Result<Recorded> {
+pub fn parse_recorded(
+    text: &str,
+    shown: &str,
+    model: &ModelSpec,
+    options: &ReadOptions,
+) -> Result<Recorded> {
+    let mut notes = Vec::new();
+    let delimiter = match options.delimiter {
+        Some(d) => d,
+        None => {
+            let (d, guessed) = guess_delimiter(text);
+            if let Some(name) = guessed {
+                notes.push(format!(
+                    "{shown}: the header has no comma; read as {name}-separated (--delimiter to choose)"
+                ));
+            }
+            d
+        }
+    };
     let mut reader = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
+        .delimiter(delimiter)
         .from_reader(text.as_bytes());
     let header = reader
         .headers()
@@ -117,8 +235,13 @@ pub fn parse_recorded(text: &str, shown: &str, model: &ModelSpec) -> Result<Reco
     }
     let find = |name: &str, role: String| -> Result<usize> {
         names.iter().position(|h| *h == name).ok_or_else(|| {
+            let one_column = if names.len() == 1 {
+                " (one column only: is the delimiter right? --delimiter sets it)"
+            } else {
+                ""
+            };
             BadInput::new(format!(
-                "{shown}: no column `{name}` ({role}); the header has: {}",
+                "{shown}: no column `{name}` ({role}); the header has: {}{one_column}",
                 names.join(", ")
             ))
             .into()
@@ -136,47 +259,221 @@ pub fn parse_recorded(text: &str, shown: &str, model: &ModelSpec) -> Result<Reco
         .enumerate()
         .map(|(i, n)| find(n, format!("the model's output {}", i + 1)))
         .collect::<Result<Vec<_>>>()?;
-    let mut recorded = Recorded {
-        inputs: vec![Vec::new(); input_cols.len()],
-        outputs: vec![Vec::new(); output_cols.len()],
+    let time_col = match &options.time_column {
+        Some(name) => Some(find(name, "--time-column".to_owned())?),
+        None => names.iter().position(|h| *h == "t"),
     };
+    let time_name = time_col.map(|c| names[c].to_owned());
+    let unit = model.analysis.time_unit_seconds;
+    let mut stamps = time_col.map(|_| TimeColumn::new(unit));
+    let bounds = |raw: &Option<String>, flag: &str, stamps: &mut TimeColumn| -> Result<Option<f64>> {
+        raw.as_ref()
+            .map(|text| {
+                stamps.parse(text.trim()).map_err(|why| {
+                    BadInput::new(format!("{flag} {text}: {why}")).into()
+                })
+            })
+            .transpose()
+    };
+    if stamps.is_none() && (options.from.is_some() || options.to.is_some()) {
+        return Err(BadInput::new(format!(
+            "{shown}: --from/--to need a time column (`t`, or name it with --time-column)"
+        ))
+        .into());
+    }
+    let used: Vec<usize> = input_cols.iter().chain(&output_cols).copied().collect();
+    let n_u = input_cols.len();
+    let mut data = RecordedData {
+        time: stamps.as_ref().map(|_| Vec::new()),
+        inputs: vec![Vec::new(); n_u],
+        outputs: vec![Vec::new(); output_cols.len()],
+        lines: Vec::new(),
+    };
+    let mut time_text: Option<Vec<String>> = stamps.as_ref().map(|_| Vec::new());
+    let mut bad_cells = 0usize;
+    let mut bad_examples: Vec<String> = Vec::new();
+    let mut repeated = 0usize;
+    let mut values = vec![0.0; used.len()];
+    let mut from_to: Option<(Option<f64>, Option<f64>)> = None;
     for record in reader.records() {
         let record = record.map_err(|err| {
             let line = err.position().map_or(0, |p| p.line());
             BadInput::new(format!("{shown}: line {line}: {}", csv_error_text(&err)))
         })?;
-        let line = record.position().map_or(0, |p| p.line());
-        let cell = |col: usize| -> Result<f64> {
+        let line = record.position().map_or(0, |p| p.line()) as usize;
+        for (value, &col) in values.iter_mut().zip(&used) {
             let raw = record.get(col).unwrap_or("");
-            let place = format!(
-                "{shown}: line {line}, column {} (`{}`)",
-                col + 1,
-                names[col]
-            );
-            let value: f64 = raw
-                .parse()
-                .map_err(|_| BadInput::new(format!("{place}: `{raw}` is not a number")))?;
-            if !value.is_finite() {
-                return Err(BadInput::new(format!(
-                    "{place}: {raw} — every value must be a finite number"
+            *value = match raw.parse::<f64>() {
+                Ok(v) if v.is_finite() => v,
+                Ok(_) if raw.eq_ignore_ascii_case("nan") => f64::NAN,
+                _ if raw.is_empty() => f64::NAN,
+                _ => {
+                    if decimal_comma(raw) {
+                        return Err(BadInput::new(format!(
+                            "{shown}: line {line}, column {} (`{}`): `{raw}` looks like a \
+                             number with a decimal comma; mpm reads a decimal point. Export \
+                             with a decimal point (and a `;` or tab delimiter), or convert \
+                             the file first",
+                            col + 1,
+                            names[col]
+                        ))
+                        .into());
+                    }
+                    bad_cells += 1;
+                    if bad_examples.len() < 5 {
+                        bad_examples.push(format!(
+                            "line {line}, column {} (`{}`): `{raw}`",
+                            col + 1,
+                            names[col]
+                        ));
+                    }
+                    f64::NAN
+                }
+            };
+        }
+        let mut time_value = None;
+        if let (Some(col), Some(stamps)) = (time_col, stamps.as_mut()) {
+            let raw = record.get(col).unwrap_or("");
+            let t = stamps.parse(raw).map_err(|why| {
+                BadInput::new(format!(
+                    "{shown}: line {line}, column {} (`{}`): `{raw}`: {why}",
+                    col + 1,
+                    names[col]
                 ))
-                .into());
+            })?;
+            let (from, to) = match from_to {
+                Some(b) => b,
+                None => {
+                    let b = (
+                        bounds(&options.from, "--from", stamps)?,
+                        bounds(&options.to, "--to", stamps)?,
+                    );
+                    from_to = Some(b);
+                    b
+                }
+            };
+            if from.is_some_and(|f| t < f) || to.is_some_and(|x| t > x) {
+                continue;
             }
-            Ok(value)
+            // A row repeated by the logger: same stamp, same values. Dropped, so
+            // the samples keep their places.
+            let times = data.time.as_ref().expect("a time column");
+            if times.last() == Some(&t)
+                && values.iter().enumerate().all(|(k, v)| {
+                    let series = if k < n_u {
+                        &data.inputs[k]
+                    } else {
+                        &data.outputs[k - n_u]
+                    };
+                    series.last().is_some_and(|last| last.to_bits() == v.to_bits())
+                })
+            {
+                repeated += 1;
+                continue;
+            }
+            time_value = Some((t, raw.to_owned()));
+        }
+        if let Some((t, raw)) = time_value {
+            data.time.as_mut().expect("a time column").push(t);
+            time_text.as_mut().expect("a time column").push(raw);
+        }
+        for (k, v) in values.iter().enumerate() {
+            if k < n_u {
+                data.inputs[k].push(*v);
+            } else {
+                data.outputs[k - n_u].push(*v);
+            }
+        }
+        data.lines.push(line);
+    }
+    if data.lines.is_empty() {
+        let why = if options.from.is_some() || options.to.is_some() {
+            " in the --from/--to window"
+        } else {
+            " after the header"
         };
-        for (series, &col) in recorded.inputs.iter_mut().zip(&input_cols) {
-            series.push(cell(col)?);
-        }
-        for (series, &col) in recorded.outputs.iter_mut().zip(&output_cols) {
-            series.push(cell(col)?);
+        return Err(anyhow!(BadInput::new(format!("{shown}: no data rows{why}"))));
+    }
+    if bad_cells > 0 {
+        notes.push(format!(
+            "{shown}: {bad_cells} cells are not numbers (the rows are left out): {}{}",
+            bad_examples.join("; "),
+            if bad_cells > bad_examples.len() { "; …" } else { "" }
+        ));
+    }
+    if repeated > 0 {
+        notes.push(format!(
+            "{shown}: {repeated} rows repeat the row before them (same stamp, same values) and were dropped"
+        ));
+    }
+    // Date-times become model time units relative to the first stamp.
+    if let (Some(stamps), Some(time)) = (&stamps, data.time.as_mut()) {
+        stamps.finish(time);
+    }
+    Ok(Recorded {
+        data,
+        time_text,
+        notes,
+        time_name,
+    })
+}
+
+/// Parses a time column: all numbers (model time units) or all date-times.
+/// Date-times are kept as seconds since 1970 until [`TimeColumn::finish`].
+struct TimeColumn {
+    unit_seconds: Option<f64>,
+    kind: Option<bool>,
+}
+
+impl TimeColumn {
+    fn new(unit_seconds: Option<f64>) -> Self {
+        Self {
+            unit_seconds,
+            kind: None,
         }
     }
-    if recorded.inputs.first().is_none_or(Vec::is_empty) {
-        return Err(anyhow!(BadInput::new(format!(
-            "{shown}: no data rows after the header"
-        ))));
+
+    /// One stamp: a number, or seconds since 1970 for a date-time.
+    fn parse(&mut self, raw: &str) -> std::result::Result<f64, String> {
+        let date = raw.len() >= 10 && raw.as_bytes()[4] == b'-';
+        let value = if date {
+            if self.unit_seconds.is_none() {
+                return Err("a date-time stamp needs the model's time unit: add \
+                            `time_unit = \"min\"` (or \"s\", \"h\", \"d\") to the model file's \
+                            [analysis] table"
+                    .to_owned());
+            }
+            crate::time::parse_date_time(raw)?
+        } else {
+            match raw.parse::<f64>() {
+                Ok(v) if v.is_finite() => v,
+                _ => {
+                    return Err(
+                        "not a time: expected a number (model time units) or an ISO 8601 date-time such as 2024-03-01T12:00:00Z"
+                            .to_owned(),
+                    );
+                }
+            }
+        };
+        match self.kind {
+            None => self.kind = Some(date),
+            Some(k) if k != date => {
+                return Err("the time column mixes numbers and date-times".to_owned());
+            }
+            Some(_) => {}
+        }
+        Ok(value)
     }
-    Ok(recorded)
+
+    /// Date-times: seconds since 1970 → model time units since the first stamp.
+    /// Differences of stamps are what matters; the subtraction keeps them exact.
+    fn finish(&self, time: &mut [f64]) {
+        if self.kind == Some(true) {
+            let unit = self.unit_seconds.unwrap_or(1.0);
+            let first = time.first().copied().unwrap_or(0.0);
+            time.iter_mut().for_each(|t| *t = (*t - first) / unit);
+        }
+    }
 }
 
 fn csv_error_text(err: &csv::Error) -> String {

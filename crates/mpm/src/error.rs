@@ -39,7 +39,7 @@ pub fn exit_code(err: &anyhow::Error) -> i32 {
 
 /// Advice for errors whose cause is not the file itself but the experiment.
 pub fn hint(err: &anyhow::Error) -> Option<&'static str> {
-    let rank_deficient_input = |e: &causality::CausalityError| matches!(e, causality::CausalityError::RankDeficient { column, .. } if column.starts_with("u_"));
+    let rank_deficient_input = |e: &causality::CausalityError| matches!(e, causality::CausalityError::RankDeficient { column, .. } if !column.starts_with("ds_") && !column.starts_with("the intercept"));
     // `ScenarioError` wraps the causality error transparently, so look inside it too.
     let found = err.chain().any(|cause| {
         cause

@@ -8,15 +8,19 @@ mod csv_io;
 mod error;
 mod progress;
 mod text;
+mod time;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::{Parser, Subcommand};
 use scenarios::{BUILTINS, ModelSpec, PAPER_CASES, Report, Scenario, Window};
 
-use crate::csv_io::{create_dir, format_run, read_recorded, write_atomically};
+use crate::csv_io::{
+    ReadOptions, Recorded, create_dir, format_run, read_recorded, read_source, shown,
+    write_atomically,
+};
 use crate::error::{BadInput, exit_code};
 
 #[derive(Parser)]
@@ -59,7 +63,7 @@ enum Command {
     Simulate {
         /// Built-in scenario name or scenario TOML file.
         scenario: String,
-        /// Where to write the CSV.
+        /// Where to write the CSV (`-` for standard output).
         #[arg(long, value_name = "FILE")]
         out: PathBuf,
         /// Noise seed.
@@ -77,21 +81,39 @@ enum Command {
         /// Model file (TOML): sample_time, the model table, optional noise and analysis tables.
         #[arg(long, value_name = "FILE")]
         model: PathBuf,
-        /// Closed-loop data CSV with the model's input and output columns.
+        /// Closed-loop data CSV with the model's input and output columns (`-` for
+        /// standard input).
         #[arg(long, value_name = "FILE")]
         data: PathBuf,
         /// Data from a period when the model was known to be good.
         #[arg(long, value_name = "FILE")]
         baseline: Option<PathBuf>,
-        /// Rows to drop at the start of each file (burn-in) after ds is computed.
+        /// Rows to drop at the start of the data (after --from) once ds is computed.
         #[arg(long, default_value_t = 0)]
         skip: usize,
+        /// Rows to drop at the start of the baseline (default: --skip).
+        #[arg(long, value_name = "ROWS")]
+        baseline_skip: Option<usize>,
+        /// First time stamp to analyse (a number or an ISO 8601 date-time).
+        #[arg(long, value_name = "TIME")]
+        from: Option<String>,
+        /// Last time stamp to analyse.
+        #[arg(long, value_name = "TIME")]
+        to: Option<String>,
+        /// The time column (default `t`, when present).
+        #[arg(long, value_name = "NAME")]
+        time_column: Option<String>,
+        /// Field delimiter: `,`, `;`, `tab` or any single character (default: `,`, or
+        /// `;`/tab when the header shows it).
+        #[arg(long, value_name = "CHAR")]
+        delimiter: Option<String>,
         /// Print the JSON report instead of text.
         #[arg(long)]
         json: bool,
-        /// Also write the charts of every pair (variance against order, coefficients
-        /// against the noise reference; SVG and PNG, named `G21-y2-u1-variance.svg`, …)
-        /// and of the Wald statistics here.
+        /// Also write report.json, report.txt, the ds series (ds.csv,
+        /// baseline-ds.csv) and the charts of every pair (variance against order,
+        /// coefficients against the noise reference; SVG and PNG, named
+        /// `G21-y2-u1-variance.svg`, …) and of the Wald statistics here.
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
     },
@@ -139,16 +161,31 @@ fn dispatch(command: Command) -> Result<()> {
             data,
             baseline,
             skip,
+            baseline_skip,
+            from,
+            to,
+            time_column,
+            delimiter,
             json,
             out,
-        } => diagnose(
-            &model,
-            &data,
-            baseline.as_deref(),
-            skip,
-            json,
-            out.as_deref(),
-        ),
+        } => {
+            let options = ReadOptions {
+                time_column,
+                delimiter: delimiter.as_deref().map(parse_delimiter).transpose()?,
+                from,
+                to,
+            };
+            diagnose(&DiagnoseArgs {
+                model: &model,
+                data: &data,
+                baseline: baseline.as_deref(),
+                skip,
+                baseline_skip: baseline_skip.unwrap_or(skip),
+                options,
+                json,
+                out: out.as_deref(),
+            })
+        }
         Command::Scenarios { show } => list_scenarios(show.as_deref()),
     }
 }
@@ -276,7 +313,12 @@ fn simulate(
     } else {
         scenario.simulate_data()?
     };
-    write_atomically(out, &format_run(&scenario.model, &data))?;
+    let text = format_run(&scenario.model, &data);
+    if out.as_os_str() == "-" {
+        emit(&text)?;
+    } else {
+        write_atomically(out, &text)?;
+    }
     eprintln!(
         "mpm: wrote {} ({} samples: {} burn-in + {} after it; diagnose with --skip {})",
         out.display(),
@@ -288,56 +330,120 @@ fn simulate(
     Ok(())
 }
 
-fn recorded_window(path: &Path, model: &ModelSpec, skip: usize) -> Result<Window> {
-    let recorded = read_recorded(path, model)?;
-    let rows = recorded.inputs[0].len();
+fn parse_delimiter(text: &str) -> Result<u8> {
+    match text {
+        "tab" | "\\t" | "\t" => Ok(b'\t'),
+        other if other.len() == 1 && other.is_ascii() => Ok(other.as_bytes()[0]),
+        other => Err(BadInput::new(format!(
+            "--delimiter {other}: expected one character (`,`, `;`, `|`) or `tab`"
+        ))
+        .into()),
+    }
+}
+
+struct DiagnoseArgs<'a> {
+    model: &'a Path,
+    data: &'a Path,
+    baseline: Option<&'a Path>,
+    skip: usize,
+    baseline_skip: usize,
+    options: ReadOptions,
+    json: bool,
+    out: Option<&'a Path>,
+}
+
+/// A file read, split into segments, with its ds.
+struct Prepared {
+    recorded: Recorded,
+    window: Window,
+    record: scenarios::RecordReport,
+}
+
+fn prepare(path: &Path, model: &ModelSpec, options: &ReadOptions, skip: usize) -> Result<Prepared> {
+    let name = shown(path);
+    let recorded = read_recorded(path, model, options)?;
+    let rows = recorded.data.lines.len();
     if skip >= rows {
         return Err(BadInput::new(format!(
-            "{}: --skip {skip} drops every row (the file has {rows} data rows)",
-            path.display()
+            "{name}: --skip {skip} drops every row (the file has {rows} data rows)"
         ))
         .into());
     }
-    let ds = plant::estimated_disturbance(
-        &model.matrix.discretize(),
-        &recorded.inputs,
-        &recorded.outputs,
+    let (window, record) = scenarios::segment_record(
+        model,
+        &recorded.data,
+        &scenarios::RecordOptions { skip },
     )
-    .with_context(|| format!("{}", path.display()))?;
-    Ok(Window::from_record(&recorded.inputs, &ds, skip))
+    .map_err(|err| BadInput::new(format!("{name}: {err}")))?;
+    Ok(Prepared {
+        recorded,
+        window,
+        record,
+    })
 }
 
-fn diagnose(
-    model_path: &Path,
-    data: &Path,
-    baseline: Option<&Path>,
-    skip: usize,
-    json: bool,
-    out: Option<&Path>,
-) -> Result<()> {
-    let shown = model_path.display().to_string();
-    let text = std::fs::read_to_string(model_path)
-        .map_err(|err| BadInput::new(format!("{shown}: cannot read: {err}")))?;
-    let model = ModelSpec::from_toml(&text, &shown)?;
-    let window = recorded_window(data, &model, skip)?;
-    let base = baseline
-        .map(|path| recorded_window(path, &model, skip))
+fn diagnose(args: &DiagnoseArgs<'_>) -> Result<()> {
+    let model_name = shown(args.model);
+    if args.baseline.is_some_and(|b| b.as_os_str() == "-") && args.data.as_os_str() == "-" {
+        return Err(BadInput::new(
+            "--data - and --baseline - cannot both read standard input".to_owned(),
+        )
+        .into());
+    }
+    let text = read_source(args.model)?;
+    let model = ModelSpec::from_toml(&text, &model_name)?;
+    let data = prepare(args.data, &model, &args.options, args.skip)?;
+    let base = args
+        .baseline
+        .map(|path| prepare(path, &model, &args.options, args.baseline_skip))
         .transpose()?;
-    let report = scenarios::diagnose(&model, &window, base.as_ref()).map_err(|err| {
-        let files = match baseline {
-            Some(b) => format!("{} with baseline {}", data.display(), b.display()),
-            None => data.display().to_string(),
-        };
-        BadInput::new(format!("{files}: {err}"))
-    })?;
-    if let Some(dir) = out {
+    let mut report = scenarios::diagnose(&model, &data.window, base.as_ref().map(|b| &b.window))
+        .map_err(|err| {
+            let files = match args.baseline {
+                Some(b) => format!("{} with baseline {}", shown(args.data), shown(b)),
+                None => shown(args.data),
+            };
+            BadInput::new(format!("{files}: {err}"))
+        })?;
+    let mut notes = data.recorded.notes.clone();
+    if let Some(b) = &base {
+        notes.extend(b.recorded.notes.iter().cloned());
+    }
+    notes.append(&mut report.notes);
+    report.notes = notes;
+    report.settings.skip = Some(args.skip);
+    report.settings.baseline_skip = args.baseline.map(|_| args.baseline_skip);
+    report.settings.from = args.options.from.clone();
+    report.settings.to = args.options.to.clone();
+    report.settings.settling_samples = Some(data.record.settling_samples);
+    report.segments = Some(scenarios::SegmentsReport {
+        data: data.record.clone(),
+        baseline: base.as_ref().map(|b| b.record.clone()),
+    });
+    report.files = Some(scenarios::FilesReport {
+        model: model_name,
+        data: shown(args.data),
+        baseline: args.baseline.map(shown),
+    });
+    let json = serde_json::to_string_pretty(&report)? + "\n";
+    let text = text::diagnosis_report(&model, &report);
+    if let Some(dir) = args.out {
         create_dir(dir)?;
         charts::write_charts(dir, None, &model, &report)?;
+        write_atomically(&dir.join("report.json"), &json)?;
+        write_atomically(&dir.join("report.txt"), &text)?;
+        write_atomically(&dir.join("ds.csv"), &csv_io::format_ds(&model, &data.recorded, &data.window))?;
+        if let Some(b) = &base {
+            write_atomically(
+                &dir.join("baseline-ds.csv"),
+                &csv_io::format_ds(&model, &b.recorded, &b.window),
+            )?;
+        }
     }
-    if json {
-        emit(&(serde_json::to_string_pretty(&report)? + "\n"))?;
+    if args.json {
+        emit(&json)?;
     } else {
-        emit(&text::diagnosis_report(&model, &report))?;
+        emit(&text)?;
     }
     Ok(())
 }

@@ -67,7 +67,8 @@ fn p_value(p: f64) -> String {
 fn analysis_body(model: &ModelSpec, report: &Report) -> String {
     let mut out = String::new();
     let settings = &model.analysis.granger;
-    let pairs = model.matrix.outputs() * model.matrix.inputs();
+    // Bonferroni over the pairs actually tested (untestable inputs are left out).
+    let pairs = report.granger.len();
     let _ = writeln!(
         out,
         "Granger tests at order {} (F-test, Bonferroni α = {}/{pairs}; `band` is the paper's limit rule):",
@@ -294,6 +295,93 @@ pub fn diagnosis_report(model: &ModelSpec, report: &Report) -> String {
         "== {}: {} samples analysed ({} in every regression)",
         report.scenario, report.samples, report.effective_samples
     );
+    out.push_str(&header(report));
     out.push_str(&analysis_body(model, report));
+    out
+}
+
+/// What the diagnosis read and how: files, tags, channels, settings, segments.
+fn header(report: &Report) -> String {
+    let mut out = String::new();
+    let _ = writeln!(out, "mpm {}", report.version);
+    if let Some(files) = &report.files {
+        let _ = write!(out, "model {}, data {}", files.model, files.data);
+        if let Some(b) = &files.baseline {
+            let _ = write!(out, ", baseline {b}");
+        }
+        out.push('\n');
+    }
+    let _ = writeln!(
+        out,
+        "inputs: {}; outputs: {}",
+        report.inputs.join(", "),
+        report.outputs.join(", ")
+    );
+    let channels: Vec<String> = report
+        .channels
+        .iter()
+        .map(|c| format!("{} = {} → {}", c.name, c.input, c.output))
+        .collect();
+    let _ = writeln!(out, "channels: {}", channels.join(", "));
+    let s = &report.settings;
+    let opt = |v: Option<usize>| v.map_or_else(|| "-".to_owned(), |v| v.to_string());
+    let _ = writeln!(
+        out,
+        "settings: skip {}, baseline skip {}, from {}, to {}, settling {} samples, α {}, test order {}, max order {}, L {}, window {}, mean {}",
+        opt(s.skip),
+        opt(s.baseline_skip),
+        s.from.as_deref().unwrap_or("-"),
+        s.to.as_deref().unwrap_or("-"),
+        opt(s.settling_samples),
+        s.alpha,
+        s.test_order,
+        s.max_order,
+        s.largest_lag,
+        s.lag_window,
+        s.mean
+    );
+    if let Some(segments) = &report.segments {
+        let mut files = vec![("data", &segments.data)];
+        if let Some(b) = &segments.baseline {
+            files.push(("baseline", b));
+        }
+        for (which, r) in files {
+            let _ = writeln!(
+                out,
+                "{which}: {} rows read, {} analysed in {} segments ({} dropped as shorter than {} rows); lost: {} with a missing value, {} samples in gaps, {} settling, {} skipped, {} in short segments",
+                r.rows,
+                r.rows_used,
+                r.used.len(),
+                r.dropped.len(),
+                r.min_segment_rows,
+                r.lost.missing_value,
+                r.lost.gap_samples,
+                r.lost.settling,
+                r.lost.skip,
+                r.lost.short_segments
+            );
+            for (n, seg) in r.used.iter().enumerate() {
+                let _ = writeln!(
+                    out,
+                    "  segment {}: lines {}–{}, {} rows, {} analysed",
+                    n + 1,
+                    seg.first_line,
+                    seg.last_line,
+                    seg.rows,
+                    seg.rows_used
+                );
+            }
+            for seg in &r.dropped {
+                let _ = writeln!(
+                    out,
+                    "  dropped: lines {}–{}, {} rows (too short)",
+                    seg.first_line, seg.last_line, seg.rows
+                );
+            }
+        }
+    }
+    for u in &report.untestable_inputs {
+        let _ = writeln!(out, "not testable: {} — {}", u.name, u.reason);
+    }
     out
 }

@@ -1,28 +1,34 @@
 //! The diagnosis of one data set by every method, and the report of SPEC §6.
 
-use causality::{AssistantPair, GrangerPair, NoiseReference, NotLocated, ReferenceKind};
+use causality::{
+    AssistantPair, GrangerPair, NoiseReference, NotLocated, ReferenceKind, Segments, SeriesNames,
+};
 use decussation::{DecussationResult, Whitening};
 use plant::Channel;
 use serde::{Serialize, Serializer};
 
 use crate::error::ScenarioError;
 use crate::file::ModelSpec;
+use crate::recorded::RecordReport;
 use crate::simulate::ControllerReport;
 
 /// The analysis window of one data set: inputs and estimated disturbances, indexed
-/// `[signal][t]`, all of the same length.
+/// `[signal][t]`, all of the same length, and the segments of consecutive samples
+/// that are analysed (samples outside them are never read).
 #[derive(Debug, Clone)]
 pub struct Window {
     /// `u_j(t)` over the window.
     pub inputs: Vec<Vec<f64>>,
     /// `ds_i(t)` over the window.
     pub disturbance: Vec<Vec<f64>>,
+    /// The analysed segments; one covering everything for a simulation.
+    pub segments: Segments,
 }
 
 impl Window {
-    /// Samples in the window.
+    /// Samples in the window's segments.
     pub fn len(&self) -> usize {
-        self.inputs.first().map_or(0, Vec::len)
+        self.segments.samples()
     }
 
     /// Whether the window is empty.
@@ -38,11 +44,124 @@ impl Window {
                 .map(|s| s[skip.min(s.len())..].to_vec())
                 .collect()
         };
+        let inputs = cut(inputs);
+        let segments = Segments::whole(inputs.first().map_or(0, Vec::len));
         Self {
-            inputs: cut(inputs),
+            inputs,
             disturbance: cut(disturbance),
+            segments,
         }
     }
+
+    /// The window restricted to its longest segment, as one whole segment: for
+    /// methods that filter recursively across samples (decussation).
+    fn longest_segment(&self) -> Window {
+        let longest = self
+            .segments
+            .ranges()
+            .iter()
+            .max_by_key(|r| r.len())
+            .cloned()
+            .unwrap_or(0..0);
+        let cut = |series: &[Vec<f64>]| -> Vec<Vec<f64>> {
+            series.iter().map(|s| s[longest.clone()].to_vec()).collect()
+        };
+        Window {
+            inputs: cut(&self.inputs),
+            disturbance: cut(&self.disturbance),
+            segments: Segments::whole(longest.len()),
+        }
+    }
+
+    /// Whether the window is one segment over all its samples.
+    fn is_whole(&self) -> bool {
+        self.segments.ranges().len() == 1
+            && self.segments.ranges()[0] == (0..self.segments.series_len())
+    }
+
+    /// Only the inputs `keep`, in that order.
+    fn with_inputs(&self, keep: &[usize]) -> Window {
+        Window {
+            inputs: keep.iter().map(|&j| self.inputs[j].clone()).collect(),
+            disturbance: self.disturbance.clone(),
+            segments: self.segments.clone(),
+        }
+    }
+}
+
+/// A channel as the report names it: `G<output><input>` (1-based) with the tags.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+pub struct ChannelName {
+    /// `G21` for input 1 → output 2.
+    pub name: String,
+    /// The output's tag.
+    pub output: String,
+    /// The input's tag.
+    pub input: String,
+}
+
+/// An input that cannot be tested and was left out of every regression.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+pub struct UntestableInput {
+    /// 1-based input number.
+    #[serde(serialize_with = "one_based_index")]
+    pub input: usize,
+    /// The input's tag.
+    pub name: String,
+    /// Why.
+    pub reason: String,
+}
+
+fn one_based_index<S: Serializer>(index: &usize, serializer: S) -> Result<S::Ok, S::Error> {
+    serializer.serialize_u64(*index as u64 + 1)
+}
+
+/// The settings a diagnosis used. The data-window keys (`skip`, `baseline_skip`,
+/// `from`, `to`, `settling_samples`) are `null` where they do not apply.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct SettingsReport {
+    /// Rows dropped at the start of the data (burn-in for a simulation).
+    pub skip: Option<usize>,
+    /// Rows dropped at the start of the baseline.
+    pub baseline_skip: Option<usize>,
+    /// `--from` as given.
+    pub from: Option<String>,
+    /// `--to` as given.
+    pub to: Option<String>,
+    /// Family-wise significance `α`.
+    pub alpha: f64,
+    /// Test order `n_t`.
+    pub test_order: usize,
+    /// Largest order `P` of the sweep.
+    pub max_order: usize,
+    /// `L`, the largest lag: each segment's first `L` samples are lags only.
+    pub largest_lag: usize,
+    /// The lag window of the decisions.
+    pub lag_window: &'static str,
+    /// Mean handling: `intercept` or `demean`.
+    pub mean: &'static str,
+    /// Settling time dropped at each segment start, in samples (recorded data).
+    pub settling_samples: Option<usize>,
+}
+
+/// What the segmentation of the files did (recorded data).
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct SegmentsReport {
+    /// The data file.
+    pub data: RecordReport,
+    /// The baseline file, when one was given.
+    pub baseline: Option<RecordReport>,
+}
+
+/// The files a diagnosis read (recorded data): `-` for standard input.
+#[derive(Debug, Clone, Default, PartialEq, Eq, Serialize)]
+pub struct FilesReport {
+    /// Model TOML.
+    pub model: String,
+    /// Data CSV.
+    pub data: String,
+    /// Baseline CSV.
+    pub baseline: Option<String>,
 }
 
 /// Channels located by each method, 1-based `[output, input]`, sorted; `null` for a
@@ -94,6 +213,22 @@ pub struct Report {
     pub controller: Option<ControllerReport>,
     /// What could not be computed and why.
     pub notes: Vec<String>,
+    /// Input tags, in model order.
+    pub inputs: Vec<String>,
+    /// Output tags, in model order.
+    pub outputs: Vec<String>,
+    /// Every channel, row-major over (output, input), with its tags.
+    pub channels: Vec<ChannelName>,
+    /// Inputs left out of the regressions (constant over the analysed samples).
+    pub untestable_inputs: Vec<UntestableInput>,
+    /// The settings used.
+    pub settings: SettingsReport,
+    /// Segments of recorded data; `null` for a simulation.
+    pub segments: Option<SegmentsReport>,
+    /// Files read; `null` for a simulation.
+    pub files: Option<FilesReport>,
+    /// The mpm version that wrote the report.
+    pub version: &'static str,
 }
 
 fn one_based_outputs<S: Serializer>(outputs: &[usize], serializer: S) -> Result<S::Ok, S::Error> {
@@ -125,8 +260,53 @@ pub fn diagnose(
     baseline: Option<&Window>,
 ) -> Result<Report, ScenarioError> {
     let settings = &model.analysis;
-    let nominal_lags = model.matrix.discretize().nominal_lags();
+    let all_lags = model.matrix.discretize().nominal_lags();
     let mut notes = Vec::new();
+    // Inputs constant over the analysed samples cannot be regressors.
+    let untestable: Vec<UntestableInput> = (0..data.inputs.len())
+        .filter(|&j| is_constant(&data.inputs[j], &data.segments))
+        .map(|j| UntestableInput {
+            input: j,
+            name: model.input_names[j].clone(),
+            reason: "constant over the analysed samples (saturated, in manual, or not \
+                     recorded); it cannot be a regressor, so its channels were not tested"
+                .to_owned(),
+        })
+        .collect();
+    let tested: Vec<usize> = (0..data.inputs.len())
+        .filter(|j| !untestable.iter().any(|u| u.input == *j))
+        .collect();
+    if tested.is_empty() {
+        return Err(ScenarioError::Data(format!(
+            "every input ({}) is constant over the analysed samples: nothing can be tested",
+            model.input_names.join(", ")
+        )));
+    }
+    for u in &untestable {
+        notes.push(format!(
+            "input {} ({}) is {}",
+            u.input + 1,
+            u.name,
+            u.reason
+        ));
+    }
+    let data_tested;
+    let base_tested;
+    let (data, baseline) = if untestable.is_empty() {
+        (data, baseline)
+    } else {
+        data_tested = data.with_inputs(&tested);
+        base_tested = baseline.map(|b| b.with_inputs(&tested));
+        (&data_tested, base_tested.as_ref())
+    };
+    let nominal_lags: Vec<Vec<usize>> = all_lags
+        .iter()
+        .map(|row| tested.iter().map(|&j| row[j]).collect())
+        .collect();
+    let names = SeriesNames {
+        ds: model.output_names.iter().map(|y| format!("ds_{y}")).collect(),
+        inputs: tested.iter().map(|&j| model.input_names[j].clone()).collect(),
+    };
     let reference = match (&model.noise, baseline) {
         (Some(noise), _) => NoiseReference::Configured(
             noise
@@ -135,7 +315,13 @@ pub fn diagnose(
                 .map(|h| h.ar_expansion(settings.granger.test_order))
                 .collect(),
         ),
-        (None, Some(base)) => NoiseReference::Baseline(base.disturbance.clone()),
+        (None, Some(base)) if base.is_whole() => {
+            NoiseReference::Baseline(base.disturbance.clone())
+        }
+        (None, Some(base)) => NoiseReference::BaselineSegments {
+            ds: base.disturbance.clone(),
+            segments: base.segments.clone(),
+        },
         (None, None) => {
             notes.push(
                 "no [noise] table and no baseline data: the assistant noise model (paper and \
@@ -145,14 +331,46 @@ pub fn diagnose(
             NoiseReference::None
         }
     };
-    let granger = causality::diagnose(
+    let mut granger = causality::diagnose_segments(
         &data.disturbance,
         &data.inputs,
+        &data.segments,
+        &names,
         &nominal_lags,
         &reference,
         &settings.granger,
     )?;
+    // Back to the model's input numbers.
+    for pair in &mut granger.granger {
+        pair.input = tested[pair.input];
+    }
+    for pair in &mut granger.assistant {
+        pair.input = tested[pair.input];
+    }
+    for (_, input) in granger
+        .located
+        .granger
+        .iter_mut()
+        .chain(granger.located.granger_wald.iter_mut())
+    {
+        *input = tested[*input];
+    }
 
+    let segmented = !data.is_whole() || baseline.is_some_and(|b| !b.is_whole());
+    let data_longest;
+    let base_longest;
+    let (data, baseline) = if segmented {
+        data_longest = data.longest_segment();
+        base_longest = baseline.map(Window::longest_segment);
+        notes.push(
+            "decussation whitens ds with a recursive filter, which cannot cross a gap: it \
+             was computed on the longest segment of each file"
+                .to_owned(),
+        );
+        (&data_longest, base_longest.as_ref())
+    } else {
+        (data, baseline)
+    };
     let decussation = match baseline {
         Some(base) => {
             let whitening = match &model.noise {
@@ -162,14 +380,18 @@ pub fn diagnose(
                 },
                 None => Whitening::Baseline,
             };
-            Some(decussation::analyse(
+            let mut result = decussation::analyse(
                 &data.disturbance,
                 &data.inputs,
                 &base.disturbance,
                 &base.inputs,
                 &whitening,
                 &settings.decussation,
-            )?)
+            )?;
+            if tested.len() < model.input_names.len() {
+                widen_to_model(&mut result, &tested, model.input_names.len());
+            }
+            Some(result)
         }
         None => {
             notes.push(
@@ -192,9 +414,19 @@ pub fn diagnose(
         granger_wald: has_reference.then(|| to_channels(&granger.located.granger_wald)),
         decussation: decussation.as_ref().map(|d| to_channels(&d.located)),
     };
+    let channels = (0..model.output_names.len())
+        .flat_map(|i| {
+            model.input_names.iter().enumerate().map(move |(j, input)| ChannelName {
+                name: format!("G{}{}", i + 1, j + 1),
+                output: model.output_names[i].clone(),
+                input: input.clone(),
+            })
+        })
+        .collect();
+    let g = &settings.granger;
     Ok(Report {
         scenario: model.name.clone(),
-        samples: data.len(),
+        samples: granger.samples,
         effective_samples: granger.effective_samples,
         truth: None,
         mismatched_outputs: granger.mismatched_outputs,
@@ -206,5 +438,66 @@ pub fn diagnose(
         located,
         controller: None,
         notes,
+        inputs: model.input_names.clone(),
+        outputs: model.output_names.clone(),
+        channels,
+        untestable_inputs: untestable,
+        settings: SettingsReport {
+            alpha: g.alpha,
+            test_order: g.test_order,
+            max_order: g.max_order,
+            largest_lag: causality::largest_lag(g, &all_lags),
+            lag_window: "full",
+            mean: g.mean.name(),
+            ..SettingsReport::default()
+        },
+        segments: None,
+        files: None,
+        version: env!("CARGO_PKG_VERSION"),
     })
+}
+
+/// Back to the model's input numbers; the untested inputs' CAID entries and column
+/// shifts are NaN (`null` in JSON).
+fn widen_to_model(result: &mut DecussationResult, tested: &[usize], inputs: usize) {
+    let widen = |row: &[f64]| -> Vec<f64> {
+        let mut full = vec![f64::NAN; inputs];
+        for (value, &j) in row.iter().zip(tested) {
+            full[j] = *value;
+        }
+        full
+    };
+    result.caid = result.caid.iter().map(|r| widen(r)).collect();
+    result.caid_baseline = result.caid_baseline.iter().map(|r| widen(r)).collect();
+    result.column_shift = widen(&result.column_shift);
+    for j in &mut result.abnormal_columns {
+        *j = tested[*j];
+    }
+    for (_, j) in &mut result.located {
+        *j = tested[*j];
+    }
+}
+
+/// Constant within every segment (so also after demeaning per segment), by the
+/// shared rule of `signal::check_varying` relative to the series' magnitude.
+fn is_constant(series: &[f64], segments: &Segments) -> bool {
+    let largest = segments
+        .ranges()
+        .iter()
+        .flat_map(|r| series[r.clone()].iter())
+        .fold(0.0_f64, |m, v| m.max(v.abs()));
+    let widest = segments
+        .ranges()
+        .iter()
+        .map(|r| {
+            let part = &series[r.clone()];
+            let (lo, hi) = part
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+                    (lo.min(v), hi.max(v))
+                });
+            hi - lo
+        })
+        .fold(0.0_f64, f64::max);
+    widest <= signal::CONSTANT_RELATIVE_RANGE * largest || widest * widest < f64::MIN_POSITIVE
 }

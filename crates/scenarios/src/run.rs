@@ -78,6 +78,8 @@ impl Scenario {
         report.notes.extend(self.window_notes());
         report.truth = Some(self.truth());
         report.controller = Some(data.controller);
+        report.settings.skip = Some(self.simulation.burn_in);
+        report.settings.baseline_skip = Some(self.simulation.burn_in);
         Ok(report)
     }
 

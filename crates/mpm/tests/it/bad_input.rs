@@ -3,7 +3,7 @@
 use std::fs;
 use std::path::{Path, PathBuf};
 
-use crate::{assert_bad_input, mpm, path, stdout};
+use crate::{assert_bad_input, mpm, path, stderr, stdout};
 
 const G21: &str = include_str!("../../../scenarios/scenarios/wood-berry-g21-gain.toml");
 
@@ -85,23 +85,25 @@ fn bad_data_files_name_line_column_and_signal() {
     let out = diagnose_text(dir.path(), &model, "missing.csv", &renamed);
     assert_bad_input(&out, &["missing.csv", "no column `u2`", "input 2"]);
 
-    // Non-numeric cell at data line 10 (file line 11), column of u1 (4th).
+    // A non-numeric cell at data line 10 (file line 11), column of u1 (4th): the
+    // row is left out (the data split there) and the report says where.
     let mut cells: Vec<String> = lines[10].split(',').map(str::to_owned).collect();
     cells[3] = "abc".into();
     lines[10] = cells.join(",");
     let out = diagnose_text(dir.path(), &model, "text.csv", &(lines.join("\n") + "\n"));
-    assert_bad_input(
-        &out,
-        &["text.csv", "line 11", "column 4", "`u1`", "not a number"],
-    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    let text = stdout(&out);
+    for needle in ["text.csv", "line 11", "column 4", "`u1`", "`abc`", "1 with a missing value"] {
+        assert!(text.contains(needle), "`{needle}` missing from:\n{text}");
+    }
 
-    // NaN in y2 (6th column... 7th: t,r_y1,r_y2,u1,u2,y1,y2).
-    let mut lines: Vec<String> = good.lines().map(str::to_owned).collect();
-    let mut cells: Vec<String> = lines[20].split(',').map(str::to_owned).collect();
-    cells[6] = "NaN".into();
-    lines[20] = cells.join(",");
-    let out = diagnose_text(dir.path(), &model, "nan.csv", &(lines.join("\n") + "\n"));
-    assert_bad_input(&out, &["nan.csv", "line 21", "`y2`", "finite"]);
+    // A decimal comma is refused with a hint, naming the cell.
+    let mut lines: Vec<String> = good.lines().map(|l| l.replace(',', ";")).collect();
+    let mut cells: Vec<String> = lines[20].split(';').map(str::to_owned).collect();
+    cells[6] = "0,25".into();
+    lines[20] = cells.join(";");
+    let out = diagnose_text(dir.path(), &model, "comma.csv", &(lines[..21].join("\n") + "\n"));
+    assert_bad_input(&out, &["comma.csv", "line 21", "`y2`", "decimal comma"]);
 
     // Too few rows for order-20 regressions.
     let short: String = good.lines().take(40).collect::<Vec<_>>().join("\n") + "\n";
@@ -264,5 +266,7 @@ fn a_single_loop_without_excitation_is_explained() {
                gain = 1.5\n[noise]\nar = [[0.5]]\nvariance = [1.0]\n";
     let file = write(dir.path(), "one.toml", one);
     let out = mpm(&["run", path(&file), "--samples", "2000"]);
-    assert_bad_input(&out, &["rank-deficient", "u_1", "hint:", "excitation"]);
+    // The regressor is named by its tag, never `u_1`.
+    assert_bad_input(&out, &["rank-deficient", "u(t−", "hint:", "excitation"]);
+    assert!(!stderr(&out).contains("u_1"), "{}", stderr(&out));
 }

@@ -157,6 +157,7 @@ fn simulate_then_diagnose_reproduces_run() {
         "t,r_y1,r_y2,u1,u2,y1,y2,v_y1,v_y2,ds_y1,ds_y2,dither_u1,dither_u2,load_y1,load_y2"
     );
 
+    let out = dir.path().join("out");
     let diagnosed = mpm(&[
         "diagnose",
         "--model",
@@ -168,25 +169,65 @@ fn simulate_then_diagnose_reproduces_run() {
         "--skip",
         "500",
         "--json",
+        "--out",
+        path(&out),
     ]);
     assert!(diagnosed.status.success(), "{}", stderr(&diagnosed));
     let run = mpm(&[&["run", "wood-berry-g12-gain-g21-tau", "--json"], &args[..]].concat());
     let from_run: Value = serde_json::from_str(&stdout(&run)).unwrap();
     let from_file: Value = serde_json::from_str(&stdout(&diagnosed)).unwrap();
-    for key in [
-        "granger",
-        "assistant",
-        "decussation",
-        "located",
-        "effective_samples",
-        "samples",
-    ] {
+    // `mpm run` simulates from rest and knows it; `diagnose` starts its model from
+    // the steady state of u(0). After the 500-sample burn-in the difference, the
+    // decayed start-up transient, is below 1e-9 of ds.
+    let simulated = std::fs::read_to_string(&data).unwrap();
+    let written = std::fs::read_to_string(out.join("ds.csv")).unwrap();
+    let mut rows = 0;
+    for (sim, ds) in simulated.lines().skip(501).zip(written.lines().skip(1)) {
+        let sim: Vec<f64> = sim.split(',').map(|c| c.parse().unwrap()).collect();
+        let ds: Vec<f64> = ds.split(',').map(|c| c.parse().unwrap()).collect();
+        // ds.csv: line, t, segment, ds_y1, ds_y2; the simulation: …, ds_y1, ds_y2.
+        assert_eq!(ds[1], sim[0], "same sample");
+        for i in 0..2 {
+            let (a, b) = (ds[3 + i], sim[9 + i]);
+            assert!((a - b).abs() <= 1e-9 * b.abs().max(1.0), "t = {}: {a} vs {b}", ds[1]);
+        }
+        rows += 1;
+    }
+    assert_eq!(rows, 3000);
+    for key in ["located", "effective_samples", "samples", "mismatched_outputs"] {
         assert_eq!(from_run[key], from_file[key], "{key} differs");
     }
+    assert_close(&from_run["granger"], &from_file["granger"], 1e-6);
+    assert_close(&from_run["assistant"], &from_file["assistant"], 1e-6);
+    assert_close(&from_run["decussation"], &from_file["decussation"], 1e-6);
     // The run report also knows the truth and the controller; diagnose cannot, and
     // says so with null under the same keys.
     assert!(from_file["truth"].is_null() && from_file["controller"].is_null());
     assert!(!from_run["truth"].is_null() && !from_run["controller"].is_null());
+}
+
+/// Same structure, numbers within `relative` (or 1e-12 absolute).
+fn assert_close(a: &Value, b: &Value, relative: f64) {
+    match (a, b) {
+        (Value::Number(x), Value::Number(y)) => {
+            let (x, y) = (x.as_f64().unwrap(), y.as_f64().unwrap());
+            assert!(
+                (x - y).abs() <= relative * x.abs().max(y.abs()) + 1e-12,
+                "{x} vs {y}"
+            );
+        }
+        (Value::Array(x), Value::Array(y)) => {
+            assert_eq!(x.len(), y.len());
+            x.iter().zip(y).for_each(|(x, y)| assert_close(x, y, relative));
+        }
+        (Value::Object(x), Value::Object(y)) => {
+            assert_eq!(x.len(), y.len());
+            for (key, value) in x {
+                assert_close(value, &y[key], relative);
+            }
+        }
+        _ => assert_eq!(a, b),
+    }
 }
 
 #[test]

@@ -3,6 +3,7 @@
 mod bad_input;
 mod charts;
 mod commands;
+mod historian;
 
 use std::path::Path;
 use std::process::{Command, Output};

@@ -49,6 +49,41 @@ pub struct AnalysisSettings {
     pub granger: GrangerSettings,
     /// MQI / CAID decussation (SPEC §5).
     pub decussation: DecussationSettings,
+    /// Recorded data: time dropped at the start of every segment, in the model's
+    /// time unit (`settling_time`). `None`: [`SETTLING_MULTIPLE`] × the slowest
+    /// channel's `θ + τ`.
+    pub settling_time: Option<f64>,
+    /// Recorded data: the model's time unit in seconds (`time_unit = "s"`, `"min"`,
+    /// `"h"`, `"d"`), needed to read date-time stamps. `None` when not given.
+    pub time_unit_seconds: Option<f64>,
+}
+
+/// The default settling time is this many times the slowest channel's `θ + τ`:
+/// after it, a start-up error of the steady-state initial condition has decayed
+/// below `e^{-5} ≈ 0.7 %` of its size.
+pub const SETTLING_MULTIPLE: f64 = 5.0;
+
+impl ModelSpec {
+    /// The settling time in model time units: `[analysis] settling_time`, or
+    /// [`SETTLING_MULTIPLE`] × the largest `θ + τ` of the present channels.
+    pub fn settling_time(&self) -> f64 {
+        self.analysis.settling_time.unwrap_or_else(|| {
+            SETTLING_MULTIPLE
+                * self
+                    .matrix
+                    .channels()
+                    .filter(|(_, c)| c.gain != 0.0)
+                    .map(|(_, c)| c.dead_time + c.time_constant)
+                    .fold(0.0, f64::max)
+        })
+    }
+
+    /// [`ModelSpec::settling_time`] in samples, rounded up.
+    pub fn settling_samples(&self) -> usize {
+        (self.settling_time() / self.matrix.sample_time() - 1e-9)
+            .ceil()
+            .max(0.0) as usize
+    }
 }
 
 /// The longest simulation a scenario may ask for, burn-in included: every sample of

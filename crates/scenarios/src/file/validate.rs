@@ -480,6 +480,44 @@ impl Context<'_> {
         if let Some(v) = r.coefficient_tolerance {
             g.coefficient_tolerance = v;
         }
+        if let Some(v) = &r.mean {
+            g.mean = match v.as_str() {
+                "intercept" => causality::MeanHandling::Intercept,
+                "demean" => causality::MeanHandling::Demean,
+                other => {
+                    return Err(self.invalid(
+                        "analysis.mean",
+                        span.clone(),
+                        format!("`{other}`: expected \"intercept\" or \"demean\""),
+                    ));
+                }
+            };
+        }
+        if let Some(v) = r.settling_time {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(self.invalid(
+                    "analysis.settling_time",
+                    span.clone(),
+                    format!("{v}: expected a finite time ≥ 0 (model time units)"),
+                ));
+            }
+            settings.settling_time = Some(v);
+        }
+        if let Some(v) = &r.time_unit {
+            settings.time_unit_seconds = Some(match v.as_str() {
+                "s" => 1.0,
+                "min" => 60.0,
+                "h" => 3600.0,
+                "d" => 86400.0,
+                other => {
+                    return Err(self.invalid(
+                        "analysis.time_unit",
+                        span.clone(),
+                        format!("`{other}`: expected \"s\", \"min\", \"h\" or \"d\""),
+                    ));
+                }
+            });
+        }
         let d = &mut settings.decussation;
         if let Some(v) = r.mqi_threshold {
             d.mqi_threshold = v;
