@@ -180,6 +180,14 @@ pub(crate) fn demeaned_by_segment(
             *o = v - mean;
         }
     }
+    // Regressions square the data; an overflow there would surface as a misleading
+    // rank deficiency or a NaN statistic, so refuse it by name here.
+    if !out.iter().map(|v| v * v).sum::<f64>().is_finite() {
+        return Err(CausalityError::Overflow {
+            series: name.to_owned(),
+            largest: inside.iter().fold(0.0, |m: f64, v| m.max(v.abs())),
+        });
+    }
     Ok(out)
 }
 

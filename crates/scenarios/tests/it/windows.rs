@@ -83,7 +83,9 @@ fn paper_windows_start_at_the_dead_time_plus_one_and_match_separate_fits() {
         let (x, z) = (&x_all[i], &z_all[j]);
         let target = &x[start..];
         for n in [1, 2, 7, 20] {
-            let ar: Vec<Vec<f64>> = (1..=n).map(|k| lag(x, k, start)).collect();
+            // The default mean handling fits an intercept in every regression.
+            let mut ar: Vec<Vec<f64>> = vec![vec![1.0; target.len()]];
+            ar.extend((1..=n).map(|k| lag(x, k, start)));
             let rss_r = rss(&ar, target);
             for (m, sweep) in [(1, &pair.sweep.paper1), (2, &pair.sweep.paper2)] {
                 let mut design: Vec<Vec<f64>> = (0..m).map(|l| lag(z, s + l, start)).collect();
@@ -94,7 +96,7 @@ fn paper_windows_start_at_the_dead_time_plus_one_and_match_separate_fits() {
                     rss_f / n_eff,
                     max_relative = 1e-9
                 );
-                let f = ((rss_r - rss_f) / m as f64) / (rss_f / (n_eff - (n + m) as f64));
+                let f = ((rss_r - rss_f) / m as f64) / (rss_f / (n_eff - (n + m + 1) as f64));
                 assert_relative_eq!(
                     sweep.f_stat[n - 1],
                     f.max(0.0),
