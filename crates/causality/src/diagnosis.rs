@@ -5,6 +5,7 @@
 //! Rust fields hold 0-based indices; serialization writes them 1-based.
 
 use faer::{Mat, Side};
+use rayon::prelude::*;
 use serde::Serialize;
 use serde::ser::{SerializeSeq, Serializer};
 
@@ -369,8 +370,10 @@ pub fn diagnose_segments(
     let n_t = settings.test_order;
     let references = output_references(reference, n_t, start, settings.mean)?;
 
-    let mut granger = Vec::with_capacity(n_y * n_u);
-    let mut full_qrs: Vec<NestedQr> = Vec::with_capacity(n_y * n_u);
+    // The AR family and band of each output, then every pair's sweeps in parallel
+    // (each pair is computed alone, so the bits do not depend on the thread count;
+    // the first failing pair in (output, input) order is the error reported).
+    let mut families = Vec::with_capacity(n_y);
     for (i, x) in x_all.iter().enumerate() {
         let ar = ArFamily::new(x, &ds_names[i], max_order, &design)?;
         let band_orders = settings.band_orders_used();
@@ -383,25 +386,43 @@ pub fn diagnose_segments(
             benchmark * (1.0 - half_width),
             benchmark * (1.0 + half_width),
         ];
-        for (j, z) in z_all.iter().enumerate() {
+        families.push((ar, band));
+    }
+    let results: Vec<Result<(OrderSweep, NestedQr), CausalityError>> = (0..n_y * n_u)
+        .into_par_iter()
+        .map(|pair| {
+            let (i, j) = (pair / n_u, pair % n_u);
             let names = PairNames {
                 target: &ds_names[i],
                 input: &u_names[j],
             };
-            let (sweep, full_qr) =
-                sweep_prepared(&ar, x, z, nominal_lags[i][j], &design, &names)?;
-            let causal = sweep.full.p_value[n_t - 1] < pair_alpha;
-            let band_causal = sweep.full.residual_variance[n_t - 1] < band[0];
-            granger.push(GrangerPair {
-                output: i,
-                input: j,
-                sweep,
-                band,
-                causal,
-                band_causal,
-            });
-            full_qrs.push(full_qr);
-        }
+            sweep_prepared(
+                &families[i].0,
+                &x_all[i],
+                &z_all[j],
+                nominal_lags[i][j],
+                &design,
+                &names,
+            )
+        })
+        .collect();
+    let mut granger = Vec::with_capacity(n_y * n_u);
+    let mut full_qrs: Vec<NestedQr> = Vec::with_capacity(n_y * n_u);
+    for (pair, result) in results.into_iter().enumerate() {
+        let (i, j) = (pair / n_u, pair % n_u);
+        let (sweep, full_qr) = result?;
+        let band = families[i].1;
+        let causal = sweep.full.p_value[n_t - 1] < pair_alpha;
+        let band_causal = sweep.full.residual_variance[n_t - 1] < band[0];
+        granger.push(GrangerPair {
+            output: i,
+            input: j,
+            sweep,
+            band,
+            causal,
+            band_causal,
+        });
+        full_qrs.push(full_qr);
     }
 
     let mismatched_outputs: Vec<usize> = (0..n_y)

@@ -20,6 +20,8 @@ use faer::linalg::qr::no_pivoting::factor::{
     qr_in_place, qr_in_place_scratch, recommended_block_size,
 };
 use faer::{Mat, Par};
+use std::ops::Range;
+
 use crate::error::CausalityError;
 use crate::sample::{Column, Design, MeanHandling, Segments, demeaned_by_segment};
 
@@ -28,6 +30,34 @@ use crate::sample::{Column, Design, MeanHandling, Segments, demeaned_by_segment}
 /// designs are ill-conditioned but far from this; `numpy.linalg.lstsq` cuts off at
 /// about `N · ε ≈ 1e-12` of the largest singular value.)
 pub const RANK_TOLERANCE: f64 = 1e-10;
+
+/// Rows per block of the blocked (TSQR) factorization in [`NestedQr::new`].
+const QR_BLOCK_ROWS: usize = 4096;
+
+/// Splits `(segment, rows)` ranges into blocks of at most `size` rows, keeping each
+/// piece's segment number.
+fn split_rows(rows: &[(usize, Range<usize>)], size: usize) -> Vec<Vec<(usize, Range<usize>)>> {
+    let mut blocks = Vec::new();
+    let mut current: Vec<(usize, Range<usize>)> = Vec::new();
+    let mut filled = 0;
+    for (segment, range) in rows {
+        let mut start = range.start;
+        while start < range.end {
+            let take = (size - filled).min(range.end - start);
+            current.push((*segment, start..start + take));
+            filled += take;
+            start += take;
+            if filled == size {
+                blocks.push(std::mem::take(&mut current));
+                filled = 0;
+            }
+        }
+    }
+    if !current.is_empty() {
+        blocks.push(current);
+    }
+    blocks
+}
 
 /// The SPEC §4 rule for a long enough window: `N_eff ≥ 10 ×` regressors.
 pub const SAMPLES_PER_REGRESSOR: usize = 10;
@@ -55,41 +85,66 @@ impl NestedQr {
         let regressors = columns.len();
         let width = regressors + 1;
         debug_assert!(effective_samples > regressors);
-        let mut matrix = Mat::<f64>::zeros(effective_samples, width);
-        for (c, column) in columns.iter().chain(std::iter::once(&target)).enumerate() {
-            let dest = matrix
-                .col_mut(c)
-                .try_as_col_major_mut()
-                .expect("a faer column is contiguous")
-                .as_slice_mut();
-            column.fill(&design.rows, dest);
+        // Row blocks of at most `QR_BLOCK_ROWS`: each block is stacked under the R of
+        // the blocks before it and factorized again (a sequential TSQR). Householder
+        // on `[R; X_block]` is as stable as on the whole design, keeps each step in
+        // cache and never holds the whole N × p design in memory.
+        let all: Vec<(usize, Range<usize>)> = design.rows.iter().cloned().enumerate().collect();
+        let blocks = split_rows(&all, QR_BLOCK_ROWS);
+        let mut squares = vec![0.0; width];
+        let mut r = Mat::<f64>::zeros(width, width);
+        let mut have_r = 0;
+        let mut stacked = Mat::<f64>::zeros(0, 0);
+        let mut householder = Mat::<f64>::zeros(0, 0);
+        for block in &blocks {
+            let rows: usize = block.iter().map(|(_, r)| r.len()).sum();
+            let height = have_r + rows;
+            if stacked.nrows() != height {
+                stacked = Mat::<f64>::zeros(height, width);
+            }
+            for (c, column) in columns.iter().chain(std::iter::once(&target)).enumerate() {
+                let dest = stacked
+                    .col_mut(c)
+                    .try_as_col_major_mut()
+                    .expect("a faer column is contiguous")
+                    .as_slice_mut();
+                for (row, value) in dest[..have_r].iter_mut().enumerate() {
+                    *value = if row <= c { r[(row, c)] } else { 0.0 };
+                }
+                column.fill_parts(block, &mut dest[have_r..]);
+                squares[c] += dest[have_r..].iter().map(|v| v * v).sum::<f64>();
+            }
+            let block_size = recommended_block_size::<f64>(height, width);
+            if householder.nrows() != block_size || householder.ncols() != width {
+                householder = Mat::<f64>::zeros(block_size, width);
+            }
+            let mut scratch = MemBuffer::new(qr_in_place_scratch::<f64>(
+                height,
+                width,
+                block_size,
+                Par::Seq,
+                Default::default(),
+            ));
+            qr_in_place(
+                stacked.as_mut(),
+                householder.as_mut(),
+                Par::Seq,
+                MemStack::new(&mut scratch),
+                Default::default(),
+            );
+            have_r = width.min(height);
+            for i in 0..width {
+                for j in 0..width {
+                    r[(i, j)] = if i <= j && i < height {
+                        stacked[(i, j)]
+                    } else {
+                        0.0
+                    };
+                }
+            }
         }
-        // Regressor norms, then the target's.
-        let mut norms: Vec<f64> = (0..width).map(|c| matrix.col(c).norm_l2()).collect();
+        let mut norms: Vec<f64> = squares.iter().map(|s| s.sqrt()).collect();
         let target_norm = norms.pop().unwrap_or(0.0);
-        let mut design = matrix;
-
-        let block_size = recommended_block_size::<f64>(effective_samples, width);
-        let mut householder = Mat::<f64>::zeros(block_size, width);
-        let mut scratch = MemBuffer::new(qr_in_place_scratch::<f64>(
-            effective_samples,
-            width,
-            block_size,
-            Par::Seq,
-            Default::default(),
-        ));
-        qr_in_place(
-            design.as_mut(),
-            householder.as_mut(),
-            Par::Seq,
-            MemStack::new(&mut scratch),
-            Default::default(),
-        );
-        let r = Mat::from_fn(
-            width,
-            width,
-            |i, j| if i <= j { design[(i, j)] } else { 0.0 },
-        );
 
         for (k, norm) in norms.iter().enumerate() {
             let ratio = r[(k, k)].abs() / norm;
@@ -559,6 +614,32 @@ mod tests {
         }
         let total: f64 = target.iter().map(|v| v * v).sum();
         assert_relative_eq!(qr.rss(0), total, max_relative = 1e-12);
+    }
+
+    /// Several row blocks (the TSQR path), pieces of two segments in one block.
+    #[test]
+    fn blocked_factorization_matches_normal_equations() {
+        let n = 3 * QR_BLOCK_ROWS + 123;
+        let columns_owned: Vec<Vec<f64>> = (0..3)
+            .map(|c| {
+                (0..n)
+                    .map(|t| ((t * (c + 2)) as f64 * 0.013).sin() + 0.05 * c as f64)
+                    .collect()
+            })
+            .collect();
+        let target: Vec<f64> = (0..n).map(|t| (t as f64 * 0.007).cos()).collect();
+        let columns: Vec<&[f64]> = columns_owned.iter().map(Vec::as_slice).collect();
+        let qr = whole_qr(&columns, &target, &|k| k.to_string()).unwrap();
+        assert!(split_rows(&[(0, 0..n)], QR_BLOCK_ROWS).len() == 4);
+        for k in 1..=3 {
+            let (beta, rss) = normal_equations(&columns[..k], &target);
+            assert_relative_eq!(qr.rss(k), rss, max_relative = 1e-8);
+            for (a, b) in qr.coefficients(k).iter().zip(&beta) {
+                assert_relative_eq!(a, b, max_relative = 1e-7);
+            }
+        }
+        let split = split_rows(&[(0, 0..4000), (1, 5000..5200)], QR_BLOCK_ROWS);
+        assert_eq!(split, vec![vec![(0, 0..4000), (1, 5000..5096)], vec![(1, 5096..5200)]]);
     }
 
     #[test]

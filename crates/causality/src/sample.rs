@@ -140,16 +140,24 @@ impl Column<'_> {
     /// Writes the column over `rows` (stacked) into `out` (length `N_eff`).
     /// Every `series(t − lag)` lies inside the segment of `t` because rows start
     /// `start ≥ lag` samples after the segment's first.
+    #[cfg(test)]
     pub(crate) fn fill(&self, rows: &[Range<usize>], out: &mut [f64]) {
+        let parts: Vec<(usize, Range<usize>)> = rows.iter().cloned().enumerate().collect();
+        self.fill_parts(&parts, out);
+    }
+
+    /// [`Column::fill`] over pieces of rows, each with the number of the row range
+    /// (segment) it belongs to, stacked in order.
+    pub(crate) fn fill_parts(&self, parts: &[(usize, Range<usize>)], out: &mut [f64]) {
         let mut at = 0;
-        for (index, range) in rows.iter().enumerate() {
+        for (segment, range) in parts {
             let len = range.end - range.start;
             let dest = &mut out[at..at + len];
             match *self {
                 Column::Lag { series, lag } => {
                     dest.copy_from_slice(&series[range.start - lag..range.end - lag]);
                 }
-                Column::Intercept(which) => dest.fill(if which == index { 1.0 } else { 0.0 }),
+                Column::Intercept(which) => dest.fill(if which == *segment { 1.0 } else { 0.0 }),
             }
             at += len;
         }

@@ -1,0 +1,75 @@
+#!/usr/bin/env python3
+"""Writes historian-style CSV data for the unit-7 model (examples/historian/model.toml).
+
+Open-loop, 3 inputs and 2 outputs in engineering units, one row a minute with
+ISO 8601 stamps, the plant settled at its operating point before the first row.
+Plain Python (no numpy), seeded, so the file is the same on every machine.
+
+    python3 make-data.py ROWS OUT.csv [--g11 1.6] [--damage]
+
+--damage adds what historians do: a dropped row, a repeated row, a 30-minute
+outage and a few empty or bad cells.
+"""
+import math
+import random
+import sys
+from datetime import datetime, timedelta, timezone
+
+GAIN = [[0.8, -0.5, 1.5], [0.3, 0.9, -1.1]]
+TAU = [[6.0, 9.0, 4.0], [8.0, 5.0, 7.0]]
+DELAY = [[2, 1, 3], [4, 2, 1]]  # whole minutes, sample time 1 min
+U0 = [45.0, 85.0, 3.2]
+Y0 = [151.0, 7.5]
+INPUTS = ["FIC-101", "TIC-202", "PIC-303"]
+OUTPUTS = ["TI-1", "AI-2"]
+
+
+def main():
+    rows = int(sys.argv[1])
+    out = sys.argv[2]
+    g11 = float(sys.argv[sys.argv.index("--g11") + 1]) if "--g11" in sys.argv else 1.0
+    damage = "--damage" in sys.argv
+    gain = [row[:] for row in GAIN]
+    gain[0][0] *= g11
+    rng = random.Random(7)
+    a = [[math.exp(-1.0 / t) for t in row] for row in TAU]
+    # Steady state of the operating point; delay lines full of U0.
+    x = [[gain[i][j] * U0[j] for j in range(3)] for i in range(2)]
+    depth = max(max(r) for r in DELAY) + 1
+    history = [[U0[j]] * depth for j in range(3)]
+    w = [0.0, 0.0, 0.0]
+    v = [0.0, 0.0]
+    offset = [sum(gain[i][j] * U0[j] for j in range(3)) for i in range(2)]
+    start = datetime(2024, 1, 1, tzinfo=timezone.utc)
+    lines = ["t," + ",".join(INPUTS + OUTPUTS)]
+    for k in range(rows):
+        y = [sum(x[i]) - offset[i] + Y0[i] for i in range(2)]
+        v = [0.8 * v[0] + rng.gauss(0, 0.1), 0.6 * v[1] + rng.gauss(0, 0.02)]
+        w = [0.7 * w[0] + rng.gauss(0, 1.0), 0.7 * w[1] + rng.gauss(0, 0.7),
+             0.7 * w[2] + rng.gauss(0, 0.14)]
+        u = [U0[j] + w[j] for j in range(3)]
+        stamp = (start + timedelta(minutes=k)).strftime("%Y-%m-%dT%H:%M:%SZ")
+        cells = [f"{c:.6g}" for c in u] + [f"{y[0] + v[0]:.6g}", f"{y[1] + v[1]:.6g}"]
+        lines.append(stamp + "," + ",".join(cells))
+        for j in range(3):
+            history[j] = [u[j]] + history[j][:-1]
+        for i in range(2):
+            for j in range(3):
+                x[i][j] = a[i][j] * x[i][j] + gain[i][j] * (1 - a[i][j]) * history[j][DELAY[i][j]]
+    if damage:
+        # From the end, so earlier indices stay put. Line n is data row n - 1.
+        bad = lines[2400].split(",")
+        bad[5] = "Bad Input"
+        lines[2400] = ",".join(bad)
+        empty = lines[1800].split(",")
+        empty[2] = ""
+        lines[1800] = ",".join(empty)
+        del lines[1200:1230]          # a 30-minute outage
+        lines.insert(801, lines[800])  # the logger wrote one row twice
+        del lines[400]                 # and dropped another
+    with open(out, "w") as f:
+        f.write("\n".join(lines) + "\n")
+
+
+if __name__ == "__main__":
+    main()
