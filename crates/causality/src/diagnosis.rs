@@ -14,7 +14,9 @@ use crate::error::CausalityError;
 use crate::least_squares::{NestedQr, check_design, fit_ar_segments, sub_block};
 use crate::sample::{Design, MeanHandling, Segments, demeaned_by_segment};
 use crate::settings::{GrangerSettings, NoiseReference};
-use crate::sweep::{ArFamily, OrderSweep, PairNames, WindowSweep, largest_regressor_count, sweep_prepared};
+use crate::sweep::{
+    ArFamily, OrderSweep, PairNames, WindowSweep, largest_regressor_count, sweep_prepared,
+};
 
 /// `[(output, input), …]` 0-based as `[[output, input], …]` 1-based.
 fn one_based_channels<S: Serializer>(

@@ -80,7 +80,9 @@ pub enum CausalityError {
         largest_lag: usize,
     },
     /// A segment range is empty, overlaps the previous one or leaves the series.
-    #[error("segment {index} is {start}..{end}: segments must be non-empty, sorted, disjoint and inside 0..{len}")]
+    #[error(
+        "segment {index} is {start}..{end}: segments must be non-empty, sorted, disjoint and inside 0..{len}"
+    )]
     InvalidSegment {
         /// 1-based segment number.
         index: usize,

@@ -408,11 +408,7 @@ pub fn fit_arx(
     columns.extend(
         (first_input_lag..first_input_lag + input_lags).map(|lag| Column::Lag { series: &z, lag }),
     );
-    let design = Design::new(
-        &Segments::whole(target.len()),
-        start,
-        MeanHandling::Demean,
-    );
+    let design = Design::new(&Segments::whole(target.len()), start, MeanHandling::Demean);
     let qr = NestedQr::new(
         &columns,
         Column::Lag { series: &x, lag: 0 },
@@ -492,9 +488,11 @@ pub(crate) fn check_design(
     if whole {
         check_samples(model, regressors, segments.series_len(), start)?;
     }
-    let needed = SAMPLES_PER_REGRESSOR
-        .saturating_mul(regressors)
-        .max(regressors.saturating_add(design.intercepts).saturating_add(1));
+    let needed = SAMPLES_PER_REGRESSOR.saturating_mul(regressors).max(
+        regressors
+            .saturating_add(design.intercepts)
+            .saturating_add(1),
+    );
     if design.effective_samples < needed {
         return Err(CausalityError::TooFewRows {
             model: model.to_owned(),
@@ -538,11 +536,7 @@ mod tests {
         target: &[f64],
         name: &dyn Fn(usize) -> String,
     ) -> Result<NestedQr, CausalityError> {
-        let design = Design::new(
-            &Segments::whole(target.len()),
-            0,
-            MeanHandling::Demean,
-        );
+        let design = Design::new(&Segments::whole(target.len()), 0, MeanHandling::Demean);
         let columns: Vec<Column<'_>> = columns
             .iter()
             .map(|c| Column::Lag { series: c, lag: 0 })
@@ -639,7 +633,10 @@ mod tests {
             }
         }
         let split = split_rows(&[(0, 0..4000), (1, 5000..5200)], QR_BLOCK_ROWS);
-        assert_eq!(split, vec![vec![(0, 0..4000), (1, 5000..5096)], vec![(1, 5096..5200)]]);
+        assert_eq!(
+            split,
+            vec![vec![(0, 0..4000), (1, 5000..5096)], vec![(1, 5096..5200)]]
+        );
     }
 
     #[test]

@@ -51,7 +51,7 @@ impl Segments {
     /// One segment holding every sample.
     pub fn whole(len: usize) -> Self {
         Self {
-            ranges: if len == 0 { Vec::new() } else { vec![0..len] },
+            ranges: std::iter::once(0..len).filter(|r| !r.is_empty()).collect(),
             len,
         }
     }
@@ -212,7 +212,10 @@ mod tests {
         let design = Design::new(&segments, 4, MeanHandling::Intercept);
         assert_eq!(design.effective_samples, 12);
         assert_eq!(design.intercepts, 2);
-        assert_eq!(Design::new(&segments, 4, MeanHandling::Demean).intercepts, 0);
+        assert_eq!(
+            Design::new(&segments, 4, MeanHandling::Demean).intercepts,
+            0
+        );
     }
 
     #[test]
@@ -250,8 +253,8 @@ mod tests {
     #[test]
     fn segments_must_be_sorted_disjoint_and_inside() {
         assert!(Segments::new(vec![0..5, 4..8], 10).is_err());
-        assert!(Segments::new(vec![3..3], 10).is_err());
-        assert!(Segments::new(vec![0..11], 10).is_err());
+        assert!(Segments::new(std::iter::once(3..3).collect(), 10).is_err());
+        assert!(Segments::new(std::iter::once(0..11).collect(), 10).is_err());
         assert!(Segments::new(vec![5..8, 0..2], 10).is_err());
         assert!(Segments::new(vec![0..2, 2..10], 10).is_ok());
     }

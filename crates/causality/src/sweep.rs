@@ -168,7 +168,7 @@ pub(crate) fn sweep_prepared(
     let full_qr = NestedQr::new(&full_columns, target, design, &model("full"), &|k| {
         if k < c {
             intercept_name(k)
-        } else if (k - c) % 2 == 0 {
+        } else if (k - c).is_multiple_of(2) {
             x_name((k - c) / 2 + 1)
         } else {
             z_name((k - c) / 2 + 1)
@@ -319,11 +319,7 @@ pub fn order_sweep(
     )?;
     let x = prepared(target, "target")?;
     let z = prepared(input, "input")?;
-    let design = Design::new(
-        &Segments::whole(target.len()),
-        start,
-        MeanHandling::Demean,
-    );
+    let design = Design::new(&Segments::whole(target.len()), start, MeanHandling::Demean);
     let ar = ArFamily::new(&x, "x", max_order, &design)?;
     let names = PairNames {
         target: "x",

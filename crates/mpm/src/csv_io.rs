@@ -266,15 +266,16 @@ pub fn parse_recorded(
     let time_name = time_col.map(|c| names[c].to_owned());
     let unit = model.analysis.time_unit_seconds;
     let mut stamps = time_col.map(|_| TimeColumn::new(unit));
-    let bounds = |raw: &Option<String>, flag: &str, stamps: &mut TimeColumn| -> Result<Option<f64>> {
-        raw.as_ref()
-            .map(|text| {
-                stamps.parse(text.trim()).map_err(|why| {
-                    BadInput::new(format!("{flag} {text}: {why}")).into()
+    let bounds =
+        |raw: &Option<String>, flag: &str, stamps: &mut TimeColumn| -> Result<Option<f64>> {
+            raw.as_ref()
+                .map(|text| {
+                    stamps
+                        .parse(text.trim())
+                        .map_err(|why| BadInput::new(format!("{flag} {text}: {why}")).into())
                 })
-            })
-            .transpose()
-    };
+                .transpose()
+        };
     if stamps.is_none() && (options.from.is_some() || options.to.is_some()) {
         return Err(BadInput::new(format!(
             "{shown}: --from/--to need a time column (`t`, or name it with --time-column)"
@@ -365,7 +366,9 @@ pub fn parse_recorded(
                     } else {
                         &data.outputs[k - n_u]
                     };
-                    series.last().is_some_and(|last| last.to_bits() == v.to_bits())
+                    series
+                        .last()
+                        .is_some_and(|last| last.to_bits() == v.to_bits())
                 })
             {
                 repeated += 1;
@@ -392,13 +395,19 @@ pub fn parse_recorded(
         } else {
             " after the header"
         };
-        return Err(anyhow!(BadInput::new(format!("{shown}: no data rows{why}"))));
+        return Err(anyhow!(BadInput::new(format!(
+            "{shown}: no data rows{why}"
+        ))));
     }
     if bad_cells > 0 {
         notes.push(format!(
             "{shown}: {bad_cells} cells are not numbers (the rows are left out): {}{}",
             bad_examples.join("; "),
-            if bad_cells > bad_examples.len() { "; …" } else { "" }
+            if bad_cells > bad_examples.len() {
+                "; …"
+            } else {
+                ""
+            }
         ));
     }
     if repeated > 0 {

@@ -369,12 +369,9 @@ fn prepare(path: &Path, model: &ModelSpec, options: &ReadOptions, skip: usize) -
         ))
         .into());
     }
-    let (window, record) = scenarios::segment_record(
-        model,
-        &recorded.data,
-        &scenarios::RecordOptions { skip },
-    )
-    .map_err(|err| BadInput::new(format!("{name}: {err}")))?;
+    let (window, record) =
+        scenarios::segment_record(model, &recorded.data, &scenarios::RecordOptions { skip })
+            .map_err(|err| BadInput::new(format!("{name}: {err}")))?;
     Ok(Prepared {
         recorded,
         window,
@@ -432,7 +429,10 @@ fn diagnose(args: &DiagnoseArgs<'_>) -> Result<()> {
         charts::write_charts(dir, None, &model, &report)?;
         write_atomically(&dir.join("report.json"), &json)?;
         write_atomically(&dir.join("report.txt"), &text)?;
-        write_atomically(&dir.join("ds.csv"), &csv_io::format_ds(&model, &data.recorded, &data.window))?;
+        write_atomically(
+            &dir.join("ds.csv"),
+            &csv_io::format_ds(&model, &data.recorded, &data.window),
+        )?;
         if let Some(b) = &base {
             write_atomically(
                 &dir.join("baseline-ds.csv"),

@@ -8,9 +8,8 @@
 
 /// Seconds since 1970 of a date-time, or what is wrong with it.
 pub fn parse_date_time(raw: &str) -> Result<f64, String> {
-    let bad = || {
-        format!("`{raw}` is not an ISO 8601 date-time (expected e.g. 2024-03-01T12:00:00Z)")
-    };
+    let bad =
+        || format!("`{raw}` is not an ISO 8601 date-time (expected e.g. 2024-03-01T12:00:00Z)");
     let b = raw.as_bytes();
     let digits = |range: std::ops::Range<usize>| -> Result<i64, String> {
         let part = raw.get(range).ok_or_else(bad)?;
@@ -135,8 +134,14 @@ mod tests {
             parse_date_time("2024-03-01T13:30:00+01:30"),
             Ok(1_709_294_400.0)
         );
-        assert_eq!(parse_date_time("2024-03-01T07:00:00-0500"), Ok(1_709_294_400.0));
-        assert_eq!(parse_date_time("2024-03-01T12:00:00.25Z"), Ok(1_709_294_400.25));
+        assert_eq!(
+            parse_date_time("2024-03-01T07:00:00-0500"),
+            Ok(1_709_294_400.0)
+        );
+        assert_eq!(
+            parse_date_time("2024-03-01T12:00:00.25Z"),
+            Ok(1_709_294_400.25)
+        );
     }
 
     #[test]

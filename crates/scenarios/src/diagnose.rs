@@ -304,8 +304,15 @@ pub fn diagnose(
         .map(|row| tested.iter().map(|&j| row[j]).collect())
         .collect();
     let names = SeriesNames {
-        ds: model.output_names.iter().map(|y| format!("ds_{y}")).collect(),
-        inputs: tested.iter().map(|&j| model.input_names[j].clone()).collect(),
+        ds: model
+            .output_names
+            .iter()
+            .map(|y| format!("ds_{y}"))
+            .collect(),
+        inputs: tested
+            .iter()
+            .map(|&j| model.input_names[j].clone())
+            .collect(),
     };
     let reference = match (&model.noise, baseline) {
         (Some(noise), _) => NoiseReference::Configured(
@@ -315,9 +322,7 @@ pub fn diagnose(
                 .map(|h| h.ar_expansion(settings.granger.test_order))
                 .collect(),
         ),
-        (None, Some(base)) if base.is_whole() => {
-            NoiseReference::Baseline(base.disturbance.clone())
-        }
+        (None, Some(base)) if base.is_whole() => NoiseReference::Baseline(base.disturbance.clone()),
         (None, Some(base)) => NoiseReference::BaselineSegments {
             ds: base.disturbance.clone(),
             segments: base.segments.clone(),
@@ -416,11 +421,15 @@ pub fn diagnose(
     };
     let channels = (0..model.output_names.len())
         .flat_map(|i| {
-            model.input_names.iter().enumerate().map(move |(j, input)| ChannelName {
-                name: format!("G{}{}", i + 1, j + 1),
-                output: model.output_names[i].clone(),
-                input: input.clone(),
-            })
+            model
+                .input_names
+                .iter()
+                .enumerate()
+                .map(move |(j, input)| ChannelName {
+                    name: format!("G{}{}", i + 1, j + 1),
+                    output: model.output_names[i].clone(),
+                    input: input.clone(),
+                })
         })
         .collect();
     let g = &settings.granger;

@@ -50,8 +50,8 @@ pub use file::{
     SimulationSettings,
 };
 pub use recorded::{
-    GAP_FACTOR, INTERVAL_TOLERANCE, IRREGULAR_FACTOR, RecordOptions, RecordReport,
-    RecordedData, RowsLost, SegmentReport, segment_record,
+    GAP_FACTOR, INTERVAL_TOLERANCE, IRREGULAR_FACTOR, RecordOptions, RecordReport, RecordedData,
+    RowsLost, SegmentReport, segment_record,
 };
 >>>>>>> 8364666 (mpm diagnose on historian data: time column (numbers or ISO 8601), gaps and missing values as segments with steady-state starts and settling time, --from/--to, --baseline-skip, constant inputs left out by tag, CSV dialects and stdin, report names/settings/segments/files/version, --out DIR with ds.csv; tests)
 pub use run::RunOutcome;

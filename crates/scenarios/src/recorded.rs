@@ -116,7 +116,7 @@ fn check_time(
     let mut steps = Vec::with_capacity(time.len().saturating_sub(1));
     for r in 1..time.len() {
         let step = time[r] - time[r - 1];
-        if !(step > 0.0) {
+        if step <= 0.0 || step.is_nan() {
             return Err(data_error(format!(
                 "line {}: time stamp {} {} the one on line {} ({}); stamps must increase",
                 lines[r],
@@ -156,7 +156,9 @@ fn check_time(
             )));
         }
         if step > GAP_FACTOR * sample_time {
-            let missing = ((step / sample_time).round() as usize).saturating_sub(1).max(1);
+            let missing = ((step / sample_time).round() as usize)
+                .saturating_sub(1)
+                .max(1);
             breaks.push((r, missing));
         }
     }
@@ -176,7 +178,11 @@ pub fn segment_record(
     let n_y = model.matrix.outputs();
     if record.inputs.len() != n_u
         || record.outputs.len() != n_y
-        || record.inputs.iter().chain(&record.outputs).any(|s| s.len() != rows)
+        || record
+            .inputs
+            .iter()
+            .chain(&record.outputs)
+            .any(|s| s.len() != rows)
         || record.time.as_ref().is_some_and(|t| t.len() != rows)
     {
         return Err(data_error(
@@ -350,8 +356,7 @@ mod tests {
         assert_eq!(report.used[1].first_line, 23);
         assert_eq!(report.rows_used, 16 + 15 + 16);
         // --skip reaching into the second segment.
-        let (window, report) =
-            segment_record(&model, &data, &RecordOptions { skip: 30 }).unwrap();
+        let (window, report) = segment_record(&model, &data, &RecordOptions { skip: 30 }).unwrap();
         assert_eq!(window.segments.ranges(), &[30..40, 44..60]);
         assert_eq!(report.dropped.len(), 1);
         assert_eq!(report.lost.short_segments, 20);
@@ -382,12 +387,22 @@ mod tests {
         assert!(err.to_string().contains("line 12"), "{err}");
         assert!(err.to_string().contains("repeats"), "{err}");
         let mut data = record(30);
-        data.time.as_mut().unwrap().iter_mut().for_each(|t| *t *= 2.0);
+        data.time
+            .as_mut()
+            .unwrap()
+            .iter_mut()
+            .for_each(|t| *t *= 2.0);
         let err = segment_record(&model, &data, &RecordOptions::default()).unwrap_err();
         let text = err.to_string();
-        assert!(text.contains("every 2 time units") && text.contains("sample_time is 1"), "{text}");
+        assert!(
+            text.contains("every 2 time units") && text.contains("sample_time is 1"),
+            "{text}"
+        );
         let mut data = record(30);
-        data.outputs[0].iter_mut().step_by(5).for_each(|y| *y = f64::NAN);
+        data.outputs[0]
+            .iter_mut()
+            .step_by(5)
+            .for_each(|y| *y = f64::NAN);
         let err = segment_record(&model, &data, &RecordOptions::default()).unwrap_err();
         assert!(err.to_string().contains("no usable segment"), "{err}");
     }

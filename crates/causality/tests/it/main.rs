@@ -7,6 +7,6 @@ mod known_answer;
 mod null_rate;
 mod recovery;
 mod reference;
-mod segments;
 mod report;
+mod segments;
 mod sweep;

@@ -156,9 +156,17 @@ fn intercept_default_keeps_the_reference_decisions_on_stationary_data() {
         assert_eq!(got.causal, want["causal"].as_bool().unwrap());
         assert_eq!(got.band_causal, want["band_causal"].as_bool().unwrap());
     }
-    for (got, want) in diagnosis.assistant.iter().zip(expected["assistant"].as_array().unwrap()) {
+    for (got, want) in diagnosis
+        .assistant
+        .iter()
+        .zip(expected["assistant"].as_array().unwrap())
+    {
         assert_eq!(got.over_limit as u64, want["over_limit"].as_u64().unwrap());
-        assert_relative_eq!(got.wald, want["wald"].as_f64().unwrap(), max_relative = 1e-2);
+        assert_relative_eq!(
+            got.wald,
+            want["wald"].as_f64().unwrap(),
+            max_relative = 1e-2
+        );
     }
     assert_eq!(
         diagnosis.located.granger,

@@ -93,7 +93,14 @@ fn bad_data_files_name_line_column_and_signal() {
     let out = diagnose_text(dir.path(), &model, "text.csv", &(lines.join("\n") + "\n"));
     assert!(out.status.success(), "{}", stderr(&out));
     let text = stdout(&out);
-    for needle in ["text.csv", "line 11", "column 4", "`u1`", "`abc`", "1 with a missing value"] {
+    for needle in [
+        "text.csv",
+        "line 11",
+        "column 4",
+        "`u1`",
+        "`abc`",
+        "1 with a missing value",
+    ] {
         assert!(text.contains(needle), "`{needle}` missing from:\n{text}");
     }
 
@@ -102,7 +109,12 @@ fn bad_data_files_name_line_column_and_signal() {
     let mut cells: Vec<String> = lines[20].split(';').map(str::to_owned).collect();
     cells[6] = "0,25".into();
     lines[20] = cells.join(";");
-    let out = diagnose_text(dir.path(), &model, "comma.csv", &(lines[..21].join("\n") + "\n"));
+    let out = diagnose_text(
+        dir.path(),
+        &model,
+        "comma.csv",
+        &(lines[..21].join("\n") + "\n"),
+    );
     assert_bad_input(&out, &["comma.csv", "line 21", "`y2`", "decimal comma"]);
 
     // Too few rows for order-20 regressions.

@@ -186,15 +186,24 @@ fn simulate_then_diagnose_reproduces_run() {
         let sim: Vec<f64> = sim.split(',').map(|c| c.parse().unwrap()).collect();
         let ds: Vec<f64> = ds.split(',').map(|c| c.parse().unwrap()).collect();
         // ds.csv: line, t, segment, ds_y1, ds_y2; the simulation: …, ds_y1, ds_y2.
-        assert_eq!(ds[1], sim[0], "same sample");
+        assert_eq!(ds[1].to_bits(), sim[0].to_bits(), "same sample");
         for i in 0..2 {
             let (a, b) = (ds[3 + i], sim[9 + i]);
-            assert!((a - b).abs() <= 1e-9 * b.abs().max(1.0), "t = {}: {a} vs {b}", ds[1]);
+            assert!(
+                (a - b).abs() <= 1e-9 * b.abs().max(1.0),
+                "t = {}: {a} vs {b}",
+                ds[1]
+            );
         }
         rows += 1;
     }
     assert_eq!(rows, 3000);
-    for key in ["located", "effective_samples", "samples", "mismatched_outputs"] {
+    for key in [
+        "located",
+        "effective_samples",
+        "samples",
+        "mismatched_outputs",
+    ] {
         assert_eq!(from_run[key], from_file[key], "{key} differs");
     }
     assert_close(&from_run["granger"], &from_file["granger"], 1e-6);
@@ -218,7 +227,9 @@ fn assert_close(a: &Value, b: &Value, relative: f64) {
         }
         (Value::Array(x), Value::Array(y)) => {
             assert_eq!(x.len(), y.len());
-            x.iter().zip(y).for_each(|(x, y)| assert_close(x, y, relative));
+            x.iter()
+                .zip(y)
+                .for_each(|(x, y)| assert_close(x, y, relative));
         }
         (Value::Object(x), Value::Object(y)) => {
             assert_eq!(x.len(), y.len());

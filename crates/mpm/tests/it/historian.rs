@@ -116,7 +116,14 @@ fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
 
 fn diagnose_json(model: &Path, data: &Path, extra: &[&str]) -> Value {
     let out = mpm(&[
-        &["diagnose", "--model", path(model), "--data", path(data), "--json"],
+        &[
+            "diagnose",
+            "--model",
+            path(model),
+            "--data",
+            path(data),
+            "--json",
+        ],
         extra,
     ]
     .concat());
@@ -138,8 +145,16 @@ fn a_healthy_plant_in_engineering_units_locates_nothing_at_skip_0() {
     for seed in 0..20 {
         let data = write(dir.path(), "data.csv", &csv(&rows(seed, 2000, 1.0), ','));
         let report = diagnose_json(&model, &data, &["--skip", "0"]);
-        assert_eq!(report["mismatched_outputs"], Value::Array(vec![]), "seed {seed}");
-        assert_eq!(report["located"]["granger"], Value::Array(vec![]), "seed {seed}");
+        assert_eq!(
+            report["mismatched_outputs"],
+            Value::Array(vec![]),
+            "seed {seed}"
+        );
+        assert_eq!(
+            report["located"]["granger"],
+            Value::Array(vec![]),
+            "seed {seed}"
+        );
         assert_eq!(report["located"]["granger_wald"], Value::Array(vec![]));
     }
 }
@@ -152,7 +167,10 @@ fn data_at_twice_the_models_interval_are_refused_naming_both() {
     data.iter_mut().for_each(|r| r[0] *= 2.0);
     let file = write(dir.path(), "slow.csv", &csv(&data, ','));
     let out = mpm(&["diagnose", "--model", path(&model), "--data", path(&file)]);
-    assert_bad_input(&out, &["slow.csv", "every 2 time units", "sample_time is 1"]);
+    assert_bad_input(
+        &out,
+        &["slow.csv", "every 2 time units", "sample_time is 1"],
+    );
 }
 
 #[test]
@@ -162,7 +180,10 @@ fn dropped_and_repeated_rows_gaps_and_empty_cells_give_the_clean_answer() {
     let clean = rows(4, 3000, 1.6);
     let clean_file = write(dir.path(), "clean.csv", &csv(&clean, ','));
     let clean_report = diagnose_json(&model, &clean_file, &[]);
-    assert_eq!(clean_report["located"]["granger_wald"], serde_json::json!([[1, 1]]));
+    assert_eq!(
+        clean_report["located"]["granger_wald"],
+        serde_json::json!([[1, 1]])
+    );
 
     let mut text: Vec<String> = csv(&clean, ',').lines().map(str::to_owned).collect();
     // Data row r is text line r + 1 (after the header). From the end backwards so the
@@ -201,7 +222,10 @@ fn dropped_and_repeated_rows_gaps_and_empty_cells_give_the_clean_answer() {
     assert!(run.status.success(), "{}", stderr(&run));
     let ds = fs::read_to_string(out.join("ds.csv")).unwrap();
     assert_eq!(ds.lines().next().unwrap(), "line,t,segment,ds_TI-1,ds_AI-2");
-    assert_eq!(ds.lines().count() - 1, segments["rows_used"].as_u64().unwrap() as usize);
+    assert_eq!(
+        ds.lines().count() - 1,
+        segments["rows_used"].as_u64().unwrap() as usize
+    );
     assert!(out.join("report.json").is_file() && out.join("report.txt").is_file());
 }
 
@@ -217,10 +241,23 @@ fn a_constant_input_is_named_and_the_others_are_diagnosed() {
     assert_eq!(report["untestable_inputs"][0]["name"], "PIC-303");
     assert_eq!(report["untestable_inputs"][0]["input"], 3);
     assert_eq!(report["granger"].as_array().unwrap().len(), 4);
-    assert!(report["granger"].as_array().unwrap().iter().all(|p| p["input"] != 3));
-    assert_eq!(report["located"]["granger_wald"], serde_json::json!([[1, 1]]));
+    assert!(
+        report["granger"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|p| p["input"] != 3)
+    );
+    assert_eq!(
+        report["located"]["granger_wald"],
+        serde_json::json!([[1, 1]])
+    );
     let text = mpm(&["diagnose", "--model", path(&model), "--data", path(&file)]);
-    assert!(stdout(&text).contains("not testable: PIC-303"), "{}", stdout(&text));
+    assert!(
+        stdout(&text).contains("not testable: PIC-303"),
+        "{}",
+        stdout(&text)
+    );
 }
 
 #[test]
@@ -268,7 +305,11 @@ fn the_report_names_tags_channels_settings_files_and_version() {
     let dir = tempfile::tempdir().unwrap();
     let model = write(dir.path(), "model.toml", &model_toml(""));
     let file = write(dir.path(), "d.csv", &csv(&rows(5, 1500, 1.0), ','));
-    let report = diagnose_json(&model, &file, &["--skip", "30", "--from", "10", "--to", "1400"]);
+    let report = diagnose_json(
+        &model,
+        &file,
+        &["--skip", "30", "--from", "10", "--to", "1400"],
+    );
     assert_eq!(report["inputs"], serde_json::json!(INPUTS));
     assert_eq!(report["outputs"], serde_json::json!(OUTPUTS));
     assert_eq!(report["channels"].as_array().unwrap().len(), 6);
@@ -303,8 +344,18 @@ fn the_report_names_tags_channels_settings_files_and_version() {
     let seg = &report["segments"]["data"];
     assert_eq!(seg["rows"], 1391);
     assert_eq!(seg["used"][0]["first_line"], 12);
-    let text = stdout(&mpm(&["diagnose", "--model", path(&model), "--data", path(&file)]));
-    for needle in ["G21 = FIC-101 → AI-2", "inputs: FIC-101, TIC-202, PIC-303", "mean intercept"] {
+    let text = stdout(&mpm(&[
+        "diagnose",
+        "--model",
+        path(&model),
+        "--data",
+        path(&file),
+    ]));
+    for needle in [
+        "G21 = FIC-101 → AI-2",
+        "inputs: FIC-101, TIC-202, PIC-303",
+        "mean intercept",
+    ] {
         assert!(text.contains(needle), "`{needle}` missing from:\n{text}");
     }
 }
@@ -350,7 +401,40 @@ fn date_time_stamps_need_a_time_unit_and_then_read_like_numbers() {
     let window = diagnose_json(
         &minutes,
         &dated,
-        &["--from", "2024-03-01T01:00:00Z", "--to", "2024-03-01T20:00:00+00:00"],
+        &[
+            "--from",
+            "2024-03-01T01:00:00Z",
+            "--to",
+            "2024-03-01T20:00:00+00:00",
+        ],
     );
     assert_eq!(window["segments"]["data"]["rows"], 19 * 60 + 1);
+}
+
+/// The worked example of docs/real-data.md says what this run gives.
+#[test]
+fn the_committed_historian_example_gives_what_the_docs_say() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/historian/");
+    let out = mpm(&[
+        "diagnose",
+        "--model",
+        &format!("{dir}model.toml"),
+        "--data",
+        &format!("{dir}unit-7.csv"),
+        "--baseline",
+        &format!("{dir}unit-7-healthy.csv"),
+        "--json",
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let report: Value = serde_json::from_str(&stdout(&out)).unwrap();
+    let g11 = serde_json::json!([[1, 1]]);
+    assert_eq!(report["located"]["granger"], g11);
+    assert_eq!(report["located"]["granger_wald"], g11);
+    assert_eq!(report["located"]["decussation"], g11);
+    let data = &report["segments"]["data"];
+    assert_eq!(data["used"].as_array().unwrap().len(), 5);
+    assert_eq!(data["rows_used"], 2667);
+    assert_eq!(data["lost"]["missing_value"], 2);
+    assert_eq!(data["lost"]["gap_samples"], 31);
+    assert_eq!(report["settings"]["settling_samples"], 60);
 }

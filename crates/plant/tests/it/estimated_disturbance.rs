@@ -158,9 +158,9 @@ fn from_the_steady_state_of_the_first_input_ds_has_no_start_up_transient() {
         plant::InitialCondition::SteadyAtFirstInput,
     )
     .unwrap();
-    for i in 0..2 {
-        for k in 0..n {
-            assert_abs_diff_eq!(steady[i][k], offset[i], epsilon = 1e-9);
+    for (series, expected) in steady.iter().zip(offset) {
+        for value in series {
+            assert_abs_diff_eq!(*value, expected, epsilon = 1e-9);
         }
     }
     // From rest, ŷ ramps up from 0: ds starts at the whole operating point.
