@@ -28,23 +28,17 @@ mod recorded;
 mod run;
 mod simulate;
 
-<<<<<<< HEAD
 pub use builtin::{
     BUILTINS, Builtin, PAPER_CASES, PaperOutcome, TABLES_HELP, builtin, find_builtin,
 };
-pub use diagnose::{LocatedReport, Report, Window, diagnose};
-pub use error::{Location, ScenarioError};
-pub use excitation::{
-    Dither, DitherSignal, Excitation, Load, LoadShape, Prbs, SetpointPrbs, SetpointStep, sample_at,
-};
-pub use file::{AnalysisSettings, MAX_SIMULATED_SAMPLES, ModelSpec, Scenario, SimulationSettings};
-=======
-pub use builtin::{BUILTINS, Builtin, PAPER_CASES, PaperOutcome, builtin, find_builtin};
 pub use diagnose::{
     ChannelName, FilesReport, LocatedReport, Report, SegmentsReport, SettingsReport,
     UntestableInput, Window, diagnose,
 };
 pub use error::{Location, ScenarioError};
+pub use excitation::{
+    Dither, DitherSignal, Excitation, Load, LoadShape, Prbs, SetpointPrbs, SetpointStep, sample_at,
+};
 pub use file::{
     AnalysisSettings, MAX_SIMULATED_SAMPLES, ModelSpec, SETTLING_MULTIPLE, Scenario,
     SimulationSettings,
@@ -53,6 +47,5 @@ pub use recorded::{
     GAP_FACTOR, INTERVAL_TOLERANCE, IRREGULAR_FACTOR, RecordOptions, RecordReport, RecordedData,
     RowsLost, SegmentReport, segment_record,
 };
->>>>>>> 8364666 (mpm diagnose on historian data: time column (numbers or ISO 8601), gaps and missing values as segments with steady-state starts and settling time, --from/--to, --baseline-skip, constant inputs left out by tag, CSV dialects and stdin, report names/settings/segments/files/version, --out DIR with ds.csv; tests)
 pub use run::RunOutcome;
 pub use simulate::{ClosedLoopData, ControllerReport, simulate};
