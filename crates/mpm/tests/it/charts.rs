@@ -106,7 +106,15 @@ fn diagnose_out_writes_one_chart_set_per_pair_on_the_reference_data() {
         "wald",
         &["G21 (u1 → y2)", "G22 (u2 → y2)", "critical value"],
     );
-    let files = std::fs::read_dir(&charts).unwrap().count();
+    // Charts only: `--out` also writes report.json, report.txt and ds.csv there.
+    let files = std::fs::read_dir(&charts)
+        .unwrap()
+        .filter(|e| {
+            let name = e.as_ref().unwrap().file_name();
+            let name = name.to_string_lossy();
+            name.ends_with(".svg") || name.ends_with(".png")
+        })
+        .count();
     assert_eq!(
         files,
         2 * (2 * 4 + 1),
