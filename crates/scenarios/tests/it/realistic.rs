@@ -332,7 +332,7 @@ fn siso_dither_locates_its_gain_error_and_without_dither_the_loop_is_not_identif
         matches!(
             err,
             ScenarioError::Causality(causality::CausalityError::RankDeficient { ref column, .. })
-                if column.starts_with("u_")
+                if column.starts_with("u1(t−")
         ),
         "{message}"
     );
