@@ -8,4 +8,5 @@ mod null_rate;
 mod recovery;
 mod reference;
 mod report;
+mod segments;
 mod sweep;
