@@ -4,16 +4,12 @@
 //! (`G21-y2-u1-variance.svg`), so users look at their own plant the way the paper
 //! looks at Wood-Berry. The `figures` crate draws; this module only writes.
 
-use std::fs;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use anyhow::Result;
 use figures::{Chart, CoefficientCheck, Names};
 use plant::Channel;
 use scenarios::{ModelSpec, Report};
-
-use crate::error::BadInput;
 
 /// A tag as a file-name part: letters, digits, `.`, `-` and `_` kept, anything
 /// else `_`.
@@ -43,31 +39,10 @@ pub fn pair_stem(prefix: Option<&str>, model: &ModelSpec, output: usize, input: 
     }
 }
 
-/// Writes `bytes` to `path` through a temporary file renamed into place, so a
-/// failure leaves no partial chart.
-fn write_bytes(path: &Path, bytes: &[u8]) -> Result<()> {
-    let dir = path.parent().unwrap_or(Path::new("."));
-    let name = path
-        .file_name()
-        .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
-    let temp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
-    let result = (|| -> std::io::Result<()> {
-        let mut file = fs::File::create(&temp)?;
-        file.write_all(bytes)?;
-        file.sync_all()?;
-        fs::rename(&temp, path)
-    })();
-    if let Err(err) = result {
-        let _ = fs::remove_file(&temp);
-        return Err(BadInput::new(format!("{}: cannot write: {err}", path.display())).into());
-    }
-    Ok(())
-}
-
 fn write_chart(dir: &Path, stem: &str, chart: &Chart, written: &mut Vec<PathBuf>) -> Result<()> {
     for (ext, bytes) in [("svg", chart.svg.as_bytes()), ("png", chart.png.as_slice())] {
         let path = dir.join(format!("{stem}.{ext}"));
-        write_bytes(&path, bytes)?;
+        crate::csv_io::write_bytes_atomically(&path, bytes)?;
         written.push(path);
     }
     Ok(())

@@ -83,6 +83,11 @@ pub fn format_ds(model: &ModelSpec, recorded: &Recorded, window: &scenarios::Win
 /// Writes `contents` to `path` so that a failure leaves no partial file: the text
 /// goes to a temporary file beside it, which is renamed into place at the end.
 pub fn write_atomically(path: &Path, contents: &str) -> Result<()> {
+    write_bytes_atomically(path, contents.as_bytes())
+}
+
+/// [`write_atomically`] for bytes (charts' PNG and SVG).
+pub fn write_bytes_atomically(path: &Path, contents: &[u8]) -> Result<()> {
     let file_name = path
         .file_name()
         .ok_or_else(|| BadInput::new(format!("{}: not a file path", path.display())))?;
@@ -97,7 +102,7 @@ pub fn write_atomically(path: &Path, contents: &str) -> Result<()> {
     ));
     let result = (|| -> std::io::Result<()> {
         let mut file = fs::File::create(&temp)?;
-        file.write_all(contents.as_bytes())?;
+        file.write_all(contents)?;
         file.sync_all()?;
         fs::rename(&temp, path)
     })();
