@@ -20,9 +20,9 @@ use crate::diagnosis::{check_shapes, output_references, wald_statistic};
 use crate::distributions::{chi_square_survival, f_survival};
 use crate::error::CausalityError;
 use crate::least_squares::{NestedQr, check_samples, prepared};
+use crate::sample::{Column, Design, Segments};
 use crate::settings::{GrangerSettings, NoiseReference};
 use crate::verdict::{OutputVerdict, Verdict, VerdictSettings, decades, near_threshold};
-use signal::lag::lagged;
 
 fn one_based<S: Serializer>(index: &usize, serializer: S) -> Result<S::Ok, S::Error> {
     serializer.serialize_u64(*index as u64 + 1)
@@ -138,35 +138,47 @@ pub fn joint_diagnose(
         .collect::<Result<Vec<_>, _>>()?;
     let n_eff = samples - start;
     let pair_alpha = settings.alpha / (n_y * n_u) as f64;
-    let references = output_references(reference, n, start)?;
-    let denominator_df = (n_eff - regressors) as f64;
+    let references = output_references(reference, n, start, settings.mean)?;
+    let design = Design::new(&Segments::whole(samples), start, settings.mean);
+    // Intercept columns first (none when the series are demeaned), as in the sweep.
+    let c = design.intercepts;
+    let width = c + regressors;
+    let denominator_df = (n_eff - width) as f64;
 
     let mut outputs = Vec::with_capacity(n_y);
     let mut located = Vec::new();
     let mut verdicts = Vec::with_capacity(n_y);
     for (i, x) in x_all.iter().enumerate() {
-        let target = &x[start..];
         let model = format!("joint ARX({n}) of {}", ds_names[i]);
         let mut blocks = Vec::with_capacity(n_u);
         let mut joint_fit: Option<(Vec<f64>, Vec<f64>, f64)> = None;
         for j in 0..n_u {
             // Own lags, the other blocks in input order, block j last.
             let order: Vec<usize> = (0..n_u).filter(|&l| l != j).chain([j]).collect();
-            let mut columns: Vec<&[f64]> = Vec::with_capacity(regressors);
-            let mut names: Vec<String> = Vec::with_capacity(regressors);
+            let mut columns: Vec<Column<'_>> = (0..c).map(Column::Intercept).collect();
+            let mut names: Vec<String> = (0..c).map(|_| "the intercept".to_owned()).collect();
             for lag in 1..=n {
-                columns.push(lagged(x, lag, start)?);
+                columns.push(Column::Lag { series: x, lag });
                 names.push(format!("{}(t−{lag})", ds_names[i]));
             }
             for &l in &order {
                 for lag in 1..=n {
-                    columns.push(lagged(&z_all[l], lag, start)?);
+                    columns.push(Column::Lag {
+                        series: &z_all[l],
+                        lag,
+                    });
                     names.push(format!("{}(t−{lag})", u_names[l]));
                 }
             }
-            let qr = NestedQr::new(&columns, target, &model, &|k| names[k].clone())?;
-            let rss_full = qr.rss(regressors);
-            let rss_restricted = qr.rss(regressors - n);
+            let qr = NestedQr::new(
+                &columns,
+                Column::Lag { series: x, lag: 0 },
+                &design,
+                &model,
+                &|k| names[k].clone(),
+            )?;
+            let rss_full = qr.rss(width);
+            let rss_restricted = qr.rss(width - n);
             let f_stat = ((rss_restricted - rss_full) / n as f64) / (rss_full / denominator_df);
             if !(f_stat.is_finite() && rss_full > 0.0) {
                 return Err(CausalityError::DegenerateTest {
@@ -193,13 +205,13 @@ pub fn joint_diagnose(
                 causal,
             });
             if joint_fit.is_none() {
-                let beta = qr.coefficients(regressors);
-                let unscaled = qr.unscaled_covariance(regressors);
+                let beta = qr.coefficients(width);
+                let unscaled = qr.unscaled_covariance(width);
                 let scale = rss_full / denominator_df;
                 let covariance: Vec<f64> = (0..n * n)
-                    .map(|e| scale * unscaled[(e / n) * regressors + e % n])
+                    .map(|e| scale * unscaled[(c + e / n) * width + c + e % n])
                     .collect();
-                joint_fit = Some((beta[..n].to_vec(), covariance, rss_full));
+                joint_fit = Some((beta[c..c + n].to_vec(), covariance, rss_full));
             }
         }
         let (ar_coefficients, mut covariance, rss) =

@@ -24,17 +24,28 @@ mod diagnose;
 mod error;
 mod excitation;
 mod file;
+mod recorded;
 mod run;
 mod simulate;
 
 pub use builtin::{
     BUILTINS, Builtin, PAPER_CASES, PaperOutcome, TABLES_HELP, builtin, find_builtin,
 };
-pub use diagnose::{LocatedReport, Report, VerdictsReport, Window, diagnose};
+pub use diagnose::{
+    ChannelName, FilesReport, LocatedReport, Report, SegmentsReport, SettingsReport,
+    UntestableInput, VerdictsReport, Window, diagnose,
+};
 pub use error::{Location, ScenarioError};
 pub use excitation::{
     Dither, DitherSignal, Excitation, Load, LoadShape, Prbs, SetpointPrbs, SetpointStep, sample_at,
 };
-pub use file::{AnalysisSettings, MAX_SIMULATED_SAMPLES, ModelSpec, Scenario, SimulationSettings};
+pub use file::{
+    AnalysisSettings, MAX_SIMULATED_SAMPLES, ModelSpec, SETTLING_MULTIPLE, Scenario,
+    SimulationSettings,
+};
+pub use recorded::{
+    GAP_FACTOR, INTERVAL_TOLERANCE, IRREGULAR_FACTOR, RecordOptions, RecordReport, RecordedData,
+    RowsLost, SegmentReport, segment_record,
+};
 pub use run::RunOutcome;
 pub use simulate::{ClosedLoopData, ControllerReport, simulate};

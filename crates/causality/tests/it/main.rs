@@ -9,5 +9,6 @@ mod null_rate;
 mod recovery;
 mod reference;
 mod report;
+mod segments;
 mod sweep;
 mod verdicts;
