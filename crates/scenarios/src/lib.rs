@@ -48,4 +48,14 @@ pub use recorded::{
     RowsLost, SegmentReport, segment_record,
 };
 pub use run::RunOutcome;
+// The types this crate's API takes and returns, so that one dependency suffices to
+// read a report or build a scenario by hand.
+pub use causality::{
+    AssistantPair, GrangerPair, GrangerSettings, JointDiagnosis, NotLocated, OutputVerdict,
+    ReferenceKind, Segments,
+};
+pub use decussation::{DecussationResult, DecussationSettings, LeaveOneOut};
+pub use mpc::MpcSettings;
+pub use partial_correlation::PartialCorrelationResult;
+pub use plant::{Channel, Mismatch, NoiseModel, TransferMatrix};
 pub use simulate::{ClosedLoopData, ControllerReport, simulate};

@@ -84,3 +84,19 @@ fn noise_models_are_validated() {
     let ragged = NoiseModel::new(vec![Arma::white()], vec![1.0, 1.0]);
     assert!(matches!(ragged, Err(PlantError::Length { .. })));
 }
+
+#[test]
+fn a_noise_model_is_built_from_this_crate_alone() {
+    // `plant::Arma` is `signal::Arma`, re-exported: no fourth dependency needed.
+    let filters = vec![
+        plant::Arma::autoregressive(vec![0.8]).unwrap(),
+        plant::Arma::white(),
+    ];
+    let noise = plant::NoiseModel::new(filters, vec![1.0, 0.5]).unwrap();
+    assert_eq!(noise.filters()[0].ar(), &[0.8]);
+    let unstable = plant::Arma::autoregressive(vec![1.5]).unwrap();
+    assert!(matches!(
+        unstable.check_stable(),
+        Err(plant::SignalError::UnstableAr { .. })
+    ));
+}

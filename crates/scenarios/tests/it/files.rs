@@ -353,3 +353,17 @@ fn signal_names_may_not_take_the_new_generated_columns() {
     ));
     assert!(msg.contains("dither_u1"), "{msg}");
 }
+
+#[test]
+fn the_api_types_come_re_exported_from_this_crate() {
+    // A user with `scenarios` alone names every type its API takes and returns.
+    let scenario = scenarios::builtin("wood-berry-g21-gain").unwrap();
+    let truth: Vec<scenarios::Channel> = scenario.truth();
+    assert_eq!(truth, vec![scenarios::Channel::new(1, 0)]);
+    let matrix: &scenarios::TransferMatrix = &scenario.model.matrix;
+    assert_eq!(matrix.outputs(), 2);
+    let mpc: &scenarios::MpcSettings = &scenario.mpc;
+    assert_eq!(mpc.control_horizon, 10);
+    let granger: &scenarios::GrangerSettings = &scenario.model.analysis.granger;
+    assert_eq!(granger.test_order, 20);
+}
