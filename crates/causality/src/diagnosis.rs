@@ -7,7 +7,7 @@
 use faer::{Mat, Side};
 use rayon::prelude::*;
 use serde::Serialize;
-use serde::ser::{SerializeSeq, Serializer};
+use serde::ser::Serializer;
 
 use crate::distributions::chi_square_survival;
 use crate::error::CausalityError;
@@ -18,29 +18,7 @@ use crate::sweep::{
     ArFamily, OrderSweep, PairNames, WindowSweep, largest_regressor_count, sweep_prepared,
 };
 
-/// `[(output, input), …]` 0-based as `[[output, input], …]` 1-based.
-fn one_based_channels<S: Serializer>(
-    channels: &[(usize, usize)],
-    serializer: S,
-) -> Result<S::Ok, S::Error> {
-    let mut seq = serializer.serialize_seq(Some(channels.len()))?;
-    for (output, input) in channels {
-        seq.serialize_element(&[output + 1, input + 1])?;
-    }
-    seq.end()
-}
-
-fn one_based<S: Serializer>(index: &usize, serializer: S) -> Result<S::Ok, S::Error> {
-    serializer.serialize_u64(*index as u64 + 1)
-}
-
-fn one_based_list<S: Serializer>(indices: &[usize], serializer: S) -> Result<S::Ok, S::Error> {
-    let mut seq = serializer.serialize_seq(Some(indices.len()))?;
-    for index in indices {
-        seq.serialize_element(&(index + 1))?;
-    }
-    seq.end()
-}
+use crate::one_based::{one_based, one_based_channels, one_based_list};
 
 /// The Granger sweep and decisions of one (output, input) pair.
 #[derive(Clone, Debug, PartialEq)]

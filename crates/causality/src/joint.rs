@@ -14,7 +14,6 @@
 //! model and `W` does not reject.
 
 use serde::Serialize;
-use serde::ser::{SerializeSeq, Serializer};
 
 use crate::diagnosis::{check_shapes, output_references, wald_statistic};
 use crate::distributions::{chi_square_survival, f_survival};
@@ -24,20 +23,7 @@ use crate::sample::{Column, Design, Segments};
 use crate::settings::{GrangerSettings, NoiseReference};
 use crate::verdict::{OutputVerdict, Verdict, VerdictSettings, decades, near_threshold};
 
-fn one_based<S: Serializer>(index: &usize, serializer: S) -> Result<S::Ok, S::Error> {
-    serializer.serialize_u64(*index as u64 + 1)
-}
-
-fn one_based_channels<S: Serializer>(
-    channels: &[(usize, usize)],
-    serializer: S,
-) -> Result<S::Ok, S::Error> {
-    let mut seq = serializer.serialize_seq(Some(channels.len()))?;
-    for (output, input) in channels {
-        seq.serialize_element(&[output + 1, input + 1])?;
-    }
-    seq.end()
-}
+use crate::one_based::{one_based, one_based_channels};
 
 /// The test of one input's block in the joint model of an output.
 #[derive(Clone, Debug, PartialEq, Serialize)]

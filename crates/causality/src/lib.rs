@@ -58,6 +58,7 @@ mod distributions;
 mod error;
 mod joint;
 mod least_squares;
+pub mod one_based;
 mod sample;
 mod settings;
 mod sweep;

@@ -2,7 +2,6 @@
 
 use causality::{OutputVerdict, Verdict, decades, near_threshold};
 use serde::Serialize;
-use serde::ser::{SerializeSeq, Serializer};
 use statrs::function::erf::erfc;
 
 use crate::error::PartialCorrelationError;
@@ -15,20 +14,7 @@ const RANK_TOLERANCE: f64 = 1e-10;
 /// Samples needed per regressor of the control regression (as in `causality`).
 const SAMPLES_PER_REGRESSOR: usize = 10;
 
-fn one_based<S: Serializer>(index: &usize, serializer: S) -> Result<S::Ok, S::Error> {
-    serializer.serialize_u64(*index as u64 + 1)
-}
-
-fn one_based_channels<S: Serializer>(
-    channels: &[(usize, usize)],
-    serializer: S,
-) -> Result<S::Ok, S::Error> {
-    let mut seq = serializer.serialize_seq(Some(channels.len()))?;
-    for (output, input) in channels {
-        seq.serialize_element(&[output + 1, input + 1])?;
-    }
-    seq.end()
-}
+use causality::one_based::{one_based, one_based_channels};
 
 /// The test of one channel `(i, j)`.
 #[derive(Clone, Debug, PartialEq, Serialize)]
