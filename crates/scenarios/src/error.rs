@@ -88,6 +88,33 @@ pub enum ScenarioError {
     /// The partial-correlation analysis refused the data.
     #[error(transparent)]
     PartialCorrelation(#[from] partial_correlation::PartialCorrelationError),
+    /// A sweep setting is not valid: names the setting (`--magnitudes`, …).
+    #[error("--{key} {message}")]
+    Sweep {
+        /// The setting, as the `mpm sweep` flag names it.
+        key: String,
+        /// What is wrong and what was expected.
+        message: String,
+    },
+    /// One run of a sweep failed: says which, so `mpm run` can reproduce it.
+    #[error(
+        "sweep of {scenario}, run {run} (seed {seed}), magnitude {magnitude}{}: {source}",
+        samples.map_or_else(String::new, |n| format!(", {n} samples"))
+    )]
+    SweepRun {
+        /// Scenario name.
+        scenario: String,
+        /// 0-based run index.
+        run: usize,
+        /// The run's data seed.
+        seed: u64,
+        /// The magnitude.
+        magnitude: f64,
+        /// The length diagnosed, when the diagnosis failed.
+        samples: Option<usize>,
+        /// What went wrong.
+        source: Box<ScenarioError>,
+    },
 }
 
 fn diverged_cause(mismatched: bool) -> &'static str {

@@ -27,6 +27,7 @@ mod file;
 mod recorded;
 mod run;
 mod simulate;
+pub mod sweep;
 
 pub use builtin::{
     BUILTINS, Builtin, PAPER_CASES, PaperOutcome, TABLES_HELP, builtin, find_builtin,
