@@ -18,7 +18,9 @@
 //!   limits (Figures 6, 7);
 //! - [`trajectories`]: `y`, `u`, `ds` against time;
 //! - [`wald_statistics`]: `W` per assistant-model pair, `χ²_{n_t}` critical value;
-//! - [`decussation_indices`]: MQI per output and the CAID heat maps.
+//! - [`decussation_indices`]: MQI per output and the CAID heat maps;
+//! - [`sweep_rates`]: a Monte-Carlo rate of `mpm sweep` against the magnitude, a
+//!   line and Wilson band per method, a panel per data length.
 //!
 //! ```
 //! use figures::{Names, chi_square_critical, wald_statistics};
@@ -44,6 +46,7 @@ mod error;
 mod indices;
 mod layout;
 mod names;
+mod rates;
 mod render;
 mod trajectory;
 mod variance;
@@ -55,6 +58,7 @@ pub use coefficients::{
 pub use error::FigureError;
 pub use indices::{DecussationThresholds, decussation_indices};
 pub use names::Names;
+pub use rates::sweep_rates;
 pub use render::{Chart, register_font};
 pub use trajectory::{TrajectoryView, trajectories};
 pub use variance::variance_orders;

@@ -75,6 +75,11 @@ pub const BUILTINS: &[Builtin] = &[
         paper: None,
     },
     Builtin {
+        name: "wood-berry-g11-tau",
+        text: include_str!("../scenarios/wood-berry-g11-tau.toml"),
+        paper: None,
+    },
+    Builtin {
         name: "siso-dither",
         text: include_str!("../scenarios/siso-dither.toml"),
         paper: None,

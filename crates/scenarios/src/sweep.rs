@@ -179,8 +179,8 @@ pub fn compare(
 ) -> Outcome {
     let in_truth = |c: &Channel| truth.contains(c);
     let truth_output = |o: usize| truth.iter().any(|t| t.output == o);
-    let detected = flagged.iter().any(|&o| truth_output(o))
-        || located.iter().any(|c| truth_output(c.output));
+    let detected =
+        flagged.iter().any(|&o| truth_output(o)) || located.iter().any(|c| truth_output(c.output));
     let false_channel = located.iter().any(|c| !in_truth(c));
     let exact = !false_channel && truth.iter().all(|t| located.contains(t));
     Outcome {
@@ -220,9 +220,11 @@ pub fn outcomes(report: &Report, truth: &[Channel]) -> [Option<Outcome>; METHODS
                 .collect();
             Some(compare(&located, &[], false, truth))
         }
-        Method::Granger => l.granger.as_ref().zip(v.granger.as_ref()).map(|(c, v)| {
-            compare(c, mismatched, ambiguous(v), truth)
-        }),
+        Method::Granger => l
+            .granger
+            .as_ref()
+            .zip(v.granger.as_ref())
+            .map(|(c, v)| compare(c, mismatched, ambiguous(v), truth)),
         Method::GrangerWald => l
             .granger_wald
             .as_ref()
@@ -517,20 +519,23 @@ fn prefix_window(scenario: &Scenario, run: &ClosedLoopData, samples: usize) -> W
 /// baseline and one data simulation per magnitude at the longest length, each
 /// length diagnosed on its prefix. Results in [`Plan::cells`] order for this
 /// scenario.
-pub fn simulate_run(plan: &Plan, index: usize, run: usize) -> Result<Vec<RunResult>, ScenarioError> {
+pub fn simulate_run(
+    plan: &Plan,
+    index: usize,
+    run: usize,
+) -> Result<Vec<RunResult>, ScenarioError> {
     let mut scenario = plan.scenarios[index].clone();
     let seed = run_seed(plan.seed, run);
     scenario.simulation.seed = seed;
-    let context = |magnitude: f64, samples: Option<usize>, source: ScenarioError| {
-        ScenarioError::SweepRun {
+    let context =
+        |magnitude: f64, samples: Option<usize>, source: ScenarioError| ScenarioError::SweepRun {
             scenario: scenario.name.clone(),
             run,
             seed,
             magnitude,
             samples,
             source: Box::new(source),
-        }
-    };
+        };
     let baseline = scenario
         .simulate_baseline()
         .map_err(|e| context(1.0, None, e))?;
@@ -640,7 +645,7 @@ pub struct Control<'a> {
 pub struct Tally {
     /// Every cell, in [`Plan::cells`] order.
     pub cells: Vec<CellCounts>,
-    /// Runs of the plan that finished (per scenario, all its cells), sorted.
+    /// (scenario, run) jobs that finished, every cell of the scenario counted.
     pub finished_runs: usize,
     /// Stopped before every run finished.
     pub partial: bool,
@@ -648,7 +653,11 @@ pub struct Tally {
 
 /// Runs `runs` (a sub-range of `0..plan.runs`, a shard) of every scenario of the
 /// plan, in parallel over runs on the current rayon pool.
-pub fn sweep(plan: &Plan, runs: Range<usize>, control: &Control<'_>) -> Result<Tally, ScenarioError> {
+pub fn sweep(
+    plan: &Plan,
+    runs: Range<usize>,
+    control: &Control<'_>,
+) -> Result<Tally, ScenarioError> {
     let cells = plan.cells();
     let mut tally: Vec<CellCounts> = cells.iter().map(|c| CellCounts::empty(plan, c)).collect();
     let jobs: Vec<(usize, usize)> = (0..plan.scenarios.len())
@@ -772,6 +781,63 @@ pub fn rows(cells: &[CellCounts]) -> Vec<RateRow> {
         .collect()
 }
 
+/// The four rates of a row.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Rate {
+    /// [`Outcome::detected`].
+    Detected,
+    /// [`Outcome::exact`].
+    Exact,
+    /// [`Outcome::false_channel`].
+    FalseChannel,
+    /// [`Outcome::ambiguous`].
+    Ambiguous,
+}
+
+/// Every rate, in the order of tables.
+pub const RATES: [Rate; 4] = [
+    Rate::Detected,
+    Rate::Exact,
+    Rate::FalseChannel,
+    Rate::Ambiguous,
+];
+
+impl Rate {
+    /// The row key: `detected`, `exact`, `false_channel`, `ambiguous`.
+    pub fn key(self) -> &'static str {
+        match self {
+            Self::Detected => "detected",
+            Self::Exact => "exact",
+            Self::FalseChannel => "false_channel",
+            Self::Ambiguous => "ambiguous",
+        }
+    }
+
+    /// What the rate is, for titles and table headers.
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::Detected => "detected (a mismatched output flagged)",
+            Self::Exact => "exact (located set = truth)",
+            Self::FalseChannel => "false channel (a healthy channel located)",
+            Self::Ambiguous => "ambiguous (some verdict ambiguous)",
+        }
+    }
+
+    /// `[rate, lo, hi]` of `row`.
+    pub fn of(self, row: &RateRow) -> [Option<f64>; 3] {
+        match self {
+            Self::Detected => [row.detected, row.detected_lo, row.detected_hi],
+            Self::Exact => [row.exact, row.exact_lo, row.exact_hi],
+            Self::FalseChannel => [
+                row.false_channel,
+                row.false_channel_lo,
+                row.false_channel_hi,
+            ],
+            Self::Ambiguous => [row.ambiguous, row.ambiguous_lo, row.ambiguous_hi],
+        }
+    }
+}
+
 /// The runs of shard `k` of `n` (1-based `k`): the `k`-th of `n` nearly equal
 /// consecutive blocks of `0..runs`.
 pub fn shard_runs(runs: usize, k: usize, n: usize) -> Range<usize> {
@@ -810,10 +876,10 @@ pub const FAMILIES: [Family; 4] = [
         description: "Wood-Berry, model right, y2's disturbance changed: false alarms only",
     },
     Family {
-        name: "g12-tau",
-        scenario: "wood-berry-g12-tau",
-        description: "Wood-Berry, G12 τ × magnitude: where the paper's band and the Wald \
-                      rule disagree",
+        name: "g11-tau",
+        scenario: "wood-berry-g11-tau",
+        description: "Wood-Berry, G11 τ × magnitude: the paper's band misses it, its \
+                      coefficient rule blames G12, the Wald rule locates it",
     },
 ];
 

@@ -367,12 +367,13 @@ fn run_out_writes_data_baseline_and_report() {
 #[test]
 fn scenarios_lists_and_shows_the_builtins() {
     let list = stdout(&mpm(&["scenarios"]));
-    assert_eq!(list.lines().count(), 8, "{list}");
+    assert_eq!(list.lines().count(), 9, "{list}");
     for name in [
         "wood-berry-constrained",
         "wood-berry-noise-change",
         "wood-berry-setpoint-steps",
         "wood-berry-g21-onset",
+        "wood-berry-g11-tau",
         "siso-dither",
     ] {
         assert!(list.contains(name), "{name} missing from {list}");

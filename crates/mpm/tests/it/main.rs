@@ -4,6 +4,7 @@ mod bad_input;
 mod charts;
 mod commands;
 mod historian;
+mod sweep;
 
 use std::path::Path;
 use std::process::{Command, Output};

@@ -1,0 +1,436 @@
+//! `mpm sweep`: Monte-Carlo rates of every method (issue 16). The computing is
+//! `scenarios::sweep`; here are the flags, the thread pool, the progress bar,
+//! Ctrl-C, the files (`rates.json`, `rates.csv`, `counts.json`, the plots) and the
+//! merge of shards.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
+use anyhow::{Context, Result};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use scenarios::sweep::{self, CellCounts, METHODS, Plan, RATES, RateRow, Tally};
+use serde::{Deserialize, Serialize};
+
+use crate::csv_io::{create_dir, write_atomically, write_bytes_atomically};
+use crate::error::BadInput;
+
+/// The flags of `mpm sweep`, as parsed.
+pub struct SweepArgs {
+    pub scenarios: Vec<String>,
+    pub magnitudes: Option<Vec<f64>>,
+    pub samples: Option<Vec<usize>>,
+    pub runs: usize,
+    pub seed: u64,
+    pub threads: Option<usize>,
+    pub out: Option<PathBuf>,
+    pub json: bool,
+    pub shard: Option<String>,
+    pub merge: Vec<PathBuf>,
+}
+
+/// Format tag of `counts.json`.
+const COUNTS_FORMAT: &str = "mpm-sweep-counts-1";
+
+/// `counts.json`: everything needed to merge shards into the result of one run.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct CountsFile {
+    format: String,
+    seed: u64,
+    runs: usize,
+    scenarios: Vec<String>,
+    magnitudes: Vec<f64>,
+    samples: Vec<usize>,
+    /// Method keys, the order of every cell's `methods`.
+    methods: Vec<String>,
+    /// `[K, N]` of `--shard K/N`; `null` for a whole sweep or a merge.
+    shard: Option<[usize; 2]>,
+    /// The runs this file covers, `[first, end)`.
+    run_range: [usize; 2],
+    /// Interrupted (Ctrl-C): some runs of the range are missing.
+    partial: bool,
+    cells: Vec<CellCounts>,
+}
+
+/// Ctrl-C: the first sets this (running runs finish, the rest are skipped), the
+/// second ends the program.
+static CANCEL: AtomicBool = AtomicBool::new(false);
+
+fn parse_shard(text: &str) -> Result<[usize; 2]> {
+    let bad = || {
+        BadInput::new(format!(
+            "--shard {text}: expected K/N with 1 ≤ K ≤ N (e.g. --shard 2/4)"
+        ))
+    };
+    let (k, n) = text.split_once('/').ok_or_else(bad)?;
+    let k: usize = k.trim().parse().map_err(|_| bad())?;
+    let n: usize = n.trim().parse().map_err(|_| bad())?;
+    if k == 0 || n == 0 || k > n {
+        return Err(bad().into());
+    }
+    Ok([k, n])
+}
+
+/// A family name, a built-in scenario name or a scenario file.
+fn load(spec: &str) -> Result<scenarios::Scenario> {
+    match sweep::family(spec) {
+        Some(family) => Ok(scenarios::builtin(family.scenario)?),
+        None => crate::load_scenario(spec, None, None),
+    }
+}
+
+pub fn run(args: SweepArgs) -> Result<()> {
+    if !args.merge.is_empty() {
+        return merge(&args);
+    }
+    let specs = if args.scenarios.is_empty() {
+        vec![sweep::FAMILIES[0].name.to_owned()]
+    } else {
+        args.scenarios.clone()
+    };
+    let scenarios = specs.iter().map(|s| load(s)).collect::<Result<Vec<_>>>()?;
+    let magnitudes = args
+        .magnitudes
+        .clone()
+        .unwrap_or_else(|| sweep::DEFAULT_MAGNITUDES.to_vec());
+    let samples = args
+        .samples
+        .clone()
+        .unwrap_or_else(|| sweep::DEFAULT_SAMPLES.to_vec());
+    let plan = Plan::new(scenarios, &magnitudes, &samples, args.runs, args.seed)?;
+    let shard = args.shard.as_deref().map(parse_shard).transpose()?;
+    let runs = match shard {
+        Some([k, n]) => sweep::shard_runs(plan.runs, k, n),
+        None => 0..plan.runs,
+    };
+    if let Some(dir) = &args.out {
+        create_dir(dir)?;
+    }
+    let pool = {
+        let mut builder = rayon::ThreadPoolBuilder::new();
+        if let Some(threads) = args.threads {
+            if threads == 0 {
+                return Err(BadInput::new("--threads 0: expected at least 1").into());
+            }
+            builder = builder.num_threads(threads);
+        }
+        builder.build().context("cannot start the thread pool")?
+    };
+    // A second handler cannot be installed in one process; `mpm` runs one sweep.
+    let _ = ctrlc::set_handler(|| {
+        if CANCEL.swap(true, Ordering::SeqCst) {
+            std::process::exit(130);
+        }
+        eprintln!(
+            "\nmpm: stopping: the running runs finish, then what is finished is written \
+             (marked partial); Ctrl-C again to quit at once"
+        );
+    });
+    let jobs = (plan.scenarios.len() * runs.len()) as u64;
+    let bar = ProgressBar::with_draw_target(Some(jobs), ProgressDrawTarget::stderr());
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {elapsed} elapsed, ETA {eta}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let done = AtomicUsize::new(0);
+    let progress = || {
+        done.fetch_add(1, Ordering::Relaxed);
+        bar.inc(1);
+    };
+    let tally = pool.install(|| {
+        sweep::sweep(
+            &plan,
+            runs.clone(),
+            &sweep::Control {
+                cancel: &CANCEL,
+                progress: &progress,
+            },
+        )
+    })?;
+    bar.finish_and_clear();
+    let file = CountsFile {
+        format: COUNTS_FORMAT.to_owned(),
+        seed: plan.seed,
+        runs: plan.runs,
+        scenarios: plan.scenarios.iter().map(|s| s.name.clone()).collect(),
+        magnitudes: plan.magnitudes.clone(),
+        samples: plan.samples.clone(),
+        methods: METHODS.iter().map(|m| m.key().to_owned()).collect(),
+        shard,
+        run_range: [runs.start, runs.end],
+        partial: tally.partial,
+        cells: tally.cells.clone(),
+    };
+    let wanted = jobs as usize;
+    emit_results(&file, &tally, wanted, args.out.as_deref(), args.json)?;
+    if tally.partial {
+        eprintln!(
+            "mpm: interrupted: {} of {wanted} runs finished; the rates above and in the files \
+             are of those runs only (marked partial)",
+            tally.finished_runs
+        );
+        std::process::exit(130);
+    }
+    Ok(())
+}
+
+/// Writes the files and prints the table (or the JSON rows).
+fn emit_results(
+    file: &CountsFile,
+    tally: &Tally,
+    wanted: usize,
+    out: Option<&Path>,
+    json: bool,
+) -> Result<()> {
+    let rows = sweep::rows(&file.cells);
+    let rows_json = serde_json::to_string_pretty(&rows)? + "\n";
+    if let Some(dir) = out {
+        write_atomically(&dir.join("rates.json"), &rows_json)?;
+        write_atomically(&dir.join("rates.csv"), &rates_csv(&rows)?)?;
+        write_atomically(
+            &dir.join("counts.json"),
+            &(serde_json::to_string_pretty(file)? + "\n"),
+        )?;
+        for (stem, chart) in plots(&file.scenarios, &rows)? {
+            write_atomically(&dir.join(format!("{stem}.svg")), &chart.svg)?;
+            write_bytes_atomically(&dir.join(format!("{stem}.png")), &chart.png)?;
+        }
+    }
+    if json {
+        crate::emit(&rows_json)
+    } else {
+        crate::emit(&markdown(file, tally, wanted, &rows))
+    }
+}
+
+/// One chart per scenario and rate: `<scenario>-<rate>` (e.g.
+/// `wood-berry-g21-gain-exact`).
+pub fn plots(scenarios: &[String], rows: &[RateRow]) -> Result<Vec<(String, figures::Chart)>> {
+    let mut charts = Vec::new();
+    for name in scenarios {
+        let mine: Vec<RateRow> = rows
+            .iter()
+            .filter(|r| &r.scenario == name)
+            .cloned()
+            .collect();
+        for rate in RATES {
+            let chart = figures::sweep_rates(name, &mine, rate)?;
+            charts.push((format!("{name}-{}", rate.key().replace('_', "-")), chart));
+        }
+    }
+    Ok(charts)
+}
+
+fn rates_csv(rows: &[RateRow]) -> Result<String> {
+    let mut writer = csv::Writer::from_writer(Vec::new());
+    for row in rows {
+        writer.serialize(row)?;
+    }
+    let bytes = writer.into_inner().context("writing rates.csv")?;
+    Ok(String::from_utf8(bytes).context("rates.csv is UTF-8")?)
+}
+
+/// `0.93 [0.86, 0.97]`, or `-` without runs.
+fn cell(rate: [Option<f64>; 3]) -> String {
+    match rate {
+        [Some(r), Some(lo), Some(hi)] => format!("{r:.2} [{lo:.2}, {hi:.2}]"),
+        _ => "-".to_owned(),
+    }
+}
+
+/// The markdown table of every row.
+pub fn markdown_table(rows: &[RateRow]) -> String {
+    let mut out = String::from(
+        "| scenario | magnitude | N | method | runs | detected | exact | false channel | ambiguous |\n\
+         |---|---:|---:|---|---:|---|---|---|---|\n",
+    );
+    for row in rows {
+        let label = sweep::Method::from_key(&row.method).map_or(row.method.as_str(), |m| m.label());
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} | {label} | {} | {} | {} | {} | {} |",
+            row.scenario,
+            row.magnitude,
+            row.samples,
+            row.runs,
+            cell(sweep::Rate::Detected.of(row)),
+            cell(sweep::Rate::Exact.of(row)),
+            cell(sweep::Rate::FalseChannel.of(row)),
+            cell(sweep::Rate::Ambiguous.of(row)),
+        );
+    }
+    out
+}
+
+fn markdown(file: &CountsFile, tally: &Tally, wanted: usize, rows: &[RateRow]) -> String {
+    let mut out = String::new();
+    let [first, end] = file.run_range;
+    let _ = writeln!(
+        out,
+        "mpm sweep: runs {first}..{end} of {} per cell{}, seed {} (run r: data seed {} + 2r, \
+         baseline + 1); rates with Wilson 95 % intervals",
+        file.runs,
+        file.shard
+            .map_or_else(String::new, |[k, n]| format!(" (shard {k}/{n})")),
+        file.seed,
+        file.seed
+    );
+    if file.partial {
+        let _ = writeln!(
+            out,
+            "PARTIAL: interrupted, {} of {wanted} runs finished",
+            tally.finished_runs
+        );
+    }
+    for c in &file.cells {
+        if c.diverged > 0 {
+            let _ = writeln!(
+                out,
+                "note: {} at magnitude {}: the closed loop diverged in {} of {} runs (not in \
+                 the rates)",
+                c.scenario, c.magnitude, c.diverged, c.finished
+            );
+        }
+    }
+    out.push('\n');
+    out.push_str(&markdown_table(rows));
+    out
+}
+
+fn read_counts(dir: &Path) -> Result<CountsFile> {
+    let path = dir.join("counts.json");
+    let text = std::fs::read_to_string(&path)
+        .map_err(|err| BadInput::new(format!("{}: cannot read: {err}", path.display())))?;
+    let file: CountsFile = serde_json::from_str(&text).map_err(|err| {
+        BadInput::new(format!(
+            "{}: line {}, column {}: not a sweep counts file: {err}",
+            path.display(),
+            err.line(),
+            err.column()
+        ))
+    })?;
+    if file.format != COUNTS_FORMAT {
+        return Err(BadInput::new(format!(
+            "{}: format `{}`, expected `{COUNTS_FORMAT}`",
+            path.display(),
+            file.format
+        ))
+        .into());
+    }
+    Ok(file)
+}
+
+/// `--merge DIR...`: the shards' counts added into the files of one whole sweep.
+fn merge(args: &SweepArgs) -> Result<()> {
+    if !args.scenarios.is_empty()
+        || args.magnitudes.is_some()
+        || args.samples.is_some()
+        || args.shard.is_some()
+    {
+        return Err(BadInput::new(
+            "--merge takes the settings from the shards' counts.json: give only --out and --json \
+             beside it",
+        )
+        .into());
+    }
+    let files = args
+        .merge
+        .iter()
+        .map(|d| read_counts(d).map(|f| (d, f)))
+        .collect::<Result<Vec<_>>>()?;
+    let (first_dir, first) = &files[0];
+    let mut covered = vec![false; first.runs];
+    let mut merged = first.clone();
+    merged.cells.iter_mut().for_each(|c| {
+        let methods = c.methods.len();
+        *c = CellCounts {
+            finished: 0,
+            diverged: 0,
+            methods: vec![sweep::Counts::default(); methods],
+            ..c.clone()
+        };
+    });
+    for (dir, file) in &files {
+        let name = dir.join("counts.json").display().to_string();
+        let differs = |what: &str| {
+            BadInput::new(format!(
+                "{name}: {what} differs from {}'s: not shards of one sweep",
+                first_dir.join("counts.json").display()
+            ))
+        };
+        if file.partial {
+            return Err(BadInput::new(format!(
+                "{name}: a partial (interrupted) shard; run it again before merging"
+            ))
+            .into());
+        }
+        if file.seed != first.seed {
+            return Err(differs("the seed").into());
+        }
+        if file.runs != first.runs {
+            return Err(differs("the number of runs").into());
+        }
+        if file.scenarios != first.scenarios {
+            return Err(differs("the scenario list").into());
+        }
+        if file.samples != first.samples {
+            return Err(differs("the lengths (--samples)").into());
+        }
+        if file.methods != first.methods {
+            return Err(differs("the method list").into());
+        }
+        if file.magnitudes.len() != first.magnitudes.len()
+            || file
+                .magnitudes
+                .iter()
+                .zip(&first.magnitudes)
+                .any(|(a, b)| (a - b).abs() > 1e-12)
+            || file.cells.len() != merged.cells.len()
+            || file
+                .cells
+                .iter()
+                .zip(&merged.cells)
+                .any(|(a, b)| !a.same_cell(b))
+        {
+            return Err(differs("the magnitudes").into());
+        }
+        let [start, end] = file.run_range;
+        if start > end || end > first.runs {
+            return Err(BadInput::new(format!(
+                "{name}: run range {start}..{end} outside 0..{}",
+                first.runs
+            ))
+            .into());
+        }
+        for run in start..end {
+            if std::mem::replace(&mut covered[run], true) {
+                return Err(BadInput::new(format!(
+                    "{name}: run {run} is also in another shard: each run must be merged once"
+                ))
+                .into());
+            }
+        }
+        for (total, cell) in merged.cells.iter_mut().zip(&file.cells) {
+            total.merge(cell);
+        }
+    }
+    if let Some(missing) = covered.iter().position(|c| !c) {
+        return Err(BadInput::new(format!(
+            "run {missing} of 0..{} is in none of the shards given: merge every shard",
+            first.runs
+        ))
+        .into());
+    }
+    merged.shard = None;
+    merged.run_range = [0, first.runs];
+    if let Some(dir) = &args.out {
+        create_dir(dir)?;
+    }
+    let wanted = merged.scenarios.len() * merged.runs;
+    let tally = Tally {
+        cells: merged.cells.clone(),
+        finished_runs: wanted,
+        partial: false,
+    };
+    emit_results(&merged, &tally, wanted, args.out.as_deref(), args.json)
+}
