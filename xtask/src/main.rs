@@ -8,7 +8,12 @@
 //!   `docs/figures/`), and the tables into the marked block of FILE (default
 //!   `docs/reproduction.md` when `--out` is not given; with `--out` and no
 //!   `--doc`, the block goes to `DIR/tables.md`). `--quick` uses fewer samples.
+//!   It also runs the built-in `mpm sweep` families and writes
+//!   `docs/evaluation.md` with `docs/evaluation-rates.csv` (with `--out`: both in
+//!   DIR) and the sweep plots; full mode runs 100 runs per cell (minutes),
+//!   `--quick` two.
 
+mod evaluation;
 mod reproduce;
 mod tables;
 
@@ -67,7 +72,12 @@ fn reproduce_options(args: &[String]) -> Result<reproduce::Options> {
         (None, None) => Some(root.join(reproduce::REPRODUCTION_DOC)),
         (Some(_), None) => None,
     };
+    let evaluation = match &out {
+        Some(dir) => dir.join("evaluation.md"),
+        None => root.join(evaluation::EVALUATION_DOC),
+    };
     Ok(reproduce::Options {
+        evaluation,
         out: out.unwrap_or_else(|| root.join("docs/figures")),
         quick,
         doc,

@@ -34,6 +34,9 @@ pub struct Options {
     /// Markdown file whose marked block receives the tables; `None` writes the
     /// block to `<out>/tables.md` instead.
     pub doc: Option<PathBuf>,
+    /// `evaluation.md` (the sweep families), written whole; the CSV of its rows
+    /// goes beside it as `evaluation-rates.csv`.
+    pub evaluation: PathBuf,
 }
 
 /// One paper case as run here.
@@ -323,12 +326,35 @@ pub fn reproduce(options: &Options) -> Result<Vec<PathBuf>> {
             written.push(path);
         }
     }
+    let swept = Instant::now();
+    let evaluation = crate::evaluation::evaluate(options.quick)?;
+    let sweep_time = swept.elapsed();
+    for (stem, chart) in crate::evaluation::charts(&evaluation)? {
+        let svg = options.out.join(format!("{stem}.svg"));
+        write(&svg, chart.svg.as_bytes())?;
+        let png = options.out.join(format!("{stem}.png"));
+        write(&png, &chart.png)?;
+        written.extend([svg, png]);
+    }
+    let prefix = if options.evaluation.parent() == Some(options.out.as_path()) {
+        ""
+    } else {
+        "figures/"
+    };
+    let document = crate::evaluation::document(&evaluation, options.quick, prefix)?;
+    write(&options.evaluation, document.as_bytes())?;
+    let csv = options.evaluation.with_file_name("evaluation-rates.csv");
+    write(&csv, crate::evaluation::rates_csv(&evaluation).as_bytes())?;
+    written.extend([options.evaluation.clone(), csv]);
     eprintln!(
-        "xtask: {} files in {} ({} samples per case; simulation and diagnosis {:.2} s, total {:.2} s)",
+        "xtask: {} files in {} ({} samples per case; simulation and diagnosis {:.2} s; sweeps \
+         of {} runs per cell {:.2} s; total {:.2} s)",
         written.len(),
         options.out.display(),
         cases[0].scenario.simulation.samples,
         simulated.as_secs_f64(),
+        evaluation.runs,
+        sweep_time.as_secs_f64(),
         start.elapsed().as_secs_f64()
     );
     Ok(written)

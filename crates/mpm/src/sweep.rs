@@ -5,7 +5,7 @@
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -132,11 +132,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
         ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {elapsed} elapsed, ETA {eta}")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
-    let done = AtomicUsize::new(0);
-    let progress = || {
-        done.fetch_add(1, Ordering::Relaxed);
-        bar.inc(1);
-    };
+    let progress = || bar.inc(1);
     let tally = pool.install(|| {
         sweep::sweep(
             &plan,

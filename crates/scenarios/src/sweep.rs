@@ -499,19 +499,22 @@ pub enum RunResult {
     Diverged,
 }
 
-/// The first `samples` analysed samples of a run, as the diagnosis window.
+/// The window a run of `samples` analysed samples diagnoses, cut from a longer
+/// run: from [`Scenario::window_start`] to `burn_in + samples` (shorter than
+/// `samples` when a mismatch onset comes after the burn-in, as in `mpm run`).
 fn prefix_window(scenario: &Scenario, run: &ClosedLoopData, samples: usize) -> Window {
     let start = scenario.window_start();
+    let end = (scenario.simulation.burn_in + samples).min(run.len());
     let cut = |series: &[Vec<f64>]| -> Vec<Vec<f64>> {
         series
             .iter()
-            .map(|s| s[start..start + samples].to_vec())
+            .map(|s| s[start.min(end)..end].to_vec())
             .collect()
     };
     Window {
         inputs: cut(&run.inputs),
         disturbance: cut(&run.disturbance),
-        segments: causality::Segments::whole(samples),
+        segments: causality::Segments::whole(end.saturating_sub(start)),
     }
 }
 

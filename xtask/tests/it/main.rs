@@ -177,13 +177,18 @@ fn quick_run_writes_every_figure_as_svg_and_png_with_titles_and_axes() {
         );
         assert!(png.len() > 10_000, "{stem}.png: only {} bytes", png.len());
     }
-    // Nothing else but the tables.
+    // Nothing else but the tables, the evaluation and its plots (4 families × 4
+    // rates, SVG and PNG).
     let mut written: Vec<String> = std::fs::read_dir(dir)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
         .collect();
     written.sort();
-    assert_eq!(written.len(), 2 * FIGURES.len() + 1, "{written:?}");
+    assert_eq!(
+        written.len(),
+        2 * FIGURES.len() + 1 + 2 + 2 * 16,
+        "{written:?}"
+    );
 
     let tables = String::from_utf8(read(dir.join("tables.md"))).unwrap();
     assert!(tables.starts_with("<!-- reproduce-figures: begin"));
@@ -206,6 +211,44 @@ fn quick_run_writes_every_figure_as_svg_and_png_with_titles_and_axes() {
 }
 
 #[test]
+fn quick_run_writes_the_evaluation_with_its_headline_numbers_and_plots() {
+    let dir = shared_run();
+    let doc = String::from_utf8(read(dir.join("evaluation.md"))).unwrap();
+    for needle in [
+        "# Evaluation: Monte-Carlo rates of every method",
+        "**Quick mode** (2 runs per cell, N = 1000)",
+        "## Headline numbers (N = 1000, 2 runs)",
+        "| Granger+Wald |",
+        "The F-test's false-alarm rate",
+        "## Reading",
+        "### `g21-gain`",
+        "### `two-mismatch`",
+        "### `noise-change`",
+        "### `g11-tau`",
+        "How this family was chosen",
+        "![exact rate, wood-berry-g21-gain](sweep-wood-berry-g21-gain-exact.svg)",
+    ] {
+        assert!(doc.contains(needle), "evaluation.md lacks `{needle}`");
+    }
+    let csv = String::from_utf8(read(dir.join("evaluation-rates.csv"))).unwrap();
+    // (2 magnitudes × 3 scaled families + 1) cells × 8 methods, and the header.
+    assert_eq!(csv.lines().count(), 1 + 7 * 8, "{csv}");
+    assert!(csv.starts_with("method,scenario,magnitude,samples,runs,detected,detected_lo"));
+    for family in [
+        "wood-berry-g21-gain",
+        "wood-berry-g12-gain-g21-tau",
+        "wood-berry-noise-change",
+        "wood-berry-g11-tau",
+    ] {
+        for rate in ["detected", "exact", "false-channel", "ambiguous"] {
+            let svg =
+                String::from_utf8(read(dir.join(format!("sweep-{family}-{rate}.svg")))).unwrap();
+            assert!(svg.contains("N = 1000 samples, 2 runs"), "{family} {rate}");
+        }
+    }
+}
+
+#[test]
 fn the_same_seed_gives_byte_identical_svgs() {
     let first = shared_run();
     let second = reproduce_quick();
@@ -220,6 +263,12 @@ fn the_same_seed_gives_byte_identical_svgs() {
         read(first.join("tables.md")),
         read(second.path().join("tables.md"))
     );
+    for name in ["evaluation.md", "sweep-wood-berry-g21-gain-exact.svg"] {
+        assert!(
+            read(first.join(name)) == read(second.path().join(name)),
+            "{name} differs between two runs"
+        );
+    }
 }
 
 #[test]

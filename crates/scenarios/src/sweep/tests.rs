@@ -283,32 +283,34 @@ fn seeds_are_the_mpm_run_seeds_of_data_and_baseline() {
     assert_eq!(run_seed(u64::MAX, 1), 1);
 }
 
-#[test]
-fn a_length_diagnoses_the_prefix_of_the_longest_run_as_mpm_run_would() {
-    let mut scenario = crate::builtin("wood-berry-g21-gain").expect("built-in");
-    let plan = Plan::new(vec![scenario.clone()], &[1.5], &[1000, 1400], 2, 5).expect("valid");
+/// `simulate_run` of run 1 against `Scenario::run` at each length directly.
+fn check_prefixes_against_direct_runs(name: &str, magnitude: f64, samples: &[usize]) {
+    let mut scenario =
+        at_magnitude(&crate::builtin(name).expect("built-in"), magnitude).expect("valid magnitude");
+    let plan = Plan::new(vec![scenario.clone()], &[magnitude], samples, 2, 5).expect("valid");
     let results = simulate_run(&plan, 0, 1).expect("runs");
-    assert_eq!(results.len(), 2);
+    assert_eq!(results.len(), samples.len());
+    let mut long = at_magnitude(&plan.scenarios[0], magnitude).expect("valid");
+    long.simulation.seed = run_seed(5, 1);
+    let data = long.simulate_data().expect("runs");
+    let base = long.simulate_baseline().expect("runs");
     for (&n, result) in plan.samples.iter().zip(&results) {
         scenario.simulation.samples = n;
         scenario.simulation.seed = run_seed(5, 1);
         let direct = scenario.run().expect("runs").report;
         assert_eq!(
             *result,
-            RunResult::Diagnosed(outcomes(&direct, &scenario.truth()))
+            RunResult::Diagnosed(outcomes(&direct, &effective_truth(&scenario))),
+            "{name}, N = {n}"
         );
         // The whole diagnosis, not only its summary, is that of the direct run.
-        let long = plan.scenarios[0].clone();
-        let mut long = long;
-        long.simulation.seed = run_seed(5, 1);
-        let data = long.simulate_data().expect("runs");
-        let base = long.simulate_baseline().expect("runs");
         let prefix = diagnose(
             &long.model,
             &prefix_window(&long, &data, n),
             Some(&prefix_window(&long, &base, n)),
         )
         .expect("diagnoses");
+        assert_eq!(prefix.samples, direct.samples, "{name}, N = {n}");
         assert_eq!(prefix.located, direct.located);
         assert_eq!(prefix.verdicts, direct.verdicts);
         assert_eq!(prefix.granger.len(), direct.granger.len());
@@ -316,6 +318,17 @@ fn a_length_diagnoses_the_prefix_of_the_longest_run_as_mpm_run_would() {
             assert_eq!(a.sweep.full.f_stat, b.sweep.full.f_stat);
         }
     }
+}
+
+#[test]
+fn a_length_diagnoses_the_prefix_of_the_longest_run_as_mpm_run_would() {
+    check_prefixes_against_direct_runs("wood-berry-g21-gain", 1.5, &[1000, 1400]);
+}
+
+#[test]
+fn with_a_mismatch_onset_the_prefix_is_the_window_after_it() {
+    // Onset at sample 3000, burn-in 500: N = 3600 analyses samples 3000..4100.
+    check_prefixes_against_direct_runs("wood-berry-g21-onset", 1.5, &[3600, 4000]);
 }
 
 #[test]

@@ -1,0 +1,513 @@
+//! `docs/evaluation.md`: the built-in sweep families of `mpm sweep` at 100 runs,
+//! their plots and a reading, generated from `scenarios::sweep` so the document
+//! never drifts from the code.
+
+use std::fmt::Write;
+use std::sync::atomic::AtomicBool;
+
+use anyhow::{Result, anyhow};
+use figures::Chart;
+use scenarios::sweep::{self, FAMILIES, METHODS, Method, Plan, RATES, Rate, RateRow};
+
+/// Runs per cell of the full evaluation.
+pub const RUNS: usize = 100;
+/// Lengths of the full evaluation.
+pub const SAMPLES: [usize; 4] = [1000, 2000, 5000, 20000];
+/// Runs per cell with `--quick`.
+pub const QUICK_RUNS: usize = 2;
+/// Lengths with `--quick`.
+pub const QUICK_SAMPLES: [usize; 1] = [1000];
+/// The seed of every family.
+pub const SEED: u64 = 1;
+/// The length of the headline numbers.
+const HEADLINE_SAMPLES: usize = 5000;
+/// Where the document lives, relative to the workspace root.
+pub const EVALUATION_DOC: &str = "docs/evaluation.md";
+
+/// The sweeps of every family.
+pub struct Evaluation {
+    /// Every row, family by family.
+    pub rows: Vec<RateRow>,
+    /// Runs per cell.
+    pub runs: usize,
+    /// Lengths.
+    pub samples: Vec<usize>,
+}
+
+/// Runs every built-in family (on the global rayon pool).
+pub fn evaluate(quick: bool) -> Result<Evaluation> {
+    let (runs, samples): (usize, &[usize]) = if quick {
+        (QUICK_RUNS, &QUICK_SAMPLES)
+    } else {
+        (RUNS, &SAMPLES)
+    };
+    let magnitudes: &[f64] = if quick {
+        &[1.0, 1.5]
+    } else {
+        &sweep::DEFAULT_MAGNITUDES
+    };
+    let cancel = AtomicBool::new(false);
+    let mut rows = Vec::new();
+    for family in FAMILIES {
+        let scenario = scenarios::builtin(family.scenario)?;
+        let plan = Plan::new(vec![scenario], magnitudes, samples, runs, SEED)?;
+        let tally = sweep::sweep(
+            &plan,
+            0..runs,
+            &sweep::Control {
+                cancel: &cancel,
+                progress: &|| {},
+            },
+        )?;
+        rows.extend(sweep::rows(&tally.cells));
+    }
+    Ok(Evaluation {
+        rows,
+        runs,
+        samples: samples.to_vec(),
+    })
+}
+
+/// Every chart: `sweep-<scenario>-<rate>`.
+pub fn charts(evaluation: &Evaluation) -> Result<Vec<(String, Chart)>> {
+    let mut out = Vec::new();
+    for family in FAMILIES {
+        let rows: Vec<RateRow> = evaluation
+            .rows
+            .iter()
+            .filter(|r| r.scenario == family.scenario)
+            .cloned()
+            .collect();
+        for rate in RATES {
+            out.push((
+                stem(family.scenario, rate),
+                figures::sweep_rates(family.scenario, &rows, rate)?,
+            ));
+        }
+    }
+    Ok(out)
+}
+
+fn stem(scenario: &str, rate: Rate) -> String {
+    format!("sweep-{scenario}-{}", rate.key().replace('_', "-"))
+}
+
+fn find<'a>(
+    evaluation: &'a Evaluation,
+    scenario: &str,
+    method: Method,
+    magnitude: f64,
+    samples: usize,
+) -> Option<&'a RateRow> {
+    evaluation.rows.iter().find(|r| {
+        r.scenario == scenario
+            && r.method == method.key()
+            && r.samples == samples
+            && (r.magnitude - magnitude).abs() < 1e-9
+    })
+}
+
+/// `0.93 [0.86, 0.97]` or `not computed`.
+fn cell(row: Option<&RateRow>, rate: Rate) -> String {
+    match row.map(|r| rate.of(r)) {
+        Some([Some(v), Some(lo), Some(hi)]) => format!("{v:.2} [{lo:.2}, {hi:.2}]"),
+        _ => "not computed".to_owned(),
+    }
+}
+
+fn value(row: Option<&RateRow>, rate: Rate) -> Option<f64> {
+    row.and_then(|r| rate.of(r)[0])
+}
+
+/// The CSV of every row (`docs/evaluation-rates.csv`).
+pub fn rates_csv(evaluation: &Evaluation) -> String {
+    let mut out = String::from(
+        "method,scenario,magnitude,samples,runs,detected,detected_lo,detected_hi,exact,exact_lo,exact_hi,false_channel,false_channel_lo,false_channel_hi,ambiguous,ambiguous_lo,ambiguous_hi\n",
+    );
+    let f = |x: Option<f64>| x.map_or_else(String::new, |v| format!("{v}"));
+    for r in &evaluation.rows {
+        let _ = write!(
+            out,
+            "{},{},{},{},{}",
+            r.method, r.scenario, r.magnitude, r.samples, r.runs
+        );
+        for rate in RATES {
+            for v in rate.of(r) {
+                let _ = write!(out, ",{}", f(v));
+            }
+        }
+        out.push('\n');
+    }
+    out
+}
+
+/// The magnitudes of a family in the rows, ascending.
+fn magnitudes(evaluation: &Evaluation, scenario: &str) -> Vec<f64> {
+    let mut m: Vec<f64> = evaluation
+        .rows
+        .iter()
+        .filter(|r| r.scenario == scenario)
+        .map(|r| r.magnitude)
+        .collect();
+    m.sort_by(f64::total_cmp);
+    m.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+    m
+}
+
+/// The headline length, or the longest swept when it was not swept (`--quick`).
+fn headline_samples(evaluation: &Evaluation) -> usize {
+    if evaluation.samples.contains(&HEADLINE_SAMPLES) {
+        HEADLINE_SAMPLES
+    } else {
+        evaluation.samples.iter().copied().max().unwrap_or(0)
+    }
+}
+
+/// The smallest swept length at which `method`'s exact rate reaches 0.9.
+fn data_needed(evaluation: &Evaluation, scenario: &str, method: Method, m: f64) -> Option<usize> {
+    evaluation.samples.iter().copied().find(|&n| {
+        value(find(evaluation, scenario, method, m, n), Rate::Exact).is_some_and(|v| v >= 0.9)
+    })
+}
+
+fn rate_table(out: &mut String, evaluation: &Evaluation, scenario: &str, rate: Rate, n: usize) {
+    let ms = magnitudes(evaluation, scenario);
+    let _ = write!(out, "| method |");
+    for m in &ms {
+        let _ = write!(out, " m = {m} |");
+    }
+    let _ = write!(out, "\n|---|");
+    for _ in &ms {
+        let _ = write!(out, "---|");
+    }
+    out.push('\n');
+    for method in METHODS {
+        let _ = write!(out, "| {} |", method.label());
+        for &m in &ms {
+            let _ = write!(
+                out,
+                " {} |",
+                cell(find(evaluation, scenario, method, m, n), rate)
+            );
+        }
+        out.push('\n');
+    }
+    out.push('\n');
+}
+
+fn plots(out: &mut String, scenario: &str, prefix: &str) {
+    let _ = writeln!(
+        out,
+        "![exact rate, {scenario}]({prefix}{}.svg)\n",
+        stem(scenario, Rate::Exact)
+    );
+    let links: Vec<String> = RATES
+        .iter()
+        .map(|&r| format!("[{}]({prefix}{}.svg)", r.key(), stem(scenario, r)))
+        .collect();
+    let _ = writeln!(out, "Plots of every rate: {}.\n", links.join(", "));
+}
+
+fn family_section(out: &mut String, evaluation: &Evaluation, family: &sweep::Family, prefix: &str) {
+    let scenario = family.scenario;
+    let _ = writeln!(
+        out,
+        "### `{}` — {}\n\n`mpm sweep --scenario {} --samples {} --runs {} --seed {SEED}`\n",
+        family.name,
+        family.description,
+        family.name,
+        evaluation
+            .samples
+            .iter()
+            .map(ToString::to_string)
+            .collect::<Vec<_>>()
+            .join(","),
+        evaluation.runs
+    );
+    plots(out, scenario, prefix);
+    let many = magnitudes(evaluation, scenario).len() > 1;
+    if many {
+        for &n in &evaluation.samples {
+            let _ = writeln!(
+                out,
+                "Exact-location rate, N = {n} (m = 1: nothing located on the healthy plant):\n"
+            );
+            rate_table(out, evaluation, scenario, Rate::Exact, n);
+        }
+        let n = headline_samples(evaluation);
+        let _ = writeln!(out, "False-channel rate, N = {n}:\n");
+        rate_table(out, evaluation, scenario, Rate::FalseChannel, n);
+        let ms: Vec<f64> = magnitudes(evaluation, scenario)
+            .into_iter()
+            .filter(|&m| (m - 1.0).abs() > 1e-9)
+            .collect();
+        let _ = writeln!(
+            out,
+            "Data needed: the shortest swept N at which the exact rate reaches 0.90 (`—`: none \
+             of {}):\n",
+            evaluation
+                .samples
+                .iter()
+                .map(ToString::to_string)
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+        let _ = write!(out, "| method |");
+        for m in &ms {
+            let _ = write!(out, " m = {m} |");
+        }
+        let _ = write!(out, "\n|---|");
+        for _ in &ms {
+            let _ = write!(out, "---:|");
+        }
+        out.push('\n');
+        for method in METHODS {
+            let _ = write!(out, "| {} |", method.label());
+            for &m in &ms {
+                let text = data_needed(evaluation, scenario, method, m)
+                    .map_or("—".to_owned(), |n| n.to_string());
+                let _ = write!(out, " {text} |");
+            }
+            out.push('\n');
+        }
+        out.push('\n');
+    } else {
+        let _ = writeln!(
+            out,
+            "No mismatch to scale: every located channel is a false alarm.\n\n\
+             | method | N | false channel | ambiguous |\n|---|---:|---|---|"
+        );
+        for method in METHODS {
+            for &n in &evaluation.samples {
+                let row = find(evaluation, scenario, method, 1.0, n);
+                let _ = writeln!(
+                    out,
+                    "| {} | {n} | {} | {} |",
+                    method.label(),
+                    cell(row, Rate::FalseChannel),
+                    cell(row, Rate::Ambiguous)
+                );
+            }
+        }
+        out.push('\n');
+    }
+}
+
+/// The whole of `docs/evaluation.md`; `prefix` is the path of the figure folder
+/// relative to it (`figures/`, or empty when both are in one folder).
+pub fn document(evaluation: &Evaluation, quick: bool, prefix: &str) -> Result<String> {
+    let g21 = FAMILIES[0].scenario;
+    let noise = FAMILIES
+        .iter()
+        .find(|f| f.name == "noise-change")
+        .ok_or_else(|| anyhow!("no noise-change family"))?
+        .scenario;
+    let n = headline_samples(evaluation);
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "# Evaluation: Monte-Carlo rates of every method\n\n\
+         <!-- Generated by `cargo xtask reproduce-figures` from `scenarios::sweep`; edits are \
+         overwritten. -->\n"
+    );
+    if quick {
+        let _ = writeln!(
+            out,
+            "**Quick mode** ({} runs per cell, N = {}): for the tests only; the numbers say \
+             nothing.\n",
+            evaluation.runs,
+            evaluation
+                .samples
+                .iter()
+                .map(ToString::to_string)
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
+    let _ = writeln!(
+        out,
+        "The paper judges each method on one noise realization. These are rates over {runs} \
+         independent runs per cell, with Wilson 95 % intervals, from `mpm sweep` (definitions in \
+         `docs/method.md`, *Monte-Carlo sweeps*). Per method and cell (scenario, magnitude `m`, \
+         analysed samples `N`):\n\n\
+         - **detected**: an output the method flags has a mismatched channel (0 on the healthy \
+         plant by definition);\n\
+         - **exact**: the located set equals the truth (on the healthy plant: nothing located);\n\
+         - **false channel**: some located channel is healthy — on the healthy plant and under \
+         the noise change, the false-alarm rate;\n\
+         - **ambiguous**: some output's verdict is `ambiguous`.\n\n\
+         A magnitude replaces every mismatch factor of the scenario (`m = 1`: the healthy \
+         plant). Run `r` uses data seed `{SEED} + 2r` and baseline seed `{SEED} + 2r + 1`, the \
+         same for every magnitude and length, so `mpm run --seed <1 + 2r> --samples N` \
+         reproduces any run. Methods: the Granger F-test (its causal pairs), the paper's limit \
+         band (`band rule`), Granger + assistant noise model with the paper's coefficient rule \
+         and with the Wald rule, the joint Granger rule, partial correlation, decussation \
+         (MQI × CAID) and its leave-one-out variant. Every row is in \
+         [`evaluation-rates.csv`](evaluation-rates.csv).\n",
+        runs = evaluation.runs
+    );
+
+    let _ = writeln!(
+        out,
+        "## Headline numbers (N = {n}, {} runs)\n\n\
+         | method | false alarm, healthy plant | false alarm, noise change | exact on G21 × 1.5 |\n\
+         |---|---|---|---|",
+        evaluation.runs
+    );
+    for method in METHODS {
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} | {} |",
+            method.label(),
+            cell(find(evaluation, g21, method, 1.0, n), Rate::FalseChannel),
+            cell(find(evaluation, noise, method, 1.0, n), Rate::FalseChannel),
+            cell(find(evaluation, g21, method, 1.5, n), Rate::Exact),
+        );
+    }
+    out.push('\n');
+    let _ = writeln!(
+        out,
+        "The F-test's false-alarm rate is `false channel` of the F-test: {} on the healthy \
+         plant and {} under the noise change (a right model, y2's disturbance changed).\n",
+        cell(
+            find(evaluation, g21, Method::FTest, 1.0, n),
+            Rate::FalseChannel
+        ),
+        cell(
+            find(evaluation, noise, Method::FTest, 1.0, n),
+            Rate::FalseChannel
+        ),
+    );
+
+    out.push_str(&reading(evaluation));
+
+    let _ = writeln!(out, "## The families\n");
+    for family in &FAMILIES {
+        family_section(&mut out, evaluation, family, prefix);
+        if family.name == "g11-tau" {
+            out.push_str(CHOICE);
+        }
+    }
+    Ok(out)
+}
+
+/// How the fourth family was chosen (an experiment run once, by hand).
+const CHOICE: &str = "How this family was chosen: single-channel mismatches of Wood-Berry — \
+each channel's gain and time constant, and G21's dead time — were swept at m = 1.5 and 2, \
+N = 5000, 30 runs (`mpm sweep --scenario FILE ... --magnitudes 1.5,2.0 --samples 5000 --runs \
+30`, one scenario file per candidate). The paper's band rule and the Wald rule disagree on \
+every time-constant error at m = 1.5 (the band flags nothing, the Wald rule locates the \
+channel in 30 of 30 runs) and on every diagonal-channel error (the band flags both inputs of \
+the output). G11's time constant is the candidate where, in addition, the paper's coefficient \
+rule blames the wrong channel (G12 in 29 of 30 runs at m = 1.5), so all three Granger-based \
+location rules give different answers on the same data.\n\n";
+
+fn pct(v: Option<f64>) -> String {
+    v.map_or_else(
+        || "not computed".to_owned(),
+        |v| format!("{:.0} %", 100.0 * v),
+    )
+}
+
+/// The reading, with its numbers taken from the rows.
+fn reading(evaluation: &Evaluation) -> String {
+    let n = headline_samples(evaluation);
+    let g21 = FAMILIES[0].scenario;
+    let two = FAMILIES[1].scenario;
+    let tau = FAMILIES[3].scenario;
+    let exact =
+        |s: &str, m: Method, mag: f64, n: usize| value(find(evaluation, s, m, mag, n), Rate::Exact);
+    let false_ch = |s: &str, m: Method, mag: f64, n: usize| {
+        value(find(evaluation, s, m, mag, n), Rate::FalseChannel)
+    };
+    let detected = |s: &str, m: Method, mag: f64, n: usize| {
+        value(find(evaluation, s, m, mag, n), Rate::Detected)
+    };
+    let shortest = evaluation.samples.first().copied().unwrap_or(0);
+    let longest = evaluation.samples.last().copied().unwrap_or(0);
+    let mut out = String::from("## Reading\n\n");
+    let _ = writeln!(
+        out,
+        "- **Use the Wald rule to locate.** On G21 × 1.5 at N = {n} it is exact in {} of runs \
+         (paper rule {}, partial correlation {}, decussation {}, its leave-one-out variant {}). \
+         On the two-mismatch family at m = 1.5 it is exact in {} (paper rule {}), and on G11's \
+         time constant in {} where the paper rule is exact in {} and blames a healthy channel \
+         in {}.",
+        pct(exact(g21, Method::GrangerWald, 1.5, n)),
+        pct(exact(g21, Method::Granger, 1.5, n)),
+        pct(exact(g21, Method::PartialCorrelation, 1.5, n)),
+        pct(exact(g21, Method::Decussation, 1.5, n)),
+        pct(exact(g21, Method::DecussationLoo, 1.5, n)),
+        pct(exact(two, Method::GrangerWald, 1.5, n)),
+        pct(exact(two, Method::Granger, 1.5, n)),
+        pct(exact(tau, Method::GrangerWald, 1.5, n)),
+        pct(exact(tau, Method::Granger, 1.5, n)),
+        pct(false_ch(tau, Method::Granger, 1.5, n)),
+    );
+    let _ = writeln!(
+        out,
+        "- **The F-test detects, it does not locate.** It flags the mismatched output (detected \
+         {} on G21 × 1.5, N = {n}) but in closed loop every input of that output is causal, so \
+         its own located set is exact in only {}. The paper's band rule is the same story at \
+         the output level, and on a time-constant error it often misses the output altogether \
+         (detected {} on G11 τ × 1.5, against {} for the F-test).",
+        pct(detected(g21, Method::FTest, 1.5, n)),
+        pct(exact(g21, Method::FTest, 1.5, n)),
+        pct(detected(tau, Method::Band, 1.5, n)),
+        pct(detected(tau, Method::FTest, 1.5, n)),
+    );
+    let _ = writeln!(
+        out,
+        "- **Decussation misleads.** Its crossing of abnormal rows and columns is exact in {} \
+         on G21 × 1.5 and in {} on the two-mismatch family at N = {n}; the leave-one-out MQI \
+         {} and {}. Neither should be used to locate a mismatch in these loops.",
+        pct(exact(g21, Method::Decussation, 1.5, n)),
+        pct(exact(two, Method::Decussation, 1.5, n)),
+        pct(exact(g21, Method::DecussationLoo, 1.5, n)),
+        pct(exact(two, Method::DecussationLoo, 1.5, n)),
+    );
+    let _ = writeln!(
+        out,
+        "- **The joint rule does not run here**: without external excitation the controller \
+         makes each input an exact function of past signals, so one model on every input's \
+         block is rank deficient (its rows say `not computed`). Partial correlation is the \
+         runner-up locator: exact in {} on G21 × 1.5 at N = {n}, {} at N = {shortest}.",
+        pct(exact(g21, Method::PartialCorrelation, 1.5, n)),
+        pct(exact(g21, Method::PartialCorrelation, 1.5, shortest)),
+    );
+    let needed = |s: &str, m: f64| {
+        data_needed(evaluation, s, Method::GrangerWald, m).map_or_else(
+            || format!("more than N = {longest}"),
+            |n| format!("N = {n}"),
+        )
+    };
+    let _ = writeln!(
+        out,
+        "- **How much data.** For the Wald rule to be exact in 90 % of runs: G21 gain × 1.2 \
+         needs {}, × 1.3 {}, × 1.5 {}; G11 τ × 1.2 needs {}, × 1.5 {}; the two-mismatch \
+         family × 1.5 needs {}. A 10 % error is not located at any swept length (exact {} at \
+         N = {longest} on G21 × 1.1). Shorter data fail by missing (nothing located), not by \
+         blaming: the Wald rule's false-channel rate on G21 × 1.5 is {} at N = {shortest}.",
+        needed(g21, 1.2),
+        needed(g21, 1.3),
+        needed(g21, 1.5),
+        needed(tau, 1.2),
+        needed(tau, 1.5),
+        needed(two, 1.5),
+        pct(exact(g21, Method::GrangerWald, 1.1, longest)),
+        pct(false_ch(g21, Method::GrangerWald, 1.5, shortest)),
+    );
+    let _ = writeln!(
+        out,
+        "- **False alarms.** On the healthy plant the Granger rules stay silent in nearly every \
+         run (Wald rule false-channel rate {} at N = {n}); under the noise change — a right \
+         model with a changed disturbance — the F-test fires in {} and the Wald rule blames a \
+         channel in {}: a disturbance change looks like a mismatch to every method that \
+         compares against the noise model, so check the disturbance before retuning the \
+         model.\n",
+        pct(false_ch(g21, Method::GrangerWald, 1.0, n)),
+        pct(false_ch(FAMILIES[2].scenario, Method::FTest, 1.0, n)),
+        pct(false_ch(FAMILIES[2].scenario, Method::GrangerWald, 1.0, n)),
+    );
+    out
+}
