@@ -129,11 +129,7 @@ fn caid_table(out: &mut String, number: usize, case: &Case, paper: &str) -> Resu
         writeln!(out, "{line} {:.4} | {state} |", d.mqi[i])?;
     }
     let columns: Vec<String> = d.abnormal_columns.iter().map(|&j| names.input(j)).collect();
-    let located: Vec<String> = d
-        .located
-        .iter()
-        .map(|&(o, i)| plant::Channel::new(o, i).to_string())
-        .collect();
+    let located: Vec<String> = d.located.iter().map(ToString::to_string).collect();
     writeln!(
         out,
         "\nAbnormal columns: {}; located by the crossing: {}. Paper: {paper}\n",

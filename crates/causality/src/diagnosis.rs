@@ -18,7 +18,7 @@ use crate::sweep::{
     ArFamily, OrderSweep, PairNames, WindowSweep, largest_regressor_count, sweep_prepared,
 };
 
-use crate::one_based::{one_based, one_based_channels, one_based_list};
+use signal::{Channel, one_based};
 
 /// The Granger sweep and decisions of one (output, input) pair.
 #[derive(Clone, Debug, PartialEq)]
@@ -124,10 +124,10 @@ impl Serialize for GrangerPair {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct AssistantPair {
     /// Output `i`, 0-based (serialized 1-based).
-    #[serde(serialize_with = "one_based")]
+    #[serde(serialize_with = "one_based::index")]
     pub output: usize,
     /// Input `j`, 0-based (serialized 1-based).
-    #[serde(serialize_with = "one_based")]
+    #[serde(serialize_with = "one_based::index")]
     pub input: usize,
     /// `α̂_1 … α̂_{n_t}` of ARX(n_t, full).
     pub ar_coefficients: Vec<f64>,
@@ -164,21 +164,19 @@ pub enum ReferenceKind {
 #[derive(Clone, Debug, Default, PartialEq, Eq, Serialize)]
 pub struct Located {
     /// Paper rule: causal pairs with `over_limit ≤ max_over_limit`.
-    #[serde(serialize_with = "one_based_channels")]
-    pub granger: Vec<(usize, usize)>,
+    pub granger: Vec<Channel>,
     /// Wald rule: per mismatched output, the causal input with the smallest `W`.
-    #[serde(serialize_with = "one_based_channels")]
-    pub granger_wald: Vec<(usize, usize)>,
+    pub granger_wald: Vec<Channel>,
 }
 
 /// Mismatched outputs for which a method located no input ("input not located").
 #[derive(Clone, Debug, Default, PartialEq, Eq, Serialize)]
 pub struct NotLocated {
     /// Outputs, 0-based (serialized 1-based), left unlocated by the paper rule.
-    #[serde(serialize_with = "one_based_list")]
+    #[serde(serialize_with = "one_based::list")]
     pub granger: Vec<usize>,
     /// Outputs, 0-based (serialized 1-based), left unlocated by the Wald rule.
-    #[serde(serialize_with = "one_based_list")]
+    #[serde(serialize_with = "one_based::list")]
     pub granger_wald: Vec<usize>,
 }
 
@@ -206,7 +204,7 @@ pub struct Diagnosis {
     /// The assistant noise model of every causal pair (empty without a reference).
     pub assistant: Vec<AssistantPair>,
     /// Outputs with at least one causal pair, 0-based (serialized 1-based).
-    #[serde(serialize_with = "one_based_list")]
+    #[serde(serialize_with = "one_based::list")]
     pub mismatched_outputs: Vec<usize>,
     /// Mismatched outputs without a located input, per method (empty without a
     /// reference, since no rule ran).
@@ -439,7 +437,7 @@ pub fn diagnose_segments(
                 candidates[best].located_wald = true;
             }
             for a in candidates.iter() {
-                let channel = (a.output, a.input);
+                let channel = Channel::new(a.output, a.input);
                 if a.located_paper {
                     located.granger.push(channel);
                 }

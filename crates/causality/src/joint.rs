@@ -23,16 +23,16 @@ use crate::sample::{Column, Design, Segments};
 use crate::settings::{GrangerSettings, NoiseReference};
 use crate::verdict::{OutputVerdict, Verdict, VerdictSettings, decades, near_threshold};
 
-use crate::one_based::{one_based, one_based_channels};
+use signal::{Channel, one_based};
 
 /// The test of one input's block in the joint model of an output.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct JointBlock {
     /// Output `i`, 0-based (serialized 1-based).
-    #[serde(serialize_with = "one_based")]
+    #[serde(serialize_with = "one_based::index")]
     pub output: usize,
     /// Input `j`, 0-based (serialized 1-based).
-    #[serde(serialize_with = "one_based")]
+    #[serde(serialize_with = "one_based::index")]
     pub input: usize,
     /// `F_j` of the block given the others.
     pub f_stat: f64,
@@ -46,7 +46,7 @@ pub struct JointBlock {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct JointOutput {
     /// Output `i`, 0-based (serialized 1-based).
-    #[serde(serialize_with = "one_based")]
+    #[serde(serialize_with = "one_based::index")]
     pub output: usize,
     /// `σ² = RSS/N_eff` of the joint model.
     pub residual_variance: f64,
@@ -71,8 +71,7 @@ pub struct JointDiagnosis {
     pub outputs: Vec<JointOutput>,
     /// Causal blocks, `(output, input)` 0-based (serialized `[[o, i], …]` 1-based),
     /// sorted.
-    #[serde(serialize_with = "one_based_channels")]
-    pub located: Vec<(usize, usize)>,
+    pub located: Vec<Channel>,
     /// One verdict per output: **ambiguous** when a block's p-value is within
     /// `p_factor` of `α/(n_y n_u)`, or when blocks are located but the joint fit's
     /// AR part still rejects the noise model at `wald_alpha` (the blocks do not
@@ -181,7 +180,7 @@ pub fn joint_diagnose(
             let p_value = f_survival(f_stat, n as f64, denominator_df);
             let causal = p_value < pair_alpha;
             if causal {
-                located.push((i, j));
+                located.push(Channel::new(i, j));
             }
             blocks.push(JointBlock {
                 output: i,

@@ -58,7 +58,6 @@ mod distributions;
 mod error;
 mod joint;
 mod least_squares;
-pub mod one_based;
 mod sample;
 mod settings;
 mod sweep;
@@ -74,6 +73,7 @@ pub use joint::{JointBlock, JointDiagnosis, JointOutput, joint_diagnose};
 pub use least_squares::{ArFit, ArxFit, RANK_TOLERANCE, SAMPLES_PER_REGRESSOR, fit_ar, fit_arx};
 pub use sample::{MeanHandling, Segments};
 pub use settings::{GrangerSettings, MAX_ORDER, NoiseReference};
+pub use signal::{Channel, one_based};
 pub use sweep::{LagWindow, OrderSweep, WindowSweep, order_sweep};
 pub use verdict::{
     GrangerVerdicts, OutputVerdict, Verdict, VerdictSettings, decades, granger_verdicts,

@@ -7,7 +7,7 @@
 //! function), so a user sees how far from a tie or a threshold a location is.
 
 use serde::Serialize;
-use serde::ser::{SerializeSeq, Serializer};
+use signal::one_based;
 
 use crate::diagnosis::{AssistantPair, Diagnosis, GrangerPair};
 use crate::settings::GrangerSettings;
@@ -41,28 +41,16 @@ impl Verdict {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct OutputVerdict {
     /// Output `i`, 0-based (serialized 1-based).
-    #[serde(serialize_with = "one_based")]
+    #[serde(serialize_with = "one_based::index")]
     pub output: usize,
     /// `located`, `ambiguous` or `none`.
     pub verdict: Verdict,
     /// Inputs `j`, 0-based (serialized 1-based), ascending.
-    #[serde(serialize_with = "one_based_list")]
+    #[serde(serialize_with = "one_based::list")]
     pub inputs: Vec<usize>,
     /// How far the decision is from flipping, in the unit each method documents;
     /// `None` (serialized `null`) when there was nothing to compare.
     pub margin: Option<f64>,
-}
-
-fn one_based<S: Serializer>(index: &usize, serializer: S) -> Result<S::Ok, S::Error> {
-    serializer.serialize_u64(*index as u64 + 1)
-}
-
-fn one_based_list<S: Serializer>(indices: &[usize], serializer: S) -> Result<S::Ok, S::Error> {
-    let mut seq = serializer.serialize_seq(Some(indices.len()))?;
-    for index in indices {
-        seq.serialize_element(&(index + 1))?;
-    }
-    seq.end()
 }
 
 /// Bands of the verdicts of the Granger-based rules.

@@ -1,7 +1,9 @@
 //! The cross (decussation) location rule.
 
-/// Every `(output, input)` pair whose row and column are both abnormal: the
-/// Cartesian product `abnormal_rows × abnormal_columns`, 0-based, sorted and
+use signal::Channel;
+
+/// Every channel whose row and column are both abnormal: the
+/// Cartesian product `abnormal_rows × abnormal_columns`, sorted and
 /// without duplicates.
 ///
 /// The rule cannot tell which mismatch flagged which index: a row flagged by
@@ -9,10 +11,11 @@
 /// mismatched at all.
 ///
 /// ```
-/// let located = decussation::cross(&[0], &[1, 0]);
-/// assert_eq!(located, vec![(0, 0), (0, 1)]);
+/// use decussation::{Channel, cross};
+/// let located = cross(&[0], &[1, 0]);
+/// assert_eq!(located, vec![Channel::new(0, 0), Channel::new(0, 1)]);
 /// ```
-pub fn cross(abnormal_rows: &[usize], abnormal_columns: &[usize]) -> Vec<(usize, usize)> {
+pub fn cross(abnormal_rows: &[usize], abnormal_columns: &[usize]) -> Vec<Channel> {
     let mut rows = abnormal_rows.to_vec();
     rows.sort_unstable();
     rows.dedup();
@@ -20,7 +23,7 @@ pub fn cross(abnormal_rows: &[usize], abnormal_columns: &[usize]) -> Vec<(usize,
     columns.sort_unstable();
     columns.dedup();
     rows.iter()
-        .flat_map(|&row| columns.iter().map(move |&column| (row, column)))
+        .flat_map(|&row| columns.iter().map(move |&column| Channel::new(row, column)))
         .collect()
 }
 
@@ -36,6 +39,9 @@ mod tests {
 
     #[test]
     fn duplicates_and_order_do_not_matter() {
-        assert_eq!(cross(&[1, 0, 1], &[1, 1]), vec![(0, 1), (1, 1)]);
+        assert_eq!(
+            cross(&[1, 0, 1], &[1, 1]),
+            vec![Channel::new(0, 1), Channel::new(1, 1)]
+        );
     }
 }

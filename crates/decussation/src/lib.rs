@@ -57,7 +57,7 @@
 //!     &DecussationSettings::default(),
 //! )?;
 //! assert!(result.mqi[0] < 0.95);
-//! assert_eq!(result.located, vec![(0, 0)]);
+//! assert_eq!(result.located, vec![decussation::Channel::new(0, 0)]);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 #![warn(missing_docs)]
@@ -77,3 +77,4 @@ pub use error::DecussationError;
 pub use loo::{LeaveOneOut, crossing_verdicts, leave_one_out};
 pub use result::DecussationResult;
 pub use settings::DecussationSettings;
+pub use signal::Channel;

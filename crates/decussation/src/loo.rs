@@ -13,24 +13,12 @@
 
 use causality::{OutputVerdict, Verdict};
 use serde::Serialize;
-use serde::ser::{SerializeSeq, Serializer};
-use signal::Arma;
+use signal::{Arma, Channel};
 
 use crate::error::DecussationError;
 use crate::indices::{residual_variance, whitened_residual};
 use crate::result::DecussationResult;
 use crate::settings::DecussationSettings;
-
-fn one_based_channels<S: Serializer>(
-    channels: &[(usize, usize)],
-    serializer: S,
-) -> Result<S::Ok, S::Error> {
-    let mut seq = serializer.serialize_seq(Some(channels.len()))?;
-    for (output, input) in channels {
-        seq.serialize_element(&[output + 1, input + 1])?;
-    }
-    seq.end()
-}
 
 /// The leave-one-out MQI of every channel.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -41,8 +29,7 @@ pub struct LeaveOneOut {
     pub mqi: Vec<Vec<f64>>,
     /// Per abnormal row, the channel with the largest `MQI_i^{(−ij)}`, 0-based
     /// (serialized `[[o, i], …]` 1-based), sorted.
-    #[serde(serialize_with = "one_based_channels")]
-    pub located: Vec<(usize, usize)>,
+    pub located: Vec<Channel>,
     /// One verdict per output: **ambiguous** when `MQI_i` is within `mqi_band` of
     /// the threshold, or (abnormal row) when the two largest `MQI_i^{(−ij)}` are
     /// within `loo_band`; **none** for a normal row; else **located**. Margin:
@@ -118,7 +105,7 @@ pub fn leave_one_out(
         order.sort_by(|&a, &b| row[b].total_cmp(&row[a]).then(a.cmp(&b)));
         let verdict = if abnormal {
             let best = order[0];
-            located.push((i, best));
+            located.push(Channel::new(i, best));
             let gap = order.get(1).map(|&second| row[best] - row[second]);
             let tied: Vec<usize> = {
                 let mut t: Vec<usize> = order
@@ -178,8 +165,8 @@ pub fn crossing_verdicts(
             let inputs: Vec<usize> = result
                 .located
                 .iter()
-                .filter(|(o, _)| *o == i)
-                .map(|&(_, j)| j)
+                .filter(|c| c.output == i)
+                .map(|c| c.input)
                 .collect();
             let row_margin = (result.mqi[i] - settings.mqi_threshold).abs();
             let abnormal = result.abnormal_rows.contains(&i);

@@ -1,6 +1,7 @@
 //! The decussation result and its 1-based report form (SPEC §6).
 
-use serde::{Serialize, Serializer};
+use serde::Serialize;
+use signal::{Channel, one_based};
 
 /// MQI, CAID and the channels the cross rule locates, for one analysis window.
 ///
@@ -17,14 +18,13 @@ pub struct DecussationResult {
     /// The same on the baseline, `[output][input]`.
     pub caid_baseline: Vec<Vec<f64>>,
     /// Outputs `i` with `MQI_i < mqi_threshold`, ascending.
-    #[serde(serialize_with = "one_based")]
+    #[serde(serialize_with = "one_based::list")]
     pub abnormal_rows: Vec<usize>,
     /// Inputs `j` with `max_i |CAID_ij − CAID^base_ij| > caid_threshold`, ascending.
-    #[serde(serialize_with = "one_based")]
+    #[serde(serialize_with = "one_based::list")]
     pub abnormal_columns: Vec<usize>,
-    /// `(output, input)` pairs of `abnormal_rows × abnormal_columns`, sorted.
-    #[serde(serialize_with = "one_based_pairs")]
-    pub located: Vec<(usize, usize)>,
+    /// The channels of `abnormal_rows × abnormal_columns`, sorted.
+    pub located: Vec<Channel>,
     /// Per input `j`: `max_i |CAID_ij − CAID^base_ij|`, the value compared with
     /// `caid_threshold`.
     pub column_shift: Vec<f64>,
@@ -33,18 +33,4 @@ pub struct DecussationResult {
     pub reference_variance: Vec<f64>,
     /// `var(ê_i)` on the data, the denominator of each MQI.
     pub residual_variance: Vec<f64>,
-}
-
-fn one_based<S: Serializer>(indices: &[usize], serializer: S) -> Result<S::Ok, S::Error> {
-    let shifted: Vec<usize> = indices.iter().map(|i| i + 1).collect();
-    shifted.serialize(serializer)
-}
-
-fn one_based_pairs<S: Serializer>(
-    pairs: &[(usize, usize)],
-    serializer: S,
-) -> Result<S::Ok, S::Error> {
-    let mut shifted: Vec<[usize; 2]> = pairs.iter().map(|&(o, i)| [o + 1, i + 1]).collect();
-    shifted.sort_unstable();
-    shifted.serialize(serializer)
 }

@@ -101,7 +101,7 @@ impl Figure for IndicesFigure<'_> {
         } else {
             r.located
                 .iter()
-                .map(|&(o, i)| plant::Channel::new(o, i).to_string())
+                .map(plant::Channel::to_string)
                 .collect::<Vec<_>>()
                 .join(", ")
         };
@@ -230,7 +230,7 @@ impl IndicesFigure<'_> {
                     [(x - 0.5, y - 0.5), (x + 0.5, y + 0.5)],
                     WHITE.stroke_width(2),
                 )))?;
-                let located = self.result.located.contains(&(i, j));
+                let located = self.result.located.contains(&plant::Channel::new(i, j));
                 let text = if located {
                     format!("{value:+.4} (located)")
                 } else {

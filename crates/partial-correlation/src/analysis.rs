@@ -7,23 +7,20 @@ use statrs::function::erf::erfc;
 use crate::error::PartialCorrelationError;
 use crate::settings::PartialCorrelationSettings;
 
-/// A control whose part not explained by the earlier controls is below this
-/// fraction of its norm makes the regression rank deficient (as in `causality`).
-const RANK_TOLERANCE: f64 = 1e-10;
-
-/// Samples needed per regressor of the control regression (as in `causality`).
-const SAMPLES_PER_REGRESSOR: usize = 10;
-
-use causality::one_based::{one_based, one_based_channels};
+// A control whose part not explained by the earlier controls is below
+// `RANK_TOLERANCE` of its norm makes the regression rank deficient, and every
+// regressor needs `SAMPLES_PER_REGRESSOR` samples: the rules of `causality`.
+use causality::{RANK_TOLERANCE, SAMPLES_PER_REGRESSOR};
+use signal::{Channel, one_based};
 
 /// The test of one channel `(i, j)`.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ChannelCorrelation {
     /// Output `i`, 0-based (serialized 1-based).
-    #[serde(serialize_with = "one_based")]
+    #[serde(serialize_with = "one_based::index")]
     pub output: usize,
     /// Input `j`, 0-based (serialized 1-based).
-    #[serde(serialize_with = "one_based")]
+    #[serde(serialize_with = "one_based::index")]
     pub input: usize,
     /// Lag `s_ij` of the whitened input, `u_j(t − s_ij)`.
     pub lag: usize,
@@ -47,9 +44,8 @@ pub struct PartialCorrelationResult {
     pub samples: Vec<usize>,
     /// Every channel, row-major over (output, input).
     pub channels: Vec<ChannelCorrelation>,
-    /// Significant channels `(output, input)`, 0-based (serialized 1-based), sorted.
-    #[serde(serialize_with = "one_based_channels")]
-    pub located: Vec<(usize, usize)>,
+    /// Significant channels, sorted.
+    pub located: Vec<Channel>,
     /// One verdict per output: **ambiguous** when a channel's p-value lies within
     /// `ambiguity_factor` of `α/(n_y n_u)`, **none** without a significant
     /// channel, else **located**. Margin: the smallest `|log10(p/α)|` (decades).
@@ -289,7 +285,7 @@ pub fn analyse(
             let (z, p_value) = fisher_z(r, usable, controls.len());
             let significant = p_value < pair_alpha;
             if significant {
-                located.push((i, j));
+                located.push(Channel::new(i, j));
             }
             channels.push(ChannelCorrelation {
                 output: i,

@@ -44,3 +44,4 @@ pub use analysis::{
 };
 pub use error::PartialCorrelationError;
 pub use settings::PartialCorrelationSettings;
+pub use signal::Channel;

@@ -38,10 +38,8 @@ pub use discrete::{
     estimated_disturbance_from, simulate, simulate_from,
 };
 pub use error::PlantError;
-pub use model::{
-    Channel, Fopdt, MAX_DELAY_SAMPLES, MAX_TIME_CONSTANT_SAMPLES, Mismatch, TransferMatrix,
-};
+pub use model::{Fopdt, MAX_DELAY_SAMPLES, MAX_TIME_CONSTANT_SAMPLES, Mismatch, TransferMatrix};
 pub use noise::{NoiseGenerator, NoiseModel};
 /// The noise filters and series errors of this crate's API, so that a user needs
 /// no direct dependency on `signal` to build a [`NoiseModel`].
-pub use signal::{Arma, SignalError};
+pub use signal::{Arma, Channel, SignalError};

@@ -1,37 +1,8 @@
 //! Continuous FOPDT channels and the validated transfer matrix.
 
-use std::fmt;
-
 use crate::discrete::{DiscreteChannel, DiscreteModel};
 use crate::error::PlantError;
-
-/// An input → output channel, 0-based in code. Displays 1-based as the engineer
-/// writes it: `G21` is the channel from input 1 to output 2.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct Channel {
-    /// 0-based output index `i`.
-    pub output: usize,
-    /// 0-based input index `j`.
-    pub input: usize,
-}
-
-impl Channel {
-    /// The channel from input `input` to output `output` (both 0-based).
-    pub fn new(output: usize, input: usize) -> Self {
-        Self { output, input }
-    }
-}
-
-impl fmt::Display for Channel {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let (o, i) = (self.output + 1, self.input + 1);
-        if o < 10 && i < 10 {
-            write!(f, "G{o}{i}")
-        } else {
-            write!(f, "G{o},{i}")
-        }
-    }
-}
+use signal::Channel;
 
 /// First order plus dead time: `G(s) = K e^{−θ s} / (τ s + 1)`.
 #[derive(Debug, Clone, Copy, PartialEq)]

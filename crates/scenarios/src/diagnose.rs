@@ -6,8 +6,8 @@ use causality::{
 };
 use decussation::{DecussationResult, LeaveOneOut, Whitening};
 use partial_correlation::{PartialCorrelationError, PartialCorrelationResult};
-use plant::Channel;
-use serde::{Serialize, Serializer};
+use serde::Serialize;
+use signal::{Channel, one_based};
 
 use crate::error::ScenarioError;
 use crate::file::ModelSpec;
@@ -106,16 +106,12 @@ pub struct ChannelName {
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
 pub struct UntestableInput {
     /// 1-based input number.
-    #[serde(serialize_with = "one_based_index")]
+    #[serde(serialize_with = "one_based::index")]
     pub input: usize,
     /// The input's tag.
     pub name: String,
     /// Why.
     pub reason: String,
-}
-
-fn one_based_index<S: Serializer>(index: &usize, serializer: S) -> Result<S::Ok, S::Error> {
-    serializer.serialize_u64(*index as u64 + 1)
 }
 
 /// The settings a diagnosis used. The data-window keys (`skip`, `baseline_skip`,
@@ -172,23 +168,17 @@ pub struct FilesReport {
 #[derive(Debug, Clone, Default, PartialEq, Eq, Serialize)]
 pub struct LocatedReport {
     /// Granger test + assistant noise model, paper rule (`over_limit`).
-    #[serde(serialize_with = "one_based_option")]
     pub granger: Option<Vec<Channel>>,
     /// Granger test + assistant noise model, Wald rule.
-    #[serde(serialize_with = "one_based_option")]
     pub granger_wald: Option<Vec<Channel>>,
     /// MQI × CAID crossing.
-    #[serde(serialize_with = "one_based_option")]
     pub decussation: Option<Vec<Channel>>,
     /// Joint Granger rule: causal input blocks given the others; `null` when the
     /// window is too short for the joint model.
-    #[serde(serialize_with = "one_based_option")]
     pub granger_joint: Option<Vec<Channel>>,
     /// Leave-one-out MQI; `null` without a baseline.
-    #[serde(serialize_with = "one_based_option")]
     pub decussation_loo: Option<Vec<Channel>>,
     /// Partial correlation (Badwe et al. 2009); `null` when the window is too short.
-    #[serde(serialize_with = "one_based_option")]
     pub partial_correlation: Option<Vec<Channel>>,
 }
 
@@ -225,7 +215,6 @@ pub struct Report {
     /// Samples in every regression, `N − L`.
     pub effective_samples: usize,
     /// The mismatched channels, when known (simulations); `null` for recorded data.
-    #[serde(serialize_with = "one_based_option")]
     pub truth: Option<Vec<Channel>>,
     /// Every (output, input) pair's order sweep and tests.
     pub granger: Vec<GrangerPair>,
@@ -241,7 +230,7 @@ pub struct Report {
     pub partial_correlation: Option<PartialCorrelationResult>,
     /// Outputs with at least one causal pair (1-based), whatever the location rules
     /// could say.
-    #[serde(serialize_with = "one_based_outputs")]
+    #[serde(serialize_with = "one_based::list")]
     pub mismatched_outputs: Vec<usize>,
     /// Located channels per method.
     pub located: LocatedReport,
@@ -271,24 +260,6 @@ pub struct Report {
     pub files: Option<FilesReport>,
     /// The mpm version that wrote the report.
     pub version: &'static str,
-}
-
-fn one_based_outputs<S: Serializer>(outputs: &[usize], serializer: S) -> Result<S::Ok, S::Error> {
-    serializer.collect_seq(outputs.iter().map(|o| o + 1))
-}
-
-fn one_based<S: Serializer>(channels: &[Channel], serializer: S) -> Result<S::Ok, S::Error> {
-    serializer.collect_seq(channels.iter().map(|c| [c.output + 1, c.input + 1]))
-}
-
-fn one_based_option<S: Serializer>(
-    channels: &Option<Vec<Channel>>,
-    serializer: S,
-) -> Result<S::Ok, S::Error> {
-    match channels {
-        Some(c) => one_based(c, serializer),
-        None => serializer.serialize_none(),
-    }
 }
 
 /// Diagnoses `data` against `model` by every method. The noise reference of the
@@ -394,13 +365,13 @@ pub fn diagnose(
     for pair in &mut granger.assistant {
         pair.input = tested[pair.input];
     }
-    for (_, input) in granger
+    for channel in granger
         .located
         .granger
         .iter_mut()
         .chain(granger.located.granger_wald.iter_mut())
     {
-        *input = tested[*input];
+        channel.input = tested[channel.input];
     }
 
     // The joint rule and the partial correlation regress across one continuous
@@ -483,9 +454,7 @@ pub fn diagnose(
     let mut joint = joint;
     let mut partial = partial;
     if let Some(j) = &mut joint {
-        j.located
-            .iter_mut()
-            .for_each(|(_, input)| *input = tested[*input]);
+        j.located.iter_mut().for_each(|c| c.input = tested[c.input]);
         for o in &mut j.outputs {
             o.blocks.iter_mut().for_each(|b| b.input = tested[b.input]);
         }
@@ -496,9 +465,7 @@ pub fn diagnose(
         }
     }
     if let Some(p) = &mut partial {
-        p.located
-            .iter_mut()
-            .for_each(|(_, input)| *input = tested[*input]);
+        p.located.iter_mut().for_each(|c| c.input = tested[c.input]);
         p.channels
             .iter_mut()
             .for_each(|c| c.input = tested[c.input]);
@@ -579,8 +546,8 @@ pub fn diagnose(
     let granger_verdicts =
         causality::granger_verdicts(&granger, &settings.granger, &settings.verdicts);
 
-    let to_channels = |pairs: &[(usize, usize)]| -> Vec<Channel> {
-        let mut c: Vec<Channel> = pairs.iter().map(|&(o, i)| Channel::new(o, i)).collect();
+    let to_channels = |channels: &[Channel]| -> Vec<Channel> {
+        let mut c = channels.to_vec();
         c.sort();
         c
     };
@@ -702,8 +669,8 @@ fn widen_to_model(result: &mut DecussationResult, tested: &[usize], inputs: usiz
     for j in &mut result.abnormal_columns {
         *j = tested[*j];
     }
-    for (_, j) in &mut result.located {
-        *j = tested[*j];
+    for channel in &mut result.located {
+        channel.input = tested[channel.input];
     }
 }
 

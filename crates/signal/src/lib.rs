@@ -25,11 +25,13 @@
 #![warn(clippy::print_stdout, clippy::print_stderr)]
 
 mod arma;
+mod channel;
 mod error;
 pub mod lag;
 mod stats;
 
 pub use arma::{Arma, ArmaFilter, ArmaInverse};
+pub use channel::{Channel, one_based};
 pub use error::SignalError;
 pub use stats::{
     CONSTANT_RELATIVE_RANGE, check_finite, check_same_length, check_varying, correlation,

@@ -135,5 +135,8 @@ fn wald_with_baseline_reference_adds_its_covariance() {
     .unwrap();
     assert_eq!(diagnosis.reference, ReferenceKind::Baseline);
     // The G21 mismatch is located by the Wald rule with a baseline reference too.
-    assert_eq!(diagnosis.located.granger_wald, vec![(1, 0)]);
+    assert_eq!(
+        diagnosis.located.granger_wald,
+        vec![causality::Channel::new(1, 0)]
+    );
 }

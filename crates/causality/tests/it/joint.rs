@@ -54,7 +54,7 @@ fn with_one_input_the_joint_test_is_the_pairwise_full_f_test() {
         pairwise.assistant[0].wald,
         max_relative = 1e-9
     );
-    assert_eq!(joint.located, vec![(0, 0)]);
+    assert_eq!(joint.located, vec![causality::Channel::new(0, 0)]);
     assert_eq!(joint.verdicts[0].verdict, Verdict::Located);
 }
 
@@ -99,7 +99,12 @@ fn the_joint_rule_separates_what_pairwise_tests_confound() {
         &VerdictSettings::default(),
     )
     .unwrap();
-    assert_eq!(joint.located, vec![(0, 0)], "{:#?}", joint.outputs);
+    assert_eq!(
+        joint.located,
+        vec![causality::Channel::new(0, 0)],
+        "{:#?}",
+        joint.outputs
+    );
     assert_eq!(joint.verdicts[0].verdict, Verdict::Located);
     assert!(joint.outputs[0].wald_p.unwrap() > 0.01);
 
@@ -114,7 +119,10 @@ fn the_joint_rule_separates_what_pairwise_tests_confound() {
         &VerdictSettings::default(),
     )
     .unwrap();
-    assert_eq!(joint.located, vec![(0, 0), (0, 1)]);
+    assert_eq!(
+        joint.located,
+        vec![causality::Channel::new(0, 0), causality::Channel::new(0, 1)]
+    );
 }
 
 #[test]

@@ -22,13 +22,13 @@ fn floats(value: &Value) -> Vec<f64> {
 }
 
 /// 1-based `[[o, i], …]` as 0-based pairs.
-fn channels(value: &Value) -> Vec<(usize, usize)> {
+fn channels(value: &Value) -> Vec<causality::Channel> {
     value
         .as_array()
         .expect("an array")
         .iter()
         .map(|pair| {
-            (
+            causality::Channel::new(
                 pair[0].as_u64().expect("output") as usize - 1,
                 pair[1].as_u64().expect("input") as usize - 1,
             )

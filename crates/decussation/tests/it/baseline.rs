@@ -75,7 +75,7 @@ fn baseline_whitening_finds_one_on_new_noise_and_flags_an_extra_term() {
     )
     .unwrap();
     assert!(result.mqi[0] < 0.95, "MQI {}", result.mqi[0]);
-    assert_eq!(result.located, vec![(0, 0)]);
+    assert_eq!(result.located, vec![decussation::Channel::new(0, 0)]);
 }
 
 #[test]

@@ -7,7 +7,13 @@ use decussation::{DecussationResult, DecussationSettings, Whitening, analyse, cr
 fn row_one_and_columns_one_two_locate_g11_and_g12() {
     // 1-based rows {1}, columns {1, 2} are 0-based {0}, {0, 1}.
     let located = cross(&[0], &[0, 1]);
-    assert_eq!(located, vec![(0, 0), (0, 1)]);
+    assert_eq!(
+        located,
+        vec![
+            decussation::Channel::new(0, 0),
+            decussation::Channel::new(0, 1)
+        ]
+    );
     let result = DecussationResult {
         mqi: vec![0.5, 1.0],
         caid: vec![vec![0.0; 2]; 2],
@@ -60,5 +66,11 @@ fn two_different_mismatches_make_the_crossing_locate_a_healthy_channel() {
     assert_eq!(result.abnormal_columns, vec![1]);
     // Truth is {G11, G22}; the crossing reports G12, which is perfectly modelled,
     // and misses G11.
-    assert_eq!(result.located, vec![(0, 1), (1, 1)]);
+    assert_eq!(
+        result.located,
+        vec![
+            decussation::Channel::new(0, 1),
+            decussation::Channel::new(1, 1)
+        ]
+    );
 }

@@ -40,7 +40,7 @@ fn removal_of_the_wrong_channel_gives_the_largest_mqi() {
     assert!((loo.mqi[0][1] - 1.0 / 10.25).abs() < 0.01, "{:?}", loo.mqi);
     // The refit of white ds changes nothing: 0.8 again.
     assert!((loo.mqi_refit[0] - 0.8).abs() < 0.03);
-    assert_eq!(loo.located, vec![(0, 0)]);
+    assert_eq!(loo.located, vec![decussation::Channel::new(0, 0)]);
     assert_eq!(loo.verdicts[0].verdict, Verdict::Located);
     let gap = loo.verdicts[0].margin.unwrap();
     assert!((gap - (1.0 / 3.25 - 1.0 / 10.25)).abs() < 0.03, "{gap}");

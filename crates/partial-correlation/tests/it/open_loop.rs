@@ -43,7 +43,12 @@ fn locates_g21_and_nothing_else_in_open_loop() {
     let (ds, u) = open_loop(&[g21], 3000, 5);
     let lags = TransferMatrix::wood_berry().discretize().nominal_lags();
     let result = analyse(&ds, &u, &lags, &PartialCorrelationSettings::default()).unwrap();
-    assert_eq!(result.located, vec![(1, 0)], "{:#?}", result.channels);
+    assert_eq!(
+        result.located,
+        vec![partial_correlation::Channel::new(1, 0)],
+        "{:#?}",
+        result.channels
+    );
     assert_eq!(result.verdicts[1].verdict, Verdict::Located);
     assert_eq!(result.verdicts[1].inputs, vec![0]);
     assert_eq!(result.verdicts[0].verdict, Verdict::None);
