@@ -223,7 +223,7 @@ fn rates_csv(rows: &[RateRow]) -> Result<String> {
         writer.serialize(row)?;
     }
     let bytes = writer.into_inner().context("writing rates.csv")?;
-    Ok(String::from_utf8(bytes).context("rates.csv is UTF-8")?)
+    String::from_utf8(bytes).context("rates.csv is UTF-8")
 }
 
 /// `0.93 [0.86, 0.97]`, or `-` without runs.
@@ -398,8 +398,8 @@ fn merge(args: &SweepArgs) -> Result<()> {
             ))
             .into());
         }
-        for run in start..end {
-            if std::mem::replace(&mut covered[run], true) {
+        for (run, seen) in covered.iter_mut().enumerate().take(end).skip(start) {
+            if std::mem::replace(seen, true) {
                 return Err(BadInput::new(format!(
                     "{name}: run {run} is also in another shard: each run must be merged once"
                 ))
