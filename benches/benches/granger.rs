@@ -3,7 +3,7 @@
 
 use std::hint::black_box;
 
-use causality::{GrangerSettings, NoiseReference, diagnose};
+use causality::{Data, GrangerSettings, NoiseReference, diagnose};
 use criterion::{BenchmarkId, Criterion, criterion_group};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -19,7 +19,7 @@ fn nominal_lags() -> Vec<Vec<usize>> {
     vec![vec![2, 4], vec![8, 4]]
 }
 
-fn reference() -> NoiseReference {
+fn reference() -> NoiseReference<'static> {
     NoiseReference::Configured(vec![vec![0.8], vec![0.9]])
 }
 
@@ -63,8 +63,7 @@ fn granger(c: &mut Criterion) {
     c.bench_function("granger/wood_berry_2x2", |b| {
         b.iter(|| {
             diagnose(
-                black_box(&ds),
-                black_box(&inputs),
+                black_box(&Data::new(&ds, &inputs)),
                 &lags,
                 &reference,
                 &settings,
@@ -80,8 +79,7 @@ fn granger(c: &mut Criterion) {
         group.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
             b.iter(|| {
                 diagnose(
-                    black_box(&ds),
-                    black_box(&inputs),
+                    black_box(&Data::new(&ds, &inputs)),
                     &lags,
                     &reference,
                     &settings,

@@ -97,6 +97,8 @@ pub fn run_cases(quick: bool) -> Result<Vec<Case>> {
         .iter()
         .map(|(name, _)| {
             let mut scenario = scenarios::builtin(name)?;
+            // The convergence figures draw every order's coefficients.
+            scenario.model.analysis.granger.coefficients = true;
             if quick {
                 scenario.simulation.samples = QUICK_SAMPLES;
             }
@@ -273,12 +275,11 @@ fn coefficient_check<'a>(
     {
         return Ok(CoefficientCheck::from_assistant(a, tolerance));
     }
-    let test_order = case.scenario.model.analysis.granger.test_order;
     let pair = case.pair(output, input)?;
     Ok(CoefficientCheck {
         output,
         input,
-        estimate: &pair.sweep.full.ar_coefficients[test_order - 1],
+        estimate: &pair.test_ar_coefficients,
         reference: Some(reference),
         standard_errors: None,
         tolerance,

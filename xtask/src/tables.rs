@@ -189,7 +189,7 @@ fn stated(out: &mut String, cases: &[Case]) -> Result<()> {
     let n_t = g21.scenario.model.analysis.granger.test_order;
     let max_over = g21.scenario.model.analysis.granger.max_over_limit;
     let alpha1 = |case: &Case, o: usize, i: usize| -> Result<f64> {
-        Ok(case.pair(o, i)?.sweep.full.ar_coefficients[n_t - 1][0])
+        Ok(case.pair(o, i)?.test_ar_coefficients[0])
     };
     writeln!(
         out,

@@ -17,6 +17,8 @@ use crate::settings::{GrangerSettings, NoiseReference};
 use crate::sweep::{
     ArFamily, OrderSweep, PairNames, WindowSweep, largest_regressor_count, sweep_prepared,
 };
+use crate::verdict::{GrangerVerdicts, VerdictSettings, granger_verdicts};
+use signal::{Data, Panel};
 
 use signal::{Channel, one_based};
 
@@ -35,6 +37,34 @@ pub struct GrangerPair {
     pub causal: bool,
     /// The paper's band rule: `σ²_F(n_t)` (window `full`) below the band.
     pub band_causal: bool,
+    /// The test order `n_t` of the decisions.
+    pub test_order: usize,
+    /// `α̂_1 … α̂_{n_t}`, the AR part of ARX(n_t, full): what the assistant noise
+    /// model compares with its reference (kept when the sweep's every-order
+    /// coefficients are not, see [`GrangerSettings::coefficients`]).
+    pub test_ar_coefficients: Vec<f64>,
+}
+
+impl GrangerPair {
+    /// The channel of the pair.
+    pub fn channel(&self) -> Channel {
+        Channel::new(self.output, self.input)
+    }
+
+    /// `F` of window `full` at the test order.
+    pub fn f_stat(&self) -> f64 {
+        self.sweep.full.f_stat[self.test_order - 1]
+    }
+
+    /// The p-value of window `full` at the test order, which decides `causal`.
+    pub fn p_value(&self) -> f64 {
+        self.sweep.full.p_value[self.test_order - 1]
+    }
+
+    /// `σ²_F(n_t)` of window `full`, which the band rule compares with the band.
+    pub fn residual_variance(&self) -> f64 {
+        self.sweep.full.residual_variance[self.test_order - 1]
+    }
 }
 
 /// The serialized form: SPEC §6 keys first, then the paper windows and coefficients.
@@ -60,7 +90,9 @@ struct GrangerPairReport<'a> {
     index_paper2: &'a [f64],
     f_stat_paper2: &'a [f64],
     p_value_paper2: &'a [f64],
-    coefficients: CoefficientsReport<'a>,
+    ar_coefficients_test: &'a [f64],
+    #[serde(skip_serializing_if = "Option::is_none")]
+    coefficients: Option<CoefficientsReport<'a>>,
 }
 
 #[derive(Serialize)]
@@ -108,12 +140,13 @@ impl Serialize for GrangerPair {
             index_paper2: &s.paper2.index,
             f_stat_paper2: &s.paper2.f_stat,
             p_value_paper2: &s.paper2.p_value,
-            coefficients: CoefficientsReport {
+            ar_coefficients_test: &self.test_ar_coefficients,
+            coefficients: (!s.ar_coefficients.is_empty()).then(|| CoefficientsReport {
                 ar: &s.ar_coefficients,
                 full: window_coefficients(&s.full),
                 paper1: window_coefficients(&s.paper1),
                 paper2: window_coefficients(&s.paper2),
-            },
+            }),
         }
         .serialize(serializer)
     }
@@ -211,9 +244,27 @@ pub struct Diagnosis {
     pub not_located: NotLocated,
     /// Located channels per method.
     pub located: Located,
+    /// The settings of the diagnosis.
+    #[serde(skip)]
+    pub settings: GrangerSettings,
 }
 
 impl Diagnosis {
+    /// The verdict and margin per output of the F-test and of both assistant rules
+    /// ([`granger_verdicts`]).
+    pub fn verdicts(&self, verdict_settings: &VerdictSettings) -> GrangerVerdicts {
+        granger_verdicts(self, &self.settings, verdict_settings)
+    }
+
+    /// The causal pairs (F-test at the test order).
+    pub fn causal_channels(&self) -> Vec<Channel> {
+        self.granger
+            .iter()
+            .filter(|p| p.causal)
+            .map(GrangerPair::channel)
+            .collect()
+    }
+
     /// The pair (output, input), 0-based.
     pub fn pair(&self, output: usize, input: usize) -> Option<&GrangerPair> {
         if output < self.outputs && input < self.inputs {
@@ -252,18 +303,15 @@ pub fn largest_lag(settings: &GrangerSettings, nominal_lags: &[Vec<usize>]) -> u
 /// `L = max(max_order, max s_ij + 1)` ([`largest_lag`]); the means are handled as
 /// `settings.mean` says. [`diagnose_segments`] for data in segments.
 pub fn diagnose(
-    ds: &[Vec<f64>],
-    inputs: &[Vec<f64>],
+    data: &Data<'_>,
     nominal_lags: &[Vec<usize>],
-    reference: &NoiseReference,
+    reference: &NoiseReference<'_>,
     settings: &GrangerSettings,
 ) -> Result<Diagnosis, CausalityError> {
-    let samples = ds.first().map_or(0, Vec::len);
     diagnose_segments(
-        ds,
-        inputs,
-        &Segments::whole(samples),
-        &SeriesNames::numbered(ds.len(), inputs.len()),
+        data,
+        &Segments::whole(data.samples()),
+        &SeriesNames::numbered(data.outputs(), data.inputs()),
         nominal_lags,
         reference,
         settings,
@@ -296,15 +344,16 @@ impl SeriesNames {
 /// [`MeanHandling::Intercept`] every regression has one intercept per segment.
 /// `names` name the series in errors.
 pub fn diagnose_segments(
-    ds: &[Vec<f64>],
-    inputs: &[Vec<f64>],
+    data: &Data<'_>,
     segments: &Segments,
     names: &SeriesNames,
     nominal_lags: &[Vec<usize>],
-    reference: &NoiseReference,
+    reference: &NoiseReference<'_>,
     settings: &GrangerSettings,
 ) -> Result<Diagnosis, CausalityError> {
     settings.validate()?;
+    let ds = data.disturbance.series();
+    let inputs = data.inputs.series();
     check_shapes(ds, inputs, nominal_lags, reference)?;
     let n_y = ds.len();
     let n_u = inputs.len();
@@ -313,7 +362,7 @@ pub fn diagnose_segments(
     let ds_names = &names.ds;
     let u_names = &names.inputs;
     for (series, name) in ds.iter().zip(ds_names).chain(inputs.iter().zip(u_names)) {
-        signal::check_same_length(&ds[0], &ds_names[0], series, name)?;
+        signal::check_same_length(ds[0], &ds_names[0], series, name)?;
     }
     if ds[0].len() != segments.series_len() {
         return Err(CausalityError::Dimension {
@@ -392,6 +441,7 @@ pub fn diagnose_segments(
         let band = families[i].1;
         let causal = sweep.full.p_value[n_t - 1] < pair_alpha;
         let band_causal = sweep.full.residual_variance[n_t - 1] < band[0];
+        let test_ar_coefficients = sweep.full.ar_coefficients[n_t - 1].clone();
         granger.push(GrangerPair {
             output: i,
             input: j,
@@ -399,6 +449,8 @@ pub fn diagnose_segments(
             band,
             causal,
             band_causal,
+            test_order: n_t,
+            test_ar_coefficients,
         });
         full_qrs.push(full_qr);
     }
@@ -455,6 +507,11 @@ pub fn diagnose_segments(
     }
     located.granger.sort();
     located.granger_wald.sort();
+    if !settings.coefficients {
+        for pair in &mut granger {
+            pair.sweep.drop_coefficients();
+        }
+    }
 
     Ok(Diagnosis {
         outputs: n_y,
@@ -469,6 +526,7 @@ pub fn diagnose_segments(
         mismatched_outputs,
         not_located,
         located,
+        settings: settings.clone(),
     })
 }
 
@@ -481,10 +539,10 @@ struct AssistantFit {
 /// Outputs and inputs present, `nominal_lags` `n_y × n_u` with every `s_ij ≥ 1`, one
 /// reference per output.
 pub(crate) fn check_shapes(
-    ds: &[Vec<f64>],
-    inputs: &[Vec<f64>],
+    ds: &[&[f64]],
+    inputs: &[&[f64]],
     nominal_lags: &[Vec<usize>],
-    reference: &NoiseReference,
+    reference: &NoiseReference<'_>,
 ) -> Result<(), CausalityError> {
     let n_y = ds.len();
     let n_u = inputs.len();
@@ -521,7 +579,7 @@ pub(crate) fn check_shapes(
             dimension("configured noise reference".to_owned(), r.len(), n_y)?
         }
         NoiseReference::Baseline(r) | NoiseReference::BaselineSegments { ds: r, .. } => {
-            dimension("baseline ds".to_owned(), r.len(), n_y)?
+            dimension("baseline ds".to_owned(), r.count(), n_y)?
         }
         NoiseReference::None => {}
     }
@@ -538,13 +596,14 @@ pub(crate) struct OutputReference {
 /// Per output: the configured coefficients zero-padded or truncated to `n_t`, or the
 /// AR(n_t) fit of the baseline `ds_i` on `t = L … N_b−1`. `None` without a reference.
 pub(crate) fn output_references(
-    reference: &NoiseReference,
+    reference: &NoiseReference<'_>,
     n_t: usize,
     start: usize,
     mean: MeanHandling,
 ) -> Result<Option<Vec<OutputReference>>, CausalityError> {
-    let baseline = |series: &[Vec<f64>], segments: Option<&Segments>| {
+    let baseline = |series: &Panel<'_>, segments: Option<&Segments>| {
         series
+            .series()
             .iter()
             .enumerate()
             .map(|(i, s)| {

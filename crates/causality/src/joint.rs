@@ -15,7 +15,7 @@
 
 use serde::Serialize;
 
-use crate::diagnosis::{check_shapes, output_references, wald_statistic};
+use crate::diagnosis::{check_shapes, largest_lag, output_references, wald_statistic};
 use crate::distributions::{chi_square_survival, f_survival};
 use crate::error::CausalityError;
 use crate::least_squares::{NestedQr, check_samples, prepared};
@@ -23,7 +23,7 @@ use crate::sample::{Column, Design, Segments};
 use crate::settings::{GrangerSettings, NoiseReference};
 use crate::verdict::{OutputVerdict, Verdict, VerdictSettings, decades, near_threshold};
 
-use signal::{Channel, one_based};
+use signal::{Channel, Data, one_based};
 
 /// The test of one input's block in the joint model of an output.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -84,14 +84,15 @@ pub struct JointDiagnosis {
 /// [`crate::diagnose`]; the order is `settings.test_order`. It needs
 /// `N − L ≥ 10 n_t (1 + n_u)` samples.
 pub fn joint_diagnose(
-    ds: &[Vec<f64>],
-    inputs: &[Vec<f64>],
+    data: &Data<'_>,
     nominal_lags: &[Vec<usize>],
-    reference: &NoiseReference,
+    reference: &NoiseReference<'_>,
     settings: &GrangerSettings,
     verdict_settings: &VerdictSettings,
 ) -> Result<JointDiagnosis, CausalityError> {
     settings.validate()?;
+    let ds = data.disturbance.series();
+    let inputs = data.inputs.series();
     check_shapes(ds, inputs, nominal_lags, reference)?;
     let n_y = ds.len();
     let n_u = inputs.len();
@@ -100,10 +101,9 @@ pub fn joint_diagnose(
     let ds_names: Vec<String> = (1..=n_y).map(|i| format!("ds_{i}")).collect();
     let u_names: Vec<String> = (1..=n_u).map(|j| format!("u_{j}")).collect();
     for (series, name) in ds.iter().zip(&ds_names).chain(inputs.iter().zip(&u_names)) {
-        signal::check_same_length(&ds[0], &ds_names[0], series, name)?;
+        signal::check_same_length(ds[0], &ds_names[0], series, name)?;
     }
-    let max_nominal = nominal_lags.iter().flatten().copied().max().unwrap_or(1);
-    let start = settings.max_order.max(max_nominal.saturating_add(1));
+    let start = largest_lag(settings, nominal_lags);
     let regressors = n * (1 + n_u);
     check_samples(
         &format!("joint ARX({n}) on {n_u} inputs"),

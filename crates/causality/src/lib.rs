@@ -27,7 +27,7 @@
 //! Householder QR of a design whose column prefixes are the models of each order.
 //!
 //! ```
-//! use causality::{diagnose, GrangerSettings, NoiseReference};
+//! use causality::{diagnose, Channel, Data, GrangerSettings, NoiseReference};
 //! use rand::SeedableRng;
 //! use rand_chacha::ChaCha8Rng;
 //! use rand_distr::{Distribution, StandardNormal};
@@ -43,11 +43,12 @@
 //! }
 //! let settings = GrangerSettings { max_order: 6, test_order: 6, ..GrangerSettings::default() };
 //! let reference = NoiseReference::Configured(vec![vec![0.5]]);
-//! let diagnosis = diagnose(&[ds], &[u], &[vec![2]], &reference, &settings)?;
-//! assert!(diagnosis.granger[0].causal);
-//! assert_eq!(diagnosis.located.granger_wald.len(), 1);
-//! let g = &diagnosis.granger[0].sweep;
-//! assert!(g.full.residual_variance[5] < g.ar_variance[5]);
+//! // Borrowed, series-major: one slice per output's ds and per input.
+//! let diagnosis = diagnose(&Data::new(&[ds], &[u]), &[vec![2]], &reference, &settings)?;
+//! let pair = &diagnosis.granger[0];
+//! assert!(pair.causal && pair.p_value() < 1e-10);
+//! assert_eq!(diagnosis.located.granger_wald, vec![Channel::new(0, 0)]);
+//! assert!(pair.residual_variance() < pair.sweep.ar_variance[5]);
 //! # Ok::<(), causality::CausalityError>(())
 //! ```
 #![warn(missing_docs)]
@@ -73,9 +74,14 @@ pub use joint::{JointBlock, JointDiagnosis, JointOutput, joint_diagnose};
 pub use least_squares::{ArFit, ArxFit, RANK_TOLERANCE, SAMPLES_PER_REGRESSOR, fit_ar, fit_arx};
 pub use sample::{MeanHandling, Segments};
 pub use settings::{GrangerSettings, MAX_ORDER, NoiseReference};
-pub use signal::{Channel, one_based};
+pub use signal::{Channel, Data, Panel, one_based};
 pub use sweep::{LagWindow, OrderSweep, WindowSweep, order_sweep};
 pub use verdict::{
     GrangerVerdicts, OutputVerdict, Verdict, VerdictSettings, decades, granger_verdicts,
     near_threshold, wald_verdict,
 };
+
+/// The README's program, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

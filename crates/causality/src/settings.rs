@@ -2,6 +2,7 @@
 
 use crate::error::CausalityError;
 use crate::sample::{MeanHandling, Segments};
+use signal::Panel;
 
 /// The largest `max_order` (and so test order) [`GrangerSettings::validate`] accepts.
 /// Callers size buffers by the order (e.g. `signal::Arma::ar_expansion(test_order)`,
@@ -39,6 +40,14 @@ pub struct GrangerSettings {
     /// intercept per segment in every regression. Default
     /// [`MeanHandling::Intercept`].
     pub mean: MeanHandling,
+    /// Keep every order's coefficients of every model family
+    /// ([`crate::OrderSweep::ar_coefficients`], [`crate::WindowSweep`]'s
+    /// `ar_coefficients` and `input_coefficients`) in the diagnosis and its report.
+    /// Default `false`: they are emptied once the decisions are made, and a pair
+    /// keeps the AR part of ARX(n_t, full) only
+    /// ([`crate::GrangerPair::test_ar_coefficients`]), so a report is a few kB per
+    /// pair instead of `O(P²)` numbers per window.
+    pub coefficients: bool,
 }
 
 impl Default for GrangerSettings {
@@ -52,6 +61,7 @@ impl Default for GrangerSettings {
             coefficient_tolerance: 0.05,
             max_over_limit: 2,
             mean: MeanHandling::Intercept,
+            coefficients: false,
         }
     }
 }
@@ -107,19 +117,19 @@ impl GrangerSettings {
 
 /// The reference `α^ref` of the assistant noise model, one entry per output.
 #[derive(Clone, Debug, PartialEq)]
-pub enum NoiseReference {
+pub enum NoiseReference<'a> {
     /// AR-form coefficients of the configured noise model (any length; zero-padded
     /// or truncated to the test order), e.g. `signal::Arma::ar_expansion(n_t)`.
     Configured(Vec<Vec<f64>>),
     /// The baseline data's estimated disturbance `ds_i` (raw; demeaned here). Its
     /// AR(n_t) fit is the reference, and that fit's covariance enters the Wald `C`.
-    Baseline(Vec<Vec<f64>>),
+    Baseline(Panel<'a>),
     /// [`NoiseReference::Baseline`] for baseline data in segments: the AR(n_t) fit
     /// uses the estimation rows of `segments` only.
     BaselineSegments {
         /// `ds_i` of the baseline, whole series (samples outside the segments are
         /// never read).
-        ds: Vec<Vec<f64>>,
+        ds: Panel<'a>,
         /// The baseline's segments.
         segments: Segments,
     },

@@ -88,6 +88,16 @@ pub struct OrderSweep {
 }
 
 impl OrderSweep {
+    /// Empties every coefficient list (the curves stay), see
+    /// [`crate::GrangerSettings::coefficients`].
+    pub fn drop_coefficients(&mut self) {
+        self.ar_coefficients = Vec::new();
+        for w in [&mut self.full, &mut self.paper1, &mut self.paper2] {
+            w.ar_coefficients = Vec::new();
+            w.input_coefficients = Vec::new();
+        }
+    }
+
     /// The curves of `window`.
     pub fn window(&self, window: LagWindow) -> &WindowSweep {
         match window {

@@ -8,7 +8,7 @@ use crate::indices::{
 };
 use crate::result::DecussationResult;
 use crate::settings::DecussationSettings;
-use signal::{Arma, SignalError};
+use signal::{Arma, Data, SignalError};
 
 /// Where the whitening filter `Ĥ_i⁻¹` and the reference variance `σ²_ref,i` of
 /// each output come from. Borrowed: the caller keeps its noise model.
@@ -39,14 +39,16 @@ pub enum Whitening<'a> {
 /// samples; no series may be non-finite or constant (a constant series has no
 /// correlation).
 pub fn analyse(
-    ds: &[Vec<f64>],
-    inputs: &[Vec<f64>],
-    baseline_ds: &[Vec<f64>],
-    baseline_inputs: &[Vec<f64>],
+    data: &Data<'_>,
+    baseline: &Data<'_>,
     whitening: &Whitening<'_>,
     settings: &DecussationSettings,
 ) -> Result<DecussationResult, DecussationError> {
     settings.validate()?;
+    let ds = data.disturbance.series();
+    let inputs = data.inputs.series();
+    let baseline_ds = baseline.disturbance.series();
+    let baseline_inputs = baseline.inputs.series();
     if ds.is_empty() {
         return Err(DecussationError::NoSeries { what: "data ds" });
     }
@@ -111,8 +113,8 @@ fn check_count(what: &'static str, expected: usize, found: usize) -> Result<(), 
 /// start, finite, and not constant ([`signal::check_varying`]).
 fn check_window(
     window: &str,
-    ds: &[Vec<f64>],
-    inputs: &[Vec<f64>],
+    ds: &[&[f64]],
+    inputs: &[&[f64]],
     skip: usize,
 ) -> Result<(), DecussationError> {
     let first_name = format!("{window} ds_1");
@@ -180,7 +182,7 @@ fn configured(
 /// `Ĥ_i⁻¹` from the AR fit of each baseline `ds_i`, and `σ²_ref,i` = the variance
 /// of the baseline's own whitened residual.
 fn baseline_whitening(
-    baseline_ds: &[Vec<f64>],
+    baseline_ds: &[&[f64]],
     settings: &DecussationSettings,
 ) -> Result<(Vec<Arma>, Vec<f64>), DecussationError> {
     let order = settings.baseline_ar_order;

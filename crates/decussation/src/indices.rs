@@ -35,8 +35,8 @@ pub(crate) fn residual_variance(residual: &[f64], series: &str) -> Result<f64, D
 /// `names` gives the window's name (`data` or `baseline`) for errors. The caller
 /// has checked lengths, finiteness and that no series is constant.
 pub(crate) fn caid_matrix(
-    ds: &[Vec<f64>],
-    inputs: &[Vec<f64>],
+    ds: &[&[f64]],
+    inputs: &[&[f64]],
     window: &str,
 ) -> Result<Vec<Vec<f64>>, DecussationError> {
     ds.iter()

@@ -28,7 +28,7 @@
 //! channels.
 //!
 //! ```
-//! use decussation::{analyse, DecussationSettings, Whitening};
+//! use decussation::{analyse, Channel, Data, DecussationSettings, Whitening};
 //! use signal::Arma;
 //!
 //! // Deterministic, broadband test signals (a linear congruential sequence).
@@ -49,15 +49,13 @@
 //! let ds: Vec<f64> = v.iter().zip(&u).map(|(v, u)| v + 0.5 * u).collect();
 //!
 //! let result = analyse(
-//!     &[ds],
-//!     &[u],
-//!     &[baseline_v],
-//!     &[baseline_u],
+//!     &Data::new(&[ds], &[u]),
+//!     &Data::new(&[baseline_v], &[baseline_u]),
 //!     &Whitening::Configured { filters: &[noise], variances: &[innovation_variance] },
 //!     &DecussationSettings::default(),
 //! )?;
 //! assert!(result.mqi[0] < 0.95);
-//! assert_eq!(result.located, vec![decussation::Channel::new(0, 0)]);
+//! assert_eq!(result.located, vec![Channel::new(0, 0)]);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 #![warn(missing_docs)]
@@ -77,4 +75,9 @@ pub use error::DecussationError;
 pub use loo::{LeaveOneOut, crossing_verdicts, leave_one_out};
 pub use result::DecussationResult;
 pub use settings::DecussationSettings;
-pub use signal::Channel;
+pub use signal::{Channel, Data, Panel};
+
+/// The README's program, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

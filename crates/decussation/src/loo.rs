@@ -13,7 +13,7 @@
 
 use causality::{OutputVerdict, Verdict};
 use serde::Serialize;
-use signal::{Arma, Channel};
+use signal::{Arma, Channel, Panel};
 
 use crate::error::DecussationError;
 use crate::indices::{residual_variance, whitened_residual};
@@ -62,12 +62,13 @@ fn refit_mqi(
 /// same window (zero for an absent channel), and `result` the crossing's result
 /// (its abnormal rows and reference variances).
 pub fn leave_one_out(
-    ds: &[Vec<f64>],
+    disturbance: &Panel<'_>,
     contributions: &[Vec<Vec<f64>>],
     result: &DecussationResult,
     settings: &DecussationSettings,
 ) -> Result<LeaveOneOut, DecussationError> {
     settings.validate()?;
+    let ds = disturbance.series();
     let n_y = ds.len();
     if contributions.len() != n_y || result.mqi.len() != n_y {
         return Err(DecussationError::SeriesCount {

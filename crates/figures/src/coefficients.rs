@@ -166,6 +166,20 @@ pub fn coefficient_convergence(
             reason: "no pair to draw".to_owned(),
         });
     }
+    if let Some(p) = panels
+        .iter()
+        .find(|p| p.pair.sweep.full.ar_coefficients.is_empty())
+    {
+        return Err(FigureError::Data {
+            chart: "coefficient convergence",
+            reason: format!(
+                "the diagnosis of pair ({}, {}) kept no coefficients of the orders below the \
+                 test order (set `GrangerSettings::coefficients`)",
+                p.pair.output + 1,
+                p.pair.input + 1
+            ),
+        });
+    }
     render(&ConvergenceFigure {
         title: title.to_owned(),
         names,

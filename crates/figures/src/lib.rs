@@ -69,3 +69,8 @@ pub(crate) fn format_p(p: f64) -> String {
         format!("{p:.1e}")
     }
 }
+
+/// The README's program, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

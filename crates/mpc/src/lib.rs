@@ -86,3 +86,8 @@ pub use settings::{
     MAX_PREDICTED_VALUES, MpcSettings,
 };
 pub use solver::{QpFailure, QpStatus};
+
+/// The README's program, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

@@ -59,13 +59,13 @@ pub struct MpcSettings {
     pub du_max: Vec<Option<f64>>,
 }
 
-impl Default for MpcSettings {
-    fn default() -> Self {
-        Self::paper(2, 2)
-    }
-}
-
 impl MpcSettings {
+    /// [`MpcSettings::paper`] sized by `model`: one weight and set-point per output,
+    /// one move weight per input.
+    pub fn for_model(model: &DiscreteModel) -> Self {
+        Self::paper(model.outputs(), model.inputs())
+    }
+
     /// The paper's controller: `P = 100`, `M = 10`, `q = 1`, `λ = 1`, `r = 0`, no bounds.
     pub fn paper(outputs: usize, inputs: usize) -> Self {
         Self {

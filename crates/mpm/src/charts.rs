@@ -100,7 +100,7 @@ pub fn write_charts(
             None => CoefficientCheck {
                 output: o,
                 input: i,
-                estimate: &pair.sweep.full.ar_coefficients[settings.test_order - 1],
+                estimate: &pair.test_ar_coefficients,
                 reference: references[o].as_deref(),
                 standard_errors: None,
                 tolerance: settings.coefficient_tolerance,

@@ -58,6 +58,11 @@ enum Command {
         /// the burn-in, or the latest mismatch onset `at` when that is later.
         #[arg(long)]
         skip: Option<usize>,
+        /// Also write every order's coefficients of every model (AR, ARX full,
+        /// paper-1, paper-2) into the JSON report (`granger[].coefficients`); without
+        /// it a pair keeps the test order's AR part (`ar_coefficients_test`).
+        #[arg(long)]
+        coefficients: bool,
     },
     /// Simulate one scenario and write the closed-loop data CSV.
     Simulate {
@@ -116,6 +121,11 @@ enum Command {
         /// `G21-y2-u1-variance.svg`, …) and of the Wald statistics here.
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
+        /// Also write every order's coefficients of every model (AR, ARX full,
+        /// paper-1, paper-2) into the JSON report (`granger[].coefficients`); without
+        /// it a pair keeps the test order's AR part (`ar_coefficients_test`).
+        #[arg(long)]
+        coefficients: bool,
     },
     /// List the built-in scenarios, or print one as TOML to copy and edit.
     Scenarios {
@@ -148,7 +158,18 @@ fn dispatch(command: Command) -> Result<()> {
             json,
             out,
             skip,
-        } => run(&scenarios, seed, samples, skip, json, out.as_deref()),
+            coefficients,
+        } => run(
+            &scenarios,
+            &RunOptions {
+                seed,
+                samples,
+                skip,
+                json,
+                coefficients,
+            },
+            out.as_deref(),
+        ),
         Command::Simulate {
             scenario,
             out,
@@ -168,6 +189,7 @@ fn dispatch(command: Command) -> Result<()> {
             delimiter,
             json,
             out,
+            coefficients,
         } => {
             let options = ReadOptions {
                 time_column,
@@ -183,6 +205,7 @@ fn dispatch(command: Command) -> Result<()> {
                 baseline_skip: baseline_skip.unwrap_or(skip),
                 options,
                 json,
+                coefficients,
                 out: out.as_deref(),
             })
         }
@@ -231,14 +254,23 @@ fn load_scenario(spec: &str, seed: Option<u64>, samples: Option<usize>) -> Resul
     Ok(scenario)
 }
 
-fn run(
-    specs: &[String],
+/// The flags of `mpm run` that change what is simulated or reported.
+struct RunOptions {
     seed: Option<u64>,
     samples: Option<usize>,
     skip: Option<usize>,
     json: bool,
-    out: Option<&Path>,
-) -> Result<()> {
+    coefficients: bool,
+}
+
+fn run(specs: &[String], options: &RunOptions, out: Option<&Path>) -> Result<()> {
+    let &RunOptions {
+        seed,
+        samples,
+        skip,
+        json,
+        coefficients,
+    } = options;
     let paper_table = specs.is_empty();
     let names: Vec<String> = if paper_table {
         PAPER_CASES.iter().map(|s| (*s).to_owned()).collect()
@@ -249,6 +281,7 @@ fn run(
         .iter()
         .map(|n| {
             let mut scenario = load_scenario(n, seed, samples)?;
+            scenario.model.analysis.granger.coefficients |= coefficients;
             if let Some(skip) = skip {
                 scenario.simulation.skip = Some(skip);
                 scenario.check_length().map_err(|message| {
@@ -349,6 +382,7 @@ struct DiagnoseArgs<'a> {
     baseline_skip: usize,
     options: ReadOptions,
     json: bool,
+    coefficients: bool,
     out: Option<&'a Path>,
 }
 
@@ -388,7 +422,8 @@ fn diagnose(args: &DiagnoseArgs<'_>) -> Result<()> {
         .into());
     }
     let text = read_source(args.model)?;
-    let model = ModelSpec::from_toml(&text, &model_name)?;
+    let mut model = ModelSpec::from_toml(&text, &model_name)?;
+    model.analysis.granger.coefficients |= args.coefficients;
     let data = prepare(args.data, &model, &args.options, args.skip)?;
     let base = args
         .baseline

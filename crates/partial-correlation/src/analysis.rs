@@ -11,7 +11,7 @@ use crate::settings::PartialCorrelationSettings;
 // `RANK_TOLERANCE` of its norm makes the regression rank deficient, and every
 // regressor needs `SAMPLES_PER_REGRESSOR` samples: the rules of `causality`.
 use causality::{RANK_TOLERANCE, SAMPLES_PER_REGRESSOR};
-use signal::{Channel, one_based};
+use signal::{Channel, Data, one_based};
 
 /// The test of one channel `(i, j)`.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -170,12 +170,13 @@ fn whiten(x: &[f64], ar: &[f64]) -> Vec<f64> {
 /// `inputs[j]` the input `u_j`, all of one length; `lags[i][j] = s_ij = d_ij + 1`
 /// (`plant::DiscreteModel::nominal_lags`).
 pub fn analyse(
-    ds: &[Vec<f64>],
-    inputs: &[Vec<f64>],
+    data: &Data<'_>,
     lags: &[Vec<usize>],
     settings: &PartialCorrelationSettings,
 ) -> Result<PartialCorrelationResult, PartialCorrelationError> {
     settings.validate()?;
+    let ds = data.disturbance.series();
+    let inputs = data.inputs.series();
     let n_y = ds.len();
     let n_u = inputs.len();
     let dimension = |what: String, got, expected| {
@@ -212,7 +213,7 @@ pub fn analyse(
     let ds_names: Vec<String> = (1..=n_y).map(|i| format!("ds_{i}")).collect();
     let u_names: Vec<String> = (1..=n_u).map(|j| format!("u_{j}")).collect();
     for (series, name) in ds.iter().zip(&ds_names).chain(inputs.iter().zip(&u_names)) {
-        signal::check_same_length(&ds[0], &ds_names[0], series, name)?;
+        signal::check_same_length(ds[0], &ds_names[0], series, name)?;
         signal::check_varying(series, name)?;
     }
     let samples = ds[0].len();

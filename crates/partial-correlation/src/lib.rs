@@ -44,4 +44,9 @@ pub use analysis::{
 };
 pub use error::PartialCorrelationError;
 pub use settings::PartialCorrelationSettings;
-pub use signal::Channel;
+pub use signal::{Channel, Data, Panel};
+
+/// The README's program, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

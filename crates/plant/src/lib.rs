@@ -43,3 +43,8 @@ pub use noise::{NoiseGenerator, NoiseModel};
 /// The noise filters and series errors of this crate's API, so that a user needs
 /// no direct dependency on `signal` to build a [`NoiseModel`].
 pub use signal::{Arma, Channel, SignalError};
+
+/// The README's program, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

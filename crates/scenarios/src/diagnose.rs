@@ -7,7 +7,7 @@ use causality::{
 use decussation::{DecussationResult, LeaveOneOut, Whitening};
 use partial_correlation::{PartialCorrelationError, PartialCorrelationResult};
 use serde::Serialize;
-use signal::{Channel, one_based};
+use signal::{Channel, Data, Panel, one_based};
 
 use crate::error::ScenarioError;
 use crate::file::ModelSpec;
@@ -28,6 +28,12 @@ pub struct Window {
 }
 
 impl Window {
+    /// The window's series as the borrowed [`Data`] of the method crates (the
+    /// whole series; the segments say which samples are read).
+    pub fn data(&self) -> Data<'_> {
+        Data::new(&self.disturbance, &self.inputs)
+    }
+
     /// Samples in the window's segments.
     pub fn len(&self) -> usize {
         self.segments.samples()
@@ -335,9 +341,11 @@ pub fn diagnose(
                 .map(|h| h.ar_expansion(settings.granger.test_order))
                 .collect(),
         ),
-        (None, Some(base)) if base.is_whole() => NoiseReference::Baseline(base.disturbance.clone()),
+        (None, Some(base)) if base.is_whole() => {
+            NoiseReference::Baseline(Panel::new(&base.disturbance))
+        }
         (None, Some(base)) => NoiseReference::BaselineSegments {
-            ds: base.disturbance.clone(),
+            ds: Panel::new(&base.disturbance),
             segments: base.segments.clone(),
         },
         (None, None) => {
@@ -350,8 +358,7 @@ pub fn diagnose(
         }
     };
     let mut granger = causality::diagnose_segments(
-        &data.disturbance,
-        &data.inputs,
+        &data.data(),
         &data.segments,
         &names,
         &nominal_lags,
@@ -391,8 +398,7 @@ pub fn diagnose(
         &continuous_owned
     };
     let joint = match causality::joint_diagnose(
-        &continuous.disturbance,
-        &continuous.inputs,
+        &continuous.data(),
         &nominal_lags,
         &reference,
         &settings.granger,
@@ -431,25 +437,21 @@ pub fn diagnose(
         whitening_order: settings.granger.test_order,
         ..settings.partial_correlation.clone()
     };
-    let partial = match partial_correlation::analyse(
-        &continuous.disturbance,
-        &continuous.inputs,
-        &nominal_lags,
-        &partial_settings,
-    ) {
-        Ok(result) => Some(result),
-        Err(PartialCorrelationError::TooFewSamples { what, .. }) => {
-            notes.push(format!(
+    let partial =
+        match partial_correlation::analyse(&continuous.data(), &nominal_lags, &partial_settings) {
+            Ok(result) => Some(result),
+            Err(PartialCorrelationError::TooFewSamples { what, .. }) => {
+                notes.push(format!(
                 "partial correlation: the window is too short for {what}, so it was not computed"
             ));
-            None
-        }
-        Err(other @ PartialCorrelationError::Degenerate { .. }) => {
-            notes.push(format!("partial correlation was not computed: {other}"));
-            None
-        }
-        Err(other) => return Err(other.into()),
-    };
+                None
+            }
+            Err(other @ PartialCorrelationError::Degenerate { .. }) => {
+                notes.push(format!("partial correlation was not computed: {other}"));
+                None
+            }
+            Err(other) => return Err(other.into()),
+        };
     // Back to the model's input numbers.
     let mut joint = joint;
     let mut partial = partial;
@@ -501,10 +503,8 @@ pub fn diagnose(
                 None => Whitening::Baseline,
             };
             let mut result = decussation::analyse(
-                &data.disturbance,
-                &data.inputs,
-                &base.disturbance,
-                &base.inputs,
+                &data.data(),
+                &base.data(),
                 &whitening,
                 &settings.decussation,
             )?;
@@ -535,7 +535,7 @@ pub fn diagnose(
         Some(result) => {
             let contributions = channel_contributions(&model.matrix.discretize(), &data.inputs)?;
             Some(decussation::leave_one_out(
-                &data.disturbance,
+                &Panel::new(&data.disturbance),
                 &contributions,
                 result,
                 &settings.decussation,

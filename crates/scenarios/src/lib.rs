@@ -59,3 +59,8 @@ pub use mpc::MpcSettings;
 pub use partial_correlation::PartialCorrelationResult;
 pub use plant::{Channel, Mismatch, NoiseModel, TransferMatrix};
 pub use simulate::{ClosedLoopData, ControllerReport, simulate};
+
+/// The README's program, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

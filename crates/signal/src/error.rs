@@ -34,6 +34,21 @@ pub enum SignalError {
         /// The MA coefficients in regression signs.
         coefficients: Vec<f64>,
     },
+    /// A window of a [`crate::Panel`] does not fit one of its series.
+    #[error(
+        "window {start}..{end} does not fit series {} of the panel ({len} samples)",
+        series + 1
+    )]
+    Window {
+        /// 0-based position of the series in the panel.
+        series: usize,
+        /// First sample of the window.
+        start: usize,
+        /// One past its last sample.
+        end: usize,
+        /// Samples of the series.
+        len: usize,
+    },
     /// A statistic was asked of an empty series.
     #[error("{what}: series is empty")]
     Empty {

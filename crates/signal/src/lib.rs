@@ -28,12 +28,19 @@ mod arma;
 mod channel;
 mod error;
 pub mod lag;
+mod panel;
 mod stats;
 
 pub use arma::{Arma, ArmaFilter, ArmaInverse};
 pub use channel::{Channel, one_based};
 pub use error::SignalError;
+pub use panel::{Data, Panel};
 pub use stats::{
     CONSTANT_RELATIVE_RANGE, check_finite, check_same_length, check_varying, correlation,
     correlation_named, covariance, demeaned, mean, variance,
 };
+
+/// The README's program, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

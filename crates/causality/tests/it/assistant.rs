@@ -61,7 +61,13 @@ fn check(reference: &NoiseReference, expected: Expected<'_>) {
         ..GrangerSettings::default()
     };
     let lags = vec![vec![2, 4], vec![8, 4]];
-    let diagnosis = diagnose(&ds, &inputs, &lags, reference, &settings).unwrap();
+    let diagnosis = diagnose(
+        &causality::Data::new(&ds, &inputs),
+        &lags,
+        reference,
+        &settings,
+    )
+    .unwrap();
     let n_t = settings.test_order;
     let start = diagnosis.largest_lag;
     assert!(!diagnosis.assistant.is_empty());
@@ -119,12 +125,11 @@ fn wald_with_configured_reference_equals_direct_computation() {
 #[test]
 fn wald_with_baseline_reference_adds_its_covariance() {
     let (baseline, _) = load("baseline.csv");
-    let reference = NoiseReference::Baseline(baseline.clone());
+    let reference = NoiseReference::Baseline(causality::Panel::new(&baseline));
     check(&reference, Expected::Baseline(&baseline));
     let (ds, inputs) = load("data.csv");
     let diagnosis = diagnose(
-        &ds,
-        &inputs,
+        &causality::Data::new(&ds, &inputs),
         &[vec![2, 4], vec![8, 4]],
         &reference,
         &GrangerSettings {

@@ -13,7 +13,13 @@ fn data(n: usize) -> (Vec<f64>, Vec<f64>) {
 }
 
 fn run(ds: Vec<f64>, u: Vec<f64>, settings: &GrangerSettings) -> Result<(), CausalityError> {
-    diagnose(&[ds], &[u], &[vec![2]], &NoiseReference::None, settings).map(|_| ())
+    diagnose(
+        &causality::Data::new(&[ds], &[u]),
+        &[vec![2]],
+        &NoiseReference::None,
+        settings,
+    )
+    .map(|_| ())
 }
 
 #[test]
@@ -79,8 +85,7 @@ fn too_few_samples_says_how_many_are_needed() {
     let (x, z) = data(1000);
     assert!(matches!(
         diagnose(
-            std::slice::from_ref(&x),
-            std::slice::from_ref(&z),
+            &causality::Data::new(std::slice::from_ref(&x), std::slice::from_ref(&z)),
             &[vec![usize::MAX]],
             &NoiseReference::None,
             &GrangerSettings::default(),
@@ -260,8 +265,7 @@ fn dimensions_and_lags_are_checked() {
     let (x, z) = data(1000);
     let settings = GrangerSettings::default();
     let err = diagnose(
-        std::slice::from_ref(&x),
-        std::slice::from_ref(&z),
+        &causality::Data::new(std::slice::from_ref(&x), std::slice::from_ref(&z)),
         &[vec![2, 3]],
         &NoiseReference::None,
         &settings,
@@ -276,8 +280,7 @@ fn dimensions_and_lags_are_checked() {
         }
     ));
     let err = diagnose(
-        std::slice::from_ref(&x),
-        std::slice::from_ref(&z),
+        &causality::Data::new(std::slice::from_ref(&x), std::slice::from_ref(&z)),
         &[vec![0]],
         &NoiseReference::None,
         &settings,
@@ -291,8 +294,7 @@ fn dimensions_and_lags_are_checked() {
         }
     );
     let err = diagnose(
-        std::slice::from_ref(&x),
-        std::slice::from_ref(&z),
+        &causality::Data::new(std::slice::from_ref(&x), std::slice::from_ref(&z)),
         &[vec![2]],
         &NoiseReference::Configured(vec![]),
         &settings,
@@ -308,8 +310,7 @@ fn dimensions_and_lags_are_checked() {
     ));
     assert!(matches!(
         diagnose(
-            &[],
-            std::slice::from_ref(&z),
+            &causality::Data::new(&[] as &[Vec<f64>], std::slice::from_ref(&z)),
             &[],
             &NoiseReference::None,
             &settings
@@ -373,7 +374,13 @@ fn defaults_validate_with_a_short_sweep_and_its_band_averages_every_order() {
     assert_eq!(GrangerSettings::default().band_orders_used(), 5);
     // The band's benchmark is then the mean of σ²_R(1..3).
     let (x, z) = data(1000);
-    let d = diagnose(&[x], &[z], &[vec![2]], &NoiseReference::None, &settings).unwrap();
+    let d = diagnose(
+        &causality::Data::new(&[x], &[z]),
+        &[vec![2]],
+        &NoiseReference::None,
+        &settings,
+    )
+    .unwrap();
     let p = &d.granger[0];
     let benchmark = p.sweep.ar_variance.iter().sum::<f64>() / 3.0;
     let half = 3.0 * (2.0 / d.effective_samples as f64).sqrt();

@@ -22,16 +22,14 @@ fn with_one_input_the_joint_test_is_the_pairwise_full_f_test() {
     let s = settings(5);
     let reference = NoiseReference::Configured(vec![vec![0.6]]);
     let pairwise = diagnose(
-        std::slice::from_ref(&x),
-        std::slice::from_ref(&z),
+        &causality::Data::new(std::slice::from_ref(&x), std::slice::from_ref(&z)),
         &[vec![2]],
         &reference,
         &s,
     )
     .unwrap();
     let joint = joint_diagnose(
-        &[x],
-        &[z],
+        &causality::Data::new(&[x], &[z]),
         &[vec![2]],
         &reference,
         &s,
@@ -79,8 +77,7 @@ fn the_joint_rule_separates_what_pairwise_tests_confound() {
     let lags = [vec![1, 1]];
     let (x, z1, z2) = confounded(21, 3000, 0.0);
     let pairwise = diagnose(
-        std::slice::from_ref(&x),
-        &[z1.clone(), z2.clone()],
+        &causality::Data::new(std::slice::from_ref(&x), &[z1.clone(), z2.clone()]),
         &lags,
         &reference,
         &s,
@@ -91,8 +88,7 @@ fn the_joint_rule_separates_what_pairwise_tests_confound() {
         "both pairs test causal"
     );
     let joint = joint_diagnose(
-        &[x],
-        &[z1, z2],
+        &causality::Data::new(&[x], &[z1, z2]),
         &lags,
         &reference,
         &s,
@@ -111,8 +107,7 @@ fn the_joint_rule_separates_what_pairwise_tests_confound() {
     // Both inputs drive x: both blocks located.
     let (x, z1, z2) = confounded(22, 3000, -0.4);
     let joint = joint_diagnose(
-        &[x],
-        &[z1, z2],
+        &causality::Data::new(&[x], &[z1, z2]),
         &lags,
         &reference,
         &s,
@@ -131,8 +126,7 @@ fn located_blocks_with_a_rejected_noise_model_are_ambiguous() {
     let s = settings(3);
     let (x, z1, z2) = confounded(23, 3000, 0.0);
     let joint = joint_diagnose(
-        &[x],
-        &[z1, z2],
+        &causality::Data::new(&[x], &[z1, z2]),
         &[vec![1, 1]],
         &NoiseReference::Configured(vec![vec![0.0]]),
         &s,
@@ -144,8 +138,7 @@ fn located_blocks_with_a_rejected_noise_model_are_ambiguous() {
     // Without a reference there is no Wald check: located, keys null.
     let (x, z1, z2) = confounded(23, 3000, 0.0);
     let joint = joint_diagnose(
-        &[x],
-        &[z1, z2],
+        &causality::Data::new(&[x], &[z1, z2]),
         &[vec![1, 1]],
         &NoiseReference::None,
         &s,
@@ -162,8 +155,7 @@ fn located_blocks_with_a_rejected_noise_model_are_ambiguous() {
 fn too_short_for_the_joint_model_is_refused_with_the_count() {
     let (x, z1, z2) = confounded(24, 80, 0.0);
     let err = joint_diagnose(
-        &[x],
-        &[z1, z2],
+        &causality::Data::new(&[x], &[z1, z2]),
         &[vec![1, 1]],
         &NoiseReference::None,
         &settings(3),

@@ -11,8 +11,7 @@ fn dead_time_eight_is_found_by_full_window_but_not_by_paper1_at_lag_one() {
     let (x, z) = simulate_arx(3, 3000, &[0.7], &[0.5], 8, 0.0);
     let settings = GrangerSettings::default();
     let diagnosis = diagnose(
-        std::slice::from_ref(&x),
-        std::slice::from_ref(&z),
+        &causality::Data::new(std::slice::from_ref(&x), std::slice::from_ref(&z)),
         &[vec![1]],
         &NoiseReference::None,
         &settings,
@@ -29,7 +28,13 @@ fn dead_time_eight_is_found_by_full_window_but_not_by_paper1_at_lag_one() {
     assert!(pair.sweep.full.p_value[7] < alpha);
 
     // Started at the nominal lag s = d + 1 = 8, paper-1 sees it.
-    let at_eight = diagnose(&[x], &[z], &[vec![8]], &NoiseReference::None, &settings).unwrap();
+    let at_eight = diagnose(
+        &causality::Data::new(&[x], &[z]),
+        &[vec![8]],
+        &NoiseReference::None,
+        &settings,
+    )
+    .unwrap();
     assert!(at_eight.granger[0].sweep.paper1.p_value[19] < alpha);
     assert!(at_eight.assistant.is_empty());
     assert!(at_eight.located.granger.is_empty() && at_eight.located.granger_wald.is_empty());

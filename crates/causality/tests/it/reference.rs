@@ -58,8 +58,7 @@ fn diagnosis_matches_reference_implementation() {
     let (ds, inputs) = data();
     let reference = NoiseReference::Configured(vec![vec![0.8], vec![0.9]]);
     let diagnosis = diagnose(
-        &ds,
-        &inputs,
+        &causality::Data::new(&ds, &inputs),
         &nominal_lags(),
         &reference,
         // The reference implementation demeans and fits no intercept.
@@ -141,8 +140,13 @@ fn intercept_default_keeps_the_reference_decisions_on_stationary_data() {
     let reference = NoiseReference::Configured(vec![vec![0.8], vec![0.9]]);
     let settings = GrangerSettings::default();
     assert_eq!(settings.mean, MeanHandling::Intercept);
-    let diagnosis =
-        diagnose(&ds, &inputs, &nominal_lags(), &reference, &settings).expect("diagnosis");
+    let diagnosis = diagnose(
+        &causality::Data::new(&ds, &inputs),
+        &nominal_lags(),
+        &reference,
+        &settings,
+    )
+    .expect("diagnosis");
     let pairs = expected["granger"].as_array().unwrap();
     for (got, want) in diagnosis.granger.iter().zip(pairs) {
         for (values, key) in [

@@ -15,8 +15,7 @@ fn diagnosis_json(reference: &NoiseReference) -> Value {
     let ds = vec![column(&table, "ds_y1"), column(&table, "ds_y2")];
     let inputs = vec![column(&table, "u1"), column(&table, "u2")];
     let diagnosis = diagnose(
-        &ds,
-        &inputs,
+        &causality::Data::new(&ds, &inputs),
         &[vec![2, 4], vec![8, 4]],
         reference,
         &GrangerSettings::default(),
@@ -87,4 +86,82 @@ fn no_reference_is_reported_and_locates_nothing() {
         json!({"granger": [], "granger_wald": []})
     );
     assert_eq!(report["mismatched_outputs"], json!([2]));
+}
+
+fn wood_berry(settings: &GrangerSettings) -> causality::Diagnosis {
+    let table = read_csv(&format!("{DIR}data.csv"));
+    let ds = vec![column(&table, "ds_y1"), column(&table, "ds_y2")];
+    let inputs = vec![column(&table, "u1"), column(&table, "u2")];
+    diagnose(
+        &causality::Data::new(&ds, &inputs),
+        &[vec![2, 4], vec![8, 4]],
+        &NoiseReference::Configured(vec![vec![0.8], vec![0.9]]),
+        settings,
+    )
+    .unwrap()
+}
+
+#[test]
+fn every_orders_coefficients_only_on_request() {
+    let lean = wood_berry(&GrangerSettings::default());
+    let full = wood_berry(&GrangerSettings {
+        coefficients: true,
+        ..GrangerSettings::default()
+    });
+    let n_t = lean.settings.test_order;
+    for (a, b) in lean.granger.iter().zip(&full.granger) {
+        // The decisions and curves do not depend on keeping the coefficients.
+        assert_eq!(a.sweep.full.p_value, b.sweep.full.p_value);
+        assert_eq!(a.causal, b.causal);
+        assert!(a.sweep.ar_coefficients.is_empty() && a.sweep.full.ar_coefficients.is_empty());
+        assert_eq!(b.sweep.full.ar_coefficients.len(), 20);
+        assert_eq!(
+            a.test_ar_coefficients,
+            b.sweep.full.ar_coefficients[n_t - 1]
+        );
+    }
+    let lean_json = serde_json::to_value(&lean).unwrap();
+    let full_json = serde_json::to_value(&full).unwrap();
+    assert!(lean_json["granger"][2].get("coefficients").is_none());
+    assert_eq!(
+        lean_json["granger"][2]["ar_coefficients_test"]
+            .as_array()
+            .unwrap()
+            .len(),
+        n_t
+    );
+    let full_ar = &full_json["granger"][2]["coefficients"]["full"]["ar"];
+    assert_eq!(full_ar.as_array().unwrap().len(), 20);
+    let (lean_len, full_len) = (lean_json.to_string().len(), full_json.to_string().len());
+    assert!(full_len > 4 * lean_len, "{lean_len} vs {full_len} bytes");
+}
+
+#[test]
+fn accessors_read_the_test_order() {
+    let d = wood_berry(&GrangerSettings::default());
+    let pair = d.pair(1, 0).unwrap();
+    let n_t = d.settings.test_order;
+    assert_eq!(pair.channel(), causality::Channel::new(1, 0));
+    assert_eq!(
+        pair.p_value().to_bits(),
+        pair.sweep.full.p_value[n_t - 1].to_bits()
+    );
+    assert_eq!(
+        pair.f_stat().to_bits(),
+        pair.sweep.full.f_stat[n_t - 1].to_bits()
+    );
+    assert_eq!(
+        pair.residual_variance().to_bits(),
+        pair.sweep.full.residual_variance[n_t - 1].to_bits()
+    );
+    // In closed loop both inputs of the mismatched output test causal; the Wald
+    // rule picks G21.
+    let (g21, g22) = (causality::Channel::new(1, 0), causality::Channel::new(1, 1));
+    assert_eq!(d.causal_channels(), vec![g21, g22]);
+    assert_eq!(d.located.granger_wald, vec![g21]);
+    let verdicts = causality::VerdictSettings::default();
+    assert_eq!(
+        d.verdicts(&verdicts),
+        causality::granger_verdicts(&d, &d.settings, &verdicts)
+    );
 }

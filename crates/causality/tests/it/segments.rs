@@ -40,8 +40,7 @@ fn stepped(seed: u64, n: usize, at: usize, step: f64) -> (Vec<f64>, Vec<f64>) {
 
 fn p_value(x: Vec<f64>, z: Vec<f64>, segments: &Segments, mean: MeanHandling) -> f64 {
     let d = diagnose_segments(
-        &[x],
-        &[z],
+        &causality::Data::new(&[x], &[z]),
         segments,
         &SeriesNames::numbered(1, 1),
         &[vec![1]],
@@ -107,8 +106,7 @@ fn samples_between_segments_are_never_read() {
             z[t] = fill;
         }
         diagnose_segments(
-            &[x],
-            &[z],
+            &causality::Data::new(&[x], &[z]),
             &segments,
             &SeriesNames::numbered(1, 1),
             &[vec![2]],
@@ -125,8 +123,7 @@ fn samples_between_segments_are_never_read() {
     assert_eq!(a.samples, 660);
     // A single segment equals the plain diagnosis.
     let whole = diagnose_segments(
-        std::slice::from_ref(&x),
-        std::slice::from_ref(&z),
+        &causality::Data::new(std::slice::from_ref(&x), std::slice::from_ref(&z)),
         &Segments::whole(n),
         &SeriesNames::numbered(1, 1),
         &[vec![2]],
@@ -135,8 +132,7 @@ fn samples_between_segments_are_never_read() {
     )
     .unwrap();
     let plain = diagnose(
-        &[x],
-        &[z],
+        &causality::Data::new(&[x], &[z]),
         &[vec![2]],
         &NoiseReference::None,
         &settings(MeanHandling::Intercept),
@@ -155,8 +151,7 @@ fn errors_use_the_given_names() {
         inputs: vec!["FIC-7".to_owned()],
     };
     let err = diagnose_segments(
-        &[x],
-        &[vec![4.0; n]],
+        &causality::Data::new(&[x], &[vec![4.0; n]]),
         &Segments::whole(n),
         &names,
         &[vec![1]],

@@ -91,8 +91,7 @@ fn f_test_verdict_is_ambiguous_near_the_corrected_alpha() {
     // A strong effect: located far from the threshold.
     let (x, z) = simulate_arx(3, 2000, &[0.5], &[0.6], 1, 0.0);
     let d = diagnose(
-        &[x],
-        &[z],
+        &causality::Data::new(&[x], &[z]),
         &[vec![1]],
         &NoiseReference::Configured(vec![vec![0.5]]),
         &settings,
@@ -106,8 +105,7 @@ fn f_test_verdict_is_ambiguous_near_the_corrected_alpha() {
     // No effect: none, and no assistant verdicts (no mismatched output).
     let (x, z) = simulate_arx(4, 2000, &[0.5], &[], 1, 0.0);
     let d = diagnose(
-        &[x],
-        &[z],
+        &causality::Data::new(&[x], &[z]),
         &[vec![1]],
         &NoiseReference::Configured(vec![vec![0.5]]),
         &settings,
@@ -125,7 +123,13 @@ fn f_test_verdict_is_ambiguous_near_the_corrected_alpha() {
     // Search a weak effect whose p lands in the band [α/10, 10 α]: ambiguous.
     let found = (0..200u64).find_map(|seed| {
         let (x, z) = simulate_arx(seed, 600, &[0.5], &[0.12], 1, 0.0);
-        let d = diagnose(&[x], &[z], &[vec![1]], &NoiseReference::None, &settings).unwrap();
+        let d = diagnose(
+            &causality::Data::new(&[x], &[z]),
+            &[vec![1]],
+            &NoiseReference::None,
+            &settings,
+        )
+        .unwrap();
         let p = d.granger[0].sweep.full.p_value[3];
         causality::near_threshold(p, d.pair_alpha, 10.0).then_some(d)
     });

@@ -32,10 +32,8 @@ impl Case {
 
     fn run(&self) -> Result<DecussationResult, DecussationError> {
         analyse(
-            &self.ds,
-            &self.inputs,
-            &self.baseline_ds,
-            &self.baseline_inputs,
+            &decussation::Data::new(&self.ds, &self.inputs),
+            &decussation::Data::new(&self.baseline_ds, &self.baseline_inputs),
             &Whitening::Configured {
                 filters: &self.filters,
                 variances: &self.variances,

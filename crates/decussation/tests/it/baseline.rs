@@ -18,10 +18,8 @@ fn the_baseline_analysed_against_itself_has_mqi_one_and_no_location() {
     let ds = vec![disturbance(1), disturbance(2)];
     let inputs = vec![white(3, N)];
     let result = analyse(
-        &ds,
-        &inputs,
-        &ds,
-        &inputs,
+        &decussation::Data::new(&ds, &inputs),
+        &decussation::Data::new(&ds, &inputs),
         &Whitening::Baseline,
         &DecussationSettings::default(),
     )
@@ -42,10 +40,8 @@ fn baseline_whitening_finds_one_on_new_noise_and_flags_an_extra_term() {
     let healthy = vec![disturbance(13)];
     let settings = DecussationSettings::default();
     let result = analyse(
-        &healthy,
-        std::slice::from_ref(&input),
-        &baseline_ds,
-        &baseline_inputs,
+        &decussation::Data::new(&healthy, std::slice::from_ref(&input)),
+        &decussation::Data::new(&baseline_ds, &baseline_inputs),
         &Whitening::Baseline,
         &settings,
     )
@@ -66,10 +62,8 @@ fn baseline_whitening_finds_one_on_new_noise_and_flags_an_extra_term() {
         .map(|(v, u)| v + 0.7 * u)
         .collect();
     let result = analyse(
-        &[mismatched],
-        &[input],
-        &baseline_ds,
-        &baseline_inputs,
+        &decussation::Data::new(&[mismatched], &[input]),
+        &decussation::Data::new(&baseline_ds, &baseline_inputs),
         &Whitening::Baseline,
         &settings,
     )
@@ -84,10 +78,8 @@ fn too_short_a_baseline_for_the_ar_fit_names_the_series() {
     let baseline_ds = vec![disturbance(20)[..short].to_vec()];
     let baseline_inputs = vec![white(21, short)];
     let err = analyse(
-        &[disturbance(22)],
-        &[white(23, N)],
-        &baseline_ds,
-        &baseline_inputs,
+        &decussation::Data::new(&[disturbance(22)], &[white(23, N)]),
+        &decussation::Data::new(&baseline_ds, &baseline_inputs),
         &Whitening::Baseline,
         &DecussationSettings::default(),
     )

@@ -61,10 +61,8 @@ fn identical_data_and_baseline_give_no_abnormal_column() {
         ..Default::default()
     };
     let result = analyse(
-        &ds,
-        &inputs,
-        &ds,
-        &inputs,
+        &decussation::Data::new(&ds, &inputs),
+        &decussation::Data::new(&ds, &inputs),
         &Whitening::Configured {
             filters: &filters,
             variances: &[1.0, 1.0],

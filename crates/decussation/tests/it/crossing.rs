@@ -51,10 +51,8 @@ fn two_different_mismatches_make_the_crossing_locate_a_healthy_channel() {
     let baseline_ds = vec![noise(&filters[0], 1.0, 5, N), noise(&filters[1], 1.0, 6, N)];
     let baseline_inputs = vec![white(7, N), white(8, N)];
     let result = analyse(
-        &[ds1, ds2],
-        &[u1, u2],
-        &baseline_ds,
-        &baseline_inputs,
+        &decussation::Data::new(&[ds1, ds2], &[u1, u2]),
+        &decussation::Data::new(&baseline_ds, &baseline_inputs),
         &Whitening::Configured {
             filters: &filters,
             variances: &[1.0, 1.0],

@@ -21,10 +21,8 @@ fn removal_of_the_wrong_channel_gives_the_largest_mqi() {
     let filters = [Arma::white()];
     let settings = DecussationSettings::default();
     let result = analyse(
-        std::slice::from_ref(&ds),
-        &[u1.clone(), u2.clone()],
-        &[white(4, n)],
-        &[white(5, n), white(6, n)],
+        &decussation::Data::new(std::slice::from_ref(&ds), &[u1.clone(), u2.clone()]),
+        &decussation::Data::new(&[white(4, n)], &[white(5, n), white(6, n)]),
         &Whitening::Configured {
             filters: &filters,
             variances: &[1.0],
@@ -34,7 +32,13 @@ fn removal_of_the_wrong_channel_gives_the_largest_mqi() {
     .unwrap();
     // MQI = 1 / (1 + 0.25) = 0.8: abnormal.
     assert!((result.mqi[0] - 0.8).abs() < 0.03, "{}", result.mqi[0]);
-    let loo = leave_one_out(&[ds], &contributions, &result, &settings).unwrap();
+    let loo = leave_one_out(
+        &decussation::Panel::new(&[ds]),
+        &contributions,
+        &result,
+        &settings,
+    )
+    .unwrap();
     // Without G11: v + 1.5 u1, variance 3.25; without G12: v + 0.5 u1 + 3 u2, 10.25.
     assert!((loo.mqi[0][0] - 1.0 / 3.25).abs() < 0.02, "{:?}", loo.mqi);
     assert!((loo.mqi[0][1] - 1.0 / 10.25).abs() < 0.01, "{:?}", loo.mqi);
@@ -53,7 +57,13 @@ fn removal_of_the_wrong_channel_gives_the_largest_mqi() {
         ..DecussationSettings::default()
     };
     let ds: Vec<f64> = v.iter().zip(&u1).map(|(v, u)| v + 0.5 * u).collect();
-    let loo = leave_one_out(&[ds], &contributions, &result, &wide).unwrap();
+    let loo = leave_one_out(
+        &decussation::Panel::new(&[ds]),
+        &contributions,
+        &result,
+        &wide,
+    )
+    .unwrap();
     assert_eq!(loo.verdicts[0].verdict, Verdict::Ambiguous);
     assert_eq!(loo.verdicts[0].inputs, vec![0, 1]);
 }

@@ -28,10 +28,8 @@ fn mqi_is_one_within_sampling_error_when_ds_is_the_configured_noise() {
     let baseline_inputs = vec![white(40, N)];
     let settings = DecussationSettings::default();
     let result = analyse(
-        &ds,
-        &inputs,
-        &baseline_ds,
-        &baseline_inputs,
+        &decussation::Data::new(&ds, &inputs),
+        &decussation::Data::new(&baseline_ds, &baseline_inputs),
         &Whitening::Configured {
             filters: &filters,
             variances: &variances,
@@ -61,10 +59,8 @@ fn an_extra_term_in_ds_pulls_mqi_below_the_threshold() {
         .map(|t| v[t] + if t >= 1 { 0.5 * input[t - 1] } else { 0.0 })
         .collect();
     let result = analyse(
-        &[ds],
-        &[input],
-        &[noise(&filter, 1.0, 52, N)],
-        &[white(53, N)],
+        &decussation::Data::new(&[ds], &[input]),
+        &decussation::Data::new(&[noise(&filter, 1.0, 52, N)], &[white(53, N)]),
         &Whitening::Configured {
             filters: &[filter],
             variances: &[1.0],

@@ -37,10 +37,8 @@ pub fn analyse_wood_berry(
 ) -> decussation::DecussationResult {
     let filters = wood_berry_noise();
     decussation::analyse(
-        ds,
-        inputs,
-        baseline_ds,
-        baseline_inputs,
+        &decussation::Data::new(ds, inputs),
+        &decussation::Data::new(baseline_ds, baseline_inputs),
         &decussation::Whitening::Configured {
             filters: &filters,
             variances: &[1.0, 1.0],

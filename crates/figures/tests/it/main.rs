@@ -23,11 +23,11 @@ fn diagnosis() -> Diagnosis {
     let settings = GrangerSettings {
         max_order: 6,
         test_order: 6,
+        coefficients: true,
         ..GrangerSettings::default()
     };
     causality::diagnose(
-        &[ds],
-        &[u1, u2],
+        &causality::Data::new(&[ds], &[u1, u2]),
         &[vec![2, 2]],
         &NoiseReference::Configured(vec![vec![0.5]]),
         &settings,
@@ -224,4 +224,24 @@ fn inconsistent_data_are_errors_not_panics() {
         variance_orders("t", names, &[]),
         Err(FigureError::Data { .. })
     ));
+}
+
+#[test]
+fn convergence_without_kept_coefficients_is_an_error_not_a_panic() {
+    let mut d = diagnosis();
+    d.granger[0].sweep.drop_coefficients();
+    let (inputs, outputs) = tags();
+    let names = Names {
+        inputs: &inputs,
+        outputs: &outputs,
+    };
+    let panel = ConvergencePanel {
+        pair: &d.granger[0],
+        reference: None,
+    };
+    let err = coefficient_convergence("t", names, &[panel]).unwrap_err();
+    assert!(
+        err.to_string().contains("GrangerSettings::coefficients"),
+        "{err}"
+    );
 }

@@ -22,9 +22,20 @@ fn refused(field: &str, change: impl FnOnce(&mut MpcSettings)) -> MpcError {
 }
 
 #[test]
-fn the_paper_settings_are_the_default_and_valid() {
-    let settings = MpcSettings::default();
+fn the_paper_settings_sized_by_the_model_are_valid() {
+    let settings = MpcSettings::for_model(&wood_berry());
     assert_eq!(settings, MpcSettings::paper(2, 2));
+    let channel = plant::Fopdt {
+        gain: 2.0,
+        time_constant: 5.0,
+        dead_time: 1.0,
+    };
+    let siso = TransferMatrix::new(vec![vec![channel]], 1.0)
+        .expect("a valid plant")
+        .discretize();
+    let one = MpcSettings::for_model(&siso);
+    assert_eq!((one.output_weight.len(), one.move_weight.len()), (1, 1));
+    one.validate(&siso).expect("valid for the SISO plant");
     assert_eq!(settings.prediction_horizon, 100);
     assert_eq!(settings.control_horizon, 10);
     settings

@@ -42,7 +42,12 @@ fn locates_g21_and_nothing_else_in_open_loop() {
     };
     let (ds, u) = open_loop(&[g21], 3000, 5);
     let lags = TransferMatrix::wood_berry().discretize().nominal_lags();
-    let result = analyse(&ds, &u, &lags, &PartialCorrelationSettings::default()).unwrap();
+    let result = analyse(
+        &partial_correlation::Data::new(&ds, &u),
+        &lags,
+        &PartialCorrelationSettings::default(),
+    )
+    .unwrap();
     assert_eq!(
         result.located,
         vec![partial_correlation::Channel::new(1, 0)],
@@ -64,7 +69,12 @@ fn locates_g21_and_nothing_else_in_open_loop() {
 fn healthy_open_loop_locates_nothing() {
     let (ds, u) = open_loop(&[], 3000, 9);
     let lags = TransferMatrix::wood_berry().discretize().nominal_lags();
-    let result = analyse(&ds, &u, &lags, &PartialCorrelationSettings::default()).unwrap();
+    let result = analyse(
+        &partial_correlation::Data::new(&ds, &u),
+        &lags,
+        &PartialCorrelationSettings::default(),
+    )
+    .unwrap();
     assert!(result.located.is_empty(), "{:#?}", result.channels);
 }
 
@@ -75,19 +85,22 @@ fn bad_settings_and_lags_are_named() {
         whitening_order: 0,
         ..Default::default()
     };
-    let err = analyse(&ds, &u, &[vec![1, 1], vec![1, 1]], &settings).unwrap_err();
+    let err = analyse(
+        &partial_correlation::Data::new(&ds, &u),
+        &[vec![1, 1], vec![1, 1]],
+        &settings,
+    )
+    .unwrap_err();
     assert!(err.to_string().contains("whitening_order"), "{err}");
     let err = analyse(
-        &ds,
-        &u,
+        &partial_correlation::Data::new(&ds, &u),
         &[vec![1, 0], vec![1, 1]],
         &PartialCorrelationSettings::default(),
     )
     .unwrap_err();
     assert!(err.to_string().contains("output 1, input 2"), "{err}");
     let err = analyse(
-        &ds,
-        &u,
+        &partial_correlation::Data::new(&ds, &u),
         &[vec![1, 1]],
         &PartialCorrelationSettings::default(),
     )

@@ -493,6 +493,9 @@ impl Context<'_> {
                 }
             };
         }
+        if let Some(v) = r.coefficients {
+            g.coefficients = v;
+        }
         if let Some(v) = r.settling_time {
             if !(v.is_finite() && v >= 0.0) {
                 return Err(self.invalid(
