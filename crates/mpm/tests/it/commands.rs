@@ -543,3 +543,19 @@ fn a_closed_pipe_ends_the_program_quietly() {
     assert!(output.status.success(), "{}", stderr(&output));
     assert!(!stderr(&output).contains("panicked"), "{}", stderr(&output));
 }
+
+#[test]
+fn every_orders_coefficients_are_reported_on_request() {
+    let args = ["run", "wood-berry-g21-gain", "--json", "--samples", "1000"];
+    let lean = mpm(&args);
+    let full = mpm(&[&args[..], &["--coefficients"]].concat());
+    assert!(lean.status.success() && full.status.success());
+    let lean_report: Value = serde_json::from_str(&stdout(&lean)).unwrap();
+    let full_report: Value = serde_json::from_str(&stdout(&full)).unwrap();
+    let (l, f) = (&lean_report["granger"][2], &full_report["granger"][2]);
+    assert!(l.get("coefficients").is_none());
+    assert_eq!(l["ar_coefficients_test"].as_array().unwrap().len(), 20);
+    assert_eq!(f["coefficients"]["full"]["ar"].as_array().unwrap().len(), 20);
+    assert_eq!(l["p_value"], f["p_value"]);
+    assert!(stdout(&full).len() > 3 * stdout(&lean).len());
+}

@@ -367,3 +367,18 @@ fn the_api_types_come_re_exported_from_this_crate() {
     let granger: &scenarios::GrangerSettings = &scenario.model.analysis.granger;
     assert_eq!(granger.test_order, 20);
 }
+
+#[test]
+fn coefficients_of_every_order_are_an_analysis_key() {
+    let s = Scenario::from_toml(G21, "x").unwrap();
+    assert!(!s.model.analysis.granger.coefficients);
+    let text = G21.replace("seed = 1", "seed = 1\n\n[analysis]\ncoefficients = true");
+    let s = Scenario::from_toml(&text, "x").unwrap();
+    assert!(s.model.analysis.granger.coefficients);
+    let bad = G21.replace("seed = 1", "seed = 1\n\n[analysis]\ncoefficients = 1");
+    let err = Scenario::from_toml(&bad, "x.toml").unwrap_err().to_string();
+    assert!(
+        err.starts_with("x.toml: line") && err.contains("expected a boolean"),
+        "{err}"
+    );
+}
