@@ -243,6 +243,12 @@ impl ArFit {
     pub fn standard_errors(&self) -> Vec<f64> {
         diagonal_sqrt(&self.covariance, self.coefficients.len())
     }
+
+    /// `C_kl`, the covariance of `α̂_{k+1}` and `α̂_{l+1}` (0-based `k`, `l`);
+    /// `None` outside the `n × n` matrix.
+    pub fn covariance_at(&self, k: usize, l: usize) -> Option<f64> {
+        entry(&self.covariance, self.coefficients.len(), k, l)
+    }
 }
 
 /// A least-squares ARX fit
@@ -270,6 +276,17 @@ impl ArxFit {
             self.ar_coefficients.len() + self.input_coefficients.len(),
         )
     }
+
+    /// `C_kl` of the stacked coefficients (AR first, then input; 0-based); `None`
+    /// outside the `(n+m) × (n+m)` matrix.
+    pub fn covariance_at(&self, k: usize, l: usize) -> Option<f64> {
+        let size = self.ar_coefficients.len() + self.input_coefficients.len();
+        entry(&self.covariance, size, k, l)
+    }
+}
+
+fn entry(matrix: &[f64], size: usize, k: usize, l: usize) -> Option<f64> {
+    (k < size && l < size).then(|| matrix[k * size + l])
 }
 
 fn diagonal_sqrt(matrix: &[f64], size: usize) -> Vec<f64> {

@@ -24,6 +24,19 @@ fn arx_coefficients_within_four_standard_errors() {
         assert!(*se < 0.02);
     }
     approx::assert_relative_eq!(fit.residual_variance, 1.0, max_relative = 0.05);
+    // The accessor reads the row-major matrix: symmetric, its diagonal the squared
+    // standard errors, nothing outside 4 × 4.
+    for k in 0..4 {
+        let variance = fit.covariance_at(k, k).unwrap();
+        approx::assert_relative_eq!(variance, se[k] * se[k], max_relative = 1e-14);
+        for l in 0..4 {
+            assert_eq!(fit.covariance_at(k, l), fit.covariance_at(l, k));
+        }
+    }
+    assert_eq!(fit.covariance_at(4, 0), None);
+    let ar = fit_ar(&x, 2, 4).unwrap();
+    assert_eq!(ar.covariance_at(0, 1), Some(ar.covariance[1]));
+    assert_eq!(ar.covariance_at(2, 2), None);
 }
 
 proptest! {

@@ -555,7 +555,10 @@ fn every_orders_coefficients_are_reported_on_request() {
     let (l, f) = (&lean_report["granger"][2], &full_report["granger"][2]);
     assert!(l.get("coefficients").is_none());
     assert_eq!(l["ar_coefficients_test"].as_array().unwrap().len(), 20);
-    assert_eq!(f["coefficients"]["full"]["ar"].as_array().unwrap().len(), 20);
+    assert_eq!(
+        f["coefficients"]["full"]["ar"].as_array().unwrap().len(),
+        20
+    );
     assert_eq!(l["p_value"], f["p_value"]);
     assert!(stdout(&full).len() > 3 * stdout(&lean).len());
 }
