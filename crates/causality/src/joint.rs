@@ -21,7 +21,7 @@ use crate::error::CausalityError;
 use crate::least_squares::{NestedQr, check_samples, prepared};
 use crate::sample::{Column, Design, Segments};
 use crate::settings::{GrangerSettings, NoiseReference};
-use crate::verdict::{OutputVerdict, Verdict, VerdictSettings, decades, near_threshold};
+use crate::verdict::{OutputVerdict, Verdict, VerdictSettings, p_value_verdict};
 
 use signal::{Channel, Data, one_based};
 
@@ -251,30 +251,11 @@ pub(crate) fn joint_verdict(
     pair_alpha: f64,
     settings: &VerdictSettings,
 ) -> OutputVerdict {
-    let inputs: Vec<usize> = blocks
-        .iter()
-        .filter(|b| b.causal)
-        .map(|b| b.input)
-        .collect();
-    let near = blocks
-        .iter()
-        .any(|b| near_threshold(b.p_value, pair_alpha, settings.p_factor));
-    let noise_rejects = wald_p.is_some_and(|p| p < settings.wald_alpha);
-    let margin = blocks
-        .iter()
-        .map(|b| decades(b.p_value, pair_alpha))
-        .fold(f64::INFINITY, f64::min);
-    let verdict = if near || (!inputs.is_empty() && noise_rejects) {
-        Verdict::Ambiguous
-    } else if inputs.is_empty() {
-        Verdict::None
-    } else {
-        Verdict::Located
-    };
-    OutputVerdict {
-        output,
-        verdict,
-        inputs,
-        margin: margin.is_finite().then_some(margin),
+    let tests = blocks.iter().map(|b| (b.input, b.p_value, b.causal));
+    let mut verdict = p_value_verdict(output, tests, pair_alpha, settings.p_factor);
+    // Located blocks that leave the noise model rejected do not explain the output.
+    if verdict.verdict == Verdict::Located && wald_p.is_some_and(|p| p < settings.wald_alpha) {
+        verdict.verdict = Verdict::Ambiguous;
     }
+    verdict
 }

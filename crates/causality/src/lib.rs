@@ -78,7 +78,7 @@ pub use signal::{Channel, Data, Panel, one_based};
 pub use sweep::{LagWindow, OrderSweep, WindowSweep, order_sweep};
 pub use verdict::{
     GrangerVerdicts, OutputVerdict, Verdict, VerdictSettings, decades, granger_verdicts,
-    near_threshold, wald_verdict,
+    near_threshold, p_value_verdict, wald_verdict,
 };
 
 /// The README's program, compiled and run as a doctest.

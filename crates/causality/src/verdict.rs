@@ -167,6 +167,43 @@ pub struct GrangerVerdicts {
     pub wald: Vec<OutputVerdict>,
 }
 
+/// The verdict of one output from its tests, `(input, p-value, significant)` per
+/// tested input: **ambiguous** when some p-value lies within `factor` of `alpha`
+/// ([`near_threshold`]), **none** without a significant test, else **located**
+/// (the significant inputs). Margin: the smallest `|log10(p/α)|` ([`decades`]),
+/// `None` without a test. The F-test, the joint rule and the partial correlation
+/// all decide this way.
+pub fn p_value_verdict(
+    output: usize,
+    tests: impl IntoIterator<Item = (usize, f64, bool)>,
+    alpha: f64,
+    factor: f64,
+) -> OutputVerdict {
+    let mut inputs = Vec::new();
+    let mut near = false;
+    let mut margin = f64::INFINITY;
+    for (input, p, significant) in tests {
+        if significant {
+            inputs.push(input);
+        }
+        near |= near_threshold(p, alpha, factor);
+        margin = margin.min(decades(p, alpha));
+    }
+    let verdict = if near {
+        Verdict::Ambiguous
+    } else if inputs.is_empty() {
+        Verdict::None
+    } else {
+        Verdict::Located
+    };
+    OutputVerdict {
+        output,
+        verdict,
+        inputs,
+        margin: margin.is_finite().then_some(margin),
+    }
+}
+
 /// The F-test, paper-rule and Wald-rule verdicts of `diagnosis`, diagnosed with
 /// `granger` (its test order and `max_over_limit`). The paper and Wald
 /// lists have one entry per mismatched output and are empty without a reference.
@@ -181,28 +218,10 @@ pub fn granger_verdicts(
     let f_test: Vec<OutputVerdict> = (0..diagnosis.outputs)
         .map(|i| {
             let pairs = &diagnosis.granger[i * diagnosis.inputs..(i + 1) * diagnosis.inputs];
-            let p_of = |pair: &GrangerPair| pair.sweep.full.p_value[n_t - 1];
-            let inputs: Vec<usize> = pairs.iter().filter(|p| p.causal).map(|p| p.input).collect();
-            let near = pairs
+            let tests = pairs
                 .iter()
-                .any(|p| near_threshold(p_of(p), alpha, settings.p_factor));
-            let margin = pairs
-                .iter()
-                .map(|p| decades(p_of(p), alpha))
-                .fold(f64::INFINITY, f64::min);
-            let verdict = if near {
-                Verdict::Ambiguous
-            } else if inputs.is_empty() {
-                Verdict::None
-            } else {
-                Verdict::Located
-            };
-            OutputVerdict {
-                output: i,
-                verdict,
-                inputs,
-                margin: margin.is_finite().then_some(margin),
-            }
+                .map(|p: &GrangerPair| (p.input, p.sweep.full.p_value[n_t - 1], p.causal));
+            p_value_verdict(i, tests, alpha, settings.p_factor)
         })
         .collect();
     let mut paper = Vec::new();

@@ -1,6 +1,6 @@
 //! Pre-whitening, partial correlations, Fisher z and the located channels.
 
-use causality::{OutputVerdict, Verdict, decades, near_threshold};
+use causality::{OutputVerdict, p_value_verdict};
 use serde::Serialize;
 use statrs::function::erf::erfc;
 
@@ -322,37 +322,15 @@ pub(crate) fn output_verdict(
     pair_alpha: f64,
     factor: f64,
 ) -> OutputVerdict {
-    let inputs: Vec<usize> = channels
-        .iter()
-        .filter(|c| c.significant)
-        .map(|c| c.input)
-        .collect();
-    let near = channels
-        .iter()
-        .any(|c| near_threshold(c.p_value, pair_alpha, factor));
-    let margin = channels
-        .iter()
-        .map(|c| decades(c.p_value, pair_alpha))
-        .fold(f64::INFINITY, f64::min);
-    let verdict = if near {
-        Verdict::Ambiguous
-    } else if inputs.is_empty() {
-        Verdict::None
-    } else {
-        Verdict::Located
-    };
-    OutputVerdict {
-        output,
-        verdict,
-        inputs,
-        margin: margin.is_finite().then_some(margin),
-    }
+    let tests = channels.iter().map(|c| (c.input, c.p_value, c.significant));
+    p_value_verdict(output, tests, pair_alpha, factor)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use approx::assert_abs_diff_eq;
+    use causality::Verdict;
 
     #[test]
     fn fisher_z_of_known_values() {

@@ -26,9 +26,9 @@ fn arx_coefficients_within_four_standard_errors() {
     approx::assert_relative_eq!(fit.residual_variance, 1.0, max_relative = 0.05);
     // The accessor reads the row-major matrix: symmetric, its diagonal the squared
     // standard errors, nothing outside 4 × 4.
-    for k in 0..4 {
+    for (k, se_k) in se.iter().enumerate() {
         let variance = fit.covariance_at(k, k).unwrap();
-        approx::assert_relative_eq!(variance, se[k] * se[k], max_relative = 1e-14);
+        approx::assert_relative_eq!(variance, se_k * se_k, max_relative = 1e-14);
         for l in 0..4 {
             assert_eq!(fit.covariance_at(k, l), fit.covariance_at(l, k));
         }

@@ -149,3 +149,24 @@ fn verdicts_serialize_one_based_with_lowercase_names() {
         serde_json::json!({"output": 3, "verdict": "located", "inputs": [2], "margin": null})
     );
 }
+
+#[test]
+fn p_value_verdict_of_hand_made_tests() {
+    use causality::{Verdict, p_value_verdict};
+    let alpha = 0.0025;
+    // p = 1e-8 (5.4 decades below α) and p = 0.5 (2.3 decades above): located.
+    let v = p_value_verdict(1, [(0, 1e-8, true), (1, 0.5, false)], alpha, 10.0);
+    assert_eq!(
+        (v.output, v.verdict, v.inputs.clone()),
+        (1, Verdict::Located, vec![0])
+    );
+    let expected = (0.5_f64 / alpha).log10();
+    assert!((v.margin.unwrap() - expected).abs() < 1e-12);
+    // p within a factor 10 of α: ambiguous, whatever is significant.
+    let v = p_value_verdict(0, [(0, 1e-8, true), (1, 0.01, false)], alpha, 10.0);
+    assert_eq!(v.verdict, Verdict::Ambiguous);
+    let v = p_value_verdict(0, [(0, 0.9, false)], alpha, 10.0);
+    assert_eq!((v.verdict, v.inputs.len()), (Verdict::None, 0));
+    let v = p_value_verdict(0, std::iter::empty(), alpha, 10.0);
+    assert_eq!((v.verdict, v.margin), (Verdict::None, None));
+}
