@@ -471,20 +471,7 @@ impl Polisher {
     fn push_row(&mut self, r: usize) -> bool {
         let n = self.size;
         let p = self.working.len();
-        for q in 0..p {
-            let entry = self.gram(r, self.working[q]);
-            let sum = dot(
-                &self.factor[p * n..p * n + q],
-                &self.factor[q * n..q * n + q],
-            );
-            self.factor[p * n + q] = (entry - sum) / self.factor[q * n + q];
-        }
-        let diagonal = self.gram(r, r);
-        let pivot = diagonal
-            - dot(
-                &self.factor[p * n..p * n + p],
-                &self.factor[p * n..p * n + p],
-            );
+        let (pivot, diagonal) = self.factor_row(p, r);
         if pivot <= DEPENDENT * diagonal {
             return false;
         }
@@ -509,23 +496,27 @@ impl Polisher {
         let n = self.size;
         let k = self.working.len();
         for p in from..k {
-            let r = self.working[p];
-            for q in 0..p {
-                let entry = self.gram(r, self.working[q]);
-                let sum = dot(
-                    &self.factor[p * n..p * n + q],
-                    &self.factor[q * n..q * n + q],
-                );
-                self.factor[p * n + q] = (entry - sum) / self.factor[q * n + q];
-            }
-            let diagonal = self.gram(r, r);
-            let pivot = diagonal
-                - dot(
-                    &self.factor[p * n..p * n + p],
-                    &self.factor[p * n..p * n + p],
-                );
+            let (pivot, _) = self.factor_row(p, self.working[p]);
             self.factor[p * n + p] = pivot.max(f64::MIN_POSITIVE).sqrt();
         }
+    }
+
+    /// Fills the off-diagonal entries of factor row `p` for constraint row `r`
+    /// against working rows `0..p`; returns the pivot (the squared diagonal entry
+    /// to be) and `r`'s own Gram entry, for the caller to judge dependence.
+    fn factor_row(&mut self, p: usize, r: usize) -> (f64, f64) {
+        let n = self.size;
+        for q in 0..p {
+            let entry = self.gram(r, self.working[q]);
+            let sum = dot(
+                &self.factor[p * n..p * n + q],
+                &self.factor[q * n..q * n + q],
+            );
+            self.factor[p * n + q] = (entry - sum) / self.factor[q * n + q];
+        }
+        let diagonal = self.gram(r, r);
+        let row = &self.factor[p * n..p * n + p];
+        (diagonal - dot(row, row), diagonal)
     }
 
     /// `direction[..k] ← (L Lᵀ)⁻¹ direction[..k]` with the working set's factor.
