@@ -60,7 +60,8 @@ impl Figure for RatesFigure<'_> {
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &m| {
                 (lo.min(m), hi.max(m))
             });
-        let pad = if hi - lo > 0.0 { 0.04 * (hi - lo) } else { 0.1 };
+        let single = hi - lo <= 0.0;
+        let pad = if single { 0.1 } else { 0.04 * (hi - lo) };
         let x_range = (lo - pad)..(hi + pad);
         for (k, ((samples, methods), area)) in self.panels.iter().zip(&areas).enumerate() {
             let runs = self
@@ -78,7 +79,14 @@ impl Figure for RatesFigure<'_> {
                     String::new()
                 }
             );
-            panel(area, caption.trim(), x_range.clone(), self.rate, methods)?;
+            panel(
+                area,
+                caption.trim(),
+                x_range.clone(),
+                self.rate,
+                methods,
+                single.then_some(lo),
+            )?;
         }
         let mut entries: Vec<Entry> = METHODS
             .iter()
@@ -98,7 +106,20 @@ fn panel<DB: DrawingBackend>(
     x_range: std::ops::Range<f64>,
     rate: Rate,
     methods: &[(Method, Points)],
+    single: Option<f64>,
 ) -> Result<(), FigureError> {
+    // One magnitude: the methods side by side around it, so their bars do not
+    // hide each other.
+    let dodge = |method: Method| {
+        single.map_or(0.0, |_| {
+            let k = METHODS.iter().position(|&m| m == method).unwrap_or(0) as f64;
+            0.022 * (k - (METHODS.len() as f64 - 1.0) / 2.0)
+        })
+    };
+    let x_desc = match single {
+        Some(m) => format!("methods side by side at magnitude {m}"),
+        None => "mismatch magnitude (1 = healthy plant)".to_owned(),
+    };
     let mut chart = ChartBuilder::on(area)
         .caption(caption, caption_font())
         .margin(12)
@@ -107,7 +128,8 @@ fn panel<DB: DrawingBackend>(
         .build_cartesian_2d(x_range, -0.02..1.02)?;
     chart
         .configure_mesh()
-        .x_desc("mismatch magnitude (1 = healthy plant)")
+        .x_desc(x_desc)
+        .x_labels(if single.is_some() { 3 } else { 10 })
         .y_desc(format!("{} rate", rate.key().replace('_', " ")))
         .axis_desc_style(axis_font())
         .label_style(tick_font())
@@ -118,6 +140,11 @@ fn panel<DB: DrawingBackend>(
         .draw()?;
     for (method, points) in methods {
         let c = colour(*method);
+        let shift = dodge(*method);
+        let points: Points = points
+            .iter()
+            .map(|&(x, v, lo, hi)| (x + shift, v, lo, hi))
+            .collect();
         if points.len() > 1 {
             let mut band: Vec<(f64, f64)> = points.iter().map(|p| (p.0, p.3)).collect();
             band.extend(points.iter().rev().map(|p| (p.0, p.2)));

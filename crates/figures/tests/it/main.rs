@@ -245,3 +245,64 @@ fn convergence_without_kept_coefficients_is_an_error_not_a_panic() {
         "{err}"
     );
 }
+
+/// Hand-made sweep counts of one scenario: Wald rule 8/10, 9/10, 10/10 exact at
+/// magnitudes 1.0, 1.5, 2.0 and two lengths.
+fn sweep_cells(magnitudes: &[f64]) -> Vec<scenarios::sweep::CellCounts> {
+    use scenarios::sweep::{CellCounts, Counts, METHODS};
+    let mut cells = Vec::new();
+    for &samples in &[1000, 5000] {
+        for (k, &magnitude) in magnitudes.iter().enumerate() {
+            let mut methods = vec![Counts::default(); METHODS.len()];
+            methods[3] = Counts {
+                runs: 10,
+                detected: 10,
+                exact: 8 + k as u64,
+                false_channel: 1,
+                ambiguous: 0,
+            };
+            cells.push(CellCounts {
+                scenario: "s".to_owned(),
+                magnitude,
+                samples,
+                finished: 10,
+                diverged: 0,
+                methods,
+            });
+        }
+    }
+    cells
+}
+
+#[test]
+fn sweep_rates_draw_a_panel_per_length_and_a_line_per_method_that_ran() {
+    use scenarios::sweep::{Rate, rows};
+    let rows = rows(&sweep_cells(&[1.0, 1.5, 2.0]));
+    let chart = figures::sweep_rates("s", &rows, Rate::Exact).unwrap();
+    for needle in [
+        "s: exact (located set = truth)",
+        "(a) N = 1000 samples, 10 runs",
+        "(b) N = 5000 samples, 10 runs",
+        "mismatch magnitude (1 = healthy plant)",
+        "exact rate",
+        "Granger+Wald",
+        "Wilson 95 % intervals",
+    ] {
+        assert!(chart.svg.contains(needle), "lacks `{needle}`");
+    }
+    // The interval is a band: one polygon per panel for the one method that ran.
+    assert_eq!(chart.svg.matches("<polygon").count(), 2);
+    // One magnitude: the methods side by side, the interval as a bar.
+    let one = rows_of_one_magnitude();
+    let chart = figures::sweep_rates("s", &one, Rate::FalseChannel).unwrap();
+    assert!(chart.svg.contains("methods side by side at magnitude 1"));
+    assert_eq!(chart.svg.matches("<polygon").count(), 0);
+    assert!(matches!(
+        figures::sweep_rates("s", &[], Rate::Exact),
+        Err(FigureError::Data { .. })
+    ));
+}
+
+fn rows_of_one_magnitude() -> Vec<scenarios::sweep::RateRow> {
+    scenarios::sweep::rows(&sweep_cells(&[1.0]))
+}
