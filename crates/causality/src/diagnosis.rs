@@ -355,7 +355,7 @@ pub fn diagnose_segments(
     // the first failing pair in (output, input) order is the error reported).
     let mut families = Vec::with_capacity(n_y);
     for (i, x) in x_all.iter().enumerate() {
-        let ar = ArFamily::new(x, &ds_names[i], max_order, &design)?;
+        let ar = ArFamily::new(x, &ds_names[i], max_order, &design, settings.solver)?;
         let band_orders = settings.band_orders_used();
         let benchmark = (1..=band_orders)
             .map(|n| ar.qr.rss(design.intercepts + n))
@@ -383,6 +383,7 @@ pub fn diagnose_segments(
                 nominal_lags[i][j],
                 &design,
                 &names,
+                settings.solver,
             )
         })
         .collect();

@@ -18,9 +18,10 @@ use serde::Serialize;
 use crate::diagnosis::{check_shapes, output_references, wald_statistic};
 use crate::distributions::{chi_square_survival, f_survival};
 use crate::error::CausalityError;
-use crate::least_squares::{NestedQr, check_samples, prepared};
+use crate::gram::LaggedSums;
+use crate::least_squares::{check_samples, nested_factor, prepared};
 use crate::sample::{Column, Design, Segments};
-use crate::settings::{GrangerSettings, NoiseReference};
+use crate::settings::{GrangerSettings, NoiseReference, Solver};
 use crate::verdict::{OutputVerdict, Verdict, VerdictSettings, decades, near_threshold};
 
 use crate::one_based::{one_based, one_based_channels};
@@ -138,6 +139,13 @@ pub fn joint_diagnose(
         let model = format!("joint ARX({n}) of {}", ds_names[i]);
         let mut blocks = Vec::with_capacity(n_u);
         let mut joint_fit: Option<(Vec<f64>, Vec<f64>, f64)> = None;
+        // One set of lagged sums of the output and every input serves all blocks.
+        let sums = (settings.solver == Solver::Gram).then(|| {
+            let series: Vec<&[f64]> = std::iter::once(x.as_slice())
+                .chain(z_all.iter().map(Vec::as_slice))
+                .collect();
+            LaggedSums::new(series, n, &design)
+        });
         for j in 0..n_u {
             // Own lags, the other blocks in input order, block j last.
             let order: Vec<usize> = (0..n_u).filter(|&l| l != j).chain([j]).collect();
@@ -156,7 +164,9 @@ pub fn joint_diagnose(
                     names.push(format!("{}(t−{lag})", u_names[l]));
                 }
             }
-            let qr = NestedQr::new(
+            let qr = nested_factor(
+                settings.solver,
+                sums.as_ref(),
                 &columns,
                 Column::Lag { series: x, lag: 0 },
                 &design,

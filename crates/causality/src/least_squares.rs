@@ -23,7 +23,9 @@ use faer::{Mat, Par};
 use std::ops::Range;
 
 use crate::error::CausalityError;
+use crate::gram::{LaggedSums, cholesky_factor};
 use crate::sample::{Column, Design, MeanHandling, Segments, demeaned_by_segment};
+use crate::settings::Solver;
 
 /// A regressor whose residual norm after projecting out the earlier columns is below
 /// this fraction of its own norm makes the design rank-deficient. (Closed-loop
@@ -62,16 +64,67 @@ fn split_rows(rows: &[(usize, Range<usize>)], size: usize) -> Vec<Vec<(usize, Ra
 /// The SPEC §4 rule for a long enough window: `N_eff ≥ 10 ×` regressors.
 pub const SAMPLES_PER_REGRESSOR: usize = 10;
 
-/// The `R` factor of `[X | x]`, from which every prefix model follows.
+/// The `R` factor of `[X | x]`, from which every prefix model follows: of a
+/// Householder QR ([`NestedQr::new`]) or the Cholesky factor of the Gram matrix
+/// ([`NestedQr::from_lagged_sums`]), which is the same `R` up to the signs of its
+/// rows (every use below is invariant to those signs).
 #[derive(Clone, Debug)]
 pub(crate) struct NestedQr {
     /// `(p+1) × (p+1)` upper triangular.
     r: Mat<f64>,
     regressors: usize,
     effective_samples: usize,
+    /// Which factorization produced `r`.
+    solver: Solver,
+}
+
+/// The factor of `[columns | target]` by `solver`: with [`Solver::Gram`] from
+/// `sums` when they cover every column and the pivots pass
+/// [`crate::GRAM_PIVOT_TOLERANCE`], otherwise (and with [`Solver::Qr`]) by
+/// [`NestedQr::new`], which also reports rank deficiency and exact fits.
+pub(crate) fn nested_factor(
+    solver: Solver,
+    sums: Option<&LaggedSums<'_>>,
+    columns: &[Column<'_>],
+    target: Column<'_>,
+    design: &Design,
+    model: &str,
+    column_name: &dyn Fn(usize) -> String,
+) -> Result<NestedQr, CausalityError> {
+    if let (Solver::Gram, Some(sums)) = (solver, sums)
+        && let Some(factor) = NestedQr::from_lagged_sums(sums, columns, target, design)
+    {
+        return Ok(factor);
+    }
+    NestedQr::new(columns, target, design, model, column_name)
 }
 
 impl NestedQr {
+    /// The Cholesky factor of the Gram matrix of `[columns | target]` assembled
+    /// from `sums` (see [`crate::gram`]); `None` when the sums do not cover a
+    /// column or a pivot ratio is below [`crate::GRAM_PIVOT_TOLERANCE`].
+    pub(crate) fn from_lagged_sums(
+        sums: &LaggedSums<'_>,
+        columns: &[Column<'_>],
+        target: Column<'_>,
+        design: &Design,
+    ) -> Option<Self> {
+        let width = columns.len() + 1;
+        let gram = sums.gram(columns, target)?;
+        let r = cholesky_factor(&gram, width)?;
+        Some(Self {
+            r,
+            regressors: columns.len(),
+            effective_samples: design.effective_samples,
+            solver: Solver::Gram,
+        })
+    }
+
+    /// Which factorization produced this factor.
+    pub(crate) fn solver(&self) -> Solver {
+        self.solver
+    }
+
     /// Factorizes `[columns | target]` over the estimation rows of `design`
     /// (stacked), with `N_eff > columns.len()` (callers check the sample count first).
     pub(crate) fn new(
@@ -172,6 +225,7 @@ impl NestedQr {
             r,
             regressors,
             effective_samples,
+            solver: Solver::Qr,
         })
     }
 

@@ -24,7 +24,10 @@
 //! per mismatched output the causal input with the smallest `W`.
 //!
 //! Every model family of a pair (AR; ARX `full`, `paper-1`, `paper-2`) is one
-//! Householder QR of a design whose column prefixes are the models of each order.
+//! factor `R` of a design whose column prefixes are the models of each order: by
+//! default the Cholesky factor of its Gram matrix, assembled from lagged
+//! cross-products ([`Solver::Gram`], with a fallback to QR on ill-conditioned
+//! designs), or a Householder QR ([`Solver::Qr`], the reference).
 //!
 //! ```
 //! use causality::{diagnose, GrangerSettings, NoiseReference};
@@ -56,6 +59,7 @@
 mod diagnosis;
 mod distributions;
 mod error;
+mod gram;
 mod joint;
 mod least_squares;
 pub mod one_based;
@@ -70,10 +74,11 @@ pub use diagnosis::{
 };
 pub use distributions::{chi_square_survival, f_survival};
 pub use error::CausalityError;
+pub use gram::GRAM_PIVOT_TOLERANCE;
 pub use joint::{JointBlock, JointDiagnosis, JointOutput, joint_diagnose};
 pub use least_squares::{ArFit, ArxFit, RANK_TOLERANCE, SAMPLES_PER_REGRESSOR, fit_ar, fit_arx};
 pub use sample::{MeanHandling, Segments};
-pub use settings::{GrangerSettings, MAX_ORDER, NoiseReference};
+pub use settings::{GrangerSettings, MAX_ORDER, NoiseReference, Solver};
 pub use sweep::{LagWindow, OrderSweep, WindowSweep, order_sweep};
 pub use verdict::{
     GrangerVerdicts, OutputVerdict, Verdict, VerdictSettings, decades, granger_verdicts,

@@ -1,5 +1,7 @@
 //! Settings of the Granger diagnosis and the assistant noise model's reference.
 
+use serde::Serialize;
+
 use crate::error::CausalityError;
 use crate::sample::{MeanHandling, Segments};
 
@@ -39,6 +41,34 @@ pub struct GrangerSettings {
     /// intercept per segment in every regression. Default
     /// [`MeanHandling::Intercept`].
     pub mean: MeanHandling,
+    /// How the nested regressions are factorized. Default [`Solver::Gram`].
+    pub solver: Solver,
+}
+
+/// How the nested least-squares families of the diagnosis are factorized (the
+/// `solver` setting). Both give the `R` factor of `[X | x]` from which every order's
+/// residual sum, coefficients and covariance follow.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Solver {
+    /// The Cholesky factor of the Gram matrix, assembled from `O(N·L)` lagged
+    /// cross-products; a family whose pivot ratios fall below
+    /// [`crate::GRAM_PIVOT_TOLERANCE`] is factorized by [`Solver::Qr`] instead (for
+    /// a pair: all its ARX families). The default.
+    #[default]
+    Gram,
+    /// Householder QR of the design, `O(N·p²)`: the reference implementation.
+    Qr,
+}
+
+impl Solver {
+    /// The setting's name as written in model files: `gram` or `qr`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Gram => "gram",
+            Self::Qr => "qr",
+        }
+    }
 }
 
 impl Default for GrangerSettings {
@@ -52,6 +82,7 @@ impl Default for GrangerSettings {
             coefficient_tolerance: 0.05,
             max_over_limit: 2,
             mean: MeanHandling::Intercept,
+            solver: Solver::Gram,
         }
     }
 }

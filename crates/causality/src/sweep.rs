@@ -12,8 +12,12 @@ use serde::Serialize;
 
 use crate::distributions::f_survival;
 use crate::error::CausalityError;
-use crate::least_squares::{NestedQr, check_samples, check_start, column_label, prepared};
+use crate::gram::LaggedSums;
+use crate::least_squares::{
+    NestedQr, check_samples, check_start, column_label, nested_factor, prepared,
+};
 use crate::sample::{Column, Design, MeanHandling, Segments};
+use crate::settings::Solver;
 
 /// Which lags of the input enter the ARX model of order `n` (SPEC §4).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -85,6 +89,11 @@ pub struct OrderSweep {
     pub paper1: WindowSweep,
     /// Window `paper-2`.
     pub paper2: WindowSweep,
+    /// How this pair's families were factorized: [`Solver::Gram`] when the AR
+    /// family and all three ARX families came from the Gram path, [`Solver::Qr`]
+    /// when QR was asked for or any of them fell back to it. Not serialized.
+    #[serde(skip)]
+    pub solver: Solver,
 }
 
 impl OrderSweep {
@@ -105,18 +114,23 @@ pub(crate) struct ArFamily {
 }
 
 impl ArFamily {
-    /// One QR of `[1_1 … 1_c | x(t−1) … x(t−P) | x(t)]` over the rows of `design`
-    /// (`c` intercepts first); `x` already checked and demeaned.
+    /// One factor of `[1_1 … 1_c | x(t−1) … x(t−P) | x(t)]` over the rows of
+    /// `design` (`c` intercepts first) by `solver`; `x` already checked and
+    /// demeaned.
     pub(crate) fn new(
         x: &[f64],
         x_name: &str,
         max_order: usize,
         design: &Design,
+        solver: Solver,
     ) -> Result<Self, CausalityError> {
         let c = design.intercepts;
         let mut columns: Vec<Column<'_>> = (0..c).map(Column::Intercept).collect();
         columns.extend((1..=max_order).map(|lag| Column::Lag { series: x, lag }));
-        let qr = NestedQr::new(
+        let sums = (solver == Solver::Gram).then(|| LaggedSums::new(vec![x], max_order, design));
+        let qr = nested_factor(
+            solver,
+            sums.as_ref(),
             &columns,
             Column::Lag { series: x, lag: 0 },
             design,
@@ -133,9 +147,11 @@ pub(crate) struct PairNames<'a> {
     pub(crate) input: &'a str,
 }
 
-/// The ARX sweeps of one pair on prepared (checked, demeaned) series, with the QR of
-/// the `full` family kept for the assistant fit. Every design starts with the
-/// `design.intercepts` intercept columns.
+/// The ARX sweeps of one pair on prepared (checked, demeaned) series, with the
+/// factor of the `full` family kept for the assistant fit. Every design starts
+/// with the `design.intercepts` intercept columns. With [`Solver::Gram`] the three
+/// ARX families come from one set of lagged sums of `x` and `z`, and all three are
+/// factorized by QR when any one of them fails the pivot test.
 pub(crate) fn sweep_prepared(
     ar: &ArFamily,
     x: &[f64],
@@ -143,6 +159,7 @@ pub(crate) fn sweep_prepared(
     nominal_lag: usize,
     design: &Design,
     names: &PairNames<'_>,
+    solver: Solver,
 ) -> Result<(OrderSweep, NestedQr), CausalityError> {
     let max_order = ar.max_order;
     let c = design.intercepts;
@@ -165,7 +182,7 @@ pub(crate) fn sweep_prepared(
         full_columns.push(x_lag(lag));
         full_columns.push(z_lag(lag));
     }
-    let full_qr = NestedQr::new(&full_columns, target, design, &model("full"), &|k| {
+    let full_name = |k: usize| {
         if k < c {
             intercept_name(k)
         } else if (k - c).is_multiple_of(2) {
@@ -173,9 +190,8 @@ pub(crate) fn sweep_prepared(
         } else {
             z_name((k - c) / 2 + 1)
         }
-    })?;
-
-    let paper_qr = |input_lags: usize, label: &str| -> Result<NestedQr, CausalityError> {
+    };
+    let paper_columns = |input_lags: usize| {
         let mut columns: Vec<Column<'_>> = (0..c).map(Column::Intercept).collect();
         for l in 0..input_lags {
             columns.push(z_lag(nominal_lag + l));
@@ -183,7 +199,10 @@ pub(crate) fn sweep_prepared(
         for lag in 1..=max_order {
             columns.push(x_lag(lag));
         }
-        NestedQr::new(&columns, target, design, &model(label), &|k| {
+        columns
+    };
+    let paper_name = |input_lags: usize| {
+        move |k: usize| {
             if k < c {
                 intercept_name(k)
             } else if k - c < input_lags {
@@ -191,10 +210,53 @@ pub(crate) fn sweep_prepared(
             } else {
                 x_name(k - c - input_lags + 1)
             }
-        })
+        }
     };
-    let paper1_qr = paper_qr(1, "paper-1")?;
-    let paper2_qr = paper_qr(2, "paper-2")?;
+    let paper1_columns = paper_columns(1);
+    let paper2_columns = paper_columns(2);
+
+    let from_gram = match solver {
+        Solver::Gram => {
+            let largest = max_order.max(nominal_lag + 1);
+            let sums = LaggedSums::new(vec![x, z], largest, design);
+            let factor =
+                |columns: &[Column<'_>]| NestedQr::from_lagged_sums(&sums, columns, target, design);
+            match (
+                factor(&full_columns),
+                factor(&paper1_columns),
+                factor(&paper2_columns),
+            ) {
+                (Some(full), Some(paper1), Some(paper2)) => Some((full, paper1, paper2)),
+                _ => None,
+            }
+        }
+        Solver::Qr => None,
+    };
+    let (full_qr, paper1_qr, paper2_qr) = match from_gram {
+        Some(factors) => factors,
+        None => (
+            NestedQr::new(&full_columns, target, design, &model("full"), &full_name)?,
+            NestedQr::new(
+                &paper1_columns,
+                target,
+                design,
+                &model("paper-1"),
+                &paper_name(1),
+            )?,
+            NestedQr::new(
+                &paper2_columns,
+                target,
+                design,
+                &model("paper-2"),
+                &paper_name(2),
+            )?,
+        ),
+    };
+    let pair_solver = if ar.qr.solver() == Solver::Gram && full_qr.solver() == Solver::Gram {
+        Solver::Gram
+    } else {
+        Solver::Qr
+    };
 
     let orders: Vec<usize> = (1..=max_order).collect();
     let ar_rss: Vec<f64> = orders.iter().map(|&n| ar.qr.rss(c + n)).collect();
@@ -250,6 +312,7 @@ pub(crate) fn sweep_prepared(
         paper1: window_sweep(LagWindow::Paper1, &paper1_qr)?,
         paper2: window_sweep(LagWindow::Paper2, &paper2_qr)?,
         orders,
+        solver: pair_solver,
     };
     Ok((sweep, full_qr))
 }
@@ -320,12 +383,13 @@ pub fn order_sweep(
     let x = prepared(target, "target")?;
     let z = prepared(input, "input")?;
     let design = Design::new(&Segments::whole(target.len()), start, MeanHandling::Demean);
-    let ar = ArFamily::new(&x, "x", max_order, &design)?;
+    let solver = Solver::default();
+    let ar = ArFamily::new(&x, "x", max_order, &design, solver)?;
     let names = PairNames {
         target: "x",
         input: "z",
     };
-    Ok(sweep_prepared(&ar, &x, &z, nominal_lag, &design, &names)?.0)
+    Ok(sweep_prepared(&ar, &x, &z, nominal_lag, &design, &names, solver)?.0)
 }
 
 /// Regressors of the largest model in a sweep: ARX(P, full) has `2P`, ARX(P, paper-2)

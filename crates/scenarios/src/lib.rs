@@ -52,7 +52,7 @@ pub use run::RunOutcome;
 // read a report or build a scenario by hand.
 pub use causality::{
     AssistantPair, GrangerPair, GrangerSettings, JointDiagnosis, NotLocated, OutputVerdict,
-    ReferenceKind, Segments,
+    ReferenceKind, Segments, Solver,
 };
 pub use decussation::{DecussationResult, DecussationSettings, LeaveOneOut};
 pub use mpc::MpcSettings;

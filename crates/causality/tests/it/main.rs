@@ -10,5 +10,6 @@ mod recovery;
 mod reference;
 mod report;
 mod segments;
+mod solvers;
 mod sweep;
 mod verdicts;

@@ -137,6 +137,7 @@ pub(super) struct RawAnalysis {
     pub(super) mqi_threshold: Option<f64>,
     pub(super) caid_threshold: Option<f64>,
     pub(super) mean: Option<String>,
+    pub(super) solver: Option<String>,
     pub(super) settling_time: Option<f64>,
     pub(super) time_unit: Option<String>,
 }

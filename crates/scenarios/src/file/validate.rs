@@ -493,6 +493,19 @@ impl Context<'_> {
                 }
             };
         }
+        if let Some(v) = &r.solver {
+            g.solver = match v.as_str() {
+                "gram" => causality::Solver::Gram,
+                "qr" => causality::Solver::Qr,
+                other => {
+                    return Err(self.invalid(
+                        "analysis.solver",
+                        span.clone(),
+                        format!("`{other}`: expected \"gram\" or \"qr\""),
+                    ));
+                }
+            };
+        }
         if let Some(v) = r.settling_time {
             if !(v.is_finite() && v >= 0.0) {
                 return Err(self.invalid(

@@ -3,4 +3,5 @@
 mod end_to_end;
 mod files;
 mod realistic;
+mod solvers;
 mod windows;
