@@ -1,89 +1,36 @@
-//! Granger diagnosis: all four Wood-Berry pairs, orders 1..20, all three lag
-//! windows and both assistant rules.
+//! Granger diagnosis (orders 1..20, all three lag windows, both assistant rules)
+//! by both solvers: the Wood-Berry reference data (5 000 samples); seeded
+//! synthetic 2 × 2 data over N = 1 000 … 100 000; seeded square systems of 2, 5 and
+//! 10 channels per side at N = 5 000. Data are built outside the timed part.
 
 use std::hint::black_box;
 
-use causality::{GrangerSettings, NoiseReference, diagnose};
+use benches::{WOOD_BERRY_DATA, square_system, synthetic_2x2, wood_berry_from_csv};
+use causality::{GrangerSettings, Solver, diagnose};
 use criterion::{BenchmarkId, Criterion, criterion_group};
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
-use rand_distr::{Distribution, StandardNormal};
 
-const DATA: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../test_data/diagnosis-wood-berry-g21/data.csv"
-);
-
-/// Wood-Berry nominal lags `s = d + 1`.
-fn nominal_lags() -> Vec<Vec<usize>> {
-    vec![vec![2, 4], vec![8, 4]]
-}
-
-fn reference() -> NoiseReference {
-    NoiseReference::Configured(vec![vec![0.8], vec![0.9]])
-}
-
-/// `(ds, inputs)` from the closed-loop reference data (5 000 samples).
-fn wood_berry_data() -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
-    let text = std::fs::read_to_string(DATA).expect("test_data/diagnosis-wood-berry-g21/data.csv");
-    let mut columns = vec![Vec::new(); 4];
-    for line in text.lines().skip(1).filter(|l| !l.is_empty()) {
-        for (c, field) in line.split(',').enumerate() {
-            columns[c].push(field.parse::<f64>().expect("a number"));
-        }
+fn settings(solver: Solver) -> GrangerSettings {
+    GrangerSettings {
+        solver,
+        ..GrangerSettings::default()
     }
-    let ds = vec![columns[2].clone(), columns[3].clone()];
-    let inputs = vec![columns[0].clone(), columns[1].clone()];
-    (ds, inputs)
 }
 
-/// A synthetic 2×2 data set of `n` samples: AR(1) inputs and AR(1) disturbances,
-/// output 2 driven by input 1 with dead time 7.
-fn synthetic_data(n: usize) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
-    let mut rng = ChaCha8Rng::seed_from_u64(1);
-    let mut draw = move || -> f64 { StandardNormal.sample(&mut rng) };
-    let mut u = vec![vec![0.0; n]; 2];
-    let mut ds = vec![vec![0.0; n]; 2];
-    for t in 1..n {
-        u[0][t] = 0.6 * u[0][t - 1] + draw();
-        u[1][t] = 0.5 * u[1][t - 1] + 0.3 * u[0][t] + draw();
-        ds[0][t] = 0.8 * ds[0][t - 1] + draw();
-        let drive = if t >= 8 { 0.2 * u[0][t - 8] } else { 0.0 };
-        ds[1][t] = 0.9 * ds[1][t - 1] + drive + draw();
-    }
-    (ds, u)
-}
+const SOLVERS: [Solver; 2] = [Solver::Gram, Solver::Qr];
 
-fn granger(c: &mut Criterion) {
-    let settings = GrangerSettings::default();
-    let lags = nominal_lags();
-    let reference = reference();
-
-    let (ds, inputs) = wood_berry_data();
-    c.bench_function("granger/wood_berry_2x2", |b| {
-        b.iter(|| {
-            diagnose(
-                black_box(&ds),
-                black_box(&inputs),
-                &lags,
-                &reference,
-                &settings,
-            )
-            .expect("diagnosis")
-        })
-    });
-
-    let mut group = c.benchmark_group("granger/samples");
-    group.sample_size(10);
-    for n in [1_000, 10_000, 100_000] {
-        let (ds, inputs) = synthetic_data(n);
-        group.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
+fn wood_berry(c: &mut Criterion) {
+    let text = std::fs::read_to_string(WOOD_BERRY_DATA).expect("the reference data");
+    let data = wood_berry_from_csv(&text);
+    let mut group = c.benchmark_group("granger/wood_berry_2x2");
+    for solver in SOLVERS {
+        let settings = settings(solver);
+        group.bench_function(solver.name(), |b| {
             b.iter(|| {
                 diagnose(
-                    black_box(&ds),
-                    black_box(&inputs),
-                    &lags,
-                    &reference,
+                    black_box(&data.ds),
+                    black_box(&data.inputs),
+                    &data.nominal_lags,
+                    &data.reference,
                     &settings,
                 )
                 .expect("diagnosis")
@@ -93,7 +40,55 @@ fn granger(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, granger);
+fn samples(c: &mut Criterion) {
+    let mut group = c.benchmark_group("granger/samples_2x2");
+    group.sample_size(10);
+    for n in [1_000, 3_000, 10_000, 30_000, 100_000] {
+        let data = synthetic_2x2(n);
+        for solver in SOLVERS {
+            let settings = settings(solver);
+            group.bench_with_input(BenchmarkId::new(solver.name(), n), &n, |b, _| {
+                b.iter(|| {
+                    diagnose(
+                        black_box(&data.ds),
+                        black_box(&data.inputs),
+                        &data.nominal_lags,
+                        &data.reference,
+                        &settings,
+                    )
+                    .expect("diagnosis")
+                })
+            });
+        }
+    }
+    group.finish();
+}
+
+fn channels(c: &mut Criterion) {
+    let mut group = c.benchmark_group("granger/channels");
+    group.sample_size(10);
+    for size in [2, 5, 10] {
+        let data = square_system(size, 5_000);
+        for solver in SOLVERS {
+            let settings = settings(solver);
+            group.bench_with_input(BenchmarkId::new(solver.name(), size), &size, |b, _| {
+                b.iter(|| {
+                    diagnose(
+                        black_box(&data.ds),
+                        black_box(&data.inputs),
+                        &data.nominal_lags,
+                        &data.reference,
+                        &settings,
+                    )
+                    .expect("diagnosis")
+                })
+            });
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, wood_berry, samples, channels);
 /// `criterion_main!` with one step first: the workspace turns on plotters' `ab_glyph`
 /// text (for `figures`), and then criterion's plots find no font unless one is
 /// registered.

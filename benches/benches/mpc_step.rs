@@ -187,6 +187,59 @@ fn mpc_step(c: &mut Criterion) {
     bench_path(c, "clarabel", constrained, SolvePath::Clarabel, false);
 }
 
+/// The fast-path step and a Clarabel step of Wood-Berry over prediction horizons
+/// P = 25 … 200 (M = 10): how the per-sample cost grows with the horizon.
+fn horizon(c: &mut Criterion) {
+    let mut group = c.benchmark_group("mpc_step/horizon");
+    for p in [25, 50, 100, 200] {
+        let settings = MpcSettings {
+            prediction_horizon: p,
+            ..MpcSettings::paper(2, 2)
+        };
+        let measurements = record(&settings);
+        let mut mpc = Mpc::new(&nominal(), settings.clone()).expect("valid settings");
+        let mut k = 0;
+        group.bench_with_input(BenchmarkId::new("fast_path", p), &p, |b, _| {
+            b.iter(|| {
+                k = (k + 1) % SAMPLES;
+                let outcome = mpc.step(black_box(&measurements[k])).expect("finite");
+                black_box(outcome.input[0])
+            })
+        });
+        let constrained = MpcSettings {
+            du_max: vec![Some(0.05), Some(0.05)],
+            ..settings
+        };
+        let measurements = record(&constrained);
+        let mut mpc = Mpc::new(&nominal(), constrained).expect("valid settings");
+        mpc.set_warm_start(false);
+        let mut k = 0;
+        group.bench_with_input(BenchmarkId::new("clarabel", p), &p, |b, _| {
+            b.iter(|| {
+                k = (k + 1) % SAMPLES;
+                let outcome = mpc.step(black_box(&measurements[k])).expect("finite");
+                black_box(outcome.input[0])
+            })
+        });
+    }
+    group.finish();
+}
+
+/// The exported `wood-berry-constrained` QP family (`export-peers`) by Rust
+/// Clarabel with default settings and a new solver per problem, as
+/// `benches/peers/run.py` times the Python interfaces: one QP per iteration,
+/// cycling through the family.
+fn qp_peer(c: &mut Criterion) {
+    let qp = benches::wood_berry_qp(50);
+    let mut k = 0;
+    c.bench_function("qp_peer/clarabel_rust_cold", |b| {
+        b.iter(|| {
+            k = (k + 1) % qp.gradients.len();
+            black_box(qp.solve_clarabel(k))
+        })
+    });
+}
+
 /// A square plant of `size` channels per side with seeded FOPDT parameters.
 fn square_plant(size: usize) -> DiscreteModel {
     if size == 2 {
@@ -234,7 +287,14 @@ fn plant_step(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, mpc_step, wood_berry_constrained, plant_step);
+criterion_group!(
+    benches,
+    mpc_step,
+    horizon,
+    wood_berry_constrained,
+    plant_step,
+    qp_peer
+);
 /// `criterion_main!` with one step first: the workspace turns on plotters' `ab_glyph`
 /// text (for `figures`), and then criterion's plots find no font unless one is
 /// registered.
