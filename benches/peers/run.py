@@ -32,12 +32,12 @@ def granger(inputs):
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             for x in pairs:
-                grangercausalitytests(x, maxlag=20, verbose=False)
+                grangercausalitytests(x, maxlag=20)
 
     seconds = median_time(run, 5)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        result = grangercausalitytests(pairs[2], maxlag=20, verbose=False)
+        result = grangercausalitytests(pairs[2], maxlag=20)
     f, p = result[20][0]["ssr_ftest"][:2]
     print(f"statsmodels grangercausalitytests(maxlag=20), 4 pairs: {seconds * 1e3:.1f} ms "
           f"(median of 5); ds_y2 on u1 at lag 20: F = {f:.6g}, p = {p:.6g}")

@@ -203,7 +203,7 @@ pub struct BoxQp {
 /// `|Δu| ≤ 0.6`) as `mpc` condenses it (SPEC §3): `Θ` from the step response,
 /// `H = 2(ΘᵀΘ + I)`, `ΔU` move-major; gradients `g = 2Θᵀ(Ŷ_free − R)` for `count`
 /// seeded constant predicted errors per output (set-point changes of standard
-/// deviation 1), most of which make the move bound bind.
+/// deviation 3, so that the move bound binds in most problems).
 pub fn wood_berry_qp(count: usize) -> BoxQp {
     let model = plant::TransferMatrix::wood_berry().discretize();
     let (outputs, inputs) = (model.outputs(), model.inputs());
@@ -232,7 +232,10 @@ pub fn wood_berry_qp(count: usize) -> BoxQp {
     let gradients = (0..count)
         .map(|_| {
             let error: Vec<f64> = (0..outputs)
-                .map(|_| StandardNormal.sample(&mut rng))
+                .map(|_| {
+                    let z: f64 = StandardNormal.sample(&mut rng);
+                    3.0 * z
+                })
                 .collect();
             (0..size)
                 .map(|col| {
