@@ -6,7 +6,7 @@
 use std::hint::black_box;
 
 use benches::{WOOD_BERRY_DATA, square_system, synthetic_2x2, wood_berry_from_csv};
-use causality::{GrangerSettings, Solver, diagnose};
+use causality::{Data, GrangerSettings, Solver, diagnose};
 use criterion::{BenchmarkId, Criterion, criterion_group};
 
 fn settings(solver: Solver) -> GrangerSettings {
@@ -27,8 +27,7 @@ fn wood_berry(c: &mut Criterion) {
         group.bench_function(solver.name(), |b| {
             b.iter(|| {
                 diagnose(
-                    black_box(&data.ds),
-                    black_box(&data.inputs),
+                    black_box(&Data::new(&data.ds, &data.inputs)),
                     &data.nominal_lags,
                     &data.reference,
                     &settings,
@@ -50,8 +49,7 @@ fn samples(c: &mut Criterion) {
             group.bench_with_input(BenchmarkId::new(solver.name(), n), &n, |b, _| {
                 b.iter(|| {
                     diagnose(
-                        black_box(&data.ds),
-                        black_box(&data.inputs),
+                        black_box(&Data::new(&data.ds, &data.inputs)),
                         &data.nominal_lags,
                         &data.reference,
                         &settings,
@@ -74,8 +72,7 @@ fn channels(c: &mut Criterion) {
             group.bench_with_input(BenchmarkId::new(solver.name(), size), &size, |b, _| {
                 b.iter(|| {
                     diagnose(
-                        black_box(&data.ds),
-                        black_box(&data.inputs),
+                        black_box(&Data::new(&data.ds, &data.inputs)),
                         &data.nominal_lags,
                         &data.reference,
                         &settings,

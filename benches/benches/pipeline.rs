@@ -42,10 +42,8 @@ fn decussation_indices(c: &mut Criterion) {
     c.bench_function("pipeline/decussation_indices_wood_berry", |b| {
         b.iter(|| {
             analyse(
-                black_box(&data.disturbance),
-                black_box(&data.inputs),
-                &baseline.disturbance,
-                &baseline.inputs,
+                black_box(&data.data()),
+                &baseline.data(),
                 &whitening,
                 &settings,
             )
@@ -102,14 +100,7 @@ fn diagnosis_of(
             .map(|h| h.ar_expansion(settings.test_order))
             .collect(),
     );
-    diagnose(
-        &window.disturbance,
-        &window.inputs,
-        &lags,
-        &reference,
-        settings,
-    )
-    .expect("diagnosis")
+    diagnose(&window.data(), &lags, &reference, settings).expect("diagnosis")
 }
 
 fn target_10x10(c: &mut Criterion) {

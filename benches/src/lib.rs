@@ -16,7 +16,7 @@ pub struct GrangerData {
     /// `s_ij = d_ij + 1`.
     pub nominal_lags: Vec<Vec<usize>>,
     /// The assistant noise model's reference.
-    pub reference: NoiseReference,
+    pub reference: NoiseReference<'static>,
 }
 
 /// Path of the Wood-Berry reference data (`u1, u2, ds_y1, ds_y2`, 5 000 samples).

@@ -129,11 +129,7 @@ fn caid_table(out: &mut String, number: usize, case: &Case, paper: &str) -> Resu
         writeln!(out, "{line} {:.4} | {state} |", d.mqi[i])?;
     }
     let columns: Vec<String> = d.abnormal_columns.iter().map(|&j| names.input(j)).collect();
-    let located: Vec<String> = d
-        .located
-        .iter()
-        .map(|&(o, i)| plant::Channel::new(o, i).to_string())
-        .collect();
+    let located: Vec<String> = d.located.iter().map(ToString::to_string).collect();
     writeln!(
         out,
         "\nAbnormal columns: {}; located by the crossing: {}. Paper: {paper}\n",
@@ -193,7 +189,7 @@ fn stated(out: &mut String, cases: &[Case]) -> Result<()> {
     let n_t = g21.scenario.model.analysis.granger.test_order;
     let max_over = g21.scenario.model.analysis.granger.max_over_limit;
     let alpha1 = |case: &Case, o: usize, i: usize| -> Result<f64> {
-        Ok(case.pair(o, i)?.sweep.full.ar_coefficients[n_t - 1][0])
+        Ok(case.pair(o, i)?.test_ar_coefficients[0])
     };
     writeln!(
         out,

@@ -7,7 +7,7 @@
 use std::time::Instant;
 
 use benches::synthetic_2x2;
-use causality::{GrangerSettings, Solver, diagnose};
+use causality::{Data, GrangerSettings, Solver, diagnose};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);
@@ -27,8 +27,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut located = Vec::new();
     for _ in 0..repetitions {
         let diagnosis = diagnose(
-            &data.ds,
-            &data.inputs,
+            &Data::new(&data.ds, &data.inputs),
             &data.nominal_lags,
             &data.reference,
             &settings,

@@ -15,7 +15,7 @@
 
 use serde::Serialize;
 
-use crate::diagnosis::{check_shapes, output_references, wald_statistic};
+use crate::diagnosis::{check_shapes, largest_lag, output_references, wald_statistic};
 use crate::distributions::{chi_square_survival, f_survival};
 use crate::error::CausalityError;
 use crate::gram::LaggedSums;
@@ -24,16 +24,16 @@ use crate::sample::{Column, Design, Segments};
 use crate::settings::{GrangerSettings, NoiseReference, Solver};
 use crate::verdict::{OutputVerdict, Verdict, VerdictSettings, decades, near_threshold};
 
-use crate::one_based::{one_based, one_based_channels};
+use signal::{Channel, Data, one_based};
 
 /// The test of one input's block in the joint model of an output.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct JointBlock {
     /// Output `i`, 0-based (serialized 1-based).
-    #[serde(serialize_with = "one_based")]
+    #[serde(serialize_with = "one_based::index")]
     pub output: usize,
     /// Input `j`, 0-based (serialized 1-based).
-    #[serde(serialize_with = "one_based")]
+    #[serde(serialize_with = "one_based::index")]
     pub input: usize,
     /// `F_j` of the block given the others.
     pub f_stat: f64,
@@ -47,7 +47,7 @@ pub struct JointBlock {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct JointOutput {
     /// Output `i`, 0-based (serialized 1-based).
-    #[serde(serialize_with = "one_based")]
+    #[serde(serialize_with = "one_based::index")]
     pub output: usize,
     /// `σ² = RSS/N_eff` of the joint model.
     pub residual_variance: f64,
@@ -72,8 +72,7 @@ pub struct JointDiagnosis {
     pub outputs: Vec<JointOutput>,
     /// Causal blocks, `(output, input)` 0-based (serialized `[[o, i], …]` 1-based),
     /// sorted.
-    #[serde(serialize_with = "one_based_channels")]
-    pub located: Vec<(usize, usize)>,
+    pub located: Vec<Channel>,
     /// One verdict per output: **ambiguous** when a block's p-value is within
     /// `p_factor` of `α/(n_y n_u)`, or when blocks are located but the joint fit's
     /// AR part still rejects the noise model at `wald_alpha` (the blocks do not
@@ -86,14 +85,15 @@ pub struct JointDiagnosis {
 /// [`crate::diagnose`]; the order is `settings.test_order`. It needs
 /// `N − L ≥ 10 n_t (1 + n_u)` samples.
 pub fn joint_diagnose(
-    ds: &[Vec<f64>],
-    inputs: &[Vec<f64>],
+    data: &Data<'_>,
     nominal_lags: &[Vec<usize>],
-    reference: &NoiseReference,
+    reference: &NoiseReference<'_>,
     settings: &GrangerSettings,
     verdict_settings: &VerdictSettings,
 ) -> Result<JointDiagnosis, CausalityError> {
     settings.validate()?;
+    let ds = data.disturbance.series();
+    let inputs = data.inputs.series();
     check_shapes(ds, inputs, nominal_lags, reference)?;
     let n_y = ds.len();
     let n_u = inputs.len();
@@ -102,10 +102,9 @@ pub fn joint_diagnose(
     let ds_names: Vec<String> = (1..=n_y).map(|i| format!("ds_{i}")).collect();
     let u_names: Vec<String> = (1..=n_u).map(|j| format!("u_{j}")).collect();
     for (series, name) in ds.iter().zip(&ds_names).chain(inputs.iter().zip(&u_names)) {
-        signal::check_same_length(&ds[0], &ds_names[0], series, name)?;
+        signal::check_same_length(ds[0], &ds_names[0], series, name)?;
     }
-    let max_nominal = nominal_lags.iter().flatten().copied().max().unwrap_or(1);
-    let start = settings.max_order.max(max_nominal.saturating_add(1));
+    let start = largest_lag(settings, nominal_lags);
     let regressors = n * (1 + n_u);
     check_samples(
         &format!("joint ARX({n}) on {n_u} inputs"),
@@ -191,7 +190,7 @@ pub fn joint_diagnose(
             let p_value = f_survival(f_stat, n as f64, denominator_df);
             let causal = p_value < pair_alpha;
             if causal {
-                located.push((i, j));
+                located.push(Channel::new(i, j));
             }
             blocks.push(JointBlock {
                 output: i,

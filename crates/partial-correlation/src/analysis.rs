@@ -7,23 +7,20 @@ use statrs::function::erf::erfc;
 use crate::error::PartialCorrelationError;
 use crate::settings::PartialCorrelationSettings;
 
-/// A control whose part not explained by the earlier controls is below this
-/// fraction of its norm makes the regression rank deficient (as in `causality`).
-const RANK_TOLERANCE: f64 = 1e-10;
-
-/// Samples needed per regressor of the control regression (as in `causality`).
-const SAMPLES_PER_REGRESSOR: usize = 10;
-
-use causality::one_based::{one_based, one_based_channels};
+// A control whose part not explained by the earlier controls is below
+// `RANK_TOLERANCE` of its norm makes the regression rank deficient, and every
+// regressor needs `SAMPLES_PER_REGRESSOR` samples: the rules of `causality`.
+use causality::{RANK_TOLERANCE, SAMPLES_PER_REGRESSOR};
+use signal::{Channel, Data, one_based};
 
 /// The test of one channel `(i, j)`.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ChannelCorrelation {
     /// Output `i`, 0-based (serialized 1-based).
-    #[serde(serialize_with = "one_based")]
+    #[serde(serialize_with = "one_based::index")]
     pub output: usize,
     /// Input `j`, 0-based (serialized 1-based).
-    #[serde(serialize_with = "one_based")]
+    #[serde(serialize_with = "one_based::index")]
     pub input: usize,
     /// Lag `s_ij` of the whitened input, `u_j(t − s_ij)`.
     pub lag: usize,
@@ -47,9 +44,8 @@ pub struct PartialCorrelationResult {
     pub samples: Vec<usize>,
     /// Every channel, row-major over (output, input).
     pub channels: Vec<ChannelCorrelation>,
-    /// Significant channels `(output, input)`, 0-based (serialized 1-based), sorted.
-    #[serde(serialize_with = "one_based_channels")]
-    pub located: Vec<(usize, usize)>,
+    /// Significant channels, sorted.
+    pub located: Vec<Channel>,
     /// One verdict per output: **ambiguous** when a channel's p-value lies within
     /// `ambiguity_factor` of `α/(n_y n_u)`, **none** without a significant
     /// channel, else **located**. Margin: the smallest `|log10(p/α)|` (decades).
@@ -174,12 +170,13 @@ fn whiten(x: &[f64], ar: &[f64]) -> Vec<f64> {
 /// `inputs[j]` the input `u_j`, all of one length; `lags[i][j] = s_ij = d_ij + 1`
 /// (`plant::DiscreteModel::nominal_lags`).
 pub fn analyse(
-    ds: &[Vec<f64>],
-    inputs: &[Vec<f64>],
+    data: &Data<'_>,
     lags: &[Vec<usize>],
     settings: &PartialCorrelationSettings,
 ) -> Result<PartialCorrelationResult, PartialCorrelationError> {
     settings.validate()?;
+    let ds = data.disturbance.series();
+    let inputs = data.inputs.series();
     let n_y = ds.len();
     let n_u = inputs.len();
     let dimension = |what: String, got, expected| {
@@ -216,7 +213,7 @@ pub fn analyse(
     let ds_names: Vec<String> = (1..=n_y).map(|i| format!("ds_{i}")).collect();
     let u_names: Vec<String> = (1..=n_u).map(|j| format!("u_{j}")).collect();
     for (series, name) in ds.iter().zip(&ds_names).chain(inputs.iter().zip(&u_names)) {
-        signal::check_same_length(&ds[0], &ds_names[0], series, name)?;
+        signal::check_same_length(ds[0], &ds_names[0], series, name)?;
         signal::check_varying(series, name)?;
     }
     let samples = ds[0].len();
@@ -289,7 +286,7 @@ pub fn analyse(
             let (z, p_value) = fisher_z(r, usable, controls.len());
             let significant = p_value < pair_alpha;
             if significant {
-                located.push((i, j));
+                located.push(Channel::new(i, j));
             }
             channels.push(ChannelCorrelation {
                 output: i,

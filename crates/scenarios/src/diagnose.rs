@@ -6,8 +6,8 @@ use causality::{
 };
 use decussation::{DecussationResult, LeaveOneOut, Whitening};
 use partial_correlation::{PartialCorrelationError, PartialCorrelationResult};
-use plant::Channel;
-use serde::{Serialize, Serializer};
+use serde::Serialize;
+use signal::{Channel, Data, Panel, one_based};
 
 use crate::error::ScenarioError;
 use crate::file::ModelSpec;
@@ -28,6 +28,12 @@ pub struct Window {
 }
 
 impl Window {
+    /// The window's series as the borrowed [`Data`] of the method crates (the
+    /// whole series; the segments say which samples are read).
+    pub fn data(&self) -> Data<'_> {
+        Data::new(&self.disturbance, &self.inputs)
+    }
+
     /// Samples in the window's segments.
     pub fn len(&self) -> usize {
         self.segments.samples()
@@ -106,16 +112,12 @@ pub struct ChannelName {
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
 pub struct UntestableInput {
     /// 1-based input number.
-    #[serde(serialize_with = "one_based_index")]
+    #[serde(serialize_with = "one_based::index")]
     pub input: usize,
     /// The input's tag.
     pub name: String,
     /// Why.
     pub reason: String,
-}
-
-fn one_based_index<S: Serializer>(index: &usize, serializer: S) -> Result<S::Ok, S::Error> {
-    serializer.serialize_u64(*index as u64 + 1)
 }
 
 /// The settings a diagnosis used. The data-window keys (`skip`, `baseline_skip`,
@@ -172,23 +174,17 @@ pub struct FilesReport {
 #[derive(Debug, Clone, Default, PartialEq, Eq, Serialize)]
 pub struct LocatedReport {
     /// Granger test + assistant noise model, paper rule (`over_limit`).
-    #[serde(serialize_with = "one_based_option")]
     pub granger: Option<Vec<Channel>>,
     /// Granger test + assistant noise model, Wald rule.
-    #[serde(serialize_with = "one_based_option")]
     pub granger_wald: Option<Vec<Channel>>,
     /// MQI × CAID crossing.
-    #[serde(serialize_with = "one_based_option")]
     pub decussation: Option<Vec<Channel>>,
     /// Joint Granger rule: causal input blocks given the others; `null` when the
     /// window is too short for the joint model.
-    #[serde(serialize_with = "one_based_option")]
     pub granger_joint: Option<Vec<Channel>>,
     /// Leave-one-out MQI; `null` without a baseline.
-    #[serde(serialize_with = "one_based_option")]
     pub decussation_loo: Option<Vec<Channel>>,
     /// Partial correlation (Badwe et al. 2009); `null` when the window is too short.
-    #[serde(serialize_with = "one_based_option")]
     pub partial_correlation: Option<Vec<Channel>>,
 }
 
@@ -225,7 +221,6 @@ pub struct Report {
     /// Samples in every regression, `N − L`.
     pub effective_samples: usize,
     /// The mismatched channels, when known (simulations); `null` for recorded data.
-    #[serde(serialize_with = "one_based_option")]
     pub truth: Option<Vec<Channel>>,
     /// Every (output, input) pair's order sweep and tests.
     pub granger: Vec<GrangerPair>,
@@ -241,7 +236,7 @@ pub struct Report {
     pub partial_correlation: Option<PartialCorrelationResult>,
     /// Outputs with at least one causal pair (1-based), whatever the location rules
     /// could say.
-    #[serde(serialize_with = "one_based_outputs")]
+    #[serde(serialize_with = "one_based::list")]
     pub mismatched_outputs: Vec<usize>,
     /// Located channels per method.
     pub located: LocatedReport,
@@ -271,24 +266,6 @@ pub struct Report {
     pub files: Option<FilesReport>,
     /// The mpm version that wrote the report.
     pub version: &'static str,
-}
-
-fn one_based_outputs<S: Serializer>(outputs: &[usize], serializer: S) -> Result<S::Ok, S::Error> {
-    serializer.collect_seq(outputs.iter().map(|o| o + 1))
-}
-
-fn one_based<S: Serializer>(channels: &[Channel], serializer: S) -> Result<S::Ok, S::Error> {
-    serializer.collect_seq(channels.iter().map(|c| [c.output + 1, c.input + 1]))
-}
-
-fn one_based_option<S: Serializer>(
-    channels: &Option<Vec<Channel>>,
-    serializer: S,
-) -> Result<S::Ok, S::Error> {
-    match channels {
-        Some(c) => one_based(c, serializer),
-        None => serializer.serialize_none(),
-    }
 }
 
 /// Diagnoses `data` against `model` by every method. The noise reference of the
@@ -364,9 +341,11 @@ pub fn diagnose(
                 .map(|h| h.ar_expansion(settings.granger.test_order))
                 .collect(),
         ),
-        (None, Some(base)) if base.is_whole() => NoiseReference::Baseline(base.disturbance.clone()),
+        (None, Some(base)) if base.is_whole() => {
+            NoiseReference::Baseline(Panel::new(&base.disturbance))
+        }
         (None, Some(base)) => NoiseReference::BaselineSegments {
-            ds: base.disturbance.clone(),
+            ds: Panel::new(&base.disturbance),
             segments: base.segments.clone(),
         },
         (None, None) => {
@@ -379,8 +358,7 @@ pub fn diagnose(
         }
     };
     let mut granger = causality::diagnose_segments(
-        &data.disturbance,
-        &data.inputs,
+        &data.data(),
         &data.segments,
         &names,
         &nominal_lags,
@@ -394,13 +372,13 @@ pub fn diagnose(
     for pair in &mut granger.assistant {
         pair.input = tested[pair.input];
     }
-    for (_, input) in granger
+    for channel in granger
         .located
         .granger
         .iter_mut()
         .chain(granger.located.granger_wald.iter_mut())
     {
-        *input = tested[*input];
+        channel.input = tested[channel.input];
     }
 
     // The joint rule and the partial correlation regress across one continuous
@@ -420,8 +398,7 @@ pub fn diagnose(
         &continuous_owned
     };
     let joint = match causality::joint_diagnose(
-        &continuous.disturbance,
-        &continuous.inputs,
+        &continuous.data(),
         &nominal_lags,
         &reference,
         &settings.granger,
@@ -460,32 +437,26 @@ pub fn diagnose(
         whitening_order: settings.granger.test_order,
         ..settings.partial_correlation.clone()
     };
-    let partial = match partial_correlation::analyse(
-        &continuous.disturbance,
-        &continuous.inputs,
-        &nominal_lags,
-        &partial_settings,
-    ) {
-        Ok(result) => Some(result),
-        Err(PartialCorrelationError::TooFewSamples { what, .. }) => {
-            notes.push(format!(
+    let partial =
+        match partial_correlation::analyse(&continuous.data(), &nominal_lags, &partial_settings) {
+            Ok(result) => Some(result),
+            Err(PartialCorrelationError::TooFewSamples { what, .. }) => {
+                notes.push(format!(
                 "partial correlation: the window is too short for {what}, so it was not computed"
             ));
-            None
-        }
-        Err(other @ PartialCorrelationError::Degenerate { .. }) => {
-            notes.push(format!("partial correlation was not computed: {other}"));
-            None
-        }
-        Err(other) => return Err(other.into()),
-    };
+                None
+            }
+            Err(other @ PartialCorrelationError::Degenerate { .. }) => {
+                notes.push(format!("partial correlation was not computed: {other}"));
+                None
+            }
+            Err(other) => return Err(other.into()),
+        };
     // Back to the model's input numbers.
     let mut joint = joint;
     let mut partial = partial;
     if let Some(j) = &mut joint {
-        j.located
-            .iter_mut()
-            .for_each(|(_, input)| *input = tested[*input]);
+        j.located.iter_mut().for_each(|c| c.input = tested[c.input]);
         for o in &mut j.outputs {
             o.blocks.iter_mut().for_each(|b| b.input = tested[b.input]);
         }
@@ -496,9 +467,7 @@ pub fn diagnose(
         }
     }
     if let Some(p) = &mut partial {
-        p.located
-            .iter_mut()
-            .for_each(|(_, input)| *input = tested[*input]);
+        p.located.iter_mut().for_each(|c| c.input = tested[c.input]);
         p.channels
             .iter_mut()
             .for_each(|c| c.input = tested[c.input]);
@@ -534,10 +503,8 @@ pub fn diagnose(
                 None => Whitening::Baseline,
             };
             let mut result = decussation::analyse(
-                &data.disturbance,
-                &data.inputs,
-                &base.disturbance,
-                &base.inputs,
+                &data.data(),
+                &base.data(),
                 &whitening,
                 &settings.decussation,
             )?;
@@ -568,7 +535,7 @@ pub fn diagnose(
         Some(result) => {
             let contributions = channel_contributions(&model.matrix.discretize(), &data.inputs)?;
             Some(decussation::leave_one_out(
-                &data.disturbance,
+                &Panel::new(&data.disturbance),
                 &contributions,
                 result,
                 &settings.decussation,
@@ -579,8 +546,8 @@ pub fn diagnose(
     let granger_verdicts =
         causality::granger_verdicts(&granger, &settings.granger, &settings.verdicts);
 
-    let to_channels = |pairs: &[(usize, usize)]| -> Vec<Channel> {
-        let mut c: Vec<Channel> = pairs.iter().map(|&(o, i)| Channel::new(o, i)).collect();
+    let to_channels = |channels: &[Channel]| -> Vec<Channel> {
+        let mut c = channels.to_vec();
         c.sort();
         c
     };
@@ -702,8 +669,8 @@ fn widen_to_model(result: &mut DecussationResult, tested: &[usize], inputs: usiz
     for j in &mut result.abnormal_columns {
         *j = tested[*j];
     }
-    for (_, j) in &mut result.located {
-        *j = tested[*j];
+    for channel in &mut result.located {
+        channel.input = tested[channel.input];
     }
 }
 

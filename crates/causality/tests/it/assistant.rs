@@ -61,7 +61,13 @@ fn check(reference: &NoiseReference, expected: Expected<'_>) {
         ..GrangerSettings::default()
     };
     let lags = vec![vec![2, 4], vec![8, 4]];
-    let diagnosis = diagnose(&ds, &inputs, &lags, reference, &settings).unwrap();
+    let diagnosis = diagnose(
+        &causality::Data::new(&ds, &inputs),
+        &lags,
+        reference,
+        &settings,
+    )
+    .unwrap();
     let n_t = settings.test_order;
     let start = diagnosis.largest_lag;
     assert!(!diagnosis.assistant.is_empty());
@@ -119,12 +125,11 @@ fn wald_with_configured_reference_equals_direct_computation() {
 #[test]
 fn wald_with_baseline_reference_adds_its_covariance() {
     let (baseline, _) = load("baseline.csv");
-    let reference = NoiseReference::Baseline(baseline.clone());
+    let reference = NoiseReference::Baseline(causality::Panel::new(&baseline));
     check(&reference, Expected::Baseline(&baseline));
     let (ds, inputs) = load("data.csv");
     let diagnosis = diagnose(
-        &ds,
-        &inputs,
+        &causality::Data::new(&ds, &inputs),
         &[vec![2, 4], vec![8, 4]],
         &reference,
         &GrangerSettings {
@@ -135,5 +140,8 @@ fn wald_with_baseline_reference_adds_its_covariance() {
     .unwrap();
     assert_eq!(diagnosis.reference, ReferenceKind::Baseline);
     // The G21 mismatch is located by the Wald rule with a baseline reference too.
-    assert_eq!(diagnosis.located.granger_wald, vec![(1, 0)]);
+    assert_eq!(
+        diagnosis.located.granger_wald,
+        vec![causality::Channel::new(1, 0)]
+    );
 }

@@ -3,8 +3,8 @@
 //! fallback to QR on ill-conditioned designs.
 
 use causality::{
-    Diagnosis, GrangerSettings, MeanHandling, NoiseReference, Segments, SeriesNames, Solver,
-    VerdictSettings, diagnose, diagnose_segments, joint_diagnose,
+    Channel, Data, Diagnosis, GrangerSettings, MeanHandling, NoiseReference, Panel, Segments,
+    SeriesNames, Solver, VerdictSettings, diagnose, diagnose_segments, joint_diagnose,
 };
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -115,10 +115,12 @@ fn assert_agree(gram: &Diagnosis, qr: &Diagnosis, what: &str) {
     assert_eq!(gram.not_located, qr.not_located, "{what}");
 }
 
+/// Every order's coefficients kept, so that they are compared too.
 fn with(solver: Solver, mean: MeanHandling) -> GrangerSettings {
     GrangerSettings {
         solver,
         mean,
+        coefficients: true,
         ..GrangerSettings::default()
     }
 }
@@ -142,8 +144,7 @@ fn gram_equals_qr_on_the_reference_data_with_both_mean_handlings() {
     for mean in [MeanHandling::Intercept, MeanHandling::Demean] {
         let run = |solver| {
             diagnose(
-                &ds,
-                &inputs,
+                &Data::new(&ds, &inputs),
                 &wood_berry_lags(),
                 &reference,
                 &with(solver, mean),
@@ -172,11 +173,10 @@ fn gram_equals_qr_on_segments_with_a_baseline_reference() {
     ];
     let len = ds[0].len();
     let segments = Segments::new(vec![0..1800, 1850..3100, 3105..len], len).unwrap();
-    let reference = NoiseReference::Baseline(baseline);
+    let reference = NoiseReference::Baseline(Panel::new(&baseline));
     let run = |solver| {
         diagnose_segments(
-            &ds,
-            &inputs,
+            &Data::new(&ds, &inputs),
             &segments,
             &SeriesNames::numbered(2, 2),
             &wood_berry_lags(),
@@ -201,8 +201,7 @@ fn joint_rule_is_the_same_with_both_solvers() {
     let reference = NoiseReference::Configured(vec![vec![0.6], vec![0.8]]);
     let run = |solver| {
         joint_diagnose(
-            &ds,
-            &inputs,
+            &Data::new(&ds, &inputs),
             &[vec![3, 3], vec![2, 2]],
             &reference,
             &with(solver, MeanHandling::Intercept),
@@ -212,7 +211,7 @@ fn joint_rule_is_the_same_with_both_solvers() {
     };
     let (gram, qr) = (run(Solver::Gram), run(Solver::Qr));
     assert_eq!(gram.located, qr.located);
-    assert_eq!(gram.located, vec![(0, 0)]);
+    assert_eq!(gram.located, vec![Channel::new(0, 0)]);
     for (g, q) in gram.outputs.iter().zip(&qr.outputs) {
         assert!(relative(g.residual_variance, q.residual_variance) < TOLERANCE);
         let w = relative(g.wald.unwrap(), q.wald.unwrap());
@@ -256,7 +255,15 @@ fn ill_conditioned_pairs_fall_back_to_qr() {
         test_order: 6,
         ..with(solver, MeanHandling::Intercept)
     };
-    let run = |solver| diagnose(&ds, &inputs, &lags, &reference, &settings(solver)).unwrap();
+    let run = |solver| {
+        diagnose(
+            &Data::new(&ds, &inputs),
+            &lags,
+            &reference,
+            &settings(solver),
+        )
+        .unwrap()
+    };
     let (gram, qr) = (run(Solver::Gram), run(Solver::Qr));
     assert_eq!(gram.granger[0].sweep.solver, Solver::Gram);
     assert_eq!(gram.granger[1].sweep.solver, Solver::Qr);
@@ -291,8 +298,7 @@ fn an_exactly_collinear_input_is_still_refused_by_name() {
         ..GrangerSettings::default()
     };
     let error = diagnose(
-        &ds,
-        &inputs,
+        &Data::new(&ds, &inputs),
         &[vec![2, 1]],
         &NoiseReference::None,
         &settings,
