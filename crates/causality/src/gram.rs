@@ -323,6 +323,64 @@ mod tests {
         }
     }
 
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+        /// Any segments, largest lag and column order: the lookup equals the
+        /// explicit product of the filled columns.
+        #[test]
+        fn any_segments_and_lags_give_the_explicit_gram_matrix(
+            cuts in proptest::collection::btree_set(1usize..299, 0..6),
+            start in 0usize..8,
+            lags in proptest::collection::vec((0usize..8, proptest::bool::ANY), 1..6),
+            intercept in proptest::bool::ANY,
+        ) {
+            let len = 300;
+            let x = series(len, 0.7);
+            let z = series(len, 3.1);
+            // Segments between the cuts, each shortened by one sample so that
+            // borders are gaps too.
+            let bounds: Vec<usize> = std::iter::once(0).chain(cuts).chain([len]).collect();
+            let ranges: Vec<std::ops::Range<usize>> = bounds
+                .windows(2)
+                .filter(|w| w[1] - w[0] > 1)
+                .map(|w| w[0]..w[1] - 1)
+                .collect();
+            let segments = Segments::new(ranges, len).unwrap();
+            let mean = if intercept { MeanHandling::Intercept } else { MeanHandling::Demean };
+            let design = Design::new(&segments, start, mean);
+            proptest::prop_assume!(design.effective_samples > 0);
+            let sums = LaggedSums::new(vec![&x, &z], start, &design);
+            let mut columns: Vec<Column<'_>> =
+                (0..design.intercepts).map(Column::Intercept).collect();
+            for (lag, of_x) in lags {
+                let lag = lag.min(start);
+                columns.push(Column::Lag { series: if of_x { &x } else { &z }, lag });
+            }
+            let target = Column::Lag { series: &x, lag: 0 };
+            let gram = sums.gram(&columns, target).expect("covered");
+            let all: Vec<Column<'_>> = columns.iter().copied().chain([target]).collect();
+            let filled: Vec<Vec<f64>> = all
+                .iter()
+                .map(|c| {
+                    let mut out = vec![0.0; design.effective_samples];
+                    c.fill(&design.rows, &mut out);
+                    out
+                })
+                .collect();
+            let n = all.len();
+            for i in 0..n {
+                for j in 0..n {
+                    let want: f64 = filled[i].iter().zip(&filled[j]).map(|(a, b)| a * b).sum();
+                    let got = gram[i * n + j];
+                    proptest::prop_assert!(
+                        (got - want).abs() <= 1e-11 * want.abs().max(1.0),
+                        "({}, {}): {} against {}", i, j, got, want
+                    );
+                }
+            }
+        }
+    }
+
     #[test]
     fn a_series_or_lag_not_summed_is_not_covered() {
         let x = series(100, 1.0);
