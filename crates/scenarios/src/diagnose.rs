@@ -144,6 +144,9 @@ pub struct SettingsReport {
     pub lag_window: &'static str,
     /// Mean handling: `intercept` or `demean`.
     pub mean: &'static str,
+    /// The least-squares path of the order sweeps: `gram` (QR for the pairs it
+    /// hands back as ill-conditioned) or `qr`.
+    pub solver: &'static str,
     /// Settling time dropped at each segment start, in samples (recorded data).
     pub settling_samples: Option<usize>,
 }
@@ -614,6 +617,7 @@ pub fn diagnose(
             largest_lag: causality::largest_lag(g, &all_lags),
             lag_window: "full",
             mean: g.mean.name(),
+            solver: g.solver.name(),
             ..SettingsReport::default()
         },
         segments: None,

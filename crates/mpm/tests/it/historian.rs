@@ -329,6 +329,7 @@ fn the_report_names_tags_channels_settings_files_and_version() {
         "largest_lag",
         "lag_window",
         "mean",
+        "solver",
         "settling_samples",
     ] {
         assert!(s.get(key).is_some(), "settings.{key} missing: {s}");
@@ -336,6 +337,7 @@ fn the_report_names_tags_channels_settings_files_and_version() {
     assert_eq!(s["skip"], 30);
     assert_eq!(s["from"], "10");
     assert_eq!(s["mean"], "intercept");
+    assert_eq!(s["solver"], "gram");
     // 5 × (θ + τ) of the slowest channel (G12: 1 + 9 … G21: 4 + 8 = 12) = 60.
     assert_eq!(s["settling_samples"], 60);
     assert_eq!(report["files"]["data"], path(&file));
