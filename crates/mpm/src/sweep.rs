@@ -75,7 +75,14 @@ fn parse_shard(text: &str) -> Result<[usize; 2]> {
 fn load(spec: &str) -> Result<scenarios::Scenario> {
     match sweep::family(spec) {
         Some(family) => Ok(scenarios::builtin(family.scenario)?),
-        None => crate::load_scenario(spec, None, None),
+        None => crate::load_scenario(spec, None, None).map_err(|err| {
+            let families: Vec<&str> = sweep::FAMILIES.iter().map(|f| f.name).collect();
+            err.context(format!(
+                "--scenario {spec}: not a sweep family ({}), a built-in scenario or a \
+                 scenario file",
+                families.join(", ")
+            ))
+        }),
     }
 }
 

@@ -229,7 +229,10 @@ fn bad_sweep_flags_are_named() {
         (&["--samples", "100"][..], &["--samples", "too few"][..]),
         (&["--runs", "0"][..], &["--runs 0"][..]),
         (&["--threads", "0"][..], &["--threads 0"][..]),
-        (&["--scenario", "no-such"][..], &["no-such"][..]),
+        (
+            &["--scenario", "no-such"][..],
+            &["no-such", "g21-gain", "two-mismatch"][..],
+        ),
         (
             &["--merge", "/nonexistent-dir"][..],
             &["/nonexistent-dir/counts.json"][..],
