@@ -266,6 +266,24 @@ pub(crate) fn cholesky_factor(gram: &[f64], n: usize) -> Option<Mat<f64>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The design's columns and the target, filled out row by row: what the Gram
+    /// matrix must equal as `XᵀX`.
+    fn explicit_columns(
+        columns: &[Column<'_>],
+        target: Column<'_>,
+        design: &Design,
+    ) -> Vec<Vec<f64>> {
+        columns
+            .iter()
+            .chain([&target])
+            .map(|c| {
+                let mut out = vec![0.0; design.effective_samples];
+                c.fill(&design.rows, &mut out);
+                out
+            })
+            .collect()
+    }
     use crate::sample::{MeanHandling, Segments};
 
     /// A deterministic, non-periodic series.
@@ -300,16 +318,8 @@ mod tests {
             }
             let target = Column::Lag { series: &x, lag: 0 };
             let gram = sums.gram(&columns, target).expect("covered");
-            let all: Vec<Column<'_>> = columns.iter().copied().chain([target]).collect();
-            let filled: Vec<Vec<f64>> = all
-                .iter()
-                .map(|c| {
-                    let mut out = vec![0.0; design.effective_samples];
-                    c.fill(&design.rows, &mut out);
-                    out
-                })
-                .collect();
-            let n = all.len();
+            let filled = explicit_columns(&columns, target, &design);
+            let n = filled.len();
             for i in 0..n {
                 for j in 0..n {
                     let want: f64 = filled[i].iter().zip(&filled[j]).map(|(a, b)| a * b).sum();
@@ -358,16 +368,8 @@ mod tests {
             }
             let target = Column::Lag { series: &x, lag: 0 };
             let gram = sums.gram(&columns, target).expect("covered");
-            let all: Vec<Column<'_>> = columns.iter().copied().chain([target]).collect();
-            let filled: Vec<Vec<f64>> = all
-                .iter()
-                .map(|c| {
-                    let mut out = vec![0.0; design.effective_samples];
-                    c.fill(&design.rows, &mut out);
-                    out
-                })
-                .collect();
-            let n = all.len();
+            let filled = explicit_columns(&columns, target, &design);
+            let n = filled.len();
             for i in 0..n {
                 for j in 0..n {
                     let want: f64 = filled[i].iter().zip(&filled[j]).map(|(a, b)| a * b).sum();

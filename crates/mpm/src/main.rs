@@ -134,40 +134,7 @@ enum Command {
     /// Families (--scenario NAME): g21-gain, two-mismatch, noise-change (false alarms
     /// only), g11-tau; or any built-in scenario or scenario file. Run r uses data seed
     /// SEED + 2r and baseline seed SEED + 2r + 1, so `mpm run --seed` reproduces it.
-    Sweep {
-        /// A sweep family, built-in scenario or scenario TOML file (repeatable;
-        /// default: the g21-gain family).
-        #[arg(long = "scenario", value_name = "NAME|FILE")]
-        scenarios: Vec<String>,
-        /// Multipliers of every mismatch (gain, τ; plant dead time = magnitude × model
-        /// dead time); 1 is the healthy plant. Default 1.0,1.1,1.2,1.3,1.5,2.0.
-        #[arg(long, value_delimiter = ',', value_name = "M,...")]
-        magnitudes: Option<Vec<f64>>,
-        /// Analysed samples per run. Default 1000,2000,5000.
-        #[arg(long, value_delimiter = ',', value_name = "N,...")]
-        samples: Option<Vec<usize>>,
-        /// Runs per cell.
-        #[arg(long, default_value_t = scenarios::sweep::DEFAULT_RUNS)]
-        runs: usize,
-        /// First seed.
-        #[arg(long, default_value_t = 1)]
-        seed: u64,
-        /// Worker threads (default: one per core). The rates do not depend on it.
-        #[arg(long)]
-        threads: Option<usize>,
-        /// Write rates.json, rates.csv, counts.json (for --merge) and the plots here.
-        #[arg(long, value_name = "DIR")]
-        out: Option<PathBuf>,
-        /// Print the rows of rates.json instead of the markdown table.
-        #[arg(long)]
-        json: bool,
-        /// Run only shard K of N (runs split in N consecutive blocks).
-        #[arg(long, value_name = "K/N")]
-        shard: Option<String>,
-        /// Join the shards' output folders into the files of one whole sweep.
-        #[arg(long, value_name = "DIR", num_args = 1..)]
-        merge: Vec<PathBuf>,
-    },
+    Sweep(sweep::SweepArgs),
     /// List the built-in scenarios, or print one as TOML to copy and edit.
     Scenarios {
         /// Print this built-in scenario's TOML.
@@ -250,29 +217,7 @@ fn dispatch(command: Command) -> Result<()> {
                 out: out.as_deref(),
             })
         }
-        Command::Sweep {
-            scenarios,
-            magnitudes,
-            samples,
-            runs,
-            seed,
-            threads,
-            out,
-            json,
-            shard,
-            merge,
-        } => sweep::run(sweep::SweepArgs {
-            scenarios,
-            magnitudes,
-            samples,
-            runs,
-            seed,
-            threads,
-            out,
-            json,
-            shard,
-            merge,
-        }),
+        Command::Sweep(args) => sweep::run(args),
         Command::Scenarios { show } => list_scenarios(show.as_deref()),
     }
 }

@@ -16,16 +16,39 @@ use crate::csv_io::{create_dir, write_atomically, write_bytes_atomically};
 use crate::error::BadInput;
 
 /// The flags of `mpm sweep`, as parsed.
+#[derive(clap::Args)]
 pub struct SweepArgs {
+    /// A sweep family, built-in scenario or scenario TOML file (repeatable;
+    /// default: the g21-gain family).
+    #[arg(long = "scenario", value_name = "NAME|FILE")]
     pub scenarios: Vec<String>,
+    /// Multipliers of every mismatch (gain, τ; plant dead time = magnitude × model
+    /// dead time); 1 is the healthy plant. Default 1.0,1.1,1.2,1.3,1.5,2.0.
+    #[arg(long, value_delimiter = ',', value_name = "M,...")]
     pub magnitudes: Option<Vec<f64>>,
+    /// Analysed samples per run. Default 1000,2000,5000.
+    #[arg(long, value_delimiter = ',', value_name = "N,...")]
     pub samples: Option<Vec<usize>>,
+    /// Runs per cell.
+    #[arg(long, default_value_t = scenarios::sweep::DEFAULT_RUNS)]
     pub runs: usize,
+    /// First seed.
+    #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// Worker threads (default: one per core). The rates do not depend on it.
+    #[arg(long)]
     pub threads: Option<usize>,
+    /// Write rates.json, rates.csv, counts.json (for --merge) and the plots here.
+    #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    /// Print the rows of rates.json instead of the markdown table.
+    #[arg(long)]
     pub json: bool,
+    /// Run only shard K of N (runs split in N consecutive blocks).
+    #[arg(long, value_name = "K/N")]
     pub shard: Option<String>,
+    /// Join the shards' output folders into the files of one whole sweep.
+    #[arg(long, value_name = "DIR", num_args = 1..)]
     pub merge: Vec<PathBuf>,
 }
 
