@@ -318,6 +318,22 @@ pub fn diagnose(
     )
 }
 
+/// Every series as long as `ds_1`; the error names both series.
+pub(crate) fn check_lengths(
+    ds: &[&[f64]],
+    inputs: &[&[f64]],
+    names: &SeriesNames,
+) -> Result<(), CausalityError> {
+    let named = ds
+        .iter()
+        .zip(&names.ds)
+        .chain(inputs.iter().zip(&names.inputs));
+    for (series, name) in named {
+        signal::check_same_length(ds[0], &names.ds[0], series, name)?;
+    }
+    Ok(())
+}
+
 /// The names of the series in error messages.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct SeriesNames {
@@ -361,9 +377,7 @@ pub fn diagnose_segments(
     dimension("series names (inputs)".to_owned(), names.inputs.len(), n_u)?;
     let ds_names = &names.ds;
     let u_names = &names.inputs;
-    for (series, name) in ds.iter().zip(ds_names).chain(inputs.iter().zip(u_names)) {
-        signal::check_same_length(ds[0], &ds_names[0], series, name)?;
-    }
+    check_lengths(ds, inputs, names)?;
     if ds[0].len() != segments.series_len() {
         return Err(CausalityError::Dimension {
             what: "samples of the series (against the segments)".to_owned(),

@@ -15,7 +15,9 @@
 
 use serde::Serialize;
 
-use crate::diagnosis::{check_shapes, largest_lag, output_references, wald_statistic};
+use crate::diagnosis::{
+    SeriesNames, check_lengths, check_shapes, largest_lag, output_references, wald_statistic,
+};
 use crate::distributions::{chi_square_survival, f_survival};
 use crate::error::CausalityError;
 use crate::gram::LaggedSums;
@@ -99,11 +101,9 @@ pub fn joint_diagnose(
     let n_u = inputs.len();
     let n = settings.test_order;
     let samples = ds[0].len();
-    let ds_names: Vec<String> = (1..=n_y).map(|i| format!("ds_{i}")).collect();
-    let u_names: Vec<String> = (1..=n_u).map(|j| format!("u_{j}")).collect();
-    for (series, name) in ds.iter().zip(&ds_names).chain(inputs.iter().zip(&u_names)) {
-        signal::check_same_length(ds[0], &ds_names[0], series, name)?;
-    }
+    let names = SeriesNames::numbered(n_y, n_u);
+    check_lengths(ds, inputs, &names)?;
+    let (ds_names, u_names) = (&names.ds[..], &names.inputs[..]);
     let start = largest_lag(settings, nominal_lags);
     let regressors = n * (1 + n_u);
     check_samples(
@@ -114,12 +114,12 @@ pub fn joint_diagnose(
     )?;
     let x_all = ds
         .iter()
-        .zip(&ds_names)
+        .zip(ds_names)
         .map(|(s, name)| prepared(s, name))
         .collect::<Result<Vec<_>, _>>()?;
     let z_all = inputs
         .iter()
-        .zip(&u_names)
+        .zip(u_names)
         .map(|(s, name)| prepared(s, name))
         .collect::<Result<Vec<_>, _>>()?;
     let n_eff = samples - start;
