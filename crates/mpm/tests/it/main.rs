@@ -3,6 +3,7 @@
 mod bad_input;
 mod charts;
 mod commands;
+mod golden;
 mod historian;
 mod sweep;
 
