@@ -19,34 +19,28 @@
 #![warn(missing_docs)]
 #![warn(clippy::print_stdout, clippy::print_stderr)]
 
-mod builtin;
-mod diagnose;
 mod error;
-mod excitation;
-mod file;
+mod format;
 mod recorded;
+mod report;
 mod run;
-mod simulate;
+mod simulation;
 pub mod sweep;
+mod window;
 
-pub use builtin::{
-    BUILTINS, Builtin, PAPER_CASES, PaperOutcome, TABLES_HELP, builtin, find_builtin,
-};
-pub use diagnose::{
-    ChannelName, FilesReport, LocatedReport, Report, SegmentsReport, SettingsReport,
-    UntestableInput, VerdictsReport, Window, diagnose,
-};
 pub use error::{Location, ScenarioError};
-pub use excitation::{
-    Dither, DitherSignal, Excitation, Load, LoadShape, Prbs, SetpointPrbs, SetpointStep, sample_at,
-};
-pub use file::{
-    AnalysisSettings, MAX_SIMULATED_SAMPLES, ModelSpec, SETTLING_MULTIPLE, Scenario,
-    SimulationSettings,
+pub use format::{
+    AnalysisSettings, BUILTINS, Builtin, Dither, DitherSignal, Excitation, Load, LoadShape,
+    MAX_SIMULATED_SAMPLES, ModelSpec, PAPER_CASES, PaperOutcome, Prbs, SETTLING_MULTIPLE, Scenario,
+    SetpointPrbs, SetpointStep, SimulationSettings, TABLES_HELP, builtin, find_builtin, sample_at,
 };
 pub use recorded::{
     GAP_FACTOR, INTERVAL_TOLERANCE, IRREGULAR_FACTOR, RecordOptions, RecordReport, RecordedData,
     RowsLost, SegmentReport, segment_record,
+};
+pub use report::{
+    ChannelName, FilesReport, LocatedReport, Report, SegmentsReport, SettingsReport,
+    UntestableInput, VerdictsReport, diagnose,
 };
 pub use run::RunOutcome;
 // The types this crate's API takes and returns, so that one dependency suffices to
@@ -59,7 +53,8 @@ pub use decussation::{DecussationResult, DecussationSettings, LeaveOneOut};
 pub use mpc::MpcSettings;
 pub use partial_correlation::PartialCorrelationResult;
 pub use plant::{Channel, Mismatch, NoiseModel, TransferMatrix};
-pub use simulate::{ClosedLoopData, ControllerReport, simulate};
+pub use simulation::{ClosedLoopData, ControllerReport, simulate};
+pub use window::Window;
 
 /// The README's program, compiled and run as a doctest.
 #[cfg(doctest)]

@@ -1,9 +1,10 @@
 //! Running a scenario: data and baseline simulations, then the diagnosis.
 
-use crate::diagnose::{Report, Window, diagnose};
 use crate::error::ScenarioError;
-use crate::file::Scenario;
-use crate::simulate::{ClosedLoopData, simulate_healthy, simulate_scenario_plant};
+use crate::format::Scenario;
+use crate::report::{Report, diagnose};
+use crate::simulation::{ClosedLoopData, simulate_healthy, simulate_scenario_plant};
+use crate::window::Window;
 
 /// Everything one `mpm run` of a scenario produces.
 #[derive(Debug, Clone)]

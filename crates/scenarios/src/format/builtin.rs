@@ -1,7 +1,7 @@
 //! The built-in scenarios, embedded in the binary, and what the paper reports.
 
+use super::Scenario;
 use crate::error::ScenarioError;
-use crate::file::Scenario;
 
 /// A built-in scenario: its name and TOML text.
 #[derive(Debug, Clone, Copy)]
@@ -29,7 +29,7 @@ pub struct PaperOutcome {
 pub const BUILTINS: &[Builtin] = &[
     Builtin {
         name: "wood-berry-healthy",
-        text: include_str!("../scenarios/wood-berry-healthy.toml"),
+        text: include_str!("../../scenarios/wood-berry-healthy.toml"),
         paper: Some(PaperOutcome {
             section: "4.1.1",
             granger: "none (variances inside the limit band)",
@@ -38,7 +38,7 @@ pub const BUILTINS: &[Builtin] = &[
     },
     Builtin {
         name: "wood-berry-g21-gain",
-        text: include_str!("../scenarios/wood-berry-g21-gain.toml"),
+        text: include_str!("../../scenarios/wood-berry-g21-gain.toml"),
         paper: Some(PaperOutcome {
             section: "4.1.2",
             granger: "G21",
@@ -47,7 +47,7 @@ pub const BUILTINS: &[Builtin] = &[
     },
     Builtin {
         name: "wood-berry-g12-gain-g21-tau",
-        text: include_str!("../scenarios/wood-berry-g12-gain-g21-tau.toml"),
+        text: include_str!("../../scenarios/wood-berry-g12-gain-g21-tau.toml"),
         paper: Some(PaperOutcome {
             section: "4.1.3",
             granger: "G12, G21",
@@ -56,39 +56,39 @@ pub const BUILTINS: &[Builtin] = &[
     },
     Builtin {
         name: "wood-berry-constrained",
-        text: include_str!("../scenarios/wood-berry-constrained.toml"),
+        text: include_str!("../../scenarios/wood-berry-constrained.toml"),
         paper: None,
     },
     Builtin {
         name: "wood-berry-noise-change",
-        text: include_str!("../scenarios/wood-berry-noise-change.toml"),
+        text: include_str!("../../scenarios/wood-berry-noise-change.toml"),
         paper: None,
     },
     Builtin {
         name: "wood-berry-setpoint-steps",
-        text: include_str!("../scenarios/wood-berry-setpoint-steps.toml"),
+        text: include_str!("../../scenarios/wood-berry-setpoint-steps.toml"),
         paper: None,
     },
     Builtin {
         name: "wood-berry-g21-onset",
-        text: include_str!("../scenarios/wood-berry-g21-onset.toml"),
+        text: include_str!("../../scenarios/wood-berry-g21-onset.toml"),
         paper: None,
     },
     Builtin {
         name: "wood-berry-g11-tau",
-        text: include_str!("../scenarios/wood-berry-g11-tau.toml"),
+        text: include_str!("../../scenarios/wood-berry-g11-tau.toml"),
         paper: None,
     },
     Builtin {
         name: "siso-dither",
-        text: include_str!("../scenarios/siso-dither.toml"),
+        text: include_str!("../../scenarios/siso-dither.toml"),
         paper: None,
     },
 ];
 
 /// The documentation of every scenario table, as TOML comments: `mpm scenarios
 /// --show` prints it after the built-in's text, which stays a valid scenario.
-pub const TABLES_HELP: &str = include_str!("../scenarios/tables-help.toml");
+pub const TABLES_HELP: &str = include_str!("../../scenarios/tables-help.toml");
 
 /// The three cases of the paper, as `mpm run` without arguments runs them.
 pub const PAPER_CASES: [&str; 3] = [

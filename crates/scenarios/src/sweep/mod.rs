@@ -35,10 +35,11 @@ use plant::Channel;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::diagnose::{Report, Window, diagnose};
 use crate::error::ScenarioError;
-use crate::file::Scenario;
-use crate::simulate::ClosedLoopData;
+use crate::format::Scenario;
+use crate::report::{Report, diagnose};
+use crate::simulation::ClosedLoopData;
+use crate::window::Window;
 
 /// `z` of a two-sided 95 % interval, the 0.975 quantile of the standard normal.
 pub const Z_95: f64 = 1.959_963_984_540_054;

@@ -4,10 +4,10 @@
 use plant::{Fopdt, NoiseModel, TransferMatrix};
 use toml::Spanned;
 
-use crate::error::ScenarioError;
-use crate::excitation::{
+use super::excitation::{
     Dither, DitherSignal, Excitation, Load, LoadShape, Prbs, SetpointPrbs, SetpointStep,
 };
+use crate::error::ScenarioError;
 
 use super::MAX_SIMULATED_SAMPLES;
 use super::raw::RawFile;

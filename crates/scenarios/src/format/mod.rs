@@ -7,6 +7,8 @@
 //! turn raw tables into validated settings, `signals.rs` those of the known
 //! signals (set-points, dither, loads), `[plant_noise]` and mismatch onsets.
 
+mod builtin;
+mod excitation;
 mod raw;
 mod signals;
 mod spans;
@@ -19,8 +21,14 @@ use plant::{Channel, Mismatch, NoiseModel, TransferMatrix};
 use toml::Spanned;
 
 use crate::error::ScenarioError;
-use crate::excitation::{Excitation, sample_at};
 use raw::RawFile;
+
+pub use builtin::{
+    BUILTINS, Builtin, PAPER_CASES, PaperOutcome, TABLES_HELP, builtin, find_builtin,
+};
+pub use excitation::{
+    Dither, DitherSignal, Excitation, Load, LoadShape, Prbs, SetpointPrbs, SetpointStep, sample_at,
+};
 use spans::Context;
 
 /// What `mpm diagnose` needs to know about a plant: the controller's model, the
@@ -85,9 +93,7 @@ impl ModelSpec {
 
     /// [`ModelSpec::settling_time`] in samples, rounded up.
     pub fn settling_samples(&self) -> usize {
-        (self.settling_time() / self.matrix.sample_time() - 1e-9)
-            .ceil()
-            .max(0.0) as usize
+        sample_at(self.settling_time(), self.matrix.sample_time())
     }
 }
 
@@ -150,7 +156,7 @@ pub struct Scenario {
     pub simulation: SimulationSettings,
     /// What the paper reports for this case: set only for a built-in scenario
     /// loaded by name, never for a file (whatever its `name`).
-    pub paper: Option<crate::PaperOutcome>,
+    pub paper: Option<PaperOutcome>,
 }
 
 impl Scenario {

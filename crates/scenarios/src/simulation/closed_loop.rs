@@ -4,9 +4,10 @@ use mpc::Mpc;
 use plant::{DiscreteModel, DiscretePlant, Mismatch, NoiseGenerator, NoiseModel, TransferMatrix};
 use serde::Serialize;
 
+use super::series::{self, Series};
 use crate::error::ScenarioError;
-use crate::excitation::{self, DitherSignal, Series, sample_at};
-use crate::file::Scenario;
+use crate::format::Scenario;
+use crate::format::{DitherSignal, sample_at};
 
 /// Controller counters of one simulated run (report key `controller`).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
@@ -134,7 +135,7 @@ fn closed_loop(
         scenario.model.matrix.outputs(),
         scenario.model.matrix.inputs(),
     );
-    let series = excitation::series(
+    let series = series::series(
         &scenario.excitation,
         &scenario.mpc.setpoint,
         nu,

@@ -18,9 +18,9 @@ use causality::Segments;
 use plant::InitialCondition;
 use serde::Serialize;
 
-use crate::diagnose::Window;
 use crate::error::ScenarioError;
-use crate::file::ModelSpec;
+use crate::format::ModelSpec;
+use crate::window::Window;
 
 /// A step between stamps above this many sample times is a gap.
 pub const GAP_FACTOR: f64 = 1.5;
