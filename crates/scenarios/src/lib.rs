@@ -39,7 +39,7 @@ pub use recorded::{
     RowsLost, SegmentReport, segment_record,
 };
 pub use report::{
-    ChannelName, FilesReport, LocatedReport, Report, SegmentsReport, SettingsReport,
+    ChannelName, FilesReport, LocatedReport, MethodRun, Report, SegmentsReport, SettingsReport,
     UntestableInput, VerdictsReport, diagnose,
 };
 pub use run::RunOutcome;

@@ -1,5 +1,6 @@
 //! The `mpm` program tested as a user runs it: the binary is spawned.
 
+mod auxiliary;
 mod bad_input;
 mod charts;
 mod commands;
