@@ -6,7 +6,9 @@ use approx::assert_abs_diff_eq;
 use causality::{OutputVerdict, Verdict};
 use plant::Channel;
 
+use super::run::prefix_window;
 use super::*;
+use crate::report::{Report, diagnose};
 
 fn g(output: usize, input: usize) -> Channel {
     Channel::new(output - 1, input - 1)
