@@ -89,16 +89,36 @@ pub fn evaluate(quick: bool) -> Result<Evaluation> {
 pub fn charts(evaluation: &Evaluation) -> Result<Vec<(String, Chart)>> {
     let mut out = Vec::new();
     for family in FAMILIES {
-        let rows: Vec<RateRow> = evaluation
+        let rows: Vec<&RateRow> = evaluation
             .rows
             .iter()
             .filter(|r| r.scenario == family.scenario)
-            .cloned()
+            .collect();
+        let methods: Vec<figures::RateMethod> = METHODS
+            .iter()
+            .map(|m| figures::RateMethod {
+                key: m.key(),
+                label: m.label(),
+            })
             .collect();
         for rate in RATES {
+            let points: Vec<figures::RatePoint> = rows
+                .iter()
+                .map(|r| figures::RatePoint {
+                    method: &r.method,
+                    magnitude: r.magnitude,
+                    samples: r.samples,
+                    runs: r.runs,
+                    rate: rate.of(r),
+                })
+                .collect();
+            let name = figures::RateName {
+                key: rate.key(),
+                label: rate.label(),
+            };
             out.push((
                 stem(family.scenario, rate),
-                figures::sweep_rates(family.scenario, &rows, rate)?,
+                figures::sweep_rates(family.scenario, &methods, &points, name)?,
             ));
         }
     }

@@ -228,7 +228,12 @@ pub fn figures(cases: &[Case]) -> Result<Vec<(String, Chart)>> {
                 ),
                 case.names(),
                 TrajectoryView {
-                    data,
+                    data: figures::RunSeries {
+                        outputs: &data.outputs,
+                        inputs: &data.inputs,
+                        disturbance: &data.disturbance,
+                        sample_time: data.sample_time,
+                    },
                     burn_in,
                     shown: 0..(burn_in + TRAJECTORY_SAMPLES).min(data.len()),
                     time_unit: "min",

@@ -1,8 +1,10 @@
 //! Charts of mpm's diagnoses: the figures of the paper's §4.1 and the per-pair
 //! charts `mpm diagnose --out` writes.
 //!
-//! Every chart function takes the result types of `causality`, `decussation` and
-//! `scenarios` and returns a [`Chart`]: the SVG text and the PNG bytes of the same
+//! Every chart function takes the result types of `causality` and `decussation`,
+//! or plain series and names (a run's trajectories, a sweep's rates: this crate
+//! does not depend on `scenarios`, so it builds without the MPC and its QP
+//! solver), and returns a [`Chart`]: the SVG text and the PNG bytes of the same
 //! drawing. This crate does no file IO and prints nothing; `mpm` and `xtask` write
 //! the files. Text is laid out with an embedded DejaVu Sans (plotters' `ab_glyph`
 //! backend), so no system font library is needed, and the same data give the
@@ -58,9 +60,9 @@ pub use coefficients::{
 pub use error::FigureError;
 pub use indices::{DecussationThresholds, decussation_indices};
 pub use names::Names;
-pub use rates::sweep_rates;
+pub use rates::{RateMethod, RateName, RatePoint, sweep_rates};
 pub use render::{Chart, register_font};
-pub use trajectory::{TrajectoryView, trajectories};
+pub use trajectory::{RunSeries, TrajectoryView, trajectories};
 pub use variance::variance_orders;
 pub use wald::{chi_square_critical, wald_statistics};
 

@@ -3,7 +3,6 @@
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use scenarios::sweep::{METHODS, Method, Rate, RateRow};
 
 use crate::error::FigureError;
 use crate::layout::{
@@ -13,18 +12,46 @@ use crate::layout::{
 use crate::render::{Chart, Figure, render};
 use crate::variance::letter;
 
-/// The colour of each method, in [`METHODS`] order.
-fn colour(method: Method) -> RGBColor {
-    match method {
-        Method::FTest => INK,
-        Method::Band => GREY,
-        Method::Granger => ORANGE,
-        Method::GrangerWald => BLUE,
-        Method::GrangerJoint => SKY,
-        Method::PartialCorrelation => GREEN,
-        Method::Decussation => VERMILION,
-        Method::DecussationLoo => PURPLE,
-    }
+/// The colour of the `k`-th method of a chart (cycling): in the order of
+/// `scenarios::sweep::METHODS` the F-test is ink, the band rule grey, the paper
+/// rule orange, the Wald rule blue, …
+fn colour(k: usize) -> RGBColor {
+    const COLOURS: [RGBColor; 8] = [INK, GREY, ORANGE, BLUE, SKY, GREEN, VERMILION, PURPLE];
+    COLOURS[k % COLOURS.len()]
+}
+
+/// A method of a sweep chart: its key (as in the points) and its legend label.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RateMethod<'a> {
+    /// The method's key, e.g. `granger_wald`.
+    pub key: &'a str,
+    /// The legend label, e.g. `Granger+Wald`.
+    pub label: &'a str,
+}
+
+/// One method's rate in one cell of a sweep: a row of `rates.json` for one rate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RatePoint<'a> {
+    /// The method's key ([`RateMethod::key`]).
+    pub method: &'a str,
+    /// The mismatch magnitude of the cell.
+    pub magnitude: f64,
+    /// Analysed samples of the cell.
+    pub samples: usize,
+    /// Runs of the cell.
+    pub runs: u64,
+    /// `[rate, lo, hi]`; `None` where the method did not run in the cell.
+    pub rate: [Option<f64>; 3],
+}
+
+/// The rate a sweep chart draws: its key (`exact`, for the axis) and label (for
+/// the title).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RateName<'a> {
+    /// e.g. `false_channel`.
+    pub key: &'a str,
+    /// e.g. `false channel (a healthy channel located)`.
+    pub label: &'a str,
 }
 
 /// One method's points in one panel: `(magnitude, rate, lo, hi)`.
@@ -32,10 +59,11 @@ type Points = Vec<(f64, f64, f64, f64)>;
 
 struct RatesFigure<'a> {
     title: String,
-    rate: Rate,
-    /// Per data length (ascending): the length and each method's points.
-    panels: Vec<(usize, Vec<(Method, Points)>)>,
-    rows: &'a [RateRow],
+    rate: RateName<'a>,
+    methods: &'a [RateMethod<'a>],
+    /// Per data length (ascending): the length and each method's (index, points).
+    panels: Vec<(usize, Vec<(usize, Points)>)>,
+    rows: &'a [RatePoint<'a>],
 }
 
 fn columns(panels: usize) -> usize {
@@ -84,13 +112,16 @@ impl Figure for RatesFigure<'_> {
                 caption.trim(),
                 x_range.clone(),
                 self.rate,
+                self.methods.len(),
                 methods,
                 single.then_some(lo),
             )?;
         }
-        let mut entries: Vec<Entry> = METHODS
+        let mut entries: Vec<Entry> = self
+            .methods
             .iter()
-            .map(|&m| Entry::new(Swatch::Line(colour(m), 3), m.label()))
+            .enumerate()
+            .map(|(k, m)| Entry::new(Swatch::Line(colour(k), 3), m.label))
             .collect();
         entries.push(Entry::new(
             Swatch::Text,
@@ -104,16 +135,16 @@ fn panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     caption: &str,
     x_range: std::ops::Range<f64>,
-    rate: Rate,
-    methods: &[(Method, Points)],
+    rate: RateName<'_>,
+    method_count: usize,
+    methods: &[(usize, Points)],
     single: Option<f64>,
 ) -> Result<(), FigureError> {
     // One magnitude: the methods side by side around it, so their bars do not
     // hide each other.
-    let dodge = |method: Method| {
+    let dodge = |k: usize| {
         single.map_or(0.0, |_| {
-            let k = METHODS.iter().position(|&m| m == method).unwrap_or(0) as f64;
-            0.022 * (k - (METHODS.len() as f64 - 1.0) / 2.0)
+            0.022 * (k as f64 - (method_count as f64 - 1.0) / 2.0)
         })
     };
     let x_desc = match single {
@@ -130,7 +161,7 @@ fn panel<DB: DrawingBackend>(
         .configure_mesh()
         .x_desc(x_desc)
         .x_labels(if single.is_some() { 3 } else { 10 })
-        .y_desc(format!("{} rate", rate.key().replace('_', " ")))
+        .y_desc(format!("{} rate", rate.key.replace('_', " ")))
         .axis_desc_style(axis_font())
         .label_style(tick_font())
         .x_label_formatter(&|x| format!("{x:.2}"))
@@ -138,9 +169,9 @@ fn panel<DB: DrawingBackend>(
         .max_light_lines(0)
         .bold_line_style(RGBColor(225, 225, 225))
         .draw()?;
-    for (method, points) in methods {
-        let c = colour(*method);
-        let shift = dodge(*method);
+    for &(k, ref points) in methods {
+        let c = colour(k);
+        let shift = dodge(k);
         let points: Points = points
             .iter()
             .map(|&(x, v, lo, hi)| (x + shift, v, lo, hi))
@@ -172,9 +203,15 @@ fn panel<DB: DrawingBackend>(
 
 /// One rate of a sweep of `scenario` against the magnitude: a line per method
 /// with its Wilson 95 % interval as a band (a bar where there is one magnitude),
-/// one panel per data length. `rows` are the scenario's rows of `rates.json`;
-/// methods without runs in a cell are left out of it.
-pub fn sweep_rates(scenario: &str, rows: &[RateRow], rate: Rate) -> Result<Chart, FigureError> {
+/// one panel per data length. `rows` are the scenario's rows of `rates.json` for
+/// `rate`; `methods` are drawn in their order (colour and legend); methods
+/// without runs in a cell are left out of it.
+pub fn sweep_rates(
+    scenario: &str,
+    methods: &[RateMethod<'_>],
+    rows: &[RatePoint<'_>],
+    rate: RateName<'_>,
+) -> Result<Chart, FigureError> {
     if rows.is_empty() {
         return Err(FigureError::Data {
             chart: "sweep rates",
@@ -187,19 +224,20 @@ pub fn sweep_rates(scenario: &str, rows: &[RateRow], rate: Rate) -> Result<Chart
     let panels = lengths
         .iter()
         .map(|&n| {
-            let methods = METHODS
+            let methods = methods
                 .iter()
-                .map(|&m| {
+                .enumerate()
+                .map(|(k, m)| {
                     let mut points: Points = rows
                         .iter()
-                        .filter(|r| r.samples == n && r.method == m.key())
-                        .filter_map(|r| match rate.of(r) {
+                        .filter(|r| r.samples == n && r.method == m.key)
+                        .filter_map(|r| match r.rate {
                             [Some(v), Some(lo), Some(hi)] => Some((r.magnitude, v, lo, hi)),
                             _ => None,
                         })
                         .collect();
                     points.sort_by(|a, b| a.0.total_cmp(&b.0));
-                    (m, points)
+                    (k, points)
                 })
                 .filter(|(_, p)| !p.is_empty())
                 .collect();
@@ -207,8 +245,9 @@ pub fn sweep_rates(scenario: &str, rows: &[RateRow], rate: Rate) -> Result<Chart
         })
         .collect();
     render(&RatesFigure {
-        title: format!("{scenario}: {}", rate.label()),
+        title: format!("{scenario}: {}", rate.label),
         rate,
+        methods,
         panels,
         rows,
     })

@@ -4,7 +4,6 @@ use std::ops::Range;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use scenarios::ClosedLoopData;
 
 use crate::error::FigureError;
 use crate::layout::{
@@ -17,11 +16,42 @@ use crate::render::{Chart, Figure, render};
 /// Colours of signal 1, 2, … (cycling).
 const SIGNALS: [RGBColor; 6] = [BLUE, VERMILION, GREEN, ORANGE, PURPLE, SKY];
 
+/// The series of a closed-loop run, each indexed `[signal][k]`, all of one length.
+#[derive(Debug, Clone, Copy)]
+pub struct RunSeries<'a> {
+    /// `y_i(k)`.
+    pub outputs: &'a [Vec<f64>],
+    /// `u_j(k)`.
+    pub inputs: &'a [Vec<f64>],
+    /// `ds_i(k)`.
+    pub disturbance: &'a [Vec<f64>],
+    /// The sample time, in the model's time unit.
+    pub sample_time: f64,
+}
+
+impl RunSeries<'_> {
+    /// Samples of the run (the shortest series).
+    pub fn len(&self) -> usize {
+        self.outputs
+            .iter()
+            .chain(self.inputs)
+            .chain(self.disturbance)
+            .map(Vec::len)
+            .min()
+            .unwrap_or(0)
+    }
+
+    /// Whether the run has no samples.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+}
+
 /// What part of a run to draw.
 #[derive(Debug, Clone)]
 pub struct TrajectoryView<'a> {
     /// The run.
-    pub data: &'a ClosedLoopData,
+    pub data: RunSeries<'a>,
     /// Samples before the analysis window (shaded).
     pub burn_in: usize,
     /// Samples `k` to draw.
@@ -44,7 +74,7 @@ impl Figure for TrajectoryFigure<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), FigureError> {
         let (panels, legend) = layout::frame(root, &self.title, 2)?;
         let areas = panels.split_evenly((3, 1));
-        let data = self.view.data;
+        let data = &self.view.data;
         let outputs: Vec<String> = (0..data.outputs.len())
             .map(|i| self.names.output(i))
             .collect();
@@ -57,19 +87,19 @@ impl Figure for TrajectoryFigure<'_> {
             (
                 "(a) measured outputs y",
                 "y (deviation, model units)",
-                &data.outputs,
+                data.outputs,
                 &outputs,
             ),
             (
                 "(b) controller inputs u",
                 "u (deviation, model units)",
-                &data.inputs,
+                data.inputs,
                 &inputs,
             ),
             (
                 "(c) estimated disturbances ds = y − Ĝu",
                 "ds (output units)",
-                &data.disturbance,
+                data.disturbance,
                 &ds,
             ),
         ];

@@ -9,7 +9,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use scenarios::sweep::{self, CellCounts, METHODS, Plan, RATES, RateRow, Tally};
+use scenarios::sweep::{self, CellCounts, METHODS, Plan, RATES, Rate, RateRow, Tally};
 use serde::{Deserialize, Serialize};
 
 use crate::csv_io::{create_dir, write_atomically, write_bytes_atomically};
@@ -234,17 +234,49 @@ fn emit_results(
 pub fn plots(scenarios: &[String], rows: &[RateRow]) -> Result<Vec<(String, figures::Chart)>> {
     let mut charts = Vec::new();
     for name in scenarios {
-        let mine: Vec<RateRow> = rows
-            .iter()
-            .filter(|r| &r.scenario == name)
-            .cloned()
-            .collect();
+        let mine: Vec<&RateRow> = rows.iter().filter(|r| &r.scenario == name).collect();
         for rate in RATES {
-            let chart = figures::sweep_rates(name, &mine, rate)?;
+            let chart = figures::sweep_rates(
+                name,
+                &chart_methods(),
+                &chart_points(&mine, rate),
+                chart_rate(rate),
+            )?;
             charts.push((format!("{name}-{}", rate.key().replace('_', "-")), chart));
         }
     }
     Ok(charts)
+}
+
+/// `rate` of each row, as the chart reads it.
+fn chart_points<'a>(rows: &[&'a RateRow], rate: Rate) -> Vec<figures::RatePoint<'a>> {
+    rows.iter()
+        .map(|r| figures::RatePoint {
+            method: &r.method,
+            magnitude: r.magnitude,
+            samples: r.samples,
+            runs: r.runs,
+            rate: rate.of(r),
+        })
+        .collect()
+}
+
+fn chart_rate(rate: Rate) -> figures::RateName<'static> {
+    figures::RateName {
+        key: rate.key(),
+        label: rate.label(),
+    }
+}
+
+/// The sweep's methods as the chart draws them, in [`METHODS`] order.
+fn chart_methods() -> Vec<figures::RateMethod<'static>> {
+    METHODS
+        .iter()
+        .map(|m| figures::RateMethod {
+            key: m.key(),
+            label: m.label(),
+        })
+        .collect()
 }
 
 fn rates_csv(rows: &[RateRow]) -> Result<String> {

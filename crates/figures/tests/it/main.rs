@@ -2,8 +2,9 @@
 
 use causality::{Diagnosis, GrangerSettings, NoiseReference};
 use figures::{
-    CoefficientCheck, ConvergencePanel, FigureError, Names, chi_square_critical,
-    coefficient_convergence, coefficients_vs_reference, variance_orders, wald_statistics,
+    CoefficientCheck, ConvergencePanel, FigureError, Names, RateMethod, RateName, RatePoint,
+    chi_square_critical, coefficient_convergence, coefficients_vs_reference, variance_orders,
+    wald_statistics,
 };
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -246,39 +247,58 @@ fn convergence_without_kept_coefficients_is_an_error_not_a_panic() {
     );
 }
 
-/// Hand-made sweep counts of one scenario: Wald rule 8/10, 9/10, 10/10 exact at
-/// magnitudes 1.0, 1.5, 2.0 and two lengths.
-fn sweep_cells(magnitudes: &[f64]) -> Vec<scenarios::sweep::CellCounts> {
-    use scenarios::sweep::{CellCounts, Counts, METHODS};
-    let mut cells = Vec::new();
+/// The methods of the hand-made sweep; only `wald` has runs.
+const METHODS: [RateMethod<'static>; 3] = [
+    RateMethod {
+        key: "f_test",
+        label: "F-test",
+    },
+    RateMethod {
+        key: "granger",
+        label: "Granger+paper",
+    },
+    RateMethod {
+        key: "granger_wald",
+        label: "Granger+Wald",
+    },
+];
+
+const EXACT: RateName<'static> = RateName {
+    key: "exact",
+    label: "exact (located set = truth)",
+};
+
+/// Hand-made sweep rates of one scenario: the Wald rule 8/10, 9/10, 10/10 exact at
+/// magnitudes 1.0, 1.5, 2.0 and two lengths (with made-up intervals); the other
+/// methods did not run.
+fn sweep_points(magnitudes: &[f64]) -> Vec<RatePoint<'static>> {
+    let mut points = Vec::new();
     for &samples in &[1000, 5000] {
         for (k, &magnitude) in magnitudes.iter().enumerate() {
-            let mut methods = vec![Counts::default(); METHODS.len()];
-            methods[3] = Counts {
-                runs: 10,
-                detected: 10,
-                exact: 8 + k as u64,
-                false_channel: 1,
-                ambiguous: 0,
-            };
-            cells.push(CellCounts {
-                scenario: "s".to_owned(),
-                magnitude,
-                samples,
-                finished: 10,
-                diverged: 0,
-                methods,
-            });
+            for method in METHODS {
+                let exact = (8 + k) as f64 / 10.0;
+                let ran = method.key == "granger_wald";
+                points.push(RatePoint {
+                    method: method.key,
+                    magnitude,
+                    samples,
+                    runs: if ran { 10 } else { 0 },
+                    rate: if ran {
+                        [Some(exact), Some(exact - 0.2), Some((exact + 0.1).min(1.0))]
+                    } else {
+                        [None; 3]
+                    },
+                });
+            }
         }
     }
-    cells
+    points
 }
 
 #[test]
 fn sweep_rates_draw_a_panel_per_length_and_a_line_per_method_that_ran() {
-    use scenarios::sweep::{Rate, rows};
-    let rows = rows(&sweep_cells(&[1.0, 1.5, 2.0]));
-    let chart = figures::sweep_rates("s", &rows, Rate::Exact).unwrap();
+    let points = sweep_points(&[1.0, 1.5, 2.0]);
+    let chart = figures::sweep_rates("s", &METHODS, &points, EXACT).unwrap();
     for needle in [
         "s: exact (located set = truth)",
         "(a) N = 1000 samples, 10 runs",
@@ -293,16 +313,17 @@ fn sweep_rates_draw_a_panel_per_length_and_a_line_per_method_that_ran() {
     // The interval is a band: one polygon per panel for the one method that ran.
     assert_eq!(chart.svg.matches("<polygon").count(), 2);
     // One magnitude: the methods side by side, the interval as a bar.
-    let one = rows_of_one_magnitude();
-    let chart = figures::sweep_rates("s", &one, Rate::FalseChannel).unwrap();
+    let one = sweep_points(&[1.0]);
+    let false_channel = RateName {
+        key: "false_channel",
+        label: "false channel",
+    };
+    let chart = figures::sweep_rates("s", &METHODS, &one, false_channel).unwrap();
     assert!(chart.svg.contains("methods side by side at magnitude 1"));
+    assert!(chart.svg.contains("false channel rate"));
     assert_eq!(chart.svg.matches("<polygon").count(), 0);
     assert!(matches!(
-        figures::sweep_rates("s", &[], Rate::Exact),
+        figures::sweep_rates("s", &METHODS, &[], EXACT),
         Err(FigureError::Data { .. })
     ));
-}
-
-fn rows_of_one_magnitude() -> Vec<scenarios::sweep::RateRow> {
-    scenarios::sweep::rows(&sweep_cells(&[1.0]))
 }
