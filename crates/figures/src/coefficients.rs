@@ -3,6 +3,7 @@
 //! paper's ±0.05 limits (Figures 6 and 7).
 
 use causality::GrangerPair;
+use plant::Channel;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -49,8 +50,8 @@ impl Figure for ConvergenceFigure<'_> {
                 } else {
                     String::new()
                 },
-                self.names.regression(pair.output, pair.input),
-                self.names.channel(pair.output, pair.input),
+                self.names.regression(Channel::new(pair.output, pair.input)),
+                self.names.channel(Channel::new(pair.output, pair.input)),
             );
             convergence_panel(area, caption.trim(), panel)?;
         }
@@ -241,8 +242,8 @@ impl Figure for CheckFigure<'_> {
         let n = c.estimate.len();
         let mut caption = format!(
             "{}, {}: AR part of ARX({n}, full)",
-            self.names.regression(c.output, c.input),
-            self.names.channel(c.output, c.input)
+            self.names.regression(Channel::new(c.output, c.input)),
+            self.names.channel(Channel::new(c.output, c.input))
         );
         if let Some(over) = c.over_limit {
             caption.push_str(&format!("; {over} of {n} over ±{}", c.tolerance));

@@ -28,18 +28,21 @@ impl Names<'_> {
             .unwrap_or_else(|| format!("u{}", input + 1))
     }
 
-    /// The regression `ds_<output> ~ <input>` of a pair (0-based).
-    pub fn regression(&self, output: usize, input: usize) -> String {
-        format!("ds_{} ~ {}", self.output(output), self.input(input))
+    /// The regression `ds_<output> ~ <input>` of a channel's pair.
+    pub fn regression(&self, channel: Channel) -> String {
+        format!(
+            "ds_{} ~ {}",
+            self.output(channel.output),
+            self.input(channel.input)
+        )
     }
 
-    /// `G21 (u1 → y2)`: channel and tags of a pair (0-based).
-    pub fn channel(&self, output: usize, input: usize) -> String {
+    /// `G21 (u1 → y2)`: a channel and its tags.
+    pub fn channel(&self, channel: Channel) -> String {
         format!(
-            "{} ({} → {})",
-            Channel::new(output, input),
-            self.input(input),
-            self.output(output)
+            "{channel} ({} → {})",
+            self.input(channel.input),
+            self.output(channel.output)
         )
     }
 }

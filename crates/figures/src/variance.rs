@@ -3,6 +3,7 @@
 //! windows, and the output's limit band, one panel per (output, input) pair.
 
 use causality::GrangerPair;
+use plant::Channel;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -48,8 +49,8 @@ impl Figure for VarianceFigure<'_> {
                 } else {
                     String::new()
                 },
-                self.names.regression(pair.output, pair.input),
-                self.names.channel(pair.output, pair.input),
+                self.names.regression(Channel::new(pair.output, pair.input)),
+                self.names.channel(Channel::new(pair.output, pair.input)),
                 if pair.causal { "causal" } else { "not causal" }
             );
             panel(area, caption.trim(), pair)?;

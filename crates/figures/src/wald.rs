@@ -2,6 +2,7 @@
 //! the χ² critical value.
 
 use causality::{AssistantPair, chi_square_survival};
+use plant::Channel;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -86,7 +87,7 @@ impl Figure for WaldFigure<'_> {
         let labels: Vec<String> = self
             .pairs
             .iter()
-            .map(|p| self.names.channel(p.output, p.input))
+            .map(|p| self.names.channel(Channel::new(p.output, p.input)))
             .collect();
         let mut chart = ChartBuilder::on(&panel)
             .caption(

@@ -26,12 +26,12 @@ fn file_part(tag: &str) -> String {
 }
 
 /// `G21-y2-u1` for output 2 and input 1 (0-based 1 and 0), prefixed when asked.
-pub fn pair_stem(prefix: Option<&str>, model: &ModelSpec, output: usize, input: usize) -> String {
+pub fn pair_stem(prefix: Option<&str>, model: &ModelSpec, channel: Channel) -> String {
     let stem = format!(
         "{}-{}-{}",
-        file_part(&Channel::new(output, input).to_string()),
-        file_part(&model.output_names[output]),
-        file_part(&model.input_names[input])
+        file_part(&channel.to_string()),
+        file_part(&model.output_names[channel.output]),
+        file_part(&model.input_names[channel.input])
     );
     match prefix {
         Some(p) => format!("{}-{stem}", file_part(p)),
@@ -87,8 +87,8 @@ pub fn write_charts(
         .collect();
     for pair in &report.granger {
         let (o, i) = (pair.output, pair.input);
-        let stem = pair_stem(prefix, model, o, i);
-        let title = format!("{}: {}", report.scenario, names.channel(o, i));
+        let stem = pair_stem(prefix, model, pair.channel());
+        let title = format!("{}: {}", report.scenario, names.channel(pair.channel()));
         let variance = figures::variance_orders(&title, names, &[pair])?;
         write_chart(dir, &format!("{stem}-variance"), &variance, &mut written)?;
         let check = match report

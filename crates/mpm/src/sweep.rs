@@ -79,7 +79,7 @@ struct CountsFile {
 /// second ends the program.
 static CANCEL: AtomicBool = AtomicBool::new(false);
 
-fn parse_shard(text: &str) -> Result<[usize; 2]> {
+fn parse_shard(text: &str) -> Result<sweep::Shard> {
     let bad = || {
         BadInput::new(format!(
             "--shard {text}: expected K/N with 1 ≤ K ≤ N (e.g. --shard 2/4)"
@@ -88,10 +88,7 @@ fn parse_shard(text: &str) -> Result<[usize; 2]> {
     let (k, n) = text.split_once('/').ok_or_else(bad)?;
     let k: usize = k.trim().parse().map_err(|_| bad())?;
     let n: usize = n.trim().parse().map_err(|_| bad())?;
-    if k == 0 || n == 0 || k > n {
-        return Err(bad().into());
-    }
-    Ok([k, n])
+    Ok(sweep::Shard::new(k, n).ok_or_else(bad)?)
 }
 
 /// A family name, a built-in scenario name or a scenario file.
@@ -130,7 +127,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
     let plan = Plan::new(scenarios, &magnitudes, &samples, args.runs, args.seed)?;
     let shard = args.shard.as_deref().map(parse_shard).transpose()?;
     let runs = match shard {
-        Some([k, n]) => sweep::shard_runs(plan.runs, k, n),
+        Some(shard) => shard.runs(plan.runs),
         None => 0..plan.runs,
     };
     if let Some(dir) = &args.out {
@@ -182,7 +179,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
         magnitudes: plan.magnitudes.clone(),
         samples: plan.samples.clone(),
         methods: METHODS.iter().map(|m| m.key().to_owned()).collect(),
-        shard,
+        shard: shard.map(|s| [s.index(), s.count()]),
         run_range: [runs.start, runs.end],
         partial: tally.partial,
         cells: tally.cells.clone(),

@@ -42,9 +42,7 @@ pub use counts::RunResult;
 pub use counts::{CellCounts, Counts, Tally};
 pub use families::{FAMILIES, Family, family};
 pub use magnitude::{at_magnitude, effective_truth, has_mismatch};
-pub use plan::{
-    Cell, DEFAULT_MAGNITUDES, DEFAULT_RUNS, DEFAULT_SAMPLES, Plan, run_seed, shard_runs,
-};
+pub use plan::{Cell, DEFAULT_MAGNITUDES, DEFAULT_RUNS, DEFAULT_SAMPLES, Plan, Shard, run_seed};
 pub use rates::{RATES, Rate, RateRow, rows};
 pub use run::{Control, simulate_run, sweep};
 pub use wilson::{Z_95, rate, wilson};

@@ -150,10 +150,36 @@ impl Plan {
     }
 }
 
-/// The runs of shard `k` of `n` (1-based `k`): the `k`-th of `n` nearly equal
-/// consecutive blocks of `0..runs`.
-pub fn shard_runs(runs: usize, k: usize, n: usize) -> Range<usize> {
-    let start = runs * (k - 1) / n;
-    let end = runs * k / n;
-    start..end
+/// Shard `index` of `count` (1-based `index`, `1 ≤ index ≤ count`): the
+/// `index`-th of `count` nearly equal consecutive blocks of a sweep's runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    index: usize,
+    count: usize,
+}
+
+impl Shard {
+    /// Shard `index` of `count`; `None` unless `1 ≤ index ≤ count`.
+    pub fn new(index: usize, count: usize) -> Option<Self> {
+        (1..=count)
+            .contains(&index)
+            .then_some(Self { index, count })
+    }
+
+    /// The 1-based index.
+    pub fn index(self) -> usize {
+        self.index
+    }
+
+    /// How many shards there are.
+    pub fn count(self) -> usize {
+        self.count
+    }
+
+    /// This shard's runs of `0..runs`.
+    pub fn runs(self, runs: usize) -> Range<usize> {
+        let start = runs * (self.index - 1) / self.count;
+        let end = runs * self.index / self.count;
+        start..end
+    }
 }

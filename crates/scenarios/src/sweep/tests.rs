@@ -271,7 +271,7 @@ fn shards_cover_every_run_once() {
         for n in 1..=5 {
             let mut covered = Vec::new();
             for k in 1..=n {
-                covered.extend(shard_runs(runs, k, n));
+                covered.extend(Shard::new(k, n).expect("1 ≤ k ≤ n").runs(runs));
             }
             assert_eq!(covered, (0..runs).collect::<Vec<_>>());
         }
