@@ -158,9 +158,12 @@ fn value(row: Option<&RateRow>, rate: Rate) -> Option<f64> {
 
 /// The CSV of every row (`docs/evaluation-rates.csv`).
 pub fn rates_csv(evaluation: &Evaluation) -> String {
-    let mut out = String::from(
-        "method,scenario,magnitude,samples,runs,detected,detected_lo,detected_hi,exact,exact_lo,exact_hi,false_channel,false_channel_lo,false_channel_hi,ambiguous,ambiguous_lo,ambiguous_hi\n",
-    );
+    let mut out = String::from("method,scenario,magnitude,samples,runs");
+    for rate in RATES {
+        let key = rate.key();
+        let _ = write!(out, ",{key},{key}_lo,{key}_hi");
+    }
+    out.push('\n');
     let f = |x: Option<f64>| x.map_or_else(String::new, |v| format!("{v}"));
     for r in &evaluation.rows {
         let _ = write!(

@@ -185,7 +185,7 @@ pub fn figures(cases: &[Case]) -> Result<Vec<(String, Chart)>> {
                 &format!(
                     "Figure {number} — {}: {} against the noise model",
                     g21.label,
-                    g21.names().regression(1, input)
+                    g21.names().regression(plant::Channel::new(1, input))
                 ),
                 g21.names(),
                 check,

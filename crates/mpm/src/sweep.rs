@@ -296,14 +296,15 @@ fn cell(rate: [Option<f64>; 3]) -> String {
 /// The markdown table of every row.
 pub fn markdown_table(rows: &[RateRow]) -> String {
     let mut out = String::from(
-        "| scenario | magnitude | N | method | runs | detected | exact | false channel | ambiguous |\n\
-         |---|---:|---:|---|---:|---|---|---|---|\n",
+        "| scenario | magnitude | N | method | runs | detected | exact | false channel | ambiguous \
+         | confidently false |\n\
+         |---|---:|---:|---|---:|---|---|---|---|---|\n",
     );
     for row in rows {
         let label = sweep::Method::from_key(&row.method).map_or(row.method.as_str(), |m| m.label());
         let _ = writeln!(
             out,
-            "| {} | {} | {} | {label} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {label} | {} | {} | {} | {} | {} | {} |",
             row.scenario,
             row.magnitude,
             row.samples,
@@ -312,6 +313,7 @@ pub fn markdown_table(rows: &[RateRow]) -> String {
             cell(sweep::Rate::Exact.of(row)),
             cell(sweep::Rate::FalseChannel.of(row)),
             cell(sweep::Rate::Ambiguous.of(row)),
+            cell(sweep::Rate::ConfidentFalse.of(row)),
         );
     }
     out

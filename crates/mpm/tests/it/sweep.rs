@@ -79,6 +79,9 @@ fn a_small_sweep_writes_rates_with_intervals_a_table_and_plots() {
         "ambiguous",
         "ambiguous_lo",
         "ambiguous_hi",
+        "confident_false",
+        "confident_false_lo",
+        "confident_false_hi",
     ];
     for r in &rows {
         let object = r.as_object().unwrap();
@@ -89,7 +92,13 @@ fn a_small_sweep_writes_rates_with_intervals_a_table_and_plots() {
         assert_eq!(r["scenario"], "wood-berry-g21-gain");
         assert_eq!(r["samples"], 2000);
         if r["runs"].as_u64().unwrap() > 0 {
-            for rate in ["detected", "exact", "false_channel", "ambiguous"] {
+            for rate in [
+                "detected",
+                "exact",
+                "false_channel",
+                "ambiguous",
+                "confident_false",
+            ] {
                 let (v, lo, hi) = (
                     r[rate].as_f64().unwrap(),
                     r[format!("{rate}_lo")].as_f64().unwrap(),

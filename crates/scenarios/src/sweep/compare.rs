@@ -3,6 +3,8 @@
 use plant::Channel;
 use serde::{Deserialize, Serialize};
 
+use causality::{OutputVerdict, Verdict};
+
 use crate::report::Report;
 
 /// The methods a sweep counts: every method of the report's `located` and
@@ -95,44 +97,74 @@ pub struct Outcome {
     pub false_channel: bool,
     /// Some output's verdict is `ambiguous`.
     pub ambiguous: bool,
+    /// Confidently wrong: some located channel is not in the truth and its
+    /// output's verdict is `located` (for a method without verdicts, every
+    /// location is confident). What a reader would act on.
+    pub confident_false: bool,
 }
 
-/// The one comparison of a method's answer with the truth. `located`: the
-/// channels it locates; `flagged`: the outputs it calls mismatched (the outputs of
-/// `located` count whether listed or not; the Granger rules also flag an output
-/// whose input they cannot locate); `ambiguous`: some verdict of it is
-/// ambiguous; `truth`: the mismatched channels.
-pub fn compare(
-    located: &[Channel],
-    flagged: &[usize],
-    ambiguous: bool,
-    truth: &[Channel],
-) -> Outcome {
+/// A method's answer in one run, as [`compare`] reads it.
+#[derive(Debug, Clone, Copy)]
+pub struct Answer<'a> {
+    /// The channels it locates.
+    pub located: &'a [Channel],
+    /// The outputs it calls mismatched (the outputs of `located` count whether
+    /// listed or not; the Granger rules also flag an output whose input they
+    /// cannot locate).
+    pub flagged: &'a [usize],
+    /// Its verdict per output; `None` for a method without verdicts (the band
+    /// rule), whose every location is confident.
+    pub verdicts: Option<&'a [OutputVerdict]>,
+}
+
+/// The one comparison of a method's answer with the truth (the mismatched
+/// channels).
+pub fn compare(answer: Answer<'_>, truth: &[Channel]) -> Outcome {
     let in_truth = |c: &Channel| truth.contains(c);
     let truth_output = |o: usize| truth.iter().any(|t| t.output == o);
+    let Answer {
+        located, flagged, ..
+    } = answer;
     let detected =
         flagged.iter().any(|&o| truth_output(o)) || located.iter().any(|c| truth_output(c.output));
     let false_channel = located.iter().any(|c| !in_truth(c));
     let exact = !false_channel && truth.iter().all(|t| located.contains(t));
+    let verdict_of = |output: usize| {
+        answer
+            .verdicts
+            .and_then(|v| v.iter().find(|v| v.output == output))
+            .map(|v| v.verdict)
+    };
+    let confident =
+        |c: &Channel| answer.verdicts.is_none() || verdict_of(c.output) == Some(Verdict::Located);
+    let ambiguous = answer
+        .verdicts
+        .is_some_and(|v| v.iter().any(|v| v.verdict == Verdict::Ambiguous));
     Outcome {
         detected,
         exact,
         false_channel,
         ambiguous,
+        confident_false: located.iter().any(|c| !in_truth(c) && confident(c)),
     }
 }
 
 /// Each method's outcome on `report` against `truth`, in [`METHODS`] order;
 /// `None` where the method did not run on this window.
 pub fn outcomes(report: &Report, truth: &[Channel]) -> [Option<Outcome>; METHODS.len()] {
-    let ambiguous = |verdicts: &[causality::OutputVerdict]| {
-        verdicts
-            .iter()
-            .any(|v| v.verdict == causality::Verdict::Ambiguous)
-    };
     let v = &report.verdicts;
     let l = &report.located;
-    let mismatched = &report.mismatched_outputs;
+    let mismatched = &report.mismatched_outputs[..];
+    let answer = |located: &[Channel], flagged: &[usize], verdicts: &[OutputVerdict]| {
+        compare(
+            Answer {
+                located,
+                flagged,
+                verdicts: Some(verdicts),
+            },
+            truth,
+        )
+    };
     METHODS.map(|method| match method {
         Method::FTest => {
             let located: Vec<Channel> = v
@@ -140,7 +172,7 @@ pub fn outcomes(report: &Report, truth: &[Channel]) -> [Option<Outcome>; METHODS
                 .iter()
                 .flat_map(|o| o.inputs.iter().map(|&j| Channel::new(o.output, j)))
                 .collect();
-            Some(compare(&located, mismatched, ambiguous(&v.f_test), truth))
+            Some(answer(&located, mismatched, &v.f_test))
         }
         Method::Band => {
             let located: Vec<Channel> = report
@@ -149,28 +181,33 @@ pub fn outcomes(report: &Report, truth: &[Channel]) -> [Option<Outcome>; METHODS
                 .filter(|p| p.band_causal)
                 .map(|p| Channel::new(p.output, p.input))
                 .collect();
-            Some(compare(&located, &[], false, truth))
+            let band = Answer {
+                located: &located,
+                flagged: &[],
+                verdicts: None,
+            };
+            Some(compare(band, truth))
         }
         Method::Granger => l
             .granger
             .as_ref()
             .zip(v.granger.as_ref())
-            .map(|(c, v)| compare(c, mismatched, ambiguous(v), truth)),
+            .map(|(c, v)| answer(c, mismatched, v)),
         Method::GrangerWald => l
             .granger_wald
             .as_ref()
             .zip(v.granger_wald.as_ref())
-            .map(|(c, v)| compare(c, mismatched, ambiguous(v), truth)),
+            .map(|(c, v)| answer(c, mismatched, v)),
         Method::GrangerJoint => l
             .granger_joint
             .as_ref()
             .zip(v.granger_joint.as_ref())
-            .map(|(c, v)| compare(c, &[], ambiguous(v), truth)),
+            .map(|(c, v)| answer(c, &[], v)),
         Method::PartialCorrelation => l
             .partial_correlation
             .as_ref()
             .zip(v.partial_correlation.as_ref())
-            .map(|(c, v)| compare(c, &[], ambiguous(v), truth)),
+            .map(|(c, v)| answer(c, &[], v)),
         Method::Decussation => l
             .decussation
             .as_ref()
@@ -180,12 +217,12 @@ pub fn outcomes(report: &Report, truth: &[Channel]) -> [Option<Outcome>; METHODS
                     .decussation
                     .as_ref()
                     .map_or(&[][..], |d| &d.abnormal_rows[..]);
-                compare(c, rows, ambiguous(v), truth)
+                answer(c, rows, v)
             }),
         Method::DecussationLoo => l
             .decussation_loo
             .as_ref()
             .zip(v.decussation_loo.as_ref())
-            .map(|(c, v)| compare(c, &[], ambiguous(v), truth)),
+            .map(|(c, v)| answer(c, &[], v)),
     })
 }

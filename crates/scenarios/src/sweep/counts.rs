@@ -28,6 +28,10 @@ pub struct Counts {
     pub false_channel: u64,
     /// Runs with [`Outcome::ambiguous`].
     pub ambiguous: u64,
+    /// Runs with [`Outcome::confident_false`] (0 when read from counts written
+    /// before it was counted).
+    #[serde(default)]
+    pub confident_false: u64,
 }
 
 impl Counts {
@@ -38,6 +42,7 @@ impl Counts {
         self.exact += u64::from(outcome.exact);
         self.false_channel += u64::from(outcome.false_channel);
         self.ambiguous += u64::from(outcome.ambiguous);
+        self.confident_false += u64::from(outcome.confident_false);
     }
 
     /// Adds another set of counts (a shard, a thread's share).
@@ -47,6 +52,7 @@ impl Counts {
         self.exact += other.exact;
         self.false_channel += other.false_channel;
         self.ambiguous += other.ambiguous;
+        self.confident_false += other.confident_false;
     }
 }
 

@@ -1,4 +1,4 @@
-//! Monte-Carlo sweeps (issue 16): how often each method finds a mismatch, locates
+//! Monte-Carlo sweeps: how often each method finds a mismatch, locates
 //! it exactly, blames a healthy channel or says "ambiguous", as the mismatch grows
 //! and the data shorten — with Wilson 95 % intervals.
 //!
@@ -20,7 +20,10 @@
 //! - **Counting** ([`compare`]): per method and run, *detected* (an output the
 //!   method flags has a mismatched channel), *exact* (the located set equals the
 //!   truth), *false channel* (some located channel is not in the truth) and
-//!   *ambiguous* (some output's verdict is `ambiguous`). A method that could not
+//!   *ambiguous* (some output's verdict is `ambiguous`) and *confidently false*
+//!   (a located channel is not in the truth and its output's verdict is
+//!   `located`: the wrong answer a reader would act on; a method without
+//!   verdicts, the band rule, is confident in every location). A method that could not
 //!   run on a window (too short for the joint model, …) is left out of that
 //!   cell's denominator; a run whose closed loop diverges is counted apart.
 //! - **Rates** are fractions `k/n` with the Wilson score interval ([`wilson`]).
@@ -37,7 +40,7 @@ mod rates;
 mod run;
 mod wilson;
 
-pub use compare::{METHODS, Method, Outcome, compare, outcomes};
+pub use compare::{Answer, METHODS, Method, Outcome, compare, outcomes};
 pub use counts::RunResult;
 pub use counts::{CellCounts, Counts, Tally};
 pub use families::{FAMILIES, Family, family};

@@ -44,6 +44,13 @@ pub struct RateRow {
     pub ambiguous_lo: Option<f64>,
     /// Its upper bound.
     pub ambiguous_hi: Option<f64>,
+    /// Confidently-false rate: a healthy channel located in an output whose
+    /// verdict is `located`.
+    pub confident_false: Option<f64>,
+    /// Its lower bound.
+    pub confident_false_lo: Option<f64>,
+    /// Its upper bound.
+    pub confident_false_hi: Option<f64>,
 }
 
 /// The rows of every cell and method: cell by cell, methods in [`METHODS`] order.
@@ -58,6 +65,8 @@ pub fn rows(cells: &[CellCounts]) -> Vec<RateRow> {
                 let [false_channel, false_channel_lo, false_channel_hi] =
                     rate(c.false_channel, c.runs);
                 let [ambiguous, ambiguous_lo, ambiguous_hi] = rate(c.ambiguous, c.runs);
+                let [confident_false, confident_false_lo, confident_false_hi] =
+                    rate(c.confident_false, c.runs);
                 RateRow {
                     method: method.key().to_owned(),
                     scenario: cell.scenario.clone(),
@@ -76,13 +85,16 @@ pub fn rows(cells: &[CellCounts]) -> Vec<RateRow> {
                     ambiguous,
                     ambiguous_lo,
                     ambiguous_hi,
+                    confident_false,
+                    confident_false_lo,
+                    confident_false_hi,
                 }
             })
         })
         .collect()
 }
 
-/// The four rates of a row.
+/// The rates of a row.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Rate {
     /// [`Outcome::detected`].
@@ -93,24 +105,29 @@ pub enum Rate {
     FalseChannel,
     /// [`Outcome::ambiguous`].
     Ambiguous,
+    /// [`Outcome::confident_false`].
+    ConfidentFalse,
 }
 
 /// Every rate, in the order of tables.
-pub const RATES: [Rate; 4] = [
+pub const RATES: [Rate; 5] = [
     Rate::Detected,
     Rate::Exact,
     Rate::FalseChannel,
     Rate::Ambiguous,
+    Rate::ConfidentFalse,
 ];
 
 impl Rate {
-    /// The row key: `detected`, `exact`, `false_channel`, `ambiguous`.
+    /// The row key: `detected`, `exact`, `false_channel`, `ambiguous`,
+    /// `confident_false`.
     pub fn key(self) -> &'static str {
         match self {
             Self::Detected => "detected",
             Self::Exact => "exact",
             Self::FalseChannel => "false_channel",
             Self::Ambiguous => "ambiguous",
+            Self::ConfidentFalse => "confident_false",
         }
     }
 
@@ -121,6 +138,9 @@ impl Rate {
             Self::Exact => "exact (located set = truth)",
             Self::FalseChannel => "false channel (a healthy channel located)",
             Self::Ambiguous => "ambiguous (some verdict ambiguous)",
+            Self::ConfidentFalse => {
+                "confidently false (a healthy channel located, verdict located)"
+            }
         }
     }
 
@@ -135,6 +155,11 @@ impl Rate {
                 row.false_channel_hi,
             ],
             Self::Ambiguous => [row.ambiguous, row.ambiguous_lo, row.ambiguous_hi],
+            Self::ConfidentFalse => [
+                row.confident_false,
+                row.confident_false_lo,
+                row.confident_false_hi,
+            ],
         }
     }
 }

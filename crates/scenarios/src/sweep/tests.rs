@@ -47,40 +47,116 @@ fn wilson_is_symmetric_bounded_and_undefined_without_trials() {
     assert_abs_diff_eq!(h, 0.3, epsilon = 1e-15);
 }
 
+/// `compare` of `located` with a verdict per located output: `ambiguous` makes
+/// every one of them ambiguous, else located.
+fn compare_verdicts(
+    located: &[Channel],
+    flagged: &[usize],
+    ambiguous: bool,
+    truth: &[Channel],
+) -> Outcome {
+    let mut outputs: Vec<usize> = located.iter().map(|c| c.output).collect();
+    outputs.dedup();
+    let kind = if ambiguous {
+        Verdict::Ambiguous
+    } else {
+        Verdict::Located
+    };
+    let verdicts: Vec<OutputVerdict> = outputs
+        .iter()
+        .map(|&o| {
+            let inputs: Vec<usize> = located
+                .iter()
+                .filter(|c| c.output == o)
+                .map(|c| c.input)
+                .collect();
+            verdict(o, kind, &inputs)
+        })
+        .collect();
+    let answer = Answer {
+        located,
+        flagged,
+        verdicts: Some(&verdicts),
+    };
+    compare(answer, truth)
+}
+
 #[test]
 fn compare_counts_each_rate_on_hand_made_answers() {
     let truth = [g(2, 1)];
-    let o = compare(&[g(2, 1)], &[1], false, &truth);
+    let o = compare_verdicts(&[g(2, 1)], &[1], false, &truth);
     assert_eq!(
         o,
         Outcome {
             detected: true,
             exact: true,
             false_channel: false,
-            ambiguous: false
+            ambiguous: false,
+            confident_false: false,
         }
     );
     // One right and one wrong channel: detected, not exact, a false channel.
-    let o = compare(&[g(2, 1), g(2, 2)], &[1], true, &truth);
+    let o = compare_verdicts(&[g(2, 1), g(2, 2)], &[1], true, &truth);
     assert!(o.detected && !o.exact && o.false_channel && o.ambiguous);
     // Output flagged, input not located: detected only.
-    let o = compare(&[], &[1], false, &truth);
+    let o = compare_verdicts(&[], &[1], false, &truth);
     assert!(o.detected && !o.exact && !o.false_channel);
     // The wrong output's channel: not detected, false channel.
-    let o = compare(&[g(1, 2)], &[0], false, &truth);
+    let o = compare_verdicts(&[g(1, 2)], &[0], false, &truth);
     assert!(!o.detected && !o.exact && o.false_channel);
     // A located channel's output counts as flagged even when not listed.
-    assert!(compare(&[g(2, 1)], &[], false, &truth).detected);
+    assert!(compare_verdicts(&[g(2, 1)], &[], false, &truth).detected);
     // Two mismatches, one found: detected, not exact, nothing false.
     let two = [g(1, 2), g(2, 1)];
-    let o = compare(&[g(2, 1)], &[1], false, &two);
+    let o = compare_verdicts(&[g(2, 1)], &[1], false, &two);
     assert!(o.detected && !o.exact && !o.false_channel);
-    assert!(compare(&[g(1, 2), g(2, 1)], &[0, 1], false, &two).exact);
+    assert!(compare_verdicts(&[g(1, 2), g(2, 1)], &[0, 1], false, &two).exact);
     // Healthy plant: silence is exact; any channel is a false alarm; never detected.
-    let o = compare(&[], &[], false, &[]);
+    let o = compare_verdicts(&[], &[], false, &[]);
     assert!(o.exact && !o.detected && !o.false_channel);
-    let o = compare(&[g(1, 1)], &[0], false, &[]);
+    let o = compare_verdicts(&[g(1, 1)], &[0], false, &[]);
     assert!(!o.exact && !o.detected && o.false_channel);
+}
+
+#[test]
+fn a_false_channel_is_confident_only_where_its_outputs_verdict_is_located() {
+    let truth = [g(2, 1)];
+    // A wrong channel named with a `located` verdict: confidently false.
+    let o = compare_verdicts(&[g(2, 2)], &[1], false, &truth);
+    assert!(o.false_channel && o.confident_false);
+    // The same channel as an ambiguous candidate: false, not confident.
+    let o = compare_verdicts(&[g(2, 1), g(2, 2)], &[1], true, &truth);
+    assert!(o.false_channel && !o.confident_false && o.ambiguous);
+    // Two outputs: the right one ambiguous, the wrong one located.
+    let verdicts = [
+        verdict(1, Verdict::Ambiguous, &[0, 1]),
+        verdict(0, Verdict::Located, &[1]),
+    ];
+    let located = [g(2, 1), g(2, 2), g(1, 2)];
+    let answer = Answer {
+        located: &located,
+        flagged: &[0, 1],
+        verdicts: Some(&verdicts),
+    };
+    let o = compare(answer, &truth);
+    assert!(o.ambiguous && o.confident_false);
+    // Only the ambiguous output wrong: not confident.
+    let answer = Answer {
+        located: &located[..2],
+        flagged: &[1],
+        verdicts: Some(&verdicts[..1]),
+    };
+    assert!(!compare(answer, &truth).confident_false);
+    // A method without verdicts (the band rule): every location is confident.
+    let band = Answer {
+        located: &[g(1, 1)],
+        flagged: &[],
+        verdicts: None,
+    };
+    let o = compare(band, &truth);
+    assert!(o.confident_false && !o.ambiguous);
+    // Right channels are never confidently false.
+    assert!(!compare_verdicts(&[g(2, 1)], &[1], false, &truth).confident_false);
 }
 
 fn verdict(output: usize, verdict: Verdict, inputs: &[usize]) -> OutputVerdict {
@@ -134,7 +210,7 @@ fn outcomes_read_every_method_from_its_own_report_keys() {
     let f = at(Method::FTest).expect("always runs");
     assert!(f.detected && !f.exact && f.false_channel && f.ambiguous);
     let band = at(Method::Band).expect("always runs");
-    assert!(!band.detected && band.false_channel && !band.ambiguous);
+    assert!(!band.detected && band.false_channel && !band.ambiguous && band.confident_false);
     // Paper rule: mismatched output, input not located.
     let paper = at(Method::Granger).expect("ran");
     assert!(paper.detected && !paper.exact && !paper.false_channel);
@@ -147,7 +223,7 @@ fn outcomes_read_every_method_from_its_own_report_keys() {
     let cross = at(Method::Decussation).expect("ran");
     assert!(cross.detected && !cross.exact && !cross.false_channel);
     let loo = at(Method::DecussationLoo).expect("ran");
-    assert!(!loo.detected && loo.false_channel);
+    assert!(!loo.detected && loo.false_channel && loo.confident_false);
 }
 
 #[test]
@@ -165,7 +241,7 @@ fn counts_and_rows_turn_outcomes_into_rates_with_intervals() {
     let answers: [&[Channel]; 4] = [&[g(2, 1)], &[g(2, 1)], &[g(2, 2)], &[]];
     for located in answers {
         let mut methods = [None; METHODS.len()];
-        methods[Method::GrangerWald.index()] = Some(compare(located, &[1], false, &truth));
+        methods[Method::GrangerWald.index()] = Some(compare_verdicts(located, &[1], false, &truth));
         cell.add(&RunResult::Diagnosed(methods));
     }
     cell.add(&RunResult::Diverged);
@@ -178,7 +254,8 @@ fn counts_and_rows_turn_outcomes_into_rates_with_intervals() {
             detected: 4,
             exact: 2,
             false_channel: 1,
-            ambiguous: 0
+            ambiguous: 0,
+            confident_false: 1,
         }
     );
     let rows = rows(std::slice::from_ref(&cell));
@@ -192,6 +269,12 @@ fn counts_and_rows_turn_outcomes_into_rates_with_intervals() {
     let (lo, hi) = wilson(2, 4, Z_95).expect("trials");
     assert_eq!((row.exact_lo, row.exact_hi), (Some(lo), Some(hi)));
     assert_eq!(row.false_channel, Some(0.25));
+    assert_eq!(row.confident_false, Some(0.25));
+    let (lo, hi) = wilson(1, 4, Z_95).expect("trials");
+    assert_eq!(
+        Rate::ConfidentFalse.of(row),
+        [Some(0.25), Some(lo), Some(hi)]
+    );
     // A method that never ran: no rate.
     let joint = rows
         .iter()
