@@ -98,7 +98,7 @@ fn parse_shard(text: &str) -> Result<[usize; 2]> {
 fn load(spec: &str) -> Result<scenarios::Scenario> {
     match sweep::family(spec) {
         Some(family) => Ok(scenarios::builtin(family.scenario)?),
-        None => crate::load_scenario(spec, None, None).map_err(|err| {
+        None => super::load_scenario(spec, None, None).map_err(|err| {
             let families: Vec<&str> = sweep::FAMILIES.iter().map(|f| f.name).collect();
             err.context(format!(
                 "--scenario {spec}: not a sweep family ({}), a built-in scenario or a \
@@ -223,9 +223,9 @@ fn emit_results(
         }
     }
     if json {
-        crate::emit(&rows_json)
+        crate::output::emit(&rows_json)
     } else {
-        crate::emit(&markdown(file, tally, wanted, &rows))
+        crate::output::emit(&markdown(file, tally, wanted, &rows))
     }
 }
 

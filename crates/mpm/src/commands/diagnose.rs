@@ -1,0 +1,178 @@
+//! `mpm diagnose`: recorded data (and a baseline) against the controller's model.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::Result;
+use scenarios::{ModelSpec, Window};
+
+use crate::csv_io::{
+    self, ReadOptions, Recorded, create_dir, read_recorded, read_source, shown, write_atomically,
+};
+use crate::error::BadInput;
+use crate::output::emit;
+use crate::{charts, text};
+
+/// The flags of `mpm diagnose`.
+#[derive(clap::Args)]
+pub struct DiagnoseArgs {
+    /// Model file (TOML): sample_time, the model table, optional noise and analysis tables.
+    #[arg(long, value_name = "FILE")]
+    pub model: PathBuf,
+    /// Closed-loop data CSV with the model's input and output columns (`-` for
+    /// standard input).
+    #[arg(long, value_name = "FILE")]
+    pub data: PathBuf,
+    /// Data from a period when the model was known to be good.
+    #[arg(long, value_name = "FILE")]
+    pub baseline: Option<PathBuf>,
+    /// Rows to drop at the start of the data (after --from) once ds is computed.
+    #[arg(long, default_value_t = 0)]
+    pub skip: usize,
+    /// Rows to drop at the start of the baseline (default: --skip).
+    #[arg(long, value_name = "ROWS")]
+    pub baseline_skip: Option<usize>,
+    /// First time stamp to analyse (a number or an ISO 8601 date-time).
+    #[arg(long, value_name = "TIME")]
+    pub from: Option<String>,
+    /// Last time stamp to analyse.
+    #[arg(long, value_name = "TIME")]
+    pub to: Option<String>,
+    /// The time column (default `t`, when present).
+    #[arg(long, value_name = "NAME")]
+    pub time_column: Option<String>,
+    /// Field delimiter: `,`, `;`, `tab` or any single character (default: `,`, or
+    /// `;`/tab when the header shows it).
+    #[arg(long, value_name = "CHAR")]
+    pub delimiter: Option<String>,
+    /// Print the JSON report instead of text.
+    #[arg(long)]
+    pub json: bool,
+    /// Also write report.json, report.txt, the ds series (ds.csv,
+    /// baseline-ds.csv) and the charts of every pair (variance against order,
+    /// coefficients against the noise reference; SVG and PNG, named
+    /// `G21-y2-u1-variance.svg`, …) and of the Wald statistics here.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Also write every order's coefficients of every model (AR, ARX full,
+    /// paper-1, paper-2) into the JSON report (`granger[].coefficients`); without
+    /// it a pair keeps the test order's AR part (`ar_coefficients_test`).
+    #[arg(long)]
+    pub coefficients: bool,
+}
+
+fn parse_delimiter(text: &str) -> Result<u8> {
+    match text {
+        "tab" | "\\t" | "\t" => Ok(b'\t'),
+        other if other.len() == 1 && other.is_ascii() => Ok(other.as_bytes()[0]),
+        other => Err(BadInput::new(format!(
+            "--delimiter {other}: expected one character (`,`, `;`, `|`) or `tab`"
+        ))
+        .into()),
+    }
+}
+
+/// A file read, split into segments, with its ds.
+struct Prepared {
+    recorded: Recorded,
+    window: Window,
+    record: scenarios::RecordReport,
+}
+
+fn prepare(path: &Path, model: &ModelSpec, options: &ReadOptions, skip: usize) -> Result<Prepared> {
+    let name = shown(path);
+    let recorded = read_recorded(path, model, options)?;
+    let rows = recorded.data.lines.len();
+    if skip >= rows {
+        return Err(BadInput::new(format!(
+            "{name}: --skip {skip} drops every row (the file has {rows} data rows)"
+        ))
+        .into());
+    }
+    let (window, record) =
+        scenarios::segment_record(model, &recorded.data, &scenarios::RecordOptions { skip })
+            .map_err(|err| BadInput::new(format!("{name}: {err}")))?;
+    Ok(Prepared {
+        recorded,
+        window,
+        record,
+    })
+}
+
+pub fn run(args: DiagnoseArgs) -> Result<()> {
+    let options = ReadOptions {
+        time_column: args.time_column,
+        delimiter: args.delimiter.as_deref().map(parse_delimiter).transpose()?,
+        from: args.from,
+        to: args.to,
+    };
+    let baseline_skip = args.baseline_skip.unwrap_or(args.skip);
+    let model_name = shown(&args.model);
+    if args.baseline.as_ref().is_some_and(|b| b.as_os_str() == "-") && args.data.as_os_str() == "-"
+    {
+        return Err(BadInput::new(
+            "--data - and --baseline - cannot both read standard input".to_owned(),
+        )
+        .into());
+    }
+    let text = read_source(&args.model)?;
+    let mut model = ModelSpec::from_toml(&text, &model_name)?;
+    model.analysis.granger.coefficients |= args.coefficients;
+    let data = prepare(&args.data, &model, &options, args.skip)?;
+    let base = args
+        .baseline
+        .as_deref()
+        .map(|path| prepare(path, &model, &options, baseline_skip))
+        .transpose()?;
+    let mut report = scenarios::diagnose(&model, &data.window, base.as_ref().map(|b| &b.window))
+        .map_err(|err| {
+            let files = match &args.baseline {
+                Some(b) => format!("{} with baseline {}", shown(&args.data), shown(b)),
+                None => shown(&args.data),
+            };
+            BadInput::new(format!("{files}: {err}"))
+        })?;
+    let mut notes = data.recorded.notes.clone();
+    if let Some(b) = &base {
+        notes.extend(b.recorded.notes.iter().cloned());
+    }
+    notes.append(&mut report.notes);
+    report.notes = notes;
+    report.settings.skip = Some(args.skip);
+    report.settings.baseline_skip = args.baseline.as_ref().map(|_| baseline_skip);
+    report.settings.from = options.from.clone();
+    report.settings.to = options.to.clone();
+    report.settings.settling_samples = Some(data.record.settling_samples);
+    report.segments = Some(scenarios::SegmentsReport {
+        data: data.record.clone(),
+        baseline: base.as_ref().map(|b| b.record.clone()),
+    });
+    report.files = Some(scenarios::FilesReport {
+        model: model_name,
+        data: shown(&args.data),
+        baseline: args.baseline.as_deref().map(shown),
+    });
+    let json = serde_json::to_string_pretty(&report)? + "\n";
+    let text = text::diagnosis_report(&model, &report);
+    if let Some(dir) = &args.out {
+        create_dir(dir)?;
+        charts::write_charts(dir, None, &model, &report)?;
+        write_atomically(&dir.join("report.json"), &json)?;
+        write_atomically(&dir.join("report.txt"), &text)?;
+        write_atomically(
+            &dir.join("ds.csv"),
+            &csv_io::format_ds(&model, &data.recorded, &data.window),
+        )?;
+        if let Some(b) = &base {
+            write_atomically(
+                &dir.join("baseline-ds.csv"),
+                &csv_io::format_ds(&model, &b.recorded, &b.window),
+            )?;
+        }
+    }
+    if args.json {
+        emit(&json)?;
+    } else {
+        emit(&text)?;
+    }
+    Ok(())
+}

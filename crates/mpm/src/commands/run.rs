@@ -1,0 +1,104 @@
+//! `mpm run`: simulate scenarios, diagnose them by every method, print the report.
+
+use std::path::PathBuf;
+
+use anyhow::Result;
+use scenarios::{PAPER_CASES, Report};
+
+use super::load_scenario;
+use crate::csv_io::{create_dir, format_run, write_atomically};
+use crate::error::BadInput;
+use crate::output::emit;
+use crate::{charts, progress, text};
+
+/// The flags of `mpm run`.
+#[derive(clap::Args)]
+pub struct RunArgs {
+    /// Built-in scenario names or scenario TOML files.
+    pub scenarios: Vec<String>,
+    /// Noise seed (the baseline uses seed + 1).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Analysed samples (after burn-in).
+    #[arg(long)]
+    pub samples: Option<usize>,
+    /// Print the JSON report (an array for several scenarios) instead of text.
+    #[arg(long)]
+    pub json: bool,
+    /// Also write each scenario's data CSV, baseline CSV, JSON report and charts
+    /// (SVG and PNG per pair, named `<scenario>-G21-y2-u1-variance.svg`, …) here.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Samples to drop before the diagnosed window (data and baseline). Default:
+    /// the burn-in, or the latest mismatch onset `at` when that is later.
+    #[arg(long)]
+    pub skip: Option<usize>,
+    /// Also write every order's coefficients of every model (AR, ARX full,
+    /// paper-1, paper-2) into the JSON report (`granger[].coefficients`); without
+    /// it a pair keeps the test order's AR part (`ar_coefficients_test`).
+    #[arg(long)]
+    pub coefficients: bool,
+}
+
+pub fn run(args: &RunArgs) -> Result<()> {
+    let paper_table = args.scenarios.is_empty();
+    let names: Vec<String> = if paper_table {
+        PAPER_CASES.iter().map(|s| (*s).to_owned()).collect()
+    } else {
+        args.scenarios.clone()
+    };
+    let scenarios = names
+        .iter()
+        .map(|n| {
+            let mut scenario = load_scenario(n, args.seed, args.samples)?;
+            scenario.model.analysis.granger.coefficients |= args.coefficients;
+            if let Some(skip) = args.skip {
+                scenario.simulation.skip = Some(skip);
+                scenario.check_length().map_err(|message| {
+                    BadInput::new(format!("{}: --skip {skip}: {message}", scenario.name))
+                })?;
+            }
+            Ok(scenario)
+        })
+        .collect::<Result<Vec<_>>>()?;
+    if let Some(dir) = &args.out {
+        create_dir(dir)?;
+    }
+    let progress = progress::Progress::new(scenarios.len() as u64 * 3);
+    let outcomes = progress::run_all(&scenarios, &progress)?;
+    progress.finish();
+
+    if let Some(dir) = &args.out {
+        for (scenario, outcome) in scenarios.iter().zip(&outcomes) {
+            let name = &scenario.name;
+            write_atomically(
+                &dir.join(format!("{name}.csv")),
+                &format_run(&scenario.model, &outcome.data),
+            )?;
+            write_atomically(
+                &dir.join(format!("{name}-baseline.csv")),
+                &format_run(&scenario.model, &outcome.baseline),
+            )?;
+            write_atomically(
+                &dir.join(format!("{name}.json")),
+                &(serde_json::to_string_pretty(&outcome.report)? + "\n"),
+            )?;
+            charts::write_charts(dir, Some(name), &scenario.model, &outcome.report)?;
+        }
+    }
+    let reports: Vec<&Report> = outcomes.iter().map(|o| &o.report).collect();
+    if args.json {
+        let text = if reports.len() == 1 {
+            serde_json::to_string_pretty(reports[0])?
+        } else {
+            serde_json::to_string_pretty(&reports)?
+        };
+        emit(&format!("{text}\n"))?;
+        return Ok(());
+    }
+    for (scenario, report) in scenarios.iter().zip(&reports) {
+        emit(&text::scenario_report(scenario, report))?;
+    }
+    emit(&text::summary_table(&scenarios, &reports))?;
+    Ok(())
+}
