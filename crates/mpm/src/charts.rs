@@ -42,7 +42,7 @@ pub fn pair_stem(prefix: Option<&str>, model: &ModelSpec, output: usize, input: 
 fn write_chart(dir: &Path, stem: &str, chart: &Chart, written: &mut Vec<PathBuf>) -> Result<()> {
     for (ext, bytes) in [("svg", chart.svg.as_bytes()), ("png", chart.png.as_slice())] {
         let path = dir.join(format!("{stem}.{ext}"));
-        crate::csv_io::write_bytes_atomically(&path, bytes)?;
+        crate::output::write_atomically(&path, bytes)?;
         written.push(path);
     }
     Ok(())

@@ -1,19 +1,18 @@
 //! The closed-loop data CSV (SPEC §6): writing simulations, reading users' data.
 
 use std::fs;
-use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::io::{self, Write};
+use std::path::Path;
 
 use anyhow::{Result, anyhow};
 use scenarios::{ClosedLoopData, ModelSpec, RecordedData};
 
 use crate::error::BadInput;
 
-/// The CSV text of a simulated run: `t`, `r_<output>`, `<input>`, `<output>`,
-/// `v_<output>`, `ds_<output>`, `dither_<input>`, `load_<output>`, one row per
-/// sample from k = 0 (the dither and load columns are zero without those tables). Numbers are written
-/// in Rust's shortest round-trip form, so reading them back gives the same bits.
-pub fn format_run(model: &ModelSpec, run: &ClosedLoopData) -> String {
+/// The header of a simulated run's CSV: `t`, `r_<output>`, `<input>`, `<output>`,
+/// `v_<output>`, `ds_<output>`, `dither_<input>`, `load_<output>` (the dither and
+/// load columns are zero without those tables).
+pub fn write_run_header(out: &mut dyn Write, model: &ModelSpec) -> io::Result<()> {
     let outputs = &model.output_names;
     let mut header: Vec<String> = vec!["t".to_owned()];
     header.extend(outputs.iter().map(|y| format!("r_{y}")));
@@ -23,8 +22,28 @@ pub fn format_run(model: &ModelSpec, run: &ClosedLoopData) -> String {
     header.extend(outputs.iter().map(|y| format!("ds_{y}")));
     header.extend(model.input_names.iter().map(|u| format!("dither_{u}")));
     header.extend(outputs.iter().map(|y| format!("load_{y}")));
-    let mut text = header.join(",");
-    text.push('\n');
+    writeln!(out, "{}", header.join(","))
+}
+
+/// One row of a simulated run's CSV: the time `t` and the values in the order of
+/// [`write_run_header`]. Numbers are written in Rust's shortest round-trip form,
+/// so reading them back gives the same bits.
+pub fn write_run_row(
+    out: &mut dyn Write,
+    t: f64,
+    values: impl IntoIterator<Item = f64>,
+) -> io::Result<()> {
+    write!(out, "{t}")?;
+    for value in values {
+        write!(out, ",{value}")?;
+    }
+    writeln!(out)
+}
+
+/// The CSV of a simulated run kept in memory: the header, then one row per sample
+/// from k = 0 (see [`write_run_header`], [`write_run_row`]).
+pub fn write_run(out: &mut dyn Write, model: &ModelSpec, run: &ClosedLoopData) -> io::Result<()> {
+    write_run_header(out, model)?;
     let groups = [
         &run.setpoints,
         &run.inputs,
@@ -34,81 +53,40 @@ pub fn format_run(model: &ModelSpec, run: &ClosedLoopData) -> String {
         &run.dither,
         &run.load,
     ];
-    let mut line = String::new();
     for k in 0..run.len() {
-        line.clear();
-        line.push_str(&(k as f64 * run.sample_time).to_string());
-        for group in groups {
-            for series in group.iter() {
-                line.push(',');
-                line.push_str(&series[k].to_string());
-            }
-        }
-        text.push_str(&line);
-        text.push('\n');
+        let values = groups.iter().flat_map(|group| group.iter().map(|s| s[k]));
+        write_run_row(out, k as f64 * run.sample_time, values)?;
     }
-    text
+    Ok(())
 }
 
 /// The analysed `ds` series as CSV: the file line, the time column (when the data
 /// have one), the segment number and `ds_<output>`, one row per analysed sample.
-pub fn format_ds(model: &ModelSpec, recorded: &Recorded, window: &scenarios::Window) -> String {
+pub fn write_ds(
+    out: &mut dyn Write,
+    model: &ModelSpec,
+    recorded: &Recorded,
+    window: &scenarios::Window,
+) -> io::Result<()> {
     let mut header = vec!["line".to_owned()];
     if let Some(name) = &recorded.time_name {
         header.push(name.clone());
     }
     header.push("segment".to_owned());
     header.extend(model.output_names.iter().map(|y| format!("ds_{y}")));
-    let mut text = header.join(",");
-    text.push('\n');
+    writeln!(out, "{}", header.join(","))?;
     for (number, range) in window.segments.ranges().iter().enumerate() {
         for row in range.clone() {
-            text.push_str(&recorded.data.lines[row].to_string());
+            write!(out, "{}", recorded.data.lines[row])?;
             if let Some(times) = &recorded.time_text {
-                text.push(',');
-                text.push_str(&times[row]);
+                write!(out, ",{}", times[row])?;
             }
-            text.push(',');
-            text.push_str(&(number + 1).to_string());
+            write!(out, ",{}", number + 1)?;
             for series in &window.disturbance {
-                text.push(',');
-                text.push_str(&series[row].to_string());
+                write!(out, ",{}", series[row])?;
             }
-            text.push('\n');
+            writeln!(out)?;
         }
-    }
-    text
-}
-
-/// Writes `contents` to `path` so that a failure leaves no partial file: the text
-/// goes to a temporary file beside it, which is renamed into place at the end.
-pub fn write_atomically(path: &Path, contents: &str) -> Result<()> {
-    write_bytes_atomically(path, contents.as_bytes())
-}
-
-/// [`write_atomically`] for bytes (charts' PNG and SVG).
-pub fn write_bytes_atomically(path: &Path, contents: &[u8]) -> Result<()> {
-    let file_name = path
-        .file_name()
-        .ok_or_else(|| BadInput::new(format!("{}: not a file path", path.display())))?;
-    let dir = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let temp = dir.join(format!(
-        ".{}.{}.tmp",
-        file_name.to_string_lossy(),
-        std::process::id()
-    ));
-    let result = (|| -> std::io::Result<()> {
-        let mut file = fs::File::create(&temp)?;
-        file.write_all(contents)?;
-        file.sync_all()?;
-        fs::rename(&temp, path)
-    })();
-    if let Err(err) = result {
-        let _ = fs::remove_file(&temp);
-        return Err(BadInput::new(format!("{}: cannot write: {err}", path.display())).into());
     }
     Ok(())
 }

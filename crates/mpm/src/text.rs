@@ -1,6 +1,6 @@
 //! The readable reports `mpm run` and `mpm diagnose` print.
 
-use std::fmt::Write;
+use std::io::{self, Write};
 
 use plant::Channel;
 use scenarios::{ModelSpec, Report, Scenario};
@@ -18,7 +18,7 @@ fn channels(list: &[Channel]) -> String {
 }
 
 /// Left-aligned columns separated by two spaces.
-fn table(rows: &[Vec<String>]) -> String {
+fn table(out: &mut dyn Write, rows: &[Vec<String>]) -> io::Result<()> {
     let width = rows.iter().map(Vec::len).max().unwrap_or(0);
     let widths: Vec<usize> = (0..width)
         .map(|c| {
@@ -29,7 +29,6 @@ fn table(rows: &[Vec<String>]) -> String {
                 .unwrap_or(0)
         })
         .collect();
-    let mut out = String::new();
     for row in rows {
         let mut line = String::from("  ");
         for (c, cell) in row.iter().enumerate() {
@@ -38,10 +37,9 @@ fn table(rows: &[Vec<String>]) -> String {
                 line.push_str(&" ".repeat(widths[c] - cell.chars().count() + 2));
             }
         }
-        out.push_str(line.trim_end());
-        out.push('\n');
+        writeln!(out, "{}", line.trim_end())?;
     }
-    out
+    Ok(())
 }
 
 /// A method's located channels, or why there are none.
@@ -64,16 +62,15 @@ fn p_value(p: f64) -> String {
 
 /// The statistics every report shows: Granger tests, assistant model, decussation
 /// and the located channels.
-fn analysis_body(model: &ModelSpec, report: &Report) -> String {
-    let mut out = String::new();
+fn analysis_body(out: &mut dyn Write, model: &ModelSpec, report: &Report) -> io::Result<()> {
     let settings = &model.analysis.granger;
     // Bonferroni over the pairs actually tested (untestable inputs are left out).
     let pairs = report.granger.len();
-    let _ = writeln!(
+    writeln!(
         out,
         "Granger tests at order {} (F-test, Bonferroni α = {}/{pairs}; `band` is the paper's limit rule):",
         settings.test_order, settings.alpha
-    );
+    )?;
     let mut rows = vec![vec![
         "channel".to_owned(),
         "σ²_AR".to_owned(),
@@ -102,26 +99,26 @@ fn analysis_body(model: &ModelSpec, report: &Report) -> String {
             yes(pair.band_causal),
         ]);
     }
-    out.push_str(&table(&rows));
+    table(out, &rows)?;
     let mut bands = Vec::new();
     for (i, name) in model.output_names.iter().enumerate() {
         if let Some(pair) = report.granger.iter().find(|p| p.output == i) {
             bands.push(format!("{name} [{:.4}, {:.4}]", pair.band[0], pair.band[1]));
         }
     }
-    let _ = writeln!(
+    writeln!(
         out,
         "  limit bands (AR-variance benchmark ± {}σ): {}",
         settings.band_z,
         bands.join(", ")
-    );
+    )?;
 
     if !report.assistant.is_empty() {
-        let _ = writeln!(
+        writeln!(
             out,
             "Assistant noise model of the causal pairs (AR part of ARX({}) vs the noise reference):",
             settings.test_order
-        );
+        )?;
         let mut rows = vec![vec![
             "channel".to_owned(),
             format!("over_limit (>{})", settings.coefficient_tolerance),
@@ -140,7 +137,7 @@ fn analysis_body(model: &ModelSpec, report: &Report) -> String {
                 yes(a.located_wald),
             ]);
         }
-        out.push_str(&table(&rows));
+        table(out, &rows)?;
     }
 
     if let Some(d) = &report.decussation {
@@ -152,13 +149,13 @@ fn analysis_body(model: &ModelSpec, report: &Report) -> String {
                 .zip(&d.mqi)
                 .map(|(name, m)| format!("{name} {m:.4}"))
                 .collect();
-            let _ = writeln!(
+            writeln!(
                 out,
                 "Decussation: MQI {} (row abnormal below {}); CAID now / baseline (column abnormal when it moves by more than {}):",
                 mqi.join(", "),
                 settings.mqi_threshold,
                 settings.caid_threshold
-            );
+            )?;
             let mut rows = vec![{
                 let mut header = vec![String::new()];
                 header.extend(model.input_names.iter().cloned());
@@ -174,7 +171,7 @@ fn analysis_body(model: &ModelSpec, report: &Report) -> String {
                 }
                 rows.push(row);
             }
-            out.push_str(&table(&rows));
+            table(out, &rows)?;
         }
     }
     let mismatched: Vec<&str> = report
@@ -182,7 +179,7 @@ fn analysis_body(model: &ModelSpec, report: &Report) -> String {
         .iter()
         .filter_map(|&o| model.output_names.get(o).map(String::as_str))
         .collect();
-    let _ = writeln!(
+    writeln!(
         out,
         "Mismatched outputs (some causal pair): {}",
         if mismatched.is_empty() {
@@ -190,14 +187,14 @@ fn analysis_body(model: &ModelSpec, report: &Report) -> String {
         } else {
             mismatched.join(", ")
         }
-    );
-    let _ = writeln!(
+    )?;
+    writeln!(
         out,
         "Located: Granger + paper rule: {}; Granger + Wald rule: {}; decussation: {}",
         located(&report.located.granger),
         located(&report.located.granger_wald),
         located(&report.located.decussation)
-    );
+    )?;
     for (rule, outputs) in [
         ("paper rule", &report.not_located.granger),
         ("Wald rule", &report.not_located.granger_wald),
@@ -207,30 +204,29 @@ fn analysis_body(model: &ModelSpec, report: &Report) -> String {
                 .iter()
                 .filter_map(|&o| model.output_names.get(o).map(String::as_str))
                 .collect();
-            let _ = writeln!(
+            writeln!(
                 out,
                 "Mismatched, input not located by the {rule}: {}",
                 names.join(", ")
-            );
+            )?;
         }
     }
-    out.push_str(&other_methods(report));
-    out.push_str(&verdict_lines(model, report));
+    other_methods(out, report)?;
+    verdict_lines(out, model, report)?;
     for note in &report.notes {
-        let _ = writeln!(out, "Note: {note}");
+        writeln!(out, "Note: {note}")?;
     }
-    out
+    Ok(())
 }
 
 /// The joint Granger rule, the partial correlation and the leave-one-out MQI.
-fn other_methods(report: &Report) -> String {
-    let mut out = String::new();
+fn other_methods(out: &mut dyn Write, report: &Report) -> io::Result<()> {
     if let Some(joint) = &report.joint {
-        let _ = writeln!(
+        writeln!(
             out,
             "Joint Granger rule (one ARX per output on every input's block; F of each block given the others, Bonferroni α/{}):",
             joint.outputs.len() * joint.outputs.first().map_or(0, |o| o.blocks.len())
-        );
+        )?;
         let mut rows = vec![vec![
             "channel".to_owned(),
             "F".to_owned(),
@@ -251,13 +247,13 @@ fn other_methods(report: &Report) -> String {
                 ]);
             }
         }
-        out.push_str(&table(&rows));
+        table(out, &rows)?;
     }
     if let Some(pc) = &report.partial_correlation {
-        let _ = writeln!(
+        writeln!(
             out,
             "Partial correlation (Badwe et al. 2009, our reading: AR pre-whitening by ds_i's filter, u_j at lag d+1 given the other inputs; Fisher z, Bonferroni):"
-        );
+        )?;
         let mut rows = vec![vec![
             "channel".to_owned(),
             "lag".to_owned(),
@@ -276,10 +272,10 @@ fn other_methods(report: &Report) -> String {
                 yes(c.significant),
             ]);
         }
-        out.push_str(&table(&rows));
+        table(out, &rows)?;
     }
     if let Some(loo) = &report.leave_one_out {
-        let _ = writeln!(
+        writeln!(
             out,
             "Leave-one-out MQI (channel moved into the disturbance, disturbance model refitted): MQI refit {}",
             loo.mqi_refit
@@ -287,16 +283,16 @@ fn other_methods(report: &Report) -> String {
                 .map(|m| format!("{m:.4}"))
                 .collect::<Vec<_>>()
                 .join(", ")
-        );
+        )?;
         let mut rows = vec![vec!["channel".to_owned(), "MQI without it".to_owned()]];
         for (i, row) in loo.mqi.iter().enumerate() {
             for (j, m) in row.iter().enumerate() {
                 rows.push(vec![Channel::new(i, j).to_string(), format!("{m:.4}")]);
             }
         }
-        out.push_str(&table(&rows));
+        table(out, &rows)?;
     }
-    out
+    Ok(())
 }
 
 /// `G12` / `G11, G12` from an output and its inputs.
@@ -314,8 +310,7 @@ fn verdict_word(v: &causality::OutputVerdict) -> &'static str {
 
 /// One line per output and method: the channels, the margin and the verdict, e.g.
 /// `y1: Wald: G12 (Wald 35.6 vs 35.4 for G11: ambiguous — collect more data)`.
-fn verdict_lines(model: &ModelSpec, report: &Report) -> String {
-    let mut out = String::new();
+fn verdict_lines(out: &mut dyn Write, model: &ModelSpec, report: &Report) -> io::Result<()> {
     let name = |o: usize| {
         model
             .output_names
@@ -323,10 +318,10 @@ fn verdict_lines(model: &ModelSpec, report: &Report) -> String {
             .cloned()
             .unwrap_or_else(|| format!("y{}", o + 1))
     };
-    let _ = writeln!(
+    writeln!(
         out,
         "Verdicts per output (margins: F-type tests in decades of p from the corrected α; Wald the ratio of the two smallest W; MQI rules in MQI units):"
-    );
+    )?;
     let v = &report.verdicts;
     let methods: [(&str, &str, Option<&Vec<causality::OutputVerdict>>); 6] = [
         ("F-test", "decades", Some(&v.f_test)),
@@ -361,7 +356,7 @@ fn verdict_lines(model: &ModelSpec, report: &Report) -> String {
             let pick = candidates.first().map_or("none".to_owned(), |b| {
                 Channel::new(b.output, b.input).to_string()
             });
-            let _ = writeln!(
+            writeln!(
                 out,
                 "  {}: Wald rule: {} ({detail}: {})",
                 name(w.output),
@@ -371,12 +366,12 @@ fn verdict_lines(model: &ModelSpec, report: &Report) -> String {
                     pick
                 },
                 verdict_word(w)
-            );
+            )?;
         }
     }
     for (method, unit, verdicts) in methods {
         for verdict in verdicts.into_iter().flatten() {
-            let _ = writeln!(
+            writeln!(
                 out,
                 "  {}: {method}: {} ({}{})",
                 name(verdict.output),
@@ -385,10 +380,10 @@ fn verdict_lines(model: &ModelSpec, report: &Report) -> String {
                 verdict
                     .margin
                     .map_or(String::new(), |m| format!(", margin {m:.3} {unit}"))
-            );
+            )?;
         }
     }
-    out
+    Ok(())
 }
 
 /// A located set with `[ambiguous]` when some output's verdict is ambiguous.
@@ -409,10 +404,13 @@ fn located_with_verdict(
 }
 
 /// One scenario of `mpm run`.
-pub fn scenario_report(scenario: &Scenario, report: &Report) -> String {
-    let mut out = String::new();
-    let _ = writeln!(out, "== {}: {}", scenario.name, scenario.description);
-    let _ = writeln!(
+pub fn scenario_report(
+    out: &mut dyn Write,
+    scenario: &Scenario,
+    report: &Report,
+) -> io::Result<()> {
+    writeln!(out, "== {}: {}", scenario.name, scenario.description)?;
+    writeln!(
         out,
         "truth: {}; {} analysed samples after {} burn-in ({} in every regression), seed {} (baseline seed {})",
         channels(&scenario.truth()),
@@ -421,9 +419,9 @@ pub fn scenario_report(scenario: &Scenario, report: &Report) -> String {
         report.effective_samples,
         scenario.simulation.seed,
         scenario.simulation.seed.wrapping_add(1)
-    );
+    )?;
     if let Some(c) = &report.controller {
-        let _ = writeln!(
+        writeln!(
             out,
             "controller (P = {}, M = {}): {} fast-path steps, {} QP solves ({} warm starts, \
              {} polish fallbacks), {} failed steps",
@@ -434,23 +432,27 @@ pub fn scenario_report(scenario: &Scenario, report: &Report) -> String {
             c.warm_starts,
             c.polish_fallbacks,
             c.failed_steps
-        );
+        )?;
     }
-    out.push_str(&analysis_body(&scenario.model, report));
+    analysis_body(out, &scenario.model, report)?;
     if let Some(paper) = scenario.paper {
-        let _ = writeln!(
+        writeln!(
             out,
             "Paper §{}: Granger + assistant model: {}; decussation: {}",
             paper.section, paper.granger, paper.decussation
-        );
+        )?;
     }
-    out.push('\n');
-    out
+    writeln!(out)?;
+    Ok(())
 }
 
 /// The closing table of `mpm run`: truth and every method's located channels,
 /// beside what the paper reports.
-pub fn summary_table(scenarios: &[Scenario], reports: &[&Report]) -> String {
+pub fn summary_table(
+    out: &mut dyn Write,
+    scenarios: &[Scenario],
+    reports: &[&Report],
+) -> io::Result<()> {
     let mut rows = vec![vec![
         "scenario".to_owned(),
         "truth".to_owned(),
@@ -487,51 +489,50 @@ pub fn summary_table(scenarios: &[Scenario], reports: &[&Report]) -> String {
             paper.map_or("-".to_owned(), |p| p.decussation.to_owned()),
         ]);
     }
-    format!(
-        "Summary: located channels by method ([ambiguous]: some output's verdict is ambiguous)\n{}",
-        table(&rows)
-    )
+    writeln!(
+        out,
+        "Summary: located channels by method ([ambiguous]: some output's verdict is ambiguous)"
+    )?;
+    table(out, &rows)
 }
 
 /// `mpm diagnose`.
-pub fn diagnosis_report(model: &ModelSpec, report: &Report) -> String {
-    let mut out = String::new();
-    let _ = writeln!(
+pub fn diagnosis_report(out: &mut dyn Write, model: &ModelSpec, report: &Report) -> io::Result<()> {
+    writeln!(
         out,
         "== {}: {} samples analysed ({} in every regression)",
         report.scenario, report.samples, report.effective_samples
-    );
-    out.push_str(&header(report));
-    out.push_str(&analysis_body(model, report));
-    out
+    )?;
+    header(out, report)?;
+    analysis_body(out, model, report)?;
+    Ok(())
 }
 
 /// What the diagnosis read and how: files, tags, channels, settings, segments.
-fn header(report: &Report) -> String {
-    let mut out = String::new();
-    let _ = writeln!(out, "mpm {}", report.version);
+fn header(out: &mut dyn Write, report: &Report) -> io::Result<()> {
+    writeln!(out, "mpm {}", report.version)?;
     if let Some(files) = &report.files {
-        let _ = write!(out, "model {}, data {}", files.model, files.data);
+        write!(out, "model {}, data {}", files.model, files.data)?;
         if let Some(b) = &files.baseline {
-            let _ = write!(out, ", baseline {b}");
+            write!(out, ", baseline {b}")?;
         }
-        out.push('\n');
+        writeln!(out)?;
     }
-    let _ = writeln!(
+    writeln!(
         out,
         "inputs: {}; outputs: {}",
         report.inputs.join(", "),
         report.outputs.join(", ")
-    );
+    )?;
     let channels: Vec<String> = report
         .channels
         .iter()
         .map(|c| format!("{} = {} → {}", c.name, c.input, c.output))
         .collect();
-    let _ = writeln!(out, "channels: {}", channels.join(", "));
+    writeln!(out, "channels: {}", channels.join(", "))?;
     let s = &report.settings;
     let opt = |v: Option<usize>| v.map_or_else(|| "-".to_owned(), |v| v.to_string());
-    let _ = writeln!(
+    writeln!(
         out,
         "settings: skip {}, baseline skip {}, from {}, to {}, settling {} samples, α {}, test order {}, max order {}, L {}, window {}, mean {}",
         opt(s.skip),
@@ -545,14 +546,14 @@ fn header(report: &Report) -> String {
         s.largest_lag,
         s.lag_window,
         s.mean
-    );
+    )?;
     if let Some(segments) = &report.segments {
         let mut files = vec![("data", &segments.data)];
         if let Some(b) = &segments.baseline {
             files.push(("baseline", b));
         }
         for (which, r) in files {
-            let _ = writeln!(
+            writeln!(
                 out,
                 "{which}: {} rows read, {} analysed in {} segments ({} dropped as shorter than {} rows); lost: {} with a missing value, {} samples in gaps, {} settling, {} skipped, {} in short segments",
                 r.rows,
@@ -565,9 +566,9 @@ fn header(report: &Report) -> String {
                 r.lost.settling,
                 r.lost.skip,
                 r.lost.short_segments
-            );
+            )?;
             for (n, seg) in r.used.iter().enumerate() {
-                let _ = writeln!(
+                writeln!(
                     out,
                     "  segment {}: lines {}–{}, {} rows, {} analysed",
                     n + 1,
@@ -575,19 +576,19 @@ fn header(report: &Report) -> String {
                     seg.last_line,
                     seg.rows,
                     seg.rows_used
-                );
+                )?;
             }
             for seg in &r.dropped {
-                let _ = writeln!(
+                writeln!(
                     out,
                     "  dropped: lines {}–{}, {} rows (too short)",
                     seg.first_line, seg.last_line, seg.rows
-                );
+                )?;
             }
         }
     }
     for u in &report.untestable_inputs {
-        let _ = writeln!(out, "not testable: {} — {}", u.name, u.reason);
+        writeln!(out, "not testable: {} — {}", u.name, u.reason)?;
     }
-    out
+    Ok(())
 }

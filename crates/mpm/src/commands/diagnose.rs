@@ -6,10 +6,10 @@ use anyhow::Result;
 use scenarios::{ModelSpec, Window};
 
 use crate::csv_io::{
-    self, ReadOptions, Recorded, create_dir, read_recorded, read_source, shown, write_atomically,
+    ReadOptions, Recorded, create_dir, read_recorded, read_source, shown, write_ds,
 };
 use crate::error::BadInput;
-use crate::output::emit;
+use crate::output::{to_file, to_stdout, write_json};
 use crate::{charts, text};
 
 /// The flags of `mpm diagnose`.
@@ -151,28 +151,27 @@ pub fn run(args: DiagnoseArgs) -> Result<()> {
         data: shown(&args.data),
         baseline: args.baseline.as_deref().map(shown),
     });
-    let json = serde_json::to_string_pretty(&report)? + "\n";
-    let text = text::diagnosis_report(&model, &report);
     if let Some(dir) = &args.out {
         create_dir(dir)?;
         charts::write_charts(dir, None, &model, &report)?;
-        write_atomically(&dir.join("report.json"), &json)?;
-        write_atomically(&dir.join("report.txt"), &text)?;
-        write_atomically(
-            &dir.join("ds.csv"),
-            &csv_io::format_ds(&model, &data.recorded, &data.window),
-        )?;
+        to_file(&dir.join("report.json"), |out| write_json(out, &report))?;
+        to_file(&dir.join("report.txt"), |out| {
+            Ok(text::diagnosis_report(out, &model, &report)?)
+        })?;
+        to_file(&dir.join("ds.csv"), |out| {
+            Ok(write_ds(out, &model, &data.recorded, &data.window)?)
+        })?;
         if let Some(b) = &base {
-            write_atomically(
-                &dir.join("baseline-ds.csv"),
-                &csv_io::format_ds(&model, &b.recorded, &b.window),
-            )?;
+            to_file(&dir.join("baseline-ds.csv"), |out| {
+                Ok(write_ds(out, &model, &b.recorded, &b.window)?)
+            })?;
         }
     }
-    if args.json {
-        emit(&json)?;
-    } else {
-        emit(&text)?;
-    }
-    Ok(())
+    to_stdout(|out| {
+        if args.json {
+            write_json(out, &report)
+        } else {
+            Ok(text::diagnosis_report(out, &model, &report)?)
+        }
+    })
 }

@@ -6,9 +6,9 @@ use anyhow::Result;
 use scenarios::{PAPER_CASES, Report};
 
 use super::load_scenario;
-use crate::csv_io::{create_dir, format_run, write_atomically};
+use crate::csv_io::{create_dir, write_run};
 use crate::error::BadInput;
-use crate::output::emit;
+use crate::output::{to_file, to_stdout, write_json};
 use crate::{charts, progress, text};
 
 /// The flags of `mpm run`.
@@ -71,34 +71,29 @@ pub fn run(args: &RunArgs) -> Result<()> {
     if let Some(dir) = &args.out {
         for (scenario, outcome) in scenarios.iter().zip(&outcomes) {
             let name = &scenario.name;
-            write_atomically(
-                &dir.join(format!("{name}.csv")),
-                &format_run(&scenario.model, &outcome.data),
-            )?;
-            write_atomically(
-                &dir.join(format!("{name}-baseline.csv")),
-                &format_run(&scenario.model, &outcome.baseline),
-            )?;
-            write_atomically(
-                &dir.join(format!("{name}.json")),
-                &(serde_json::to_string_pretty(&outcome.report)? + "\n"),
-            )?;
+            to_file(&dir.join(format!("{name}.csv")), |out| {
+                Ok(write_run(out, &scenario.model, &outcome.data)?)
+            })?;
+            to_file(&dir.join(format!("{name}-baseline.csv")), |out| {
+                Ok(write_run(out, &scenario.model, &outcome.baseline)?)
+            })?;
+            to_file(&dir.join(format!("{name}.json")), |out| {
+                write_json(out, &outcome.report)
+            })?;
             charts::write_charts(dir, Some(name), &scenario.model, &outcome.report)?;
         }
     }
     let reports: Vec<&Report> = outcomes.iter().map(|o| &o.report).collect();
-    if args.json {
-        let text = if reports.len() == 1 {
-            serde_json::to_string_pretty(reports[0])?
-        } else {
-            serde_json::to_string_pretty(&reports)?
-        };
-        emit(&format!("{text}\n"))?;
-        return Ok(());
-    }
-    for (scenario, report) in scenarios.iter().zip(&reports) {
-        emit(&text::scenario_report(scenario, report))?;
-    }
-    emit(&text::summary_table(&scenarios, &reports))?;
-    Ok(())
+    to_stdout(|out| {
+        if args.json {
+            return match reports.as_slice() {
+                [one] => write_json(out, one),
+                all => write_json(out, &all),
+            };
+        }
+        for (scenario, report) in scenarios.iter().zip(&reports) {
+            text::scenario_report(out, scenario, report)?;
+        }
+        Ok(text::summary_table(out, &scenarios, &reports)?)
+    })
 }

@@ -5,8 +5,8 @@ use std::path::PathBuf;
 use anyhow::Result;
 
 use super::load_scenario;
-use crate::csv_io::{format_run, write_atomically};
-use crate::output::emit;
+use crate::csv_io::write_run;
+use crate::output::{to_file, to_stdout};
 
 /// The flags of `mpm simulate`.
 #[derive(clap::Args)]
@@ -34,11 +34,11 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     } else {
         scenario.simulate_data()?
     };
-    let text = format_run(&scenario.model, &data);
+    let write = |out: &mut dyn std::io::Write| Ok(write_run(out, &scenario.model, &data)?);
     if args.out.as_os_str() == "-" {
-        emit(&text)?;
+        to_stdout(write)?;
     } else {
-        write_atomically(&args.out, &text)?;
+        to_file(&args.out, write)?;
     }
     eprintln!(
         "mpm: wrote {} ({} samples: {} burn-in + {} after it; diagnose with --skip {})",

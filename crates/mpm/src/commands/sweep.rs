@@ -1,9 +1,9 @@
-//! `mpm sweep`: Monte-Carlo rates of every method (issue 16). The computing is
+//! `mpm sweep`: Monte-Carlo rates of every method. The computing is
 //! `scenarios::sweep`; here are the flags, the thread pool, the progress bar,
 //! Ctrl-C, the files (`rates.json`, `rates.csv`, `counts.json`, the plots) and the
 //! merge of shards.
 
-use std::fmt::Write as _;
+use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -12,8 +12,9 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use scenarios::sweep::{self, CellCounts, METHODS, Plan, RATES, RateRow, Tally};
 use serde::{Deserialize, Serialize};
 
-use crate::csv_io::{create_dir, write_atomically, write_bytes_atomically};
+use crate::csv_io::create_dir;
 use crate::error::BadInput;
+use crate::output::{to_file, to_stdout, write_atomically, write_json};
 
 /// The flags of `mpm sweep`, as parsed.
 #[derive(clap::Args)]
@@ -209,24 +210,22 @@ fn emit_results(
     json: bool,
 ) -> Result<()> {
     let rows = sweep::rows(&file.cells);
-    let rows_json = serde_json::to_string_pretty(&rows)? + "\n";
     if let Some(dir) = out {
-        write_atomically(&dir.join("rates.json"), &rows_json)?;
-        write_atomically(&dir.join("rates.csv"), &rates_csv(&rows)?)?;
-        write_atomically(
-            &dir.join("counts.json"),
-            &(serde_json::to_string_pretty(file)? + "\n"),
-        )?;
+        to_file(&dir.join("rates.json"), |out| write_json(out, &rows))?;
+        to_file(&dir.join("rates.csv"), |out| write_rates_csv(out, &rows))?;
+        to_file(&dir.join("counts.json"), |out| write_json(out, file))?;
         for (stem, chart) in plots(&file.scenarios, &rows)? {
-            write_atomically(&dir.join(format!("{stem}.svg")), &chart.svg)?;
-            write_bytes_atomically(&dir.join(format!("{stem}.png")), &chart.png)?;
+            write_atomically(&dir.join(format!("{stem}.svg")), chart.svg.as_bytes())?;
+            write_atomically(&dir.join(format!("{stem}.png")), &chart.png)?;
         }
     }
-    if json {
-        crate::output::emit(&rows_json)
-    } else {
-        crate::output::emit(&markdown(file, tally, wanted, &rows))
-    }
+    to_stdout(|out| {
+        if json {
+            write_json(out, &rows)
+        } else {
+            Ok(write_markdown(out, file, tally, wanted, &rows)?)
+        }
+    })
 }
 
 /// One chart per scenario and rate: `<scenario>-<rate>` (e.g.
@@ -247,13 +246,14 @@ pub fn plots(scenarios: &[String], rows: &[RateRow]) -> Result<Vec<(String, figu
     Ok(charts)
 }
 
-fn rates_csv(rows: &[RateRow]) -> Result<String> {
-    let mut writer = csv::Writer::from_writer(Vec::new());
+fn write_rates_csv(out: &mut dyn Write, rows: &[RateRow]) -> Result<()> {
+    let mut writer = csv::Writer::from_writer(out);
     for row in rows {
-        writer.serialize(row)?;
+        // An IO error inside the csv error becomes the io::Error it wraps.
+        writer.serialize(row).map_err(io::Error::from)?;
     }
-    let bytes = writer.into_inner().context("writing rates.csv")?;
-    String::from_utf8(bytes).context("rates.csv is UTF-8")
+    writer.flush()?;
+    Ok(())
 }
 
 /// `0.93 [0.86, 0.97]`, or `-` without runs.
@@ -265,14 +265,14 @@ fn cell(rate: [Option<f64>; 3]) -> String {
 }
 
 /// The markdown table of every row.
-pub fn markdown_table(rows: &[RateRow]) -> String {
-    let mut out = String::from(
-        "| scenario | magnitude | N | method | runs | detected | exact | false channel | ambiguous |\n\
-         |---|---:|---:|---|---:|---|---|---|---|\n",
-    );
+fn write_markdown_table(out: &mut dyn Write, rows: &[RateRow]) -> io::Result<()> {
+    out.write_all(
+        b"| scenario | magnitude | N | method | runs | detected | exact | false channel | ambiguous |\n\
+          |---|---:|---:|---|---:|---|---|---|---|\n",
+    )?;
     for row in rows {
         let label = sweep::Method::from_key(&row.method).map_or(row.method.as_str(), |m| m.label());
-        let _ = writeln!(
+        writeln!(
             out,
             "| {} | {} | {} | {label} | {} | {} | {} | {} | {} |",
             row.scenario,
@@ -283,15 +283,21 @@ pub fn markdown_table(rows: &[RateRow]) -> String {
             cell(sweep::Rate::Exact.of(row)),
             cell(sweep::Rate::FalseChannel.of(row)),
             cell(sweep::Rate::Ambiguous.of(row)),
-        );
+        )?;
     }
-    out
+    Ok(())
 }
 
-fn markdown(file: &CountsFile, tally: &Tally, wanted: usize, rows: &[RateRow]) -> String {
-    let mut out = String::new();
+/// What `mpm sweep` prints: the run range and seeds, notes, the table.
+fn write_markdown(
+    out: &mut dyn Write,
+    file: &CountsFile,
+    tally: &Tally,
+    wanted: usize,
+    rows: &[RateRow],
+) -> io::Result<()> {
     let [first, end] = file.run_range;
-    let _ = writeln!(
+    writeln!(
         out,
         "mpm sweep: runs {first}..{end} of {} per cell{}, seed {} (run r: data seed {} + 2r, \
          baseline + 1); rates with Wilson 95 % intervals",
@@ -300,27 +306,26 @@ fn markdown(file: &CountsFile, tally: &Tally, wanted: usize, rows: &[RateRow]) -
             .map_or_else(String::new, |[k, n]| format!(" (shard {k}/{n})")),
         file.seed,
         file.seed
-    );
+    )?;
     if file.partial {
-        let _ = writeln!(
+        writeln!(
             out,
             "PARTIAL: interrupted, {} of {wanted} runs finished",
             tally.finished_runs
-        );
+        )?;
     }
     for c in &file.cells {
         if c.diverged > 0 {
-            let _ = writeln!(
+            writeln!(
                 out,
                 "note: {} at magnitude {}: the closed loop diverged in {} of {} runs (not in \
                  the rates)",
                 c.scenario, c.magnitude, c.diverged, c.finished
-            );
+            )?;
         }
     }
-    out.push('\n');
-    out.push_str(&markdown_table(rows));
-    out
+    writeln!(out)?;
+    write_markdown_table(out, rows)
 }
 
 fn read_counts(dir: &Path) -> Result<CountsFile> {
