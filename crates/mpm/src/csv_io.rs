@@ -5,7 +5,7 @@ use std::io::{self, Write};
 use std::path::Path;
 
 use anyhow::{Result, anyhow};
-use scenarios::{ClosedLoopData, ModelSpec, RecordedData};
+use scenarios::{ClosedLoopData, ModelSpec, RecordedData, Sample};
 
 use crate::error::BadInput;
 
@@ -38,6 +38,20 @@ pub fn write_run_row(
         write!(out, ",{value}")?;
     }
     writeln!(out)
+}
+
+/// The values of one streamed sample in the order of [`write_run_header`].
+pub fn sample_values<'a>(sample: &Sample<'a>) -> impl Iterator<Item = f64> + 'a {
+    let groups = [
+        sample.setpoints,
+        sample.inputs,
+        sample.outputs,
+        sample.noise,
+        sample.disturbance,
+        sample.dither,
+        sample.load,
+    ];
+    groups.into_iter().flatten().copied()
 }
 
 /// The CSV of a simulated run kept in memory: the header, then one row per sample

@@ -53,7 +53,7 @@ pub use decussation::{DecussationResult, DecussationSettings, LeaveOneOut};
 pub use mpc::MpcSettings;
 pub use partial_correlation::PartialCorrelationResult;
 pub use plant::{Channel, Mismatch, NoiseModel, TransferMatrix};
-pub use simulation::{ClosedLoopData, ControllerReport, simulate};
+pub use simulation::{ClosedLoopData, ControllerReport, Sample, simulate, simulate_each};
 pub use window::Window;
 
 /// The README's program, compiled and run as a doctest.

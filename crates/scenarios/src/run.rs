@@ -3,7 +3,7 @@
 use crate::error::ScenarioError;
 use crate::format::Scenario;
 use crate::report::{Report, diagnose};
-use crate::simulation::{ClosedLoopData, simulate_healthy, simulate_scenario_plant};
+use crate::simulation::{ClosedLoopData, ControllerReport, Sample, healthy, scenario_plant};
 use crate::window::Window;
 
 /// Everything one `mpm run` of a scenario produces.
@@ -21,13 +21,30 @@ impl Scenario {
     /// Simulates the closed loop on this scenario's plant with its seed: each
     /// mismatch from its onset, the plant noise (`[plant_noise]`, else `[noise]`).
     pub fn simulate_data(&self) -> Result<ClosedLoopData, ScenarioError> {
-        simulate_scenario_plant(self, self.simulation.seed)
+        scenario_plant(self)?.in_memory(self, self.simulation.seed)
+    }
+
+    /// [`Scenario::simulate_data`] streamed: each sample goes to `sink` as it is
+    /// computed, nothing per sample is kept (see [`crate::simulate_each`]).
+    pub fn simulate_data_each<E: From<ScenarioError>>(
+        &self,
+        sink: impl FnMut(&Sample<'_>) -> Result<(), E>,
+    ) -> Result<ControllerReport, E> {
+        scenario_plant(self)?.stream(self, self.simulation.seed, sink)
     }
 
     /// Simulates the baseline: the healthy plant (the model itself) with the
     /// model's `[noise]` and `seed + 1`; set-points, dither and loads as in the data.
     pub fn simulate_baseline(&self) -> Result<ClosedLoopData, ScenarioError> {
-        simulate_healthy(self, self.simulation.seed.wrapping_add(1))
+        healthy(self).in_memory(self, self.simulation.seed.wrapping_add(1))
+    }
+
+    /// [`Scenario::simulate_baseline`] streamed into `sink`.
+    pub fn simulate_baseline_each<E: From<ScenarioError>>(
+        &self,
+        sink: impl FnMut(&Sample<'_>) -> Result<(), E>,
+    ) -> Result<ControllerReport, E> {
+        healthy(self).stream(self, self.simulation.seed.wrapping_add(1), sink)
     }
 
     /// The analysis window of a run of this scenario: from

@@ -563,3 +563,47 @@ fn every_orders_coefficients_are_reported_on_request() {
     assert_eq!(l["p_value"], f["p_value"]);
     assert!(stdout(&full).len() > 3 * stdout(&lean).len());
 }
+
+#[test]
+fn simulate_streams_the_same_bytes_to_a_file_and_to_standard_output() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("run.csv");
+    let args = ["simulate", "siso-dither", "--samples", "700", "--seed", "9"];
+    let written = mpm(&[&args[..], &["--out", path(&file)]].concat());
+    assert!(written.status.success(), "{}", stderr(&written));
+    let printed = mpm(&[&args[..], &["--out", "-"]].concat());
+    assert!(printed.status.success(), "{}", stderr(&printed));
+    let bytes = std::fs::read(&file).unwrap();
+    assert_eq!(bytes, printed.stdout);
+    // The header and one row per sample, burn-in (500) included.
+    assert_eq!(bytes.iter().filter(|&&b| b == b'\n').count(), 1 + 500 + 700);
+    let only: Vec<_> = std::fs::read_dir(dir.path()).unwrap().collect();
+    assert_eq!(only.len(), 1, "no temporary file is left beside it");
+}
+
+#[test]
+fn a_simulation_that_diverges_midway_leaves_no_file() {
+    // The rows before the divergence were already streamed into the temporary
+    // file; it is removed and the target never appears.
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = dir.path().join("unstable.toml");
+    let shown = mpm(&["scenarios", "--show", "wood-berry-g21-gain"]);
+    std::fs::write(
+        &scenario,
+        stdout(&shown).replace("gain = 1.5", "gain = -3.0"),
+    )
+    .unwrap();
+    let out = dir.path().join("data.csv");
+    let run = mpm(&["simulate", path(&scenario), "--out", path(&out)]);
+    assert_eq!(run.status.code(), Some(1), "{}", stderr(&run));
+    assert!(
+        stderr(&run).contains("diverged at sample"),
+        "{}",
+        stderr(&run)
+    );
+    let left: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(left, vec![std::ffi::OsString::from("unstable.toml")]);
+}

@@ -97,9 +97,13 @@ impl ModelSpec {
     }
 }
 
-/// The longest simulation a scenario may ask for, burn-in included: every sample of
-/// every signal is kept in memory.
-pub const MAX_SIMULATED_SAMPLES: usize = 10_000_000;
+/// The longest simulation a scenario may ask for, burn-in included. A streamed
+/// simulation (`simulate_each`, `mpm simulate`) keeps nothing per sample; the
+/// in-memory runs of `mpm run` and the sweeps keep every sample of every signal
+/// (`8 · (5 n_y + 2 n_u)` bytes a sample, 1.1 GB for Wood-Berry at 10 M), so this
+/// bound is a size a workstation holds for a small plant: 10 M analysed samples
+/// and their burn-in, with room to spare.
+pub const MAX_SIMULATED_SAMPLES: usize = 20_000_000;
 
 /// The `[simulation]` table.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -437,7 +437,7 @@ impl Context<'_> {
                 span,
                 format!(
                     "samples + burn_in must be at most {MAX_SIMULATED_SAMPLES} \
-                     (every sample is kept in memory)"
+                     (`mpm run` keeps every sample in memory)"
                 ),
             ));
         }

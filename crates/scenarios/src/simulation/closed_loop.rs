@@ -1,13 +1,14 @@
 //! Closed-loop simulation: plant + noise + MPC on the nominal model (SPEC §2.4, §3).
 
 use mpc::Mpc;
-use plant::{DiscreteModel, DiscretePlant, Mismatch, NoiseGenerator, NoiseModel, TransferMatrix};
+use plant::{DiscretePlant, NoiseGenerator, NoiseModel, TransferMatrix};
 use serde::Serialize;
 
-use super::series::{self, Series};
+use super::divergence::{check_bounded, divergence_limits};
+use super::process::{Process, SwitchingPlant};
+use super::series::KnownSignals;
 use crate::error::ScenarioError;
 use crate::format::Scenario;
-use crate::format::{DitherSignal, sample_at};
 
 /// Controller counters of one simulated run (report key `controller`).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
@@ -62,11 +63,6 @@ impl ClosedLoopData {
     }
 }
 
-/// A signal diverged when its magnitude passes this many times its scale (SPEC §3,
-/// issue 9): growth by six orders of magnitude beyond everything the scenario's own
-/// signals explain.
-const DIVERGENCE_FACTOR: f64 = 1e6;
-
 /// Simulates `scenario`'s controller on `plant` (fixed from sample 0) for
 /// `burn_in + samples` samples with the noise stream `seed` and the scenario's
 /// plant noise (`[plant_noise]`, else `[noise]`), set-points, dither and loads. At
@@ -77,94 +73,188 @@ const DIVERGENCE_FACTOR: f64 = 1e6;
 /// standard deviation, the set-points, the loads and the dither's effect; the
 /// input scale the input that holds that output size through the smallest
 /// singular value of the gains, the bounds and the dither (docs/method.md).
+/// Every sample is kept; [`simulate_each`] is the same run streamed.
 pub fn simulate(
     scenario: &Scenario,
     plant: &TransferMatrix,
     seed: u64,
 ) -> Result<ClosedLoopData, ScenarioError> {
-    let process = Process::Fixed(DiscretePlant::new(plant.discretize()));
-    let noise = scenario.plant_noise.as_ref().unwrap_or(&scenario.noise);
-    closed_loop(
-        scenario,
-        process,
-        noise,
-        seed,
-        plant != &scenario.model.matrix,
-    )
+    fixed(scenario, plant).in_memory(scenario, seed)
+}
+
+/// [`simulate`] sample by sample: each [`Sample`] goes to `sink` as soon as it is
+/// computed and nothing per sample is kept, so the memory does not grow with the
+/// run's length. The samples, bit for bit, are those of [`simulate`]; an error of
+/// `sink` stops the run and is returned. Returns the controller counters.
+///
+/// ```
+/// let scenario = scenarios::builtin("wood-berry-g21-gain")?;
+/// let plant = scenario.plant()?;
+/// let mut largest = 0.0_f64;
+/// scenarios::simulate_each(&scenario, &plant, 7, |sample| {
+///     largest = largest.max(sample.disturbance[1].abs());
+///     Ok::<(), scenarios::ScenarioError>(())
+/// })?;
+/// let kept = scenarios::simulate(&scenario, &plant, 7)?;
+/// let peak = kept.disturbance[1].iter().fold(0.0_f64, |m, d| m.max(d.abs()));
+/// assert_eq!(largest.to_bits(), peak.to_bits());
+/// # Ok::<(), scenarios::ScenarioError>(())
+/// ```
+pub fn simulate_each<E: From<ScenarioError>>(
+    scenario: &Scenario,
+    plant: &TransferMatrix,
+    seed: u64,
+    sink: impl FnMut(&Sample<'_>) -> Result<(), E>,
+) -> Result<ControllerReport, E> {
+    fixed(scenario, plant).stream(scenario, seed, sink)
 }
 
 /// The data run of a scenario: its plant (each mismatch from its onset `at`, the
 /// model before it), its plant noise, seed `seed`.
-pub(crate) fn simulate_scenario_plant(
-    scenario: &Scenario,
-    seed: u64,
-) -> Result<ClosedLoopData, ScenarioError> {
+pub(crate) fn scenario_plant(scenario: &Scenario) -> Result<Run<'_>, ScenarioError> {
     if scenario.mismatch_onsets.iter().all(Option::is_none) {
-        return simulate(scenario, &scenario.plant()?, seed);
+        return Ok(fixed(scenario, &scenario.plant()?));
     }
-    let process = Process::Switching(SwitchingPlant::new(scenario)?);
-    let noise = scenario.plant_noise.as_ref().unwrap_or(&scenario.noise);
-    closed_loop(
-        scenario,
-        process,
-        noise,
-        seed,
-        !scenario.mismatches.is_empty(),
-    )
+    Ok(Run {
+        process: Process::Switching(SwitchingPlant::new(scenario)?),
+        noise: scenario.plant_noise.as_ref().unwrap_or(&scenario.noise),
+        mismatched: !scenario.mismatches.is_empty(),
+    })
 }
 
 /// The baseline run: the model as plant, the model's `[noise]`, the same known
 /// signals (set-points, dither and loads) drawn with the baseline's seed.
-pub(crate) fn simulate_healthy(
-    scenario: &Scenario,
-    seed: u64,
-) -> Result<ClosedLoopData, ScenarioError> {
-    let process = Process::Fixed(DiscretePlant::new(scenario.model.matrix.discretize()));
-    closed_loop(scenario, process, &scenario.noise, seed, false)
+pub(crate) fn healthy(scenario: &Scenario) -> Run<'_> {
+    Run {
+        process: Process::Fixed(DiscretePlant::new(scenario.model.matrix.discretize())),
+        noise: &scenario.noise,
+        mismatched: false,
+    }
 }
 
-fn closed_loop(
+/// `plant` fixed from sample 0 with the scenario's plant noise.
+fn fixed<'a>(scenario: &'a Scenario, plant: &TransferMatrix) -> Run<'a> {
+    Run {
+        process: Process::Fixed(DiscretePlant::new(plant.discretize())),
+        noise: scenario.plant_noise.as_ref().unwrap_or(&scenario.noise),
+        mismatched: plant != &scenario.model.matrix,
+    }
+}
+
+/// What a closed-loop run simulates: the plant, its noise, and whether it
+/// differs from the model (said when the loop diverges).
+pub(crate) struct Run<'a> {
+    process: Process,
+    noise: &'a NoiseModel,
+    mismatched: bool,
+}
+
+impl Run<'_> {
+    /// The run with every sample kept.
+    pub(crate) fn in_memory(
+        self,
+        scenario: &Scenario,
+        seed: u64,
+    ) -> Result<ClosedLoopData, ScenarioError> {
+        closed_loop(scenario, self.process, self.noise, seed, self.mismatched)
+    }
+
+    /// The run streamed into `sink`.
+    pub(crate) fn stream<E: From<ScenarioError>>(
+        self,
+        scenario: &Scenario,
+        seed: u64,
+        sink: impl FnMut(&Sample<'_>) -> Result<(), E>,
+    ) -> Result<ControllerReport, E> {
+        closed_loop_each(
+            scenario,
+            self.process,
+            self.noise,
+            seed,
+            self.mismatched,
+            sink,
+        )
+    }
+}
+
+/// One sample of a closed-loop run, handed to the sink of the streaming
+/// simulations as soon as it is computed: every signal at sample `k`, indexed by
+/// output (`setpoints`, `outputs`, `noise`, `disturbance`, `load`) or input
+/// (`inputs`, `dither`). The slices are the simulation's own buffers, reused from
+/// one sample to the next.
+#[derive(Debug, Clone, Copy)]
+pub struct Sample<'a> {
+    /// The sample number, from 0 (burn-in included); its time is `k · Ts`.
+    pub k: usize,
+    /// `r_i(k)`.
+    pub setpoints: &'a [f64],
+    /// `u_j(k) = u_mpc,j(k) + dither_j(k)`.
+    pub inputs: &'a [f64],
+    /// `y_i(k)`, noise and loads included.
+    pub outputs: &'a [f64],
+    /// `v_i(k)`.
+    pub noise: &'a [f64],
+    /// `ds_i(k) = y_i(k) − ŷ_i(k)`, `ŷ` the model driven by the applied inputs.
+    pub disturbance: &'a [f64],
+    /// `dither_j(k)`.
+    pub dither: &'a [f64],
+    /// `load_i(k)`.
+    pub load: &'a [f64],
+}
+
+/// The one closed loop behind every simulation: hands each sample to `sink` as it
+/// is computed, keeps nothing per sample, and returns the controller counters.
+/// An error of `sink` stops the run and is returned.
+fn closed_loop_each<E: From<ScenarioError>>(
     scenario: &Scenario,
     mut process: Process,
     noise_model: &NoiseModel,
     seed: u64,
     mismatched: bool,
-) -> Result<ClosedLoopData, ScenarioError> {
+    mut sink: impl FnMut(&Sample<'_>) -> Result<(), E>,
+) -> Result<ControllerReport, E> {
     let total = scenario.total_samples();
     let (ny, nu) = (
         scenario.model.matrix.outputs(),
         scenario.model.matrix.inputs(),
     );
-    let series = series::series(
+    let model = scenario.model.matrix.discretize();
+    let mut signals = KnownSignals::new(
         &scenario.excitation,
         &scenario.mpc.setpoint,
         nu,
-        scenario.model.matrix.sample_time(),
+        model.sample_time(),
         seed,
         total,
-    )?;
-    let limits = divergence_limits(scenario, noise_model, &series);
+    )
+    .map_err(ScenarioError::from)?;
+    let limits = divergence_limits(
+        scenario,
+        noise_model,
+        signals.peaks().map_err(ScenarioError::from)?,
+    );
     let mut noise = NoiseGenerator::new(noise_model, seed);
-    let mut controller = Mpc::new(&scenario.model.matrix.discretize(), scenario.mpc.clone())?;
+    let mut controller = Mpc::new(&model, scenario.mpc.clone()).map_err(ScenarioError::from)?;
+    // ŷ for ds, exactly as `mpm diagnose` recomputes it from a CSV (the model at
+    // rest from sample 0, driven by the applied inputs): it equals the
+    // controller's own estimate d̂ (same model, inputs, start).
+    let mut predictor = DiscretePlant::new(model);
     let has_load = !scenario.excitation.loads.is_empty();
     let has_dither = !scenario.excitation.dither.is_empty();
 
-    let mut data = ClosedLoopData {
-        sample_time: scenario.model.matrix.sample_time(),
-        setpoints: series.setpoints,
-        inputs: vec![Vec::with_capacity(total); nu],
-        outputs: vec![Vec::with_capacity(total); ny],
-        noise: vec![Vec::with_capacity(total); ny],
-        disturbance: Vec::new(),
-        dither: series.dither,
-        load: series.load,
-        controller: ControllerReport::default(),
-    };
+    let mut r = vec![0.0; ny];
+    let mut dither = vec![0.0; nu];
+    let mut load = vec![0.0; ny];
     let mut y = vec![0.0; ny];
+    let mut y_hat = vec![0.0; ny];
+    let mut ds = vec![0.0; ny];
     let mut v = vec![0.0; ny];
     let mut u = vec![0.0; nu];
     let mut setpoint = scenario.mpc.setpoint.clone();
     for k in 0..total {
+        signals
+            .next(&mut r, &mut dither, &mut load)
+            .map_err(ScenarioError::from)?;
         process.output(&mut y)?;
         noise.next_sample(&mut v);
         for (yi, vi) in y.iter_mut().zip(&v) {
@@ -172,8 +262,8 @@ fn closed_loop(
         }
         // Added only when present, so a scenario without loads keeps its bits.
         if has_load {
-            for (yi, load) in y.iter_mut().zip(&data.load) {
-                *yi += load[k];
+            for (yi, load) in y.iter_mut().zip(&load) {
+                *yi += load;
             }
         }
         check_bounded(
@@ -183,271 +273,96 @@ fn closed_loop(
             limits.output,
             mismatched,
         )?;
-        let changed = data
-            .setpoints
+        let changed = r
             .iter()
             .zip(&setpoint)
-            .any(|(r, current)| r[k].to_bits() != current.to_bits());
+            .any(|(r, current)| r.to_bits() != current.to_bits());
         if changed {
-            for (current, r) in setpoint.iter_mut().zip(&data.setpoints) {
-                *current = r[k];
-            }
-            controller.set_setpoint(&setpoint)?;
+            setpoint.copy_from_slice(&r);
+            controller
+                .set_setpoint(&setpoint)
+                .map_err(ScenarioError::from)?;
         }
-        u.copy_from_slice(controller.step(&y)?.input);
+        u.copy_from_slice(controller.step(&y).map_err(ScenarioError::from)?.input);
         if has_dither {
-            for (uj, dither) in u.iter_mut().zip(&data.dither) {
-                *uj += dither[k];
+            for (uj, dither) in u.iter_mut().zip(&dither) {
+                *uj += dither;
             }
         }
         check_bounded(&u, &scenario.model.input_names, k, limits.input, mismatched)?;
-        for (series, &value) in data.inputs.iter_mut().zip(&u) {
-            series.push(value);
+        process.advance(k, &u);
+        predictor.output(&mut y_hat).map_err(ScenarioError::from)?;
+        predictor.advance(&u);
+        for ((d, yi), yh) in ds.iter_mut().zip(&y).zip(&y_hat) {
+            *d = yi - yh;
         }
-        process.advance(k, &u, &data.inputs);
-        for i in 0..ny {
-            data.outputs[i].push(y[i]);
-            data.noise[i].push(v[i]);
-        }
+        sink(&Sample {
+            k,
+            setpoints: &r,
+            inputs: &u,
+            outputs: &y,
+            noise: &v,
+            disturbance: &ds,
+            dither: &dither,
+            load: &load,
+        })?;
     }
-    // ds from the recorded u and y, exactly as `mpm diagnose` recomputes it from a
-    // CSV; it equals the controller's own estimate d̂ (same model, inputs, start).
-    data.disturbance = plant::estimated_disturbance(
-        &scenario.model.matrix.discretize(),
-        &data.inputs,
-        &data.outputs,
-    )?;
     let counters = controller.counters();
-    data.controller = ControllerReport {
+    Ok(ControllerReport {
         fast_path: counters.fast_path,
         qp_solves: counters.qp_solves,
         warm_starts: counters.warm_starts,
         polish_fallbacks: counters.polish_fallbacks,
         failed_steps: counters.failed_steps,
-    };
-    Ok(data)
+    })
 }
 
-/// The magnitudes past which an output or an input counts as diverged.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct DivergenceLimits {
-    /// Limit on every `|y_i(k)|`.
-    pub(crate) output: f64,
-    /// Limit on every `|u_j(k)|`.
-    pub(crate) input: f64,
-}
-
-/// `1e6 ×` the scale of each kind of signal (issue 9: the old rule, `1e6 ×` the
-/// noise alone, stopped healthy loops with tiny noise and large set-points).
-///
-/// - output scale `Y` = the largest of: the stationary standard deviation of the
-///   plant noise (`σ_i √(Σ h_k²)`), `max |r_i(k)|` over the run, `max |load_i(k)|`,
-///   and `Σ_j |K_ij| ·` dither peak `_j` (PRBS amplitude, 5 σ for Gaussian), with
-///   `K` the model's steady-state gains; 1 when all of them are zero;
-/// - input scale `U` = the largest of: `√n_y · Y / σ_min(K)` (the input that holds
-///   an output offset of size `Y` at steady state, `σ_min` the smallest non-zero
-///   singular value of `K`), every finite input bound `|u_min|`, `|u_max|`, and
-///   the dither peaks.
-pub(crate) fn divergence_limits(
+/// [`closed_loop_each`] kept in memory: every sample of every signal.
+fn closed_loop(
     scenario: &Scenario,
-    noise: &NoiseModel,
-    series: &Series,
-) -> DivergenceLimits {
-    let matrix = &scenario.model.matrix;
-    let (ny, nu) = (matrix.outputs(), matrix.inputs());
-    let gains = faer::Mat::from_fn(ny, nu, |i, j| {
-        matrix.channel(plant::Channel::new(i, j)).gain
-    });
-    let peak = |s: &[Vec<f64>]| s.iter().flatten().fold(0.0_f64, |m, x| m.max(x.abs()));
-    let dither_peak: Vec<f64> = (0..nu)
-        .map(|j| {
-            scenario
-                .excitation
-                .dither
-                .iter()
-                .filter(|d| d.input == j)
-                .map(|d| match d.signal {
-                    DitherSignal::Prbs(p) => p.amplitude,
-                    DitherSignal::Gaussian { std_dev } => 5.0 * std_dev,
-                })
-                .sum()
-        })
-        .collect();
-    let dither_effect = (0..ny)
-        .map(|i| {
-            (0..nu)
-                .map(|j| gains[(i, j)].abs() * dither_peak[j])
-                .sum::<f64>()
-        })
-        .fold(0.0, f64::max);
-    let mut output = noise_scale(noise)
-        .max(peak(&series.setpoints))
-        .max(peak(&series.load))
-        .max(dither_effect);
-    if output == 0.0 || !output.is_finite() {
-        output = 1.0;
-    }
-    let singular = gains.singular_values().unwrap_or_default();
-    let largest = singular.first().copied().unwrap_or(0.0);
-    let smallest = singular
-        .iter()
-        .copied()
-        .filter(|&s| s > 1e-12 * largest)
-        .fold(f64::INFINITY, f64::min);
-    let mut input = if smallest.is_finite() {
-        (ny as f64).sqrt() * output / smallest
-    } else {
-        output
-    };
-    for bound in scenario
-        .mpc
-        .u_min
-        .iter()
-        .chain(&scenario.mpc.u_max)
-        .flatten()
-    {
-        input = input.max(bound.abs());
-    }
-    input = dither_peak.iter().fold(input, |m, &d| m.max(d));
-    DivergenceLimits {
-        output: DIVERGENCE_FACTOR * output,
-        input: DIVERGENCE_FACTOR * input,
-    }
-}
-
-/// The largest stationary standard deviation of the output noise.
-fn noise_scale(noise: &NoiseModel) -> f64 {
-    noise
-        .filters()
-        .iter()
-        .zip(noise.variances())
-        .map(|(filter, variance)| {
-            // var v = σ² Σ h_k²; 2000 terms of a stable filter are plenty for a bound.
-            let energy: f64 = filter.impulse_response(2000).iter().map(|h| h * h).sum();
-            (variance * energy).sqrt()
-        })
-        .fold(0.0, f64::max)
-}
-
-fn check_bounded(
-    values: &[f64],
-    names: &[String],
-    sample: usize,
-    limit: f64,
+    process: Process,
+    noise_model: &NoiseModel,
+    seed: u64,
     mismatched: bool,
-) -> Result<(), ScenarioError> {
-    for (&value, name) in values.iter().zip(names) {
-        if !value.is_finite() || value.abs() > limit {
-            return Err(ScenarioError::Diverged {
-                sample,
-                signal: name.clone(),
-                value,
-                limit,
-                mismatched,
-            });
+) -> Result<ClosedLoopData, ScenarioError> {
+    let total = scenario.total_samples();
+    let (ny, nu) = (
+        scenario.model.matrix.outputs(),
+        scenario.model.matrix.inputs(),
+    );
+    let series = |n: usize| vec![Vec::with_capacity(total); n];
+    let mut data = ClosedLoopData {
+        sample_time: scenario.model.matrix.sample_time(),
+        setpoints: series(ny),
+        inputs: series(nu),
+        outputs: series(ny),
+        noise: series(ny),
+        disturbance: series(ny),
+        dither: series(nu),
+        load: series(ny),
+        controller: ControllerReport::default(),
+    };
+    let push = |all: &mut [Vec<f64>], values: &[f64]| {
+        for (series, &value) in all.iter_mut().zip(values) {
+            series.push(value);
         }
-    }
-    Ok(())
-}
-
-/// The plant of a run: fixed from sample 0, or switching channels at the
-/// mismatch onsets.
-enum Process {
-    Fixed(DiscretePlant),
-    Switching(SwitchingPlant),
-}
-
-impl Process {
-    fn output(&self, y: &mut [f64]) -> Result<(), ScenarioError> {
-        match self {
-            Process::Fixed(plant) => plant.output(y)?,
-            Process::Switching(plant) => plant.output(y),
-        }
-        Ok(())
-    }
-
-    /// Applies `u(k)`; `history[j][0..=k]` are the applied inputs so far.
-    fn advance(&mut self, k: usize, u: &[f64], history: &[Vec<f64>]) {
-        match self {
-            Process::Fixed(plant) => plant.advance(u),
-            Process::Switching(plant) => plant.advance(k, history),
-        }
-    }
-}
-
-/// A plant whose channels change at given samples: the ZOH recursion of
-/// `plant::DiscretePlant` (same arithmetic, same bits), with each channel's state
-/// carried over when its parameters change (a fault changes the process, not its
-/// current condition). The advance from `k` to `k + 1` uses the parameters of the
-/// phase that has begun by `k`, so `y(k_at)` is still the old plant's output.
-struct SwitchingPlant {
-    /// `(first sample, model)`, sorted; the first phase starts at 0.
-    phases: Vec<(usize, DiscreteModel)>,
-    phase: usize,
-    states: Vec<f64>,
-    inputs: usize,
-}
-
-impl SwitchingPlant {
-    fn new(scenario: &Scenario) -> Result<Self, ScenarioError> {
-        let ts = scenario.model.matrix.sample_time();
-        let onset = |at: &Option<f64>| at.map_or(0, |t| sample_at(t, ts));
-        let mut starts: Vec<usize> = scenario.mismatch_onsets.iter().map(onset).collect();
-        starts.push(0);
-        starts.sort_unstable();
-        starts.dedup();
-        let phases = starts
-            .into_iter()
-            .map(|start| {
-                let changes: Vec<Mismatch> = scenario
-                    .mismatches
-                    .iter()
-                    .zip(&scenario.mismatch_onsets)
-                    .filter(|(_, at)| onset(at) <= start)
-                    .map(|(m, _)| *m)
-                    .collect();
-                Ok((
-                    start,
-                    scenario.model.matrix.with_mismatch(&changes)?.discretize(),
-                ))
-            })
-            .collect::<Result<Vec<_>, ScenarioError>>()?;
-        let (ny, nu) = (
-            scenario.model.matrix.outputs(),
-            scenario.model.matrix.inputs(),
-        );
-        Ok(Self {
-            phases,
-            phase: 0,
-            states: vec![0.0; ny * nu],
-            inputs: nu,
-        })
-    }
-
-    fn output(&self, y: &mut [f64]) {
-        for (i, yi) in y.iter_mut().enumerate() {
-            *yi = self.states[i * self.inputs..(i + 1) * self.inputs]
-                .iter()
-                .sum();
-        }
-    }
-
-    fn advance(&mut self, k: usize, history: &[Vec<f64>]) {
-        while self
-            .phases
-            .get(self.phase + 1)
-            .is_some_and(|&(start, _)| start <= k)
-        {
-            self.phase += 1;
-        }
-        let model = &self.phases[self.phase].1;
-        let past = |j: usize, lag: usize| if k >= lag { history[j][k - lag] } else { 0.0 };
-        for (index, state) in self.states.iter_mut().enumerate() {
-            let (i, j) = (index / self.inputs, index % self.inputs);
-            let channel = model.channel(i, j);
-            let delayed = past(j, channel.delay);
-            let older = past(j, channel.delay + 1);
-            *state = channel.a * *state + channel.b1 * delayed + channel.b2 * older;
-        }
-    }
+    };
+    data.controller = closed_loop_each(
+        scenario,
+        process,
+        noise_model,
+        seed,
+        mismatched,
+        |sample| -> Result<(), ScenarioError> {
+            push(&mut data.setpoints, sample.setpoints);
+            push(&mut data.inputs, sample.inputs);
+            push(&mut data.outputs, sample.outputs);
+            push(&mut data.noise, sample.noise);
+            push(&mut data.disturbance, sample.disturbance);
+            push(&mut data.dither, sample.dither);
+            push(&mut data.load, sample.load);
+            Ok(())
+        },
+    )?;
+    Ok(data)
 }

@@ -1,8 +1,11 @@
-//! The closed-loop simulation of a scenario: the known signals as series
-//! (`series.rs`) and plant + noise + MPC sample by sample (`closed_loop.rs`).
+//! The closed-loop simulation of a scenario: the known signals sample by sample
+//! (`series.rs`), the plant (`process.rs`), the divergence rule
+//! (`divergence.rs`) and plant + noise + MPC, streamed or kept (`closed_loop.rs`).
 
 mod closed_loop;
+mod divergence;
+mod process;
 mod series;
 
-pub use closed_loop::{ClosedLoopData, ControllerReport, simulate};
-pub(crate) use closed_loop::{simulate_healthy, simulate_scenario_plant};
+pub use closed_loop::{ClosedLoopData, ControllerReport, Sample, simulate, simulate_each};
+pub(crate) use closed_loop::{healthy, scenario_plant};

@@ -4,4 +4,5 @@ mod end_to_end;
 mod files;
 mod realistic;
 mod solvers;
+mod streaming;
 mod windows;
