@@ -9,6 +9,8 @@ use anyhow::{Result, anyhow};
 use figures::Chart;
 use scenarios::sweep::{self, FAMILIES, METHODS, Method, Plan, RATES, Rate, RateRow};
 
+use crate::markdown::{Align, table};
+
 /// Runs per cell of the full evaluation.
 pub const RUNS: usize = 100;
 /// Lengths of the full evaluation.
@@ -189,27 +191,37 @@ fn data_needed(evaluation: &Evaluation, scenario: &str, method: Method, m: f64) 
 
 fn rate_table(out: &mut String, evaluation: &Evaluation, scenario: &str, rate: Rate, n: usize) {
     let ms = magnitudes(evaluation, scenario);
-    let _ = write!(out, "| method |");
-    for m in &ms {
-        let _ = write!(out, " m = {m} |");
-    }
-    let _ = write!(out, "\n|---|");
-    for _ in &ms {
-        let _ = write!(out, "---|");
-    }
-    out.push('\n');
-    for method in METHODS {
-        let _ = write!(out, "| {} |", method.label());
-        for &m in &ms {
-            let _ = write!(
-                out,
-                " {} |",
-                cell(find(evaluation, scenario, method, m, n), rate)
+    let rows: Vec<Vec<String>> = METHODS
+        .iter()
+        .map(|&method| {
+            let mut row = vec![method.label().to_owned()];
+            row.extend(
+                ms.iter()
+                    .map(|&m| cell(find(evaluation, scenario, method, m, n), rate)),
             );
-        }
-        out.push('\n');
-    }
-    out.push('\n');
+            row
+        })
+        .collect();
+    table(
+        out,
+        &magnitude_header(&ms),
+        &aligned(ms.len(), Align::Left),
+        &rows,
+    );
+}
+
+/// `method`, then `m = …` per magnitude.
+fn magnitude_header(ms: &[f64]) -> Vec<String> {
+    let mut header = vec!["method".to_owned()];
+    header.extend(ms.iter().map(|m| format!("m = {m}")));
+    header
+}
+
+/// The method column, then `columns` aligned as `rest`.
+fn aligned(columns: usize, rest: Align) -> Vec<Align> {
+    let mut align = vec![Align::Left];
+    align.extend(std::iter::repeat_n(rest, columns));
+    align
 }
 
 fn plots(out: &mut String, scenario: &str, prefix: &str) {
@@ -269,44 +281,43 @@ fn family_section(out: &mut String, evaluation: &Evaluation, family: &sweep::Fam
                 .collect::<Vec<_>>()
                 .join(", ")
         );
-        let _ = write!(out, "| method |");
-        for m in &ms {
-            let _ = write!(out, " m = {m} |");
-        }
-        let _ = write!(out, "\n|---|");
-        for _ in &ms {
-            let _ = write!(out, "---:|");
-        }
-        out.push('\n');
-        for method in METHODS {
-            let _ = write!(out, "| {} |", method.label());
-            for &m in &ms {
-                let text = data_needed(evaluation, scenario, method, m)
-                    .map_or("—".to_owned(), |n| n.to_string());
-                let _ = write!(out, " {text} |");
-            }
-            out.push('\n');
-        }
-        out.push('\n');
+        let rows: Vec<Vec<String>> = METHODS
+            .iter()
+            .map(|&method| {
+                let mut row = vec![method.label().to_owned()];
+                row.extend(ms.iter().map(|&m| {
+                    data_needed(evaluation, scenario, method, m)
+                        .map_or("—".to_owned(), |n| n.to_string())
+                }));
+                row
+            })
+            .collect();
+        table(
+            out,
+            &magnitude_header(&ms),
+            &aligned(ms.len(), Align::Right),
+            &rows,
+        );
     } else {
         let _ = writeln!(
             out,
-            "No mismatch to scale: every located channel is a false alarm.\n\n\
-             | method | N | false channel | ambiguous |\n|---|---:|---|---|"
+            "No mismatch to scale: every located channel is a false alarm.\n"
         );
+        let header = ["method", "N", "false channel", "ambiguous"].map(str::to_owned);
+        let mut rows = Vec::new();
         for method in METHODS {
             for &n in &evaluation.samples {
                 let row = find(evaluation, scenario, method, 1.0, n);
-                let _ = writeln!(
-                    out,
-                    "| {} | {n} | {} | {} |",
-                    method.label(),
+                rows.push(vec![
+                    method.label().to_owned(),
+                    n.to_string(),
                     cell(row, Rate::FalseChannel),
-                    cell(row, Rate::Ambiguous)
-                );
+                    cell(row, Rate::Ambiguous),
+                ]);
             }
         }
-        out.push('\n');
+        let align = [Align::Left, Align::Right, Align::Left, Align::Left];
+        table(out, &header, &align, &rows);
     }
 }
 
@@ -366,22 +377,28 @@ pub fn document(evaluation: &Evaluation, quick: bool, prefix: &str) -> Result<St
 
     let _ = writeln!(
         out,
-        "## Headline numbers (N = {n}, {} runs)\n\n\
-         | method | false alarm, healthy plant | false alarm, noise change | exact on G21 × 1.5 |\n\
-         |---|---|---|---|",
+        "## Headline numbers (N = {n}, {} runs)\n",
         evaluation.runs
     );
-    for method in METHODS {
-        let _ = writeln!(
-            out,
-            "| {} | {} | {} | {} |",
-            method.label(),
-            cell(find(evaluation, g21, method, 1.0, n), Rate::FalseChannel),
-            cell(find(evaluation, noise, method, 1.0, n), Rate::FalseChannel),
-            cell(find(evaluation, g21, method, 1.5, n), Rate::Exact),
-        );
-    }
-    out.push('\n');
+    let header = [
+        "method",
+        "false alarm, healthy plant",
+        "false alarm, noise change",
+        "exact on G21 × 1.5",
+    ]
+    .map(str::to_owned);
+    let rows: Vec<Vec<String>> = METHODS
+        .iter()
+        .map(|&method| {
+            vec![
+                method.label().to_owned(),
+                cell(find(evaluation, g21, method, 1.0, n), Rate::FalseChannel),
+                cell(find(evaluation, noise, method, 1.0, n), Rate::FalseChannel),
+                cell(find(evaluation, g21, method, 1.5, n), Rate::Exact),
+            ]
+        })
+        .collect();
+    table(&mut out, &header, &[Align::Left; 4], &rows);
     let _ = writeln!(
         out,
         "The F-test's false-alarm rate is `false channel` of the F-test: {} on the healthy \

@@ -13,7 +13,9 @@
 //!   DIR) and the sweep plots; full mode runs 100 runs per cell (minutes),
 //!   `--quick` two.
 
+mod case;
 mod evaluation;
+mod markdown;
 mod reproduce;
 mod tables;
 
