@@ -17,7 +17,6 @@ use crate::settings::{GrangerSettings, NoiseReference};
 use crate::sweep::{
     ArFamily, OrderSweep, PairNames, WindowSweep, largest_regressor_count, sweep_prepared,
 };
-use crate::verdict::{GrangerVerdicts, VerdictSettings, granger_verdicts};
 use signal::{Data, Panel};
 
 use signal::{Channel, one_based};
@@ -250,12 +249,6 @@ pub struct Diagnosis {
 }
 
 impl Diagnosis {
-    /// The verdict and margin per output of the F-test and of both assistant rules
-    /// ([`granger_verdicts`]).
-    pub fn verdicts(&self, verdict_settings: &VerdictSettings) -> GrangerVerdicts {
-        granger_verdicts(self, &self.settings, verdict_settings)
-    }
-
     /// The causal pairs (F-test at the test order).
     pub fn causal_channels(&self) -> Vec<Channel> {
         self.granger

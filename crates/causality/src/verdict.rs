@@ -167,6 +167,15 @@ pub struct GrangerVerdicts {
     pub wald: Vec<OutputVerdict>,
 }
 
+impl Diagnosis {
+    /// The verdict and margin per output of the F-test and of both assistant rules
+    /// ([`granger_verdicts`]). Defined here, beside the rules, so that the
+    /// diagnosis does not depend on its verdicts.
+    pub fn verdicts(&self, verdict_settings: &VerdictSettings) -> GrangerVerdicts {
+        granger_verdicts(self, &self.settings, verdict_settings)
+    }
+}
+
 /// The verdict of one output from its tests, `(input, p-value, significant)` per
 /// tested input: **ambiguous** when some p-value lies within `factor` of `alpha`
 /// ([`near_threshold`]), **none** without a significant test, else **located**
