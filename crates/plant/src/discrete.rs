@@ -1,6 +1,7 @@
 //! Discretized channels, step responses and the simulation state of a plant.
 
 use crate::error::PlantError;
+use signal::LagMatrix;
 
 /// One ZOH-discretized FOPDT channel:
 /// `x(k+1) = a x(k) + b1 u(k−d) + b2 u(k−d−1)` (SPEC §2.2).
@@ -96,14 +97,16 @@ impl DiscreteModel {
     /// sample at which input `j` can reach output `i`, where the `paper-1` and
     /// `paper-2` lag windows of the Granger sweep start. An absent channel gets
     /// `d + 1 = 1` as well (its delay is 0).
-    pub fn nominal_lags(&self) -> Vec<Vec<usize>> {
-        (0..self.outputs)
+    pub fn nominal_lags(&self) -> LagMatrix {
+        let rows = (0..self.outputs)
             .map(|i| {
                 (0..self.inputs)
                     .map(|j| self.channel(i, j).delay + 1)
                     .collect()
             })
-            .collect()
+            .collect();
+        // A model has at least one channel, one per (output, input), and d + 1 ≥ 1.
+        LagMatrix::new(rows).expect("a discretized model's lags form a valid LagMatrix")
     }
 
     /// The longest total lag of any channel (SPEC §3 validation: `P` must exceed it).

@@ -42,7 +42,7 @@ pub use model::{Fopdt, MAX_DELAY_SAMPLES, MAX_TIME_CONSTANT_SAMPLES, Mismatch, T
 pub use noise::{NoiseGenerator, NoiseModel};
 /// The noise filters and series errors of this crate's API, so that a user needs
 /// no direct dependency on `signal` to build a [`NoiseModel`].
-pub use signal::{Arma, Channel, SignalError};
+pub use signal::{Arma, Channel, LagMatrix, SignalError};
 
 /// The README's program, compiled and run as a doctest.
 #[cfg(doctest)]

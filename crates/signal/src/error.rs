@@ -2,6 +2,8 @@
 
 use thiserror::Error;
 
+use crate::channel::Channel;
+
 /// What can go wrong in filtering and statistics.
 #[derive(Debug, Clone, PartialEq, Error)]
 #[non_exhaustive]
@@ -77,14 +79,41 @@ pub enum SignalError {
         /// Which series.
         what: String,
     },
-    /// A lag reaches before the start of the series.
+    /// A group of series (or of lags) has no member.
+    #[error("{what}: none given")]
+    NoSeries {
+        /// Which group, e.g. `inputs (at least one)`.
+        what: &'static str,
+    },
+    /// A part of a problem does not have the size of the data (names, lags,
+    /// segments).
+    #[error("{what} has {got} entries, expected {expected}")]
+    Dimension {
+        /// Which part.
+        what: String,
+        /// How many entries it has.
+        got: usize,
+        /// How many it must have.
+        expected: usize,
+    },
+    /// A nominal lag `s_ij = d_ij + 1` is zero.
+    #[error("nominal lag of {channel} is 0: expected s = d + 1 ≥ 1")]
+    ZeroLag {
+        /// The channel, 0-based (displayed `G21`).
+        channel: Channel,
+    },
+    /// A segment range is empty, overlaps the previous one or leaves the series.
     #[error(
-        "lag {lag} reaches before the series start when the estimation sample starts at {start}"
+        "segment {index} is {start}..{end}: segments must be non-empty, sorted, disjoint and inside 0..{len}"
     )]
-    LagTooLong {
-        /// Requested lag.
-        lag: usize,
-        /// First sample of the estimation window.
+    InvalidSegment {
+        /// 1-based segment number.
+        index: usize,
+        /// First sample.
         start: usize,
+        /// One past the last sample.
+        end: usize,
+        /// Series length.
+        len: usize,
     },
 }

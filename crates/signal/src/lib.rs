@@ -1,5 +1,7 @@
 //! Signal processing for mpm: monic ARMA filters in regression signs, their
-//! inverses, lagged regressors and sample statistics.
+//! inverses and sample statistics; and the data types every method takes: the
+//! borrowed views [`Data`]/[`Panel`], [`Segments`], [`LagMatrix`] and the
+//! validated [`Problem`].
 //!
 //! The noise model of SPEC §2.3 is a monic ARMA filter written in regression signs,
 //!
@@ -27,17 +29,22 @@
 mod arma;
 mod channel;
 mod error;
-pub mod lag;
+mod lag;
 mod panel;
+mod problem;
+mod segments;
 mod stats;
 
 pub use arma::{Arma, ArmaFilter, ArmaInverse};
 pub use channel::{Channel, one_based};
 pub use error::SignalError;
+pub use lag::LagMatrix;
 pub use panel::{Data, Panel};
+pub use problem::{Problem, ProblemBuilder, SeriesNames};
+pub use segments::Segments;
 pub use stats::{
-    CONSTANT_RELATIVE_RANGE, check_finite, check_same_length, check_varying, correlation,
-    correlation_named, covariance, demeaned, mean, variance,
+    CONSTANT_RELATIVE_RANGE, check_finite, check_same_length, check_varying, check_varying_in,
+    correlation, correlation_named, covariance, demeaned, is_constant, mean, variance,
 };
 
 /// The README's program, compiled and run as a doctest.

@@ -1,6 +1,7 @@
 //! Sample statistics. Variances and covariances divide by the number of samples.
 
 use crate::error::SignalError;
+use crate::segments::Segments;
 
 /// `Ok` when every value is finite; otherwise the error names `what` and the index.
 pub fn check_finite(values: &[f64], what: &str) -> Result<(), SignalError> {
@@ -74,7 +75,8 @@ pub fn covariance(x: &[f64], y: &[f64]) -> Result<f64, SignalError> {
 pub const CONSTANT_RELATIVE_RANGE: f64 = 1e-12;
 
 /// `Ok` when `values` varies enough to enter a correlation or a regression; the one
-/// definition of a constant series used by every crate of mpm.
+/// definition of a constant series used by every crate of mpm (on data in
+/// segments, [`check_varying_in`]).
 ///
 /// Refused, as [`SignalError::Constant`] naming `what`:
 /// - an empty series;
@@ -94,24 +96,73 @@ pub const CONSTANT_RELATIVE_RANGE: f64 = 1e-12;
 /// ));
 /// ```
 pub fn check_varying(values: &[f64], what: &str) -> Result<(), SignalError> {
-    check_finite(values, what)?;
-    let (low, high) = values
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
-            (lo.min(v), hi.max(v))
-        });
-    let range = high - low;
-    let largest = low.abs().max(high.abs());
-    let constant = values.is_empty()
-        || range <= CONSTANT_RELATIVE_RANGE * largest
-        || range * range < f64::MIN_POSITIVE;
-    if constant {
+    check_varying_in(values, &Segments::whole(values.len()), what)
+}
+
+/// [`check_varying`] on the samples inside `segments` (indices into `values`):
+/// a non-finite sample inside a segment is refused first, then a series
+/// [`is_constant`] over the segments.
+pub fn check_varying_in(
+    values: &[f64],
+    segments: &Segments,
+    what: &str,
+) -> Result<(), SignalError> {
+    for range in segments.ranges() {
+        let part = values.get(range.clone()).unwrap_or(&[]);
+        if let Some(k) = part.iter().position(|x| !x.is_finite()) {
+            return Err(SignalError::NonFinite {
+                what: what.to_owned(),
+                index: range.start + k,
+                value: part[k],
+            });
+        }
+    }
+    if is_constant(values, segments) {
         Err(SignalError::Constant {
             what: what.to_owned(),
         })
     } else {
         Ok(())
     }
+}
+
+/// Whether `values` is constant over `segments`, the rule of [`check_varying`]
+/// segment by segment: the widest range `max − min` within one segment is at most
+/// [`CONSTANT_RELATIVE_RANGE`] of the largest `|x|` inside any segment, or its
+/// square is not a normal `f64`. A series that only steps between segments is
+/// constant: demeaned per segment, it is zero. No segment (or no sample) is
+/// constant. Values outside the segments are not read; a non-finite value inside
+/// one makes the answer meaningless, so check finiteness first.
+///
+/// ```
+/// use signal::{Segments, is_constant};
+/// let steps = [1.0, 1.0, 5.0, 5.0];
+/// let two = Segments::new(vec![0..2, 2..4], 4)?;
+/// assert!(is_constant(&steps, &two));
+/// assert!(!is_constant(&steps, &Segments::whole(4)));
+/// # Ok::<(), signal::SignalError>(())
+/// ```
+pub fn is_constant(values: &[f64], segments: &Segments) -> bool {
+    let parts = || {
+        segments
+            .ranges()
+            .iter()
+            .map(|r| values.get(r.clone()).unwrap_or(&[]))
+    };
+    let largest = parts()
+        .flatten()
+        .fold(0.0_f64, |m, v| m.max(v.abs()));
+    let widest = parts()
+        .map(|part| {
+            let (low, high) = part
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+                    (lo.min(v), hi.max(v))
+                });
+            if part.is_empty() { 0.0 } else { high - low }
+        })
+        .fold(0.0_f64, f64::max);
+    widest <= CONSTANT_RELATIVE_RANGE * largest || widest * widest < f64::MIN_POSITIVE
 }
 
 /// Pearson correlation at lag 0. Fails on empty or unequal-length series, and on a

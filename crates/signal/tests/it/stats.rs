@@ -1,5 +1,4 @@
 use approx::assert_relative_eq;
-use signal::lag::{lag_columns, lagged};
 use signal::{
     SignalError, check_varying, correlation, correlation_named, covariance, demeaned, mean,
     variance,
@@ -32,24 +31,6 @@ fn undefined_statistics_are_errors() {
             right_len: 3,
             ..
         })
-    ));
-}
-
-#[test]
-fn lagged_columns_align_on_the_estimation_sample() {
-    let x: Vec<f64> = (0..10).map(f64::from).collect();
-    // start = 3: t = 3..9, lag 2 → x(1..7)
-    assert_eq!(
-        lagged(&x, 2, 3).unwrap(),
-        &[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0]
-    );
-    assert_relative_eq!(lagged(&x, 0, 3).unwrap()[0], 3.0);
-    let cols = lag_columns(&x, 1, 3, 3).unwrap();
-    assert_eq!(cols.len(), 3);
-    assert_relative_eq!(cols[2][0], 0.0);
-    assert!(matches!(
-        lagged(&x, 4, 3),
-        Err(SignalError::LagTooLong { lag: 4, start: 3 })
     ));
 }
 
