@@ -8,7 +8,7 @@
 
 use std::error::Error;
 
-use causality::{Data, GrangerSettings, NoiseReference, VerdictSettings, diagnose};
+use causality::{Data, GrangerSettings, NoiseReference, Problem, VerdictSettings, diagnose};
 use plant::TransferMatrix;
 
 /// The named columns of a comma-separated file with a header line.
@@ -60,12 +60,8 @@ fn main() -> Result<(), Box<dyn Error>> {
     let settings = GrangerSettings::default();
     // The Wood-Berry noise model: AR(1) with φ = 0.8 on y1 and 0.9 on y2.
     let reference = NoiseReference::Configured(vec![vec![0.8], vec![0.9]]);
-    let diagnosis = diagnose(
-        &Data::new(&ds, &inputs),
-        &model.nominal_lags(),
-        &reference,
-        &settings,
-    )?;
+    let problem = Problem::new(Data::new(&ds, &inputs), model.nominal_lags())?;
+    let diagnosis = diagnose(&problem, &reference, &settings)?;
 
     println!("{path}: {} samples", diagnosis.samples);
     for pair in &diagnosis.granger {

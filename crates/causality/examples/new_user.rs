@@ -6,7 +6,7 @@
 //!
 //! `cargo run -p mpm-causality --example new_user`
 
-use causality::{Data, GrangerSettings, NoiseReference, diagnose};
+use causality::{Data, GrangerSettings, NoiseReference, Problem, diagnose};
 use mpc::{Mpc, MpcSettings};
 use plant::{Channel, DiscretePlant, Mismatch, NoiseGenerator, NoiseModel, TransferMatrix};
 
@@ -55,7 +55,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .collect(),
     );
     let data = Data::new(&ds, &u).skip(burn_in);
-    let diagnosis = diagnose(&data, &nominal.nominal_lags(), &reference, &settings)?;
+    let problem = Problem::new(data, nominal.nominal_lags())?;
+    let diagnosis = diagnose(&problem, &reference, &settings)?;
 
     for pair in &diagnosis.granger {
         println!(

@@ -5,21 +5,19 @@
 //! Rust fields hold 0-based indices; serialization writes them 1-based.
 
 use faer::{Mat, Side};
-use rayon::prelude::*;
 use serde::Serialize;
 use serde::ser::Serializer;
 
 use crate::distributions::chi_square_survival;
 use crate::error::CausalityError;
-use crate::least_squares::{NestedQr, check_design, fit_ar_segments, sub_block};
+use crate::bonferroni::pair_alpha;
+use crate::least_squares::{ArSpec, NestedFactor, check_design, fit_ar_segments, sub_block};
 use crate::sample::{Design, MeanHandling, Segments, demeaned_by_segment};
 use crate::settings::{GrangerSettings, NoiseReference};
 use crate::sweep::{
     ArFamily, OrderSweep, PairNames, WindowSweep, largest_regressor_count, sweep_prepared,
 };
-use signal::{Data, Panel};
-
-use signal::{Channel, one_based};
+use signal::{Channel, LagMatrix, Panel, Problem, one_based};
 
 /// The Granger sweep and decisions of one (output, input) pair.
 #[derive(Clone, Debug, PartialEq)]
@@ -258,126 +256,49 @@ impl Diagnosis {
             .collect()
     }
 
-    /// The pair (output, input), 0-based.
-    pub fn pair(&self, output: usize, input: usize) -> Option<&GrangerPair> {
-        if output < self.outputs && input < self.inputs {
-            self.granger.get(output * self.inputs + input)
+    /// The pair of `channel`; `None` outside the diagnosis.
+    pub fn pair(&self, channel: Channel) -> Option<&GrangerPair> {
+        if channel.output < self.outputs && channel.input < self.inputs {
+            self.granger.get(channel.output * self.inputs + channel.input)
         } else {
             None
         }
     }
 }
 
-fn dimension(what: String, got: usize, expected: usize) -> Result<(), CausalityError> {
-    if got == expected {
-        Ok(())
-    } else {
-        Err(CausalityError::Dimension {
-            what,
-            got,
-            expected,
-        })
-    }
-}
-
 /// `L = max(max_order, max s_ij + 1)`, the largest lag of any model of a
 /// diagnosis: every model is fitted on `t = L … N−1` (of each segment).
-pub fn largest_lag(settings: &GrangerSettings, nominal_lags: &[Vec<usize>]) -> usize {
-    let max_nominal = nominal_lags.iter().flatten().copied().max().unwrap_or(1);
-    settings.max_order.max(max_nominal.saturating_add(1))
+pub fn largest_lag(settings: &GrangerSettings, nominal_lags: &LagMatrix) -> usize {
+    settings
+        .max_order
+        .max(nominal_lags.largest().saturating_add(1))
 }
 
-/// The Granger diagnosis (SPEC §4).
+/// The Granger diagnosis (SPEC §4) of `problem`: its data `ds_i`, `u_j`, its
+/// nominal lags `s_ij = d_ij + 1` (the start of the `paper-1`/`paper-2` windows)
+/// and its names in every error.
 ///
-/// `ds[i]` is the estimated disturbance of output `i` over the analysis window,
-/// `inputs[j]` the input `u_j` over the same window, `nominal_lags[i][j]` the start
-/// lag `s_ij = d_ij + 1` of the `paper-1`/`paper-2` windows. Series are named
-/// `ds_<i>` and `u_<j>` (1-based) in errors. Every model uses `t = L … N−1` with
-/// `L = max(max_order, max s_ij + 1)` ([`largest_lag`]); the means are handled as
-/// `settings.mean` says. [`diagnose_segments`] for data in segments.
+/// Every model uses the rows whose whole lag window lies inside one segment
+/// (`t = a + L … b − 1` of each segment `[a, b)`, `L = max(max_order, max s_ij + 1)`,
+/// [`largest_lag`]), stacked; one segment over every sample gives `t = L … N−1`.
+/// Each series is demeaned per segment, and with [`MeanHandling::Intercept`] every
+/// regression has one intercept per segment. The pairs' sweeps run on the current
+/// rayon pool when [`GrangerSettings::parallel`] is set and the `parallel` feature
+/// is on; the result is the same bit for bit either way.
 pub fn diagnose(
-    data: &Data<'_>,
-    nominal_lags: &[Vec<usize>],
-    reference: &NoiseReference<'_>,
-    settings: &GrangerSettings,
-) -> Result<Diagnosis, CausalityError> {
-    diagnose_segments(
-        data,
-        &Segments::whole(data.samples()),
-        &SeriesNames::numbered(data.outputs(), data.inputs()),
-        nominal_lags,
-        reference,
-        settings,
-    )
-}
-
-/// Every series as long as `ds_1`; the error names both series.
-pub(crate) fn check_lengths(
-    ds: &[&[f64]],
-    inputs: &[&[f64]],
-    names: &SeriesNames,
-) -> Result<(), CausalityError> {
-    let named = ds
-        .iter()
-        .zip(&names.ds)
-        .chain(inputs.iter().zip(&names.inputs));
-    for (series, name) in named {
-        signal::check_same_length(ds[0], &names.ds[0], series, name)?;
-    }
-    Ok(())
-}
-
-/// The names of the series in error messages.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct SeriesNames {
-    /// One per output, e.g. `ds_1` or a tag name.
-    pub ds: Vec<String>,
-    /// One per input.
-    pub inputs: Vec<String>,
-}
-
-impl SeriesNames {
-    /// `ds_1 … ds_ny` and `u_1 … u_nu`.
-    pub fn numbered(outputs: usize, inputs: usize) -> Self {
-        Self {
-            ds: (1..=outputs).map(|i| format!("ds_{i}")).collect(),
-            inputs: (1..=inputs).map(|j| format!("u_{j}")).collect(),
-        }
-    }
-}
-
-/// [`diagnose`] on data in segments: the series have one length, and only the
-/// samples inside `segments` are read. Every regression uses the rows whose whole
-/// lag window lies inside one segment (`t = a + L … b − 1` of each segment
-/// `[a, b)`), stacked; each series is demeaned per segment, and with
-/// [`MeanHandling::Intercept`] every regression has one intercept per segment.
-/// `names` name the series in errors.
-pub fn diagnose_segments(
-    data: &Data<'_>,
-    segments: &Segments,
-    names: &SeriesNames,
-    nominal_lags: &[Vec<usize>],
+    problem: &Problem<'_>,
     reference: &NoiseReference<'_>,
     settings: &GrangerSettings,
 ) -> Result<Diagnosis, CausalityError> {
     settings.validate()?;
-    let ds = data.disturbance.series();
-    let inputs = data.inputs.series();
-    check_shapes(ds, inputs, nominal_lags, reference)?;
-    let n_y = ds.len();
-    let n_u = inputs.len();
-    dimension("series names (outputs)".to_owned(), names.ds.len(), n_y)?;
-    dimension("series names (inputs)".to_owned(), names.inputs.len(), n_u)?;
-    let ds_names = &names.ds;
-    let u_names = &names.inputs;
-    check_lengths(ds, inputs, names)?;
-    if ds[0].len() != segments.series_len() {
-        return Err(CausalityError::Dimension {
-            what: "samples of the series (against the segments)".to_owned(),
-            got: ds[0].len(),
-            expected: segments.series_len(),
-        });
-    }
+    check_reference(reference, problem.outputs())?;
+    let ds = problem.data().disturbance.series();
+    let inputs = problem.data().inputs.series();
+    let segments = problem.segments();
+    let nominal_lags = problem.lags();
+    let (n_y, n_u) = (problem.outputs(), problem.inputs());
+    let ds_names = &problem.names().ds;
+    let u_names = &problem.names().inputs;
     let samples = segments.samples();
     let start = largest_lag(settings, nominal_lags);
     let max_order = settings.max_order;
@@ -400,7 +321,7 @@ pub fn diagnose_segments(
         .map(|(s, name)| demeaned_by_segment(s, segments, name))
         .collect::<Result<Vec<_>, _>>()?;
     let n_eff = design.effective_samples;
-    let pair_alpha = settings.alpha / (n_y * n_u) as f64;
+    let pair_alpha = pair_alpha(settings.alpha, problem);
     let n_t = settings.test_order;
     let references = output_references(reference, n_t, start, settings.mean)?;
 
@@ -412,7 +333,7 @@ pub fn diagnose_segments(
         let ar = ArFamily::new(x, &ds_names[i], max_order, &design, settings.solver)?;
         let band_orders = settings.band_orders_used();
         let benchmark = (1..=band_orders)
-            .map(|n| ar.qr.rss(design.intercepts + n))
+            .map(|n| ar.factor.rss(design.intercepts + n))
             .sum::<f64>()
             / (band_orders as f64 * n_eff as f64);
         let half_width = settings.band_z * (2.0 / n_eff as f64).sqrt();
@@ -422,9 +343,8 @@ pub fn diagnose_segments(
         ];
         families.push((ar, band));
     }
-    let results: Vec<Result<(OrderSweep, NestedQr), CausalityError>> = (0..n_y * n_u)
-        .into_par_iter()
-        .map(|pair| {
+    let results: Vec<Result<(OrderSweep, NestedFactor), CausalityError>> =
+        map_pairs(n_y * n_u, settings.parallel, |pair| {
             let (i, j) = (pair / n_u, pair % n_u);
             let names = PairNames {
                 target: &ds_names[i],
@@ -434,18 +354,17 @@ pub fn diagnose_segments(
                 &families[i].0,
                 &x_all[i],
                 &z_all[j],
-                nominal_lags[i][j],
+                nominal_lags[Channel::new(i, j)],
                 &design,
                 &names,
                 settings.solver,
             )
-        })
-        .collect();
+        });
     let mut granger = Vec::with_capacity(n_y * n_u);
-    let mut full_qrs: Vec<NestedQr> = Vec::with_capacity(n_y * n_u);
+    let mut full_factors: Vec<NestedFactor> = Vec::with_capacity(n_y * n_u);
     for (pair, result) in results.into_iter().enumerate() {
         let (i, j) = (pair / n_u, pair % n_u);
-        let (sweep, full_qr) = result?;
+        let (sweep, full_factor) = result?;
         let band = families[i].1;
         let causal = sweep.full.p_value[n_t - 1] < pair_alpha;
         let band_causal = sweep.full.residual_variance[n_t - 1] < band[0];
@@ -460,7 +379,7 @@ pub fn diagnose_segments(
             test_order: n_t,
             test_ar_coefficients,
         });
-        full_qrs.push(full_qr);
+        full_factors.push(full_factor);
     }
 
     let mismatched_outputs: Vec<usize> = (0..n_y)
@@ -482,7 +401,7 @@ pub fn diagnose_segments(
             let first = assistant.len();
             for j in (0..n_u).filter(|&j| granger[i * n_u + j].causal) {
                 assistant.push(assistant_pair(
-                    &full_qrs[i * n_u + j],
+                    &full_factors[i * n_u + j],
                     design.intercepts,
                     &references[i],
                     (i, j),
@@ -544,55 +463,45 @@ struct AssistantFit {
     covariance: Vec<f64>,
 }
 
-/// Outputs and inputs present, `nominal_lags` `n_y × n_u` with every `s_ij ≥ 1`, one
-/// reference per output.
-pub(crate) fn check_shapes(
-    ds: &[&[f64]],
-    inputs: &[&[f64]],
-    nominal_lags: &[Vec<usize>],
+/// One reference per output.
+pub(crate) fn check_reference(
     reference: &NoiseReference<'_>,
+    outputs: usize,
 ) -> Result<(), CausalityError> {
-    let n_y = ds.len();
-    let n_u = inputs.len();
-    if n_y == 0 {
-        return Err(CausalityError::Dimension {
-            what: "ds (at least one output)".to_owned(),
-            got: 0,
-            expected: 1,
-        });
-    }
-    if n_u == 0 {
-        return Err(CausalityError::Dimension {
-            what: "inputs (at least one)".to_owned(),
-            got: 0,
-            expected: 1,
-        });
-    }
-    dimension("nominal_lags (outputs)".to_owned(), nominal_lags.len(), n_y)?;
-    for (i, row) in nominal_lags.iter().enumerate() {
-        dimension(
-            format!("nominal_lags[{}] (inputs of output {})", i, i + 1),
-            row.len(),
-            n_u,
-        )?;
-        if let Some(j) = row.iter().position(|&s| s == 0) {
-            return Err(CausalityError::InvalidNominalLag {
-                output: i + 1,
-                input: j + 1,
-            });
-        }
-    }
-    match reference {
-        NoiseReference::Configured(r) => {
-            dimension("configured noise reference".to_owned(), r.len(), n_y)?
-        }
+    let (what, got) = match reference {
+        NoiseReference::Configured(r) => ("configured noise reference", r.len()),
         NoiseReference::Baseline(r) | NoiseReference::BaselineSegments { ds: r, .. } => {
-            dimension("baseline ds".to_owned(), r.count(), n_y)?
+            ("baseline ds", r.count())
         }
-        NoiseReference::None => {}
+        NoiseReference::None => return Ok(()),
+    };
+    if got == outputs {
+        Ok(())
+    } else {
+        Err(CausalityError::Dimension {
+            what: what.to_owned(),
+            got,
+            expected: outputs,
+        })
     }
+}
 
-    Ok(())
+/// `f` of every pair `0 … count − 1`, in that order: on the current rayon pool
+/// when `parallel` is set and the `parallel` feature is on, else one after the
+/// other. Each pair is computed alone, so the bits do not depend on which.
+fn map_pairs<T: Send>(
+    count: usize,
+    parallel: bool,
+    f: impl Fn(usize) -> T + Sync + Send,
+) -> Vec<T> {
+    #[cfg(feature = "parallel")]
+    if parallel {
+        use rayon::prelude::*;
+        return (0..count).into_par_iter().map(f).collect();
+    }
+    #[cfg(not(feature = "parallel"))]
+    let _ = parallel;
+    (0..count).map(f).collect()
 }
 
 /// The reference `α^ref` of one output, and its covariance when it was estimated.
@@ -619,8 +528,10 @@ pub(crate) fn output_references(
                 let fit = fit_ar_segments(
                     s,
                     &format!("baseline ds_{}", i + 1),
-                    n_t,
-                    start,
+                    &ArSpec {
+                        order: n_t,
+                        largest_lag: start,
+                    },
                     segments.unwrap_or(&whole),
                     mean,
                 )?;
@@ -659,14 +570,14 @@ pub(crate) fn output_references(
 /// Both assistant rules' statistics for one causal pair; `located_wald` is decided
 /// later, across the output's causal pairs.
 fn assistant_pair(
-    full_qr: &NestedQr,
+    full_factor: &NestedFactor,
     intercepts: usize,
     reference: &OutputReference,
     (output, input): (usize, usize),
     settings: &GrangerSettings,
 ) -> Result<AssistantPair, CausalityError> {
     let n_t = settings.test_order;
-    let fit = assistant_fit(full_qr, intercepts, n_t);
+    let fit = assistant_fit(full_factor, intercepts, n_t);
     let standard_errors = (0..n_t)
         .map(|k| fit.covariance[k * n_t + k].sqrt())
         .collect();
@@ -704,15 +615,15 @@ fn assistant_pair(
     })
 }
 
-/// ARX(n_t, full) from the pair's interleaved QR: its first `c + 2 n_t` columns
-/// (`c` intercepts first), AR coefficients at the even positions after them;
-/// `σ̂² = RSS/(N_eff − c − 2 n_t)`.
-fn assistant_fit(full_qr: &NestedQr, intercepts: usize, n_t: usize) -> AssistantFit {
+/// ARX(n_t, full) from the pair's interleaved factor: its first `c + 2 n_t`
+/// columns (`c` intercepts first), AR coefficients at the even positions after
+/// them; `σ̂² = RSS/(N_eff − c − 2 n_t)`.
+fn assistant_fit(full_factor: &NestedFactor, intercepts: usize, n_t: usize) -> AssistantFit {
     let k = intercepts + 2 * n_t;
-    let beta = full_qr.coefficients(k);
-    let scale = full_qr.rss(k) / (full_qr.effective_samples() - k) as f64;
+    let beta = full_factor.coefficients(k);
+    let scale = full_factor.rss(k) / (full_factor.effective_samples() - k) as f64;
     let positions: Vec<usize> = (0..n_t).map(|e| intercepts + 2 * e).collect();
-    let covariance = sub_block(&full_qr.unscaled_covariance(k), k, &positions);
+    let covariance = sub_block(&full_factor.unscaled_covariance(k), k, &positions);
     AssistantFit {
         coefficients: positions.iter().map(|&p| beta[p]).collect(),
         covariance: covariance.iter().map(|c| c * scale).collect(),

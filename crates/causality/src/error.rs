@@ -7,21 +7,24 @@ use thiserror::Error;
 #[derive(Debug, Clone, PartialEq, Error)]
 #[non_exhaustive]
 pub enum CausalityError {
-    /// A series check of the layer below failed (non-finite value with its index,
-    /// unequal lengths with both names).
+    /// A check of the layer below failed: a problem that does not hold together
+    /// (counts, lengths, lags, segments, a non-finite value with its index), or a
+    /// series check.
     #[error(transparent)]
     Signal(#[from] SignalError),
     /// A setting is outside its allowed range.
     #[error("setting `{field}` is {value}: expected {expected}")]
     InvalidSetting {
-        /// Name of the field (as in [`crate::GrangerSettings`] or the function argument).
+        /// Name of the field (as in [`crate::GrangerSettings`], the function's spec,
+        /// or another crate's settings).
         field: &'static str,
         /// The offending value, formatted.
         value: String,
         /// What the field must satisfy.
         expected: &'static str,
     },
-    /// An argument has the wrong number of entries (outputs, inputs, lags, references).
+    /// An argument has the wrong number of entries (the noise references, a series
+    /// against its segments).
     #[error("{what} has {got} entries, expected {expected}")]
     Dimension {
         /// Which argument.
@@ -79,20 +82,6 @@ pub enum CausalityError {
         /// The largest lag `L`.
         largest_lag: usize,
     },
-    /// A segment range is empty, overlaps the previous one or leaves the series.
-    #[error(
-        "segment {index} is {start}..{end}: segments must be non-empty, sorted, disjoint and inside 0..{len}"
-    )]
-    InvalidSegment {
-        /// 1-based segment number.
-        index: usize,
-        /// First sample.
-        start: usize,
-        /// One past the last sample.
-        end: usize,
-        /// Series length.
-        len: usize,
-    },
     /// A series does not vary over the window, so it cannot enter a regression.
     #[error("{series} is constant over the analysis window, so it cannot be a regressor")]
     ConstantSeries {
@@ -111,14 +100,6 @@ pub enum CausalityError {
         column: String,
         /// `|R_kk| / ‖X_k‖`, below the tolerance.
         ratio: f64,
-    },
-    /// A nominal lag `s_ij = d_ij + 1` is zero (1-based indices).
-    #[error("nominal lag of output {output}, input {input} is 0: expected s = d + 1 ≥ 1")]
-    InvalidNominalLag {
-        /// Output, 1-based.
-        output: usize,
-        /// Input, 1-based.
-        input: usize,
     },
     /// The target is numerically an exact linear function of the regressors, so no
     /// residual is left to test (noise-free or duplicated data).

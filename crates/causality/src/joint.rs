@@ -4,10 +4,13 @@
 //!
 //! For output `i` at the test order `n = n_t`:
 //! `ds_i(t) = Σ_{k=1}^{n} α_k ds_i(t−k) + Σ_j Σ_{k=1}^{n} β_jk u_j(t−k) + ε(t)`,
-//! on the same sample `t = L … N−1` as [`crate::diagnose`]. Block `j` is tested by
-//! `F_j = ((RSS_{−j} − RSS)/n) / (RSS/(N_eff − n(1 + n_u)))` against
-//! `F(n, N_eff − n(1 + n_u))`, `RSS_{−j}` the fit without block `j`; one QR per
-//! block puts block `j` last, so the restricted model is a prefix. Located:
+//! on the same sample `t = L … N−1` as [`crate::diagnose`] (of the problem's
+//! longest segment: the model regresses across one continuous window). Block `j`
+//! is tested by `F_j = ((RSS_{−j} − RSS)/n) / (RSS/(N_eff − c − n(1 + n_u)))`
+//! against `F(n, N_eff − c − n(1 + n_u))`, `c` the intercept (1 with
+//! `MeanHandling::Intercept`, 0 with `Demean`), `RSS_{−j}` the fit without block
+//! `j`; one factor per block puts block `j` last, so the restricted model is a
+//! prefix. Located:
 //! blocks with `p < α/(n_y n_u)`. The AR part `α̂` of the joint fit is compared
 //! with the noise reference by the same Wald statistic as the pairwise rule: when
 //! every wrong channel of the output is among the blocks, `α̂` estimates the noise
@@ -15,18 +18,17 @@
 
 use serde::Serialize;
 
-use crate::diagnosis::{
-    SeriesNames, check_lengths, check_shapes, largest_lag, output_references, wald_statistic,
-};
+use crate::bonferroni::pair_alpha;
+use crate::diagnosis::{check_reference, largest_lag, output_references, wald_statistic};
 use crate::distributions::{chi_square_survival, f_survival};
 use crate::error::CausalityError;
 use crate::gram::LaggedSums;
-use crate::least_squares::{check_samples, nested_factor, prepared};
-use crate::sample::{Column, Design, Segments};
+use crate::least_squares::{check_samples, nested_factor};
+use crate::sample::{Column, Design, demeaned_by_segment, intercept_label};
 use crate::settings::{GrangerSettings, NoiseReference, Solver};
 use crate::verdict::{OutputVerdict, Verdict, VerdictSettings, p_value_verdict};
 
-use signal::{Channel, Data, one_based};
+use signal::{Channel, Problem, one_based};
 
 /// The test of one input's block in the joint model of an output.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -39,7 +41,7 @@ pub struct JointBlock {
     pub input: usize,
     /// `F_j` of the block given the others.
     pub f_stat: f64,
-    /// `P(F(n, N_eff − n(1 + n_u)) > F_j)`.
+    /// `P(F(n, N_eff − c − n(1 + n_u)) > F_j)`.
     pub p_value: f64,
     /// `p < α/(n_y n_u)`.
     pub causal: bool,
@@ -83,28 +85,24 @@ pub struct JointDiagnosis {
     pub verdicts: Vec<OutputVerdict>,
 }
 
-/// The joint rule (see the module documentation) with the arguments of
-/// [`crate::diagnose`]; the order is `settings.test_order`. It needs
-/// `N − L ≥ 10 n_t (1 + n_u)` samples.
-pub fn joint_diagnose(
-    data: &Data<'_>,
-    nominal_lags: &[Vec<usize>],
+/// The joint rule (see the module documentation) on `problem`'s longest segment
+/// ([`Problem::longest_segment`]); the order is `settings.test_order`. It needs
+/// `N − L ≥ 10 n_t (1 + n_u)` samples in that segment.
+pub fn diagnose_joint(
+    problem: &Problem<'_>,
     reference: &NoiseReference<'_>,
     settings: &GrangerSettings,
     verdict_settings: &VerdictSettings,
 ) -> Result<JointDiagnosis, CausalityError> {
     settings.validate()?;
-    let ds = data.disturbance.series();
-    let inputs = data.inputs.series();
-    check_shapes(ds, inputs, nominal_lags, reference)?;
-    let n_y = ds.len();
-    let n_u = inputs.len();
+    check_reference(reference, problem.outputs())?;
+    let continuous = problem.longest_segment();
+    let segments = continuous.segments();
+    let (n_y, n_u) = (problem.outputs(), problem.inputs());
     let n = settings.test_order;
-    let samples = ds[0].len();
-    let names = SeriesNames::numbered(n_y, n_u);
-    check_lengths(ds, inputs, &names)?;
-    let (ds_names, u_names) = (&names.ds[..], &names.inputs[..]);
-    let start = largest_lag(settings, nominal_lags);
+    let samples = segments.samples();
+    let (ds_names, u_names) = (&problem.names().ds[..], &problem.names().inputs[..]);
+    let start = largest_lag(settings, problem.lags());
     let regressors = n * (1 + n_u);
     check_samples(
         &format!("joint ARX({n}) on {n_u} inputs"),
@@ -112,20 +110,20 @@ pub fn joint_diagnose(
         samples,
         start,
     )?;
-    let x_all = ds
-        .iter()
-        .zip(ds_names)
-        .map(|(s, name)| prepared(s, name))
-        .collect::<Result<Vec<_>, _>>()?;
-    let z_all = inputs
-        .iter()
-        .zip(u_names)
-        .map(|(s, name)| prepared(s, name))
-        .collect::<Result<Vec<_>, _>>()?;
+    let prepared = |panel: &signal::Panel<'_>, names: &[String]| {
+        panel
+            .series()
+            .iter()
+            .zip(names)
+            .map(|(s, name)| demeaned_by_segment(s, segments, name))
+            .collect::<Result<Vec<_>, _>>()
+    };
+    let x_all = prepared(&continuous.data().disturbance, ds_names)?;
+    let z_all = prepared(&continuous.data().inputs, u_names)?;
     let n_eff = samples - start;
-    let pair_alpha = settings.alpha / (n_y * n_u) as f64;
+    let pair_alpha = pair_alpha(settings.alpha, problem);
     let references = output_references(reference, n, start, settings.mean)?;
-    let design = Design::new(&Segments::whole(samples), start, settings.mean);
+    let design = Design::new(segments, start, settings.mean);
     // Intercept columns first (none when the series are demeaned), as in the sweep.
     let c = design.intercepts;
     let width = c + regressors;
@@ -149,7 +147,7 @@ pub fn joint_diagnose(
             // Own lags, the other blocks in input order, block j last.
             let order: Vec<usize> = (0..n_u).filter(|&l| l != j).chain([j]).collect();
             let mut columns: Vec<Column<'_>> = (0..c).map(Column::Intercept).collect();
-            let mut names: Vec<String> = (0..c).map(|_| "the intercept".to_owned()).collect();
+            let mut names: Vec<String> = (0..c).map(intercept_label).collect();
             for lag in 1..=n {
                 columns.push(Column::Lag { series: x, lag });
                 names.push(format!("{}(t−{lag})", ds_names[i]));
@@ -163,7 +161,7 @@ pub fn joint_diagnose(
                     names.push(format!("{}(t−{lag})", u_names[l]));
                 }
             }
-            let qr = nested_factor(
+            let factor = nested_factor(
                 settings.solver,
                 sums.as_ref(),
                 &columns,
@@ -172,8 +170,8 @@ pub fn joint_diagnose(
                 &model,
                 &|k| names[k].clone(),
             )?;
-            let rss_full = qr.rss(width);
-            let rss_restricted = qr.rss(width - n);
+            let rss_full = factor.rss(width);
+            let rss_restricted = factor.rss(width - n);
             let f_stat = ((rss_restricted - rss_full) / n as f64) / (rss_full / denominator_df);
             if !(f_stat.is_finite() && rss_full > 0.0) {
                 return Err(CausalityError::DegenerateTest {
@@ -200,8 +198,8 @@ pub fn joint_diagnose(
                 causal,
             });
             if joint_fit.is_none() {
-                let beta = qr.coefficients(width);
-                let unscaled = qr.unscaled_covariance(width);
+                let beta = factor.coefficients(width);
+                let unscaled = factor.unscaled_covariance(width);
                 let scale = rss_full / denominator_df;
                 let covariance: Vec<f64> = (0..n * n)
                     .map(|e| scale * unscaled[(c + e / n) * width + c + e % n])
@@ -210,7 +208,7 @@ pub fn joint_diagnose(
             }
         }
         let (ar_coefficients, mut covariance, rss) =
-            joint_fit.expect("at least one input, checked by check_shapes");
+            joint_fit.expect("a problem has at least one input");
         let (wald, wald_p) = match &references {
             Some(references) => {
                 let reference = &references[i];

@@ -24,7 +24,7 @@ use std::ops::Range;
 
 use crate::error::CausalityError;
 use crate::gram::{LaggedSums, cholesky_factor};
-use crate::sample::{Column, Design, MeanHandling, Segments, demeaned_by_segment};
+use crate::sample::{Column, Design, MeanHandling, Segments, demeaned_by_segment, intercept_label};
 use crate::settings::Solver;
 
 /// A regressor whose residual norm after projecting out the earlier columns is below
@@ -33,7 +33,7 @@ use crate::settings::Solver;
 /// about `N · ε ≈ 1e-12` of the largest singular value.)
 pub const RANK_TOLERANCE: f64 = 1e-10;
 
-/// Rows per block of the blocked (TSQR) factorization in [`NestedQr::new`].
+/// Rows per block of the blocked (TSQR) factorization in [`NestedFactor::new`].
 const QR_BLOCK_ROWS: usize = 4096;
 
 /// Splits `(segment, rows)` ranges into blocks of at most `size` rows, keeping each
@@ -65,11 +65,11 @@ fn split_rows(rows: &[(usize, Range<usize>)], size: usize) -> Vec<Vec<(usize, Ra
 pub const SAMPLES_PER_REGRESSOR: usize = 10;
 
 /// The `R` factor of `[X | x]`, from which every prefix model follows: of a
-/// Householder QR ([`NestedQr::new`]) or the Cholesky factor of the Gram matrix
-/// ([`NestedQr::from_lagged_sums`]), which is the same `R` up to the signs of its
+/// Householder QR ([`NestedFactor::new`]) or the Cholesky factor of the Gram matrix
+/// ([`NestedFactor::from_lagged_sums`]), which is the same `R` up to the signs of its
 /// rows (every use below is invariant to those signs).
 #[derive(Clone, Debug)]
-pub(crate) struct NestedQr {
+pub(crate) struct NestedFactor {
     /// `(p+1) × (p+1)` upper triangular.
     r: Mat<f64>,
     regressors: usize,
@@ -81,7 +81,7 @@ pub(crate) struct NestedQr {
 /// The factor of `[columns | target]` by `solver`: with [`Solver::Gram`] from
 /// `sums` when they cover every column and the pivots pass
 /// [`crate::GRAM_PIVOT_TOLERANCE`], otherwise (and with [`Solver::Qr`]) by
-/// [`NestedQr::new`], which also reports rank deficiency and exact fits.
+/// [`NestedFactor::new`], which also reports rank deficiency and exact fits.
 pub(crate) fn nested_factor(
     solver: Solver,
     sums: Option<&LaggedSums<'_>>,
@@ -90,16 +90,16 @@ pub(crate) fn nested_factor(
     design: &Design,
     model: &str,
     column_name: &dyn Fn(usize) -> String,
-) -> Result<NestedQr, CausalityError> {
+) -> Result<NestedFactor, CausalityError> {
     if let (Solver::Gram, Some(sums)) = (solver, sums)
-        && let Some(factor) = NestedQr::from_lagged_sums(sums, columns, target, design)
+        && let Some(factor) = NestedFactor::from_lagged_sums(sums, columns, target, design)
     {
         return Ok(factor);
     }
-    NestedQr::new(columns, target, design, model, column_name)
+    NestedFactor::new(columns, target, design, model, column_name)
 }
 
-impl NestedQr {
+impl NestedFactor {
     /// The Cholesky factor of the Gram matrix of `[columns | target]` assembled
     /// from `sums` (see [`crate::gram`]); `None` when the sums do not cover a
     /// column or a pivot ratio is below [`crate::GRAM_PIVOT_TOLERANCE`].
@@ -279,16 +279,59 @@ impl NestedQr {
     }
 }
 
-/// A least-squares AR fit `x(t) = Σ_{k=1}^{n} α_k x(t−k) + ε(t)` (no intercept).
+/// What [`fit_ar`] fits: AR(`order`) on the estimation sample `t = L … N−1`,
+/// `L = largest_lag` (the largest lag of every model compared with this one, so
+/// that all are fitted on the same samples; `L = order` uses every sample it can).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ArSpec {
+    /// The order `n`, at least 1.
+    pub order: usize,
+    /// `L ≥ n`: the estimation sample starts at `t = L`.
+    pub largest_lag: usize,
+}
+
+/// The input lags `z(t−first) … z(t−first−count+1)` of an ARX model.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct InputLags {
+    /// The first (smallest) lag, e.g. `s = d + 1`, or 1.
+    pub first: usize,
+    /// How many consecutive lags, at least 1.
+    pub count: usize,
+}
+
+impl InputLags {
+    /// The largest lag, `first + count − 1`.
+    pub fn last(&self) -> usize {
+        self.first.saturating_add(self.count).saturating_sub(1)
+    }
+}
+
+/// What [`fit_arx`] fits: ARX(`order`) with `input_lags` on `t = L … N−1`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ArxSpec {
+    /// The AR order `n`: the target's own lags `1 … n`.
+    pub order: usize,
+    /// The input's lags.
+    pub input_lags: InputLags,
+    /// `L ≥ max(n, last input lag)`: the estimation sample starts at `t = L`.
+    pub largest_lag: usize,
+}
+
+/// A least-squares AR fit `x(t) = Σ_{k=1}^{n} α_k x(t−k) + ε(t)` of a series
+/// demeaned over its estimation sample (no intercept column; the baseline fits of
+/// the diagnosis also carry one intercept `c` per segment under
+/// [`MeanHandling::Intercept`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ArFit {
     /// `α_1 … α_n`.
     pub coefficients: Vec<f64>,
-    /// `σ̂² (XᵀX)⁻¹`, `n × n` row-major, with `σ̂² = RSS/(N_eff − n)`.
+    /// The AR block of `σ̂² (XᵀX)⁻¹`, `n × n` row-major, with
+    /// `σ̂² = RSS/(N_eff − c − n)`, `c` the intercepts of the design (0 for
+    /// [`fit_ar`]).
     pub covariance: Vec<f64>,
     /// `σ² = RSS/N_eff`.
     pub residual_variance: f64,
-    /// `N_eff = N − start`.
+    /// `N_eff = N − L`.
     pub effective_samples: usize,
 }
 
@@ -318,7 +361,7 @@ pub struct ArxFit {
     pub covariance: Vec<f64>,
     /// `σ² = RSS/N_eff`.
     pub residual_variance: f64,
-    /// `N_eff = N − start`.
+    /// `N_eff = N − L`.
     pub effective_samples: usize,
 }
 
@@ -347,39 +390,51 @@ fn diagonal_sqrt(matrix: &[f64], size: usize) -> Vec<f64> {
     (0..size).map(|k| matrix[k * size + k].sqrt()).collect()
 }
 
-/// AR(`order`) least-squares fit of `series` (demeaned inside, no intercept) on the
-/// estimation sample `t = start … N−1`; requires `start ≥ order` and
-/// `N − start ≥ 10 × order`.
-pub fn fit_ar(series: &[f64], order: usize, start: usize) -> Result<ArFit, CausalityError> {
-    fit_ar_named(series, "series", order, start)
-}
-
-/// [`fit_ar`] with the series' name for error messages.
-pub(crate) fn fit_ar_named(
-    series: &[f64],
-    name: &str,
-    order: usize,
-    start: usize,
-) -> Result<ArFit, CausalityError> {
+/// AR least-squares fit of `series` (demeaned inside, no intercept) as `spec`
+/// says; requires `L ≥ n` and `N − L ≥ 10 n`. Errors call the series `series`.
+///
+/// ```
+/// use causality::{ArSpec, fit_ar};
+/// // x(t) = 0.5 x(t−1) + e(t), e from a linear congruential generator.
+/// let mut state = 1_u64;
+/// let mut draw = move || {
+///     state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+///     (state >> 11) as f64 / (1_u64 << 53) as f64 - 0.5
+/// };
+/// let mut x = vec![0.0; 2000];
+/// for t in 1..2000 {
+///     x[t] = 0.5 * x[t - 1] + draw();
+/// }
+/// let fit = fit_ar(&x, &ArSpec { order: 1, largest_lag: 1 })?;
+/// assert_eq!(fit.effective_samples, 1999);
+/// // The standard error is √((1 − 0.25)/1999) ≈ 0.019.
+/// assert!((fit.coefficients[0] - 0.5).abs() < 0.08);
+/// assert!((fit.standard_errors()[0] - 0.019).abs() < 0.002);
+/// # Ok::<(), causality::CausalityError>(())
+/// ```
+pub fn fit_ar(series: &[f64], spec: &ArSpec) -> Result<ArFit, CausalityError> {
     fit_ar_segments(
         series,
-        name,
-        order,
-        start,
+        "series",
+        spec,
         &Segments::whole(series.len()),
         MeanHandling::Demean,
     )
 }
 
-/// [`fit_ar`] on the estimation rows of `segments` with the given mean handling.
+/// [`fit_ar`] of the series `name` on the estimation rows of `segments` with the
+/// given mean handling.
 pub(crate) fn fit_ar_segments(
     series: &[f64],
     name: &str,
-    order: usize,
-    start: usize,
+    spec: &ArSpec,
     segments: &Segments,
     mean: MeanHandling,
 ) -> Result<ArFit, CausalityError> {
+    let ArSpec {
+        order,
+        largest_lag: start,
+    } = *spec;
     if order == 0 {
         return Err(CausalityError::InvalidSetting {
             field: "order",
@@ -402,12 +457,12 @@ pub(crate) fn fit_ar_segments(
     let c = design.intercepts;
     let mut columns: Vec<Column<'_>> = (0..c).map(Column::Intercept).collect();
     columns.extend((1..=order).map(|lag| Column::Lag { series: &x, lag }));
-    let qr = NestedQr::new(
+    let qr = NestedFactor::new(
         &columns,
         Column::Lag { series: &x, lag: 0 },
         &design,
         &model,
-        &|k| column_label(k, c, &|lag| format!("{name}(t−{lag})"), 1),
+        &|k| column_label(k, c, &|lag| format!("{name}(t−{lag})")),
     )?;
     let k = c + order;
     let n_eff = qr.effective_samples();
@@ -423,17 +478,16 @@ pub(crate) fn fit_ar_segments(
 }
 
 /// The name of design column `k` when `intercepts` indicator columns come first and
-/// the rest are lags `first, first + 1, …` named by `lag_name`.
+/// the rest are lags `1, 2, …` named by `lag_name`.
 pub(crate) fn column_label(
     k: usize,
     intercepts: usize,
     lag_name: &dyn Fn(usize) -> String,
-    first: usize,
 ) -> String {
     if k < intercepts {
-        format!("the intercept of segment {}", k + 1)
+        intercept_label(k)
     } else {
-        lag_name(k - intercepts + first)
+        lag_name(k - intercepts + 1)
     }
 }
 
@@ -445,30 +499,29 @@ pub(crate) fn sub_block(matrix: &[f64], k: usize, positions: &[usize]) -> Vec<f6
         .collect()
 }
 
-/// ARX least-squares fit of `target` on its own lags `1 … order` and the input lags
-/// `first_input_lag … first_input_lag + input_lags − 1`, both series demeaned inside,
-/// on `t = start … N−1`. A separate fit of one model; [`crate::order_sweep`] gives
-/// every order from one factorization.
-pub fn fit_arx(
-    target: &[f64],
-    input: &[f64],
-    order: usize,
-    first_input_lag: usize,
-    input_lags: usize,
-    start: usize,
-) -> Result<ArxFit, CausalityError> {
+/// ARX least-squares fit of `target` on its own lags `1 … n` and the input's
+/// `spec.input_lags`, both series demeaned inside, on `t = L … N−1`. A separate
+/// fit of one model; [`crate::order_sweep`] gives every order from one
+/// factorization.
+pub fn fit_arx(target: &[f64], input: &[f64], spec: &ArxSpec) -> Result<ArxFit, CausalityError> {
+    let ArxSpec {
+        order,
+        input_lags:
+            InputLags {
+                first: first_input_lag,
+                count: input_lags,
+            },
+        largest_lag: start,
+    } = *spec;
     if input_lags == 0 {
         return Err(CausalityError::InvalidSetting {
-            field: "input_lags",
+            field: "input_lags.count",
             value: "0".to_owned(),
             expected: "at least 1",
         });
     }
     signal::check_same_length(target, "target", input, "input")?;
-    check_start(
-        start,
-        order.max(first_input_lag.saturating_add(input_lags).saturating_sub(1)),
-    )?;
+    check_start(start, order.max(spec.input_lags.last()))?;
     let regressors = order.saturating_add(input_lags);
     check_samples("the ARX model", regressors, target.len(), start)?;
     let x = prepared(target, "target")?;
@@ -480,7 +533,7 @@ pub fn fit_arx(
         (first_input_lag..first_input_lag + input_lags).map(|lag| Column::Lag { series: &z, lag }),
     );
     let design = Design::new(&Segments::whole(target.len()), start, MeanHandling::Demean);
-    let qr = NestedQr::new(
+    let qr = NestedFactor::new(
         &columns,
         Column::Lag { series: &x, lag: 0 },
         &design,
@@ -512,6 +565,7 @@ pub(crate) fn scaled(mut values: Vec<f64>, factor: f64) -> Vec<f64> {
     values
 }
 
+/// `L ≥` the longest lag of the model.
 pub(crate) fn check_start(start: usize, max_lag: usize) -> Result<(), CausalityError> {
     if start < max_lag {
         Err(CausalityError::StartBeforeLag { start, max_lag })
@@ -520,7 +574,7 @@ pub(crate) fn check_start(start: usize, max_lag: usize) -> Result<(), CausalityE
     }
 }
 
-/// SPEC §4: `N_eff = N − start ≥ 10 × regressors`.
+/// SPEC §4: `N_eff = N − L ≥ 10 × regressors` (`start` = `L`).
 pub(crate) fn check_samples(
     model: &str,
     regressors: usize,
@@ -600,19 +654,20 @@ pub(crate) fn prepared(series: &[f64], name: &str) -> Result<Vec<f64>, Causality
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
+    use test_support::normal_equations;
 
     /// The QR of plain columns over all their rows.
-    fn whole_qr(
+    fn whole_factor(
         columns: &[&[f64]],
         target: &[f64],
         name: &dyn Fn(usize) -> String,
-    ) -> Result<NestedQr, CausalityError> {
+    ) -> Result<NestedFactor, CausalityError> {
         let design = Design::new(&Segments::whole(target.len()), 0, MeanHandling::Demean);
         let columns: Vec<Column<'_>> = columns
             .iter()
             .map(|c| Column::Lag { series: c, lag: 0 })
             .collect();
-        NestedQr::new(
+        NestedFactor::new(
             &columns,
             Column::Lag {
                 series: target,
@@ -622,39 +677,6 @@ mod tests {
             "test",
             name,
         )
-    }
-
-    /// Normal equations solved by Gaussian elimination, for comparison.
-    fn normal_equations(columns: &[&[f64]], target: &[f64]) -> (Vec<f64>, f64) {
-        let p = columns.len();
-        let mut a = vec![vec![0.0; p + 1]; p];
-        for i in 0..p {
-            for j in 0..p {
-                a[i][j] = columns[i].iter().zip(columns[j]).map(|(x, y)| x * y).sum();
-            }
-            a[i][p] = columns[i].iter().zip(target).map(|(x, y)| x * y).sum();
-        }
-        for c in 0..p {
-            let pivot_row = a[c].clone();
-            for row in a.iter_mut().skip(c + 1) {
-                let f = row[c] / pivot_row[c];
-                for (v, p) in row.iter_mut().zip(&pivot_row).skip(c) {
-                    *v -= f * p;
-                }
-            }
-        }
-        let mut beta = vec![0.0; p];
-        for i in (0..p).rev() {
-            let s: f64 = (i + 1..p).map(|j| a[i][j] * beta[j]).sum();
-            beta[i] = (a[i][p] - s) / a[i][i];
-        }
-        let rss = (0..target.len())
-            .map(|t| {
-                let fit: f64 = (0..p).map(|k| beta[k] * columns[k][t]).sum();
-                (target[t] - fit).powi(2)
-            })
-            .sum();
-        (beta, rss)
     }
 
     #[test]
@@ -669,7 +691,7 @@ mod tests {
             .collect();
         let target: Vec<f64> = (0..n).map(|t| (t as f64 * 0.11).cos()).collect();
         let columns: Vec<&[f64]> = columns_owned.iter().map(Vec::as_slice).collect();
-        let qr = whole_qr(&columns, &target, &|k| k.to_string()).unwrap();
+        let qr = whole_factor(&columns, &target, &|k| k.to_string()).unwrap();
         for k in 1..=4 {
             let (beta, rss) = normal_equations(&columns[..k], &target);
             assert_relative_eq!(qr.rss(k), rss, max_relative = 1e-10);
@@ -694,7 +716,7 @@ mod tests {
             .collect();
         let target: Vec<f64> = (0..n).map(|t| (t as f64 * 0.007).cos()).collect();
         let columns: Vec<&[f64]> = columns_owned.iter().map(Vec::as_slice).collect();
-        let qr = whole_qr(&columns, &target, &|k| k.to_string()).unwrap();
+        let qr = whole_factor(&columns, &target, &|k| k.to_string()).unwrap();
         assert!(split_rows(&[(0, 0..n)], QR_BLOCK_ROWS).len() == 4);
         for k in 1..=3 {
             let (beta, rss) = normal_equations(&columns[..k], &target);
@@ -716,7 +738,7 @@ mod tests {
         let c0: Vec<f64> = (0..n).map(|t| (t as f64 * 0.3).sin()).collect();
         let c1: Vec<f64> = (0..n).map(|t| (t as f64 * 0.7).cos() + 0.2).collect();
         let y: Vec<f64> = (0..n).map(|t| t as f64 * 0.01).collect();
-        let qr = whole_qr(&[&c0, &c1], &y, &|k| k.to_string()).unwrap();
+        let qr = whole_factor(&[&c0, &c1], &y, &|k| k.to_string()).unwrap();
         let inv = qr.unscaled_covariance(2);
         let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
         let gram = [dot(&c0, &c0), dot(&c0, &c1), dot(&c1, &c0), dot(&c1, &c1)];
@@ -735,7 +757,7 @@ mod tests {
         let c0: Vec<f64> = (0..30).map(|t| (t as f64).sin()).collect();
         let c1: Vec<f64> = c0.iter().map(|v| 2.0 * v).collect();
         let y: Vec<f64> = (0..30).map(|t| (t as f64).cos()).collect();
-        let err = whole_qr(&[&c0, &c1], &y, &|k| format!("col{k}")).unwrap_err();
+        let err = whole_factor(&[&c0, &c1], &y, &|k| format!("col{k}")).unwrap_err();
         match err {
             CausalityError::RankDeficient { column, .. } => assert_eq!(column, "col1"),
             other => panic!("unexpected {other:?}"),

@@ -10,8 +10,10 @@
 //!   windows `full` (`s = 1`, `m = n`), `paper-1` (`s = d_ij + 1`, `m = 1`) and
 //!   `paper-2` (`m = 2`);
 //! - Granger index `g(n) = ln(σ²_R(n)/σ²_F(n))`;
-//! - `F = ((RSS_R − RSS_F)/m) / (RSS_F/(N_eff − n − m))` with p-value from
-//!   `F(m, N_eff − n − m)`;
+//! - `F = ((RSS_R − RSS_F)/m) / (RSS_F/(N_eff − c − n − m))` with p-value from
+//!   `F(m, N_eff − c − n − m)`, `c` the intercepts of the design: one per segment
+//!   with [`MeanHandling::Intercept`] (the default), none with
+//!   [`MeanHandling::Demean`];
 //! - limit band `b_i (1 ± z √(2/N_eff))`, `b_i` the mean of `σ²_R(1 … 5)`.
 //!
 //! Decisions at the test order `n_t`: a pair is **causal** when its `full` p-value is
@@ -30,7 +32,7 @@
 //! designs), or a Householder QR ([`Solver::Qr`], the reference).
 //!
 //! ```
-//! use causality::{diagnose, Channel, Data, GrangerSettings, NoiseReference};
+//! use causality::{diagnose, Channel, Data, GrangerSettings, LagMatrix, NoiseReference, Problem};
 //! use rand::SeedableRng;
 //! use rand_chacha::ChaCha8Rng;
 //! use rand_distr::{Distribution, StandardNormal};
@@ -46,17 +48,30 @@
 //! }
 //! let settings = GrangerSettings { max_order: 6, test_order: 6, ..GrangerSettings::default() };
 //! let reference = NoiseReference::Configured(vec![vec![0.5]]);
-//! // Borrowed, series-major: one slice per output's ds and per input.
-//! let diagnosis = diagnose(&Data::new(&[ds], &[u]), &[vec![2]], &reference, &settings)?;
+//! // Borrowed, series-major: one slice per output's ds and per input; the nominal
+//! // lag s = d + 1 = 2 of the one channel. Checked once, here.
+//! let (ds, u) = (vec![ds], vec![u]);
+//! let problem = Problem::new(Data::new(&ds, &u), LagMatrix::new(vec![vec![2]])?)?;
+//! let diagnosis = diagnose(&problem, &reference, &settings)?;
 //! let pair = &diagnosis.granger[0];
 //! assert!(pair.causal && pair.p_value() < 1e-10);
 //! assert_eq!(diagnosis.located.granger_wald, vec![Channel::new(0, 0)]);
 //! assert!(pair.residual_variance() < pair.sweep.ar_variance[5]);
 //! # Ok::<(), causality::CausalityError>(())
 //! ```
+//!
+//! Every entry point that locates channels is named `diagnose` (here
+//! [`diagnose`] and [`diagnose_joint`]; `partial_correlation::diagnose`,
+//! `decussation::diagnose`) and takes a [`Problem`]; `fit_*` and [`order_sweep`]
+//! estimate models and decide nothing.
+//!
+//! Features: `parallel` (default) runs the pairs of a diagnosis on the current
+//! rayon pool ([`GrangerSettings::parallel`]); without it `rayon` is not a
+//! dependency and the pairs run one after the other, with the same result.
 #![warn(missing_docs)]
 #![warn(clippy::print_stdout, clippy::print_stderr)]
 
+mod bonferroni;
 mod diagnosis;
 mod distributions;
 mod error;
@@ -68,19 +83,25 @@ mod settings;
 mod sweep;
 mod verdict;
 
+pub use bonferroni::pair_alpha;
 pub use diagnosis::{
-    AssistantPair, Diagnosis, GrangerPair, Located, NotLocated, ReferenceKind, SeriesNames,
-    diagnose, diagnose_segments, largest_lag,
+    AssistantPair, Diagnosis, GrangerPair, Located, NotLocated, ReferenceKind, diagnose,
+    largest_lag,
 };
 pub use distributions::{chi_square_survival, f_survival};
 pub use error::CausalityError;
 pub use gram::GRAM_PIVOT_TOLERANCE;
-pub use joint::{JointBlock, JointDiagnosis, JointOutput, joint_diagnose};
-pub use least_squares::{ArFit, ArxFit, RANK_TOLERANCE, SAMPLES_PER_REGRESSOR, fit_ar, fit_arx};
+pub use joint::{JointBlock, JointDiagnosis, JointOutput, diagnose_joint};
+pub use least_squares::{
+    ArFit, ArSpec, ArxFit, ArxSpec, InputLags, RANK_TOLERANCE, SAMPLES_PER_REGRESSOR, fit_ar,
+    fit_arx,
+};
 pub use sample::{MeanHandling, Segments};
 pub use settings::{GrangerSettings, MAX_ORDER, NoiseReference, Solver};
-pub use signal::{Channel, Data, Panel, one_based};
-pub use sweep::{LagWindow, OrderSweep, WindowSweep, order_sweep};
+pub use signal::{
+    Channel, Data, LagMatrix, Panel, Problem, ProblemBuilder, SeriesNames, one_based,
+};
+pub use sweep::{LagWindow, NominalLag, OrderSweep, SweepSpec, WindowSweep, order_sweep};
 pub use verdict::{
     GrangerVerdicts, OutputVerdict, Verdict, VerdictSettings, decades, granger_verdicts,
     near_threshold, p_value_verdict, wald_verdict,

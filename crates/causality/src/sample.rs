@@ -1,17 +1,16 @@
-//! The estimation sample of a regression on data in segments, and how the mean of
-//! each segment is handled.
+//! The estimation sample of a regression on data in segments ([`Segments`], from
+//! `signal`), and how the mean of each segment is handled.
 //!
-//! Recorded data come in segments of consecutive samples (a gap in the time stamps
-//! or a row with a missing value ends one). A lag window must not reach across a
-//! border, so with the largest lag `L` the estimation rows of segment `[a, b)` are
+//! With the largest lag `L` the estimation rows of segment `[a, b)` are
 //! `t = a + L … b − 1`, and the design of every model stacks these rows over the
-//! segments. A single segment `[0, N)` gives the usual `t = L … N − 1`.
+//! segments, so no lag window crosses a border.
 
 use std::ops::Range;
 
 use serde::Serialize;
 
 use crate::error::CausalityError;
+pub use signal::Segments;
 
 /// How the mean of the series enters the regressions (the `mean` setting).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
@@ -36,67 +35,6 @@ impl MeanHandling {
             Self::Demean => "demean",
             Self::Intercept => "intercept",
         }
-    }
-}
-
-/// Segments of consecutive samples, `[start, end)` index ranges into series of
-/// length `len`: sorted, disjoint and non-empty.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct Segments {
-    ranges: Vec<Range<usize>>,
-    len: usize,
-}
-
-impl Segments {
-    /// One segment holding every sample.
-    pub fn whole(len: usize) -> Self {
-        Self {
-            ranges: std::iter::once(0..len).filter(|r| !r.is_empty()).collect(),
-            len,
-        }
-    }
-
-    /// Segments of series of length `len`; refused unless sorted, disjoint,
-    /// non-empty and inside `0 … len`.
-    pub fn new(ranges: Vec<Range<usize>>, len: usize) -> Result<Self, CausalityError> {
-        let mut previous_end = 0;
-        for (index, range) in ranges.iter().enumerate() {
-            if range.start >= range.end || range.start < previous_end || range.end > len {
-                return Err(CausalityError::InvalidSegment {
-                    index: index + 1,
-                    start: range.start,
-                    end: range.end,
-                    len,
-                });
-            }
-            previous_end = range.end;
-        }
-        Ok(Self { ranges, len })
-    }
-
-    /// The segments.
-    pub fn ranges(&self) -> &[Range<usize>] {
-        &self.ranges
-    }
-
-    /// Length of the series the segments index.
-    pub fn series_len(&self) -> usize {
-        self.len
-    }
-
-    /// Samples inside the segments.
-    pub fn samples(&self) -> usize {
-        self.ranges.iter().map(|r| r.end - r.start).sum()
-    }
-
-    /// The estimation rows with largest lag `start`: `a + start … b − 1` of every
-    /// segment `[a, b)` longer than `start`; shorter segments contribute nothing.
-    pub fn estimation_rows(&self, start: usize) -> Vec<Range<usize>> {
-        self.ranges
-            .iter()
-            .filter(|r| r.end - r.start > start)
-            .map(|r| r.start + start..r.end)
-            .collect()
     }
 }
 
@@ -126,6 +64,12 @@ impl Design {
             effective_samples,
         }
     }
+}
+
+/// The name of intercept column `segment` (0-based) in every error: the one label
+/// of an intercept, whatever model it is in.
+pub(crate) fn intercept_label(segment: usize) -> String {
+    format!("the intercept of segment {}", segment + 1)
 }
 
 /// One column of a design: `series(t − lag)` over the estimation rows, or the
@@ -166,18 +110,15 @@ impl Column<'_> {
 
 /// `series` demeaned over each segment; samples outside every segment are set to 0
 /// (they are never read). Fails on a non-finite sample inside a segment, and when
-/// the samples inside the segments are constant ([`signal::check_varying`]).
+/// the series is constant inside every segment ([`signal::check_varying_in`]:
+/// demeaned per segment, a series that only steps between segments is zero).
 pub(crate) fn demeaned_by_segment(
     series: &[f64],
     segments: &Segments,
     name: &str,
 ) -> Result<Vec<f64>, CausalityError> {
     let mut out = vec![0.0; series.len()];
-    let mut inside = Vec::with_capacity(segments.samples());
-    for range in segments.ranges() {
-        inside.extend_from_slice(&series[range.clone()]);
-    }
-    signal::check_varying(&inside, name).map_err(|error| match error {
+    signal::check_varying_in(series, segments, name).map_err(|error| match error {
         signal::SignalError::Constant { what } => CausalityError::ConstantSeries { series: what },
         other => CausalityError::Signal(other),
     })?;
@@ -193,7 +134,11 @@ pub(crate) fn demeaned_by_segment(
     if !out.iter().map(|v| v * v).sum::<f64>().is_finite() {
         return Err(CausalityError::Overflow {
             series: name.to_owned(),
-            largest: inside.iter().fold(0.0, |m: f64, v| m.max(v.abs())),
+            largest: segments
+                .ranges()
+                .iter()
+                .flat_map(|r| &series[r.clone()])
+                .fold(0.0, |m: f64, v| m.max(v.abs())),
         });
     }
     Ok(out)
@@ -248,15 +193,6 @@ mod tests {
         let ones: Vec<f64> = (0..14).map(|r| if r < 7 { 0.0 } else { 1.0 }).collect();
         assert_eq!(second.len(), ones.len());
         assert!(second.iter().zip(&ones).all(|(a, b)| (a - b).abs() < 1e-15));
-    }
-
-    #[test]
-    fn segments_must_be_sorted_disjoint_and_inside() {
-        assert!(Segments::new(vec![0..5, 4..8], 10).is_err());
-        assert!(Segments::new(std::iter::once(3..3).collect(), 10).is_err());
-        assert!(Segments::new(std::iter::once(0..11).collect(), 10).is_err());
-        assert!(Segments::new(vec![5..8, 0..2], 10).is_err());
-        assert!(Segments::new(vec![0..2, 2..10], 10).is_ok());
     }
 
     #[test]

@@ -3,7 +3,8 @@
 use serde::Serialize;
 
 use crate::error::CausalityError;
-use crate::sample::{MeanHandling, Segments};
+use crate::sample::MeanHandling;
+use signal::Segments;
 use signal::Panel;
 
 /// The largest `max_order` (and so test order) [`GrangerSettings::validate`] accepts.
@@ -52,6 +53,11 @@ pub struct GrangerSettings {
     /// ([`crate::GrangerPair::test_ar_coefficients`]), so a report is a few kB per
     /// pair instead of `O(P²)` numbers per window.
     pub coefficients: bool,
+    /// Run the (output, input) pairs of a diagnosis on the current rayon pool.
+    /// Default `true`. Has no effect without the crate's `parallel` feature (on by
+    /// default). Each pair is computed alone, so the result is the same bit for bit
+    /// either way.
+    pub parallel: bool,
 }
 
 /// How the nested least-squares families of the diagnosis are factorized (the
@@ -93,6 +99,7 @@ impl Default for GrangerSettings {
             mean: MeanHandling::Intercept,
             coefficients: false,
             solver: Solver::Gram,
+            parallel: true,
         }
     }
 }

@@ -14,9 +14,9 @@ use crate::distributions::f_survival;
 use crate::error::CausalityError;
 use crate::gram::LaggedSums;
 use crate::least_squares::{
-    NestedQr, check_samples, check_start, column_label, nested_factor, prepared,
+    InputLags, NestedFactor, check_samples, check_start, column_label, nested_factor, prepared,
 };
-use crate::sample::{Column, Design, MeanHandling, Segments};
+use crate::sample::{Column, Design, MeanHandling, Segments, intercept_label};
 use crate::settings::Solver;
 
 /// Which lags of the input enter the ARX model of order `n` (SPEC §4).
@@ -41,12 +41,17 @@ impl LagWindow {
         }
     }
 
-    /// First input lag and number of input lags for order `order` and nominal lag `s`.
-    pub fn input_lags(self, order: usize, nominal_lag: usize) -> (usize, usize) {
+    /// The input lags of ARX(`order`) in this window, for the channel's nominal lag
+    /// `s = d + 1`.
+    pub fn input_lags(self, order: usize, nominal_lag: NominalLag) -> InputLags {
+        let s = nominal_lag.0;
         match self {
-            Self::Full => (1, order),
-            Self::Paper1 => (nominal_lag, 1),
-            Self::Paper2 => (nominal_lag, 2),
+            Self::Full => InputLags {
+                first: 1,
+                count: order,
+            },
+            Self::Paper1 => InputLags { first: s, count: 1 },
+            Self::Paper2 => InputLags { first: s, count: 2 },
         }
     }
 }
@@ -60,9 +65,11 @@ pub struct WindowSweep {
     pub residual_variance: Vec<f64>,
     /// Granger index `g(n) = ln(σ²_R(n)/σ²_F(n))`.
     pub index: Vec<f64>,
-    /// `F = ((RSS_R − RSS_F)/m) / (RSS_F/(N_eff − n − m))`.
+    /// `F = ((RSS_R − RSS_F)/m) / (RSS_F/(N_eff − c − n − m))`, `m` the input lags
+    /// of the window, `c` the intercepts of the design (one per segment with
+    /// [`MeanHandling::Intercept`], the default; none with [`MeanHandling::Demean`]).
     pub f_stat: Vec<f64>,
-    /// Survival of `F(m, N_eff − n − m)` at `f_stat`.
+    /// Survival of `F(m, N_eff − c − n − m)` at `f_stat`.
     pub p_value: Vec<f64>,
     /// `α̂_1 … α̂_n` of ARX(n).
     pub ar_coefficients: Vec<Vec<f64>>,
@@ -119,7 +126,7 @@ impl OrderSweep {
 
 /// The AR family of one output: shared by all its pairs.
 pub(crate) struct ArFamily {
-    pub(crate) qr: NestedQr,
+    pub(crate) factor: NestedFactor,
     pub(crate) max_order: usize,
 }
 
@@ -138,16 +145,16 @@ impl ArFamily {
         let mut columns: Vec<Column<'_>> = (0..c).map(Column::Intercept).collect();
         columns.extend((1..=max_order).map(|lag| Column::Lag { series: x, lag }));
         let sums = (solver == Solver::Gram).then(|| LaggedSums::new(vec![x], max_order, design));
-        let qr = nested_factor(
+        let factor = nested_factor(
             solver,
             sums.as_ref(),
             &columns,
             Column::Lag { series: x, lag: 0 },
             design,
             &format!("AR({max_order}) of {x_name}"),
-            &|k| column_label(k, c, &|lag| format!("{x_name}(t−{lag})"), 1),
+            &|k| column_label(k, c, &|lag| format!("{x_name}(t−{lag})")),
         )?;
-        Ok(Self { qr, max_order })
+        Ok(Self { factor, max_order })
     }
 }
 
@@ -170,16 +177,15 @@ pub(crate) fn sweep_prepared(
     design: &Design,
     names: &PairNames<'_>,
     solver: Solver,
-) -> Result<(OrderSweep, NestedQr), CausalityError> {
+) -> Result<(OrderSweep, NestedFactor), CausalityError> {
     let max_order = ar.max_order;
     let c = design.intercepts;
-    let n_eff = ar.qr.effective_samples();
+    let n_eff = ar.factor.effective_samples();
     let target = Column::Lag { series: x, lag: 0 };
     let x_lag = |lag| Column::Lag { series: x, lag };
     let z_lag = |lag| Column::Lag { series: z, lag };
     let x_name = |lag: usize| format!("{}(t−{lag})", names.target);
     let z_name = |lag: usize| format!("{}(t−{lag})", names.input);
-    let intercept_name = |k: usize| format!("the intercept of segment {}", k + 1);
     let model = |window: &str| {
         format!(
             "ARX({max_order}, {window}) of {} on {}",
@@ -194,7 +200,7 @@ pub(crate) fn sweep_prepared(
     }
     let full_name = |k: usize| {
         if k < c {
-            intercept_name(k)
+            intercept_label(k)
         } else if (k - c).is_multiple_of(2) {
             x_name((k - c) / 2 + 1)
         } else {
@@ -214,7 +220,7 @@ pub(crate) fn sweep_prepared(
     let paper_name = |input_lags: usize| {
         move |k: usize| {
             if k < c {
-                intercept_name(k)
+                intercept_label(k)
             } else if k - c < input_lags {
                 z_name(nominal_lag + k - c)
             } else {
@@ -230,7 +236,7 @@ pub(crate) fn sweep_prepared(
             let largest = max_order.max(nominal_lag + 1);
             let sums = LaggedSums::new(vec![x, z], largest, design);
             let factor =
-                |columns: &[Column<'_>]| NestedQr::from_lagged_sums(&sums, columns, target, design);
+                |columns: &[Column<'_>]| NestedFactor::from_lagged_sums(&sums, columns, target, design);
             match (
                 factor(&full_columns),
                 factor(&paper1_columns),
@@ -242,18 +248,18 @@ pub(crate) fn sweep_prepared(
         }
         Solver::Qr => None,
     };
-    let (full_qr, paper1_qr, paper2_qr) = match from_gram {
+    let (full_factor, paper1_factor, paper2_factor) = match from_gram {
         Some(factors) => factors,
         None => (
-            NestedQr::new(&full_columns, target, design, &model("full"), &full_name)?,
-            NestedQr::new(
+            NestedFactor::new(&full_columns, target, design, &model("full"), &full_name)?,
+            NestedFactor::new(
                 &paper1_columns,
                 target,
                 design,
                 &model("paper-1"),
                 &paper_name(1),
             )?,
-            NestedQr::new(
+            NestedFactor::new(
                 &paper2_columns,
                 target,
                 design,
@@ -262,15 +268,16 @@ pub(crate) fn sweep_prepared(
             )?,
         ),
     };
-    let pair_solver = if ar.qr.solver() == Solver::Gram && full_qr.solver() == Solver::Gram {
+    let pair_solver = if ar.factor.solver() == Solver::Gram && full_factor.solver() == Solver::Gram
+    {
         Solver::Gram
     } else {
         Solver::Qr
     };
 
     let orders: Vec<usize> = (1..=max_order).collect();
-    let ar_rss: Vec<f64> = orders.iter().map(|&n| ar.qr.rss(c + n)).collect();
-    let window_sweep = |window: LagWindow, qr: &NestedQr| {
+    let ar_rss: Vec<f64> = orders.iter().map(|&n| ar.factor.rss(c + n)).collect();
+    let window_sweep = |window: LagWindow, factor: &NestedFactor| {
         let mut sweep = WindowSweep {
             window,
             residual_variance: Vec::with_capacity(max_order),
@@ -281,9 +288,9 @@ pub(crate) fn sweep_prepared(
             input_coefficients: Vec::with_capacity(max_order),
         };
         for &n in &orders {
-            let (_, m) = window.input_lags(n, nominal_lag);
+            let m = window.input_lags(n, NominalLag(nominal_lag)).count;
             let rss_r = ar_rss[n - 1];
-            let rss_f = qr.rss(c + n + m);
+            let rss_f = factor.rss(c + n + m);
             let test = f_test(rss_r, rss_f, n + c, m, n_eff).ok_or_else(|| {
                 CausalityError::DegenerateTest {
                     pair: format!("{} on {}", names.target, names.input),
@@ -297,7 +304,7 @@ pub(crate) fn sweep_prepared(
             sweep.index.push(test.index);
             sweep.f_stat.push(test.f_stat);
             sweep.p_value.push(test.p_value);
-            let beta = qr.coefficients(c + n + m).split_off(c);
+            let beta = factor.coefficients(c + n + m).split_off(c);
             let (ar_part, input_part) = match window {
                 LagWindow::Full => (
                     beta.iter().step_by(2).copied().collect(),
@@ -316,15 +323,15 @@ pub(crate) fn sweep_prepared(
         ar_variance: ar_rss.iter().map(|rss| rss / n_eff as f64).collect(),
         ar_coefficients: orders
             .iter()
-            .map(|&n| ar.qr.coefficients(c + n).split_off(c))
+            .map(|&n| ar.factor.coefficients(c + n).split_off(c))
             .collect(),
-        full: window_sweep(LagWindow::Full, &full_qr)?,
-        paper1: window_sweep(LagWindow::Paper1, &paper1_qr)?,
-        paper2: window_sweep(LagWindow::Paper2, &paper2_qr)?,
+        full: window_sweep(LagWindow::Full, &full_factor)?,
+        paper1: window_sweep(LagWindow::Paper1, &paper1_factor)?,
+        paper2: window_sweep(LagWindow::Paper2, &paper2_factor)?,
         orders,
         solver: pair_solver,
     };
-    Ok((sweep, full_qr))
+    Ok((sweep, full_factor))
 }
 
 /// The Granger index, F statistic and p-value of one nested pair of models.
@@ -357,17 +364,36 @@ pub(crate) fn f_test(rss_r: f64, rss_f: f64, n: usize, m: usize, n_eff: usize) -
     (test.index.is_finite() && test.f_stat.is_finite() && !test.p_value.is_nan()).then_some(test)
 }
 
-/// The order sweep of target `x` (an estimated disturbance) on input `z`, orders
-/// `1 … max_order`, on `t = start … N−1`; both series demeaned inside. `nominal_lag`
-/// is `s = d + 1`, the first lag of the `paper-1`/`paper-2` windows. Needs
-/// `start ≥ max(max_order, s + 1)` and `N − start ≥ 10 ×` the largest regressor count.
+/// The channel's nominal lag `s = d + 1`, the first input lag of the `paper-1` and
+/// `paper-2` windows (a newtype, so it is not taken for an order).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct NominalLag(pub usize);
+
+/// What [`order_sweep`] fits: orders `1 … max_order` of every model family on
+/// `t = L … N−1`, `L = largest_lag ≥ max(max_order, s + 1)`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SweepSpec {
+    /// The largest order `P`, at least 1.
+    pub max_order: usize,
+    /// `s = d + 1 ≥ 1`, the first input lag of the paper windows.
+    pub nominal_lag: usize,
+    /// `L`: the estimation sample starts at `t = L`.
+    pub largest_lag: usize,
+}
+
+/// The order sweep of target `x` (an estimated disturbance) on input `z` as `spec`
+/// says; both series demeaned inside, no intercept. Needs
+/// `N − L ≥ 10 ×` the largest regressor count.
 pub fn order_sweep(
     target: &[f64],
     input: &[f64],
-    max_order: usize,
-    nominal_lag: usize,
-    start: usize,
+    spec: &SweepSpec,
 ) -> Result<OrderSweep, CausalityError> {
+    let SweepSpec {
+        max_order,
+        nominal_lag,
+        largest_lag: start,
+    } = *spec;
     if max_order == 0 {
         return Err(CausalityError::InvalidSetting {
             field: "max_order",

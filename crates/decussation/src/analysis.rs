@@ -8,7 +8,8 @@ use crate::indices::{
 };
 use crate::result::DecussationResult;
 use crate::settings::DecussationSettings;
-use signal::{Arma, Data, SignalError};
+use causality::ArSpec;
+use signal::{Arma, Data, Problem, SignalError};
 
 /// Where the whitening filter `Ĥ_i⁻¹` and the reference variance `σ²_ref,i` of
 /// each output come from. Borrowed: the caller keeps its noise model.
@@ -30,37 +31,31 @@ pub enum Whitening<'a> {
     Baseline,
 }
 
-/// The decussation baseline of SPEC §5 on one analysis window.
-///
-/// `ds[i]`, `inputs[j]`: estimated disturbance of output `i` and input `j` over
-/// the analysis window, all of one length; `baseline_ds`, `baseline_inputs`: the
-/// same series of the healthy baseline window (same counts, all of one length,
-/// which may differ from the data's). Every window needs at least `skip + 2`
-/// samples; no series may be non-finite or constant (a constant series has no
-/// correlation).
-pub fn analyse(
-    data: &Data<'_>,
+/// The decussation baseline of SPEC §5 on `problem`'s longest segment
+/// ([`Problem::longest_segment`]: the whitening filter is recursive and cannot
+/// cross a gap) against `baseline`, the same series of the healthy baseline window
+/// (same counts, all of one length, which may differ from the data's). Every
+/// window needs at least `skip + 2` samples; no series may be non-finite or
+/// constant (a constant series has no correlation). The problem's lags are not
+/// read; its names name the data's series and the baseline's (`baseline <name>`)
+/// in errors.
+pub fn diagnose(
+    problem: &Problem<'_>,
     baseline: &Data<'_>,
     whitening: &Whitening<'_>,
     settings: &DecussationSettings,
 ) -> Result<DecussationResult, DecussationError> {
     settings.validate()?;
-    let ds = data.disturbance.series();
-    let inputs = data.inputs.series();
+    let continuous = problem.longest_segment();
+    let ds = continuous.data().disturbance.series();
+    let inputs = continuous.data().inputs.series();
     let baseline_ds = baseline.disturbance.series();
     let baseline_inputs = baseline.inputs.series();
-    if ds.is_empty() {
-        return Err(DecussationError::NoSeries { what: "data ds" });
-    }
-    if inputs.is_empty() {
-        return Err(DecussationError::NoSeries {
-            what: "data inputs",
-        });
-    }
     check_count("baseline ds", ds.len(), baseline_ds.len())?;
     check_count("baseline inputs", inputs.len(), baseline_inputs.len())?;
-    check_window("data", ds, inputs, settings.skip)?;
-    check_window("baseline", baseline_ds, baseline_inputs, settings.skip)?;
+    let names = problem.names();
+    check_window("", ds, inputs, names, settings.skip)?;
+    check_window("baseline", baseline_ds, baseline_inputs, names, settings.skip)?;
 
     let (filters, reference_variance) = match *whitening {
         Whitening::Configured { filters, variances } => configured(ds.len(), filters, variances)?,
@@ -70,7 +65,7 @@ pub fn analyse(
     let mut residual_variances = Vec::with_capacity(ds.len());
     for (i, (disturbance, filter)) in ds.iter().zip(&filters).enumerate() {
         let residual = whitened_residual(disturbance, filter, settings.skip)?;
-        residual_variances.push(residual_variance(&residual, &format!("data ds_{}", i + 1))?);
+        residual_variances.push(residual_variance(&residual, &names.ds[i])?);
     }
     let mqi: Vec<f64> = reference_variance
         .iter()
@@ -109,26 +104,30 @@ fn check_count(what: &'static str, expected: usize, found: usize) -> Result<(), 
     }
 }
 
-/// One window: every series as long as `ds_1`, long enough for the skipped
-/// start, finite, and not constant ([`signal::check_varying`]).
+/// One window: every series as long as the first output's, long enough for the
+/// skipped start, finite, and not constant ([`signal::check_varying`]); series
+/// named `<window> <name>` (the data's by their names alone).
 fn check_window(
     window: &str,
     ds: &[&[f64]],
     inputs: &[&[f64]],
+    names: &signal::SeriesNames,
     skip: usize,
 ) -> Result<(), DecussationError> {
-    let first_name = format!("{window} ds_1");
+    let label = |name: &str| {
+        if window.is_empty() {
+            name.to_owned()
+        } else {
+            format!("{window} {name}")
+        }
+    };
+    let first_name = label(&names.ds[0]);
     let first = &ds[0];
     let named = ds
         .iter()
-        .enumerate()
-        .map(|(i, s)| (format!("{window} ds_{}", i + 1), s))
-        .chain(
-            inputs
-                .iter()
-                .enumerate()
-                .map(|(j, s)| (format!("{window} u_{}", j + 1), s)),
-        );
+        .zip(&names.ds)
+        .chain(inputs.iter().zip(&names.inputs))
+        .map(|(s, name)| (label(name), s));
     for (name, series) in named {
         signal::check_same_length(first, &first_name, series, &name)?;
         let needed = skip.saturating_add(2);
@@ -190,7 +189,11 @@ fn baseline_whitening(
     let mut variances = Vec::with_capacity(baseline_ds.len());
     for (i, disturbance) in baseline_ds.iter().enumerate() {
         let series = format!("baseline ds_{}", i + 1);
-        let fit = causality::fit_ar(disturbance, order, order).map_err(|source| {
+        let spec = ArSpec {
+            order,
+            largest_lag: order,
+        };
+        let fit = causality::fit_ar(disturbance, &spec).map_err(|source| {
             DecussationError::BaselineFit {
                 series: series.clone(),
                 source,

@@ -5,8 +5,8 @@ use signal::SignalError;
 use thiserror::Error;
 
 /// What can go wrong computing the decussation indices. Series are named as a
-/// user reads them: `data ds_2` is the estimated disturbance of output 2 in the
-/// analysis window, `baseline u_1` input 1 of the healthy baseline (1-based).
+/// user reads them: the analysis window's by the problem's names (`ds_2`, or a
+/// tag), the healthy baseline's with `baseline` before them (`baseline u_1`).
 #[derive(Debug, Clone, PartialEq, Error)]
 #[non_exhaustive]
 pub enum DecussationError {
@@ -52,12 +52,6 @@ pub enum DecussationError {
         expected: usize,
         /// How many were given.
         found: usize,
-    },
-    /// A group of series has no member at all.
-    #[error("{what}: expected at least one series, got none")]
-    NoSeries {
-        /// Which group (`data ds` or `data inputs`).
-        what: &'static str,
     },
     /// A window has too few samples for the whitening filter's skipped start.
     #[error(

@@ -28,7 +28,7 @@
 //! channels.
 //!
 //! ```
-//! use decussation::{analyse, Channel, Data, DecussationSettings, Whitening};
+//! use decussation::{diagnose, Channel, Data, DecussationSettings, LagMatrix, Problem, Whitening};
 //! use signal::Arma;
 //!
 //! // Deterministic, broadband test signals (a linear congruential sequence).
@@ -48,8 +48,11 @@
 //! // The data's ds carries a mismatch term 0.5 u(t) the baseline does not.
 //! let ds: Vec<f64> = v.iter().zip(&u).map(|(v, u)| v + 0.5 * u).collect();
 //!
-//! let result = analyse(
-//!     &Data::new(&[ds], &[u]),
+//! // The lags are not read by decussation; the problem checks the data once.
+//! let (ds, u) = (vec![ds], vec![u]);
+//! let problem = Problem::new(Data::new(&ds, &u), LagMatrix::new(vec![vec![1]])?)?;
+//! let result = diagnose(
+//!     &problem,
 //!     &Data::new(&[baseline_v], &[baseline_u]),
 //!     &Whitening::Configured { filters: &[noise], variances: &[innovation_variance] },
 //!     &DecussationSettings::default(),
@@ -69,13 +72,13 @@ mod loo;
 mod result;
 mod settings;
 
-pub use analysis::{Whitening, analyse};
+pub use analysis::{Whitening, diagnose};
 pub use cross::cross;
 pub use error::DecussationError;
 pub use loo::{LeaveOneOut, crossing_verdicts, leave_one_out};
 pub use result::DecussationResult;
 pub use settings::DecussationSettings;
-pub use signal::{Channel, Data, Panel};
+pub use signal::{Channel, Data, LagMatrix, Panel, Problem};
 
 /// The README's program, compiled and run as a doctest.
 #[cfg(doctest)]

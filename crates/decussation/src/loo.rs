@@ -46,7 +46,11 @@ fn refit_mqi(
     settings: &DecussationSettings,
 ) -> Result<f64, DecussationError> {
     let order = settings.baseline_ar_order;
-    let fit = causality::fit_ar(series, order, order).map_err(|source| {
+    let spec = causality::ArSpec {
+        order,
+        largest_lag: order,
+    };
+    let fit = causality::fit_ar(series, &spec).map_err(|source| {
         DecussationError::RefitFailed {
             series: name.to_owned(),
             source,
@@ -57,7 +61,7 @@ fn refit_mqi(
     Ok(reference_variance / residual_variance(&residual, name)?)
 }
 
-/// The leave-one-out rule on the data of [`crate::analyse`]: `ds[i]` as given to
+/// The leave-one-out rule on the data of [`crate::diagnose`]: `ds[i]` as given to
 /// it, `contributions[i][j]` the nominal model's contribution `ĝ_ij u_j` over the
 /// same window (zero for an absent channel), and `result` the crossing's result
 /// (its abnormal rows and reference variances).
@@ -91,7 +95,7 @@ pub fn leave_one_out(
         )?);
         let mut row = Vec::with_capacity(contributions[i].len());
         for (j, contribution) in contributions[i].iter().enumerate() {
-            let name = format!("ds_{} without G{}{}", i + 1, i + 1, j + 1);
+            let name = format!("ds_{} without {}", i + 1, Channel::new(i, j));
             signal::check_same_length(disturbance, "data ds", contribution, &name)?;
             let moved: Vec<f64> = disturbance
                 .iter()

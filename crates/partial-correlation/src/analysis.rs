@@ -1,6 +1,6 @@
 //! Pre-whitening, partial correlations, Fisher z and the located channels.
 
-use causality::{OutputVerdict, p_value_verdict};
+use causality::{ArSpec, OutputVerdict, p_value_verdict};
 use serde::Serialize;
 use statrs::function::erf::erfc;
 
@@ -11,7 +11,7 @@ use crate::settings::PartialCorrelationSettings;
 // `RANK_TOLERANCE` of its norm makes the regression rank deficient, and every
 // regressor needs `SAMPLES_PER_REGRESSOR` samples: the rules of `causality`.
 use causality::{RANK_TOLERANCE, SAMPLES_PER_REGRESSOR};
-use signal::{Channel, Data, one_based};
+use signal::{Channel, Problem, one_based};
 
 /// The test of one channel `(i, j)`.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -142,10 +142,19 @@ fn partial_correlation_named(
     Ok((dot(&rx, &ry) / (nx * ny)).clamp(-1.0, 1.0))
 }
 
+/// The sample of a partial correlation: `n` samples, `k` controls.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct FisherSample {
+    /// `n`, the samples of the regression.
+    pub samples: usize,
+    /// `k`, the controls the correlation is conditioned on.
+    pub controls: usize,
+}
+
 /// Fisher's `z = atanh(r) √(n − k − 3)` and its two-sided normal p-value
-/// `erfc(|z|/√2)`, for a partial correlation on `n` samples given `k` controls.
-pub fn fisher_z(r: f64, samples: usize, controls: usize) -> (f64, f64) {
-    let dof = samples as f64 - controls as f64 - 3.0;
+/// `erfc(|z|/√2)`, for a partial correlation on `sample`.
+pub fn fisher_z(r: f64, sample: FisherSample) -> (f64, f64) {
+    let dof = sample.samples as f64 - sample.controls as f64 - 3.0;
     let z = r.atanh() * dof.max(0.0).sqrt();
     (z, erfc(z.abs() / std::f64::consts::SQRT_2))
 }
@@ -166,59 +175,27 @@ fn whiten(x: &[f64], ar: &[f64]) -> Vec<f64> {
 }
 
 /// The partial-correlation method (Badwe et al. 2009, our reading; see the crate
-/// documentation) on one window: `ds[i]` the estimated disturbance of output `i`,
-/// `inputs[j]` the input `u_j`, all of one length; `lags[i][j] = s_ij = d_ij + 1`
-/// (`plant::DiscreteModel::nominal_lags`).
-pub fn analyse(
-    data: &Data<'_>,
-    lags: &[Vec<usize>],
+/// documentation) on `problem`'s longest segment ([`Problem::longest_segment`]:
+/// the whitening filter and the regressions run across one continuous window),
+/// with the lags `s_ij = d_ij + 1` of the problem and its names in every error.
+pub fn diagnose(
+    problem: &Problem<'_>,
     settings: &PartialCorrelationSettings,
 ) -> Result<PartialCorrelationResult, PartialCorrelationError> {
     settings.validate()?;
-    let ds = data.disturbance.series();
-    let inputs = data.inputs.series();
-    let n_y = ds.len();
-    let n_u = inputs.len();
-    let dimension = |what: String, got, expected| {
-        if got == expected {
-            Ok(())
-        } else {
-            Err(PartialCorrelationError::Dimension {
-                what,
-                got,
-                expected,
-            })
-        }
-    };
-    if n_y == 0 {
-        dimension("ds (at least one output)".to_owned(), 0, 1)?;
-    }
-    if n_u == 0 {
-        dimension("inputs (at least one)".to_owned(), 0, 1)?;
-    }
-    dimension("lags (outputs)".to_owned(), lags.len(), n_y)?;
-    for (i, row) in lags.iter().enumerate() {
-        dimension(
-            format!("lags[{i}] (inputs of output {})", i + 1),
-            row.len(),
-            n_u,
-        )?;
-        if let Some(j) = row.iter().position(|&s| s == 0) {
-            return Err(PartialCorrelationError::InvalidLag {
-                output: i + 1,
-                input: j + 1,
-            });
-        }
-    }
-    let ds_names: Vec<String> = (1..=n_y).map(|i| format!("ds_{i}")).collect();
-    let u_names: Vec<String> = (1..=n_u).map(|j| format!("u_{j}")).collect();
-    for (series, name) in ds.iter().zip(&ds_names).chain(inputs.iter().zip(&u_names)) {
-        signal::check_same_length(ds[0], &ds_names[0], series, name)?;
+    let continuous = problem.longest_segment();
+    let ds = continuous.data().disturbance.series();
+    let inputs = continuous.data().inputs.series();
+    let (n_y, n_u) = (problem.outputs(), problem.inputs());
+    let lags = problem.lags();
+    let ds_names = &problem.names().ds;
+    let u_names = &problem.names().inputs;
+    for (series, name) in ds.iter().zip(ds_names).chain(inputs.iter().zip(u_names)) {
         signal::check_varying(series, name)?;
     }
     let samples = ds[0].len();
     let p = settings.whitening_order;
-    let pair_alpha = settings.alpha / (n_y * n_u) as f64;
+    let pair_alpha = causality::pair_alpha(settings.alpha, problem);
     let centred_inputs: Vec<Vec<f64>> = inputs.iter().map(|u| centred(u)).collect();
 
     let mut channels = Vec::with_capacity(n_y * n_u);
@@ -226,7 +203,11 @@ pub fn analyse(
     let mut verdicts = Vec::with_capacity(n_y);
     let mut used = Vec::with_capacity(n_y);
     for (i, disturbance) in ds.iter().enumerate() {
-        let fit = causality::fit_ar(disturbance, p, p).map_err(|source| {
+        let spec = ArSpec {
+            order: p,
+            largest_lag: p,
+        };
+        let fit = causality::fit_ar(disturbance, &spec).map_err(|source| {
             PartialCorrelationError::Whitening {
                 series: ds_names[i].clone(),
                 source,
@@ -238,7 +219,7 @@ pub fn analyse(
             .map(|u| whiten(u, &fit.coefficients))
             .collect();
         // Whitened index w = t − p; the regression runs over w = s_max … len−1.
-        let s_max = lags[i].iter().copied().max().unwrap_or(1);
+        let s_max = lags.row(i).iter().copied().max().unwrap_or(1);
         let length = whitened_ds.len();
         let controls_count = if settings.condition_on_other_inputs {
             n_u - 1
@@ -259,10 +240,10 @@ pub fn analyse(
             |series: &[f64], s: usize| -> Vec<f64> { series[s_max - s..length - s].to_vec() };
         let target = &whitened_ds[s_max..];
         let lagged_inputs: Vec<Vec<f64>> = (0..n_u)
-            .map(|j| at_lag(&whitened_u[j], lags[i][j]))
+            .map(|j| at_lag(&whitened_u[j], lags.row(i)[j]))
             .collect();
         let lagged_names: Vec<String> = (0..n_u)
-            .map(|j| format!("whitened {}(t−{})", u_names[j], lags[i][j]))
+            .map(|j| format!("whitened {}(t−{})", u_names[j], lags.row(i)[j]))
             .collect();
         let first = channels.len();
         for j in 0..n_u {
@@ -283,7 +264,13 @@ pub fn analyse(
                 &controls,
                 &control_names,
             )?;
-            let (z, p_value) = fisher_z(r, usable, controls.len());
+            let (z, p_value) = fisher_z(
+                r,
+                FisherSample {
+                    samples: usable,
+                    controls: controls.len(),
+                },
+            );
             let significant = p_value < pair_alpha;
             if significant {
                 located.push(Channel::new(i, j));
@@ -291,7 +278,7 @@ pub fn analyse(
             channels.push(ChannelCorrelation {
                 output: i,
                 input: j,
-                lag: lags[i][j],
+                lag: lags.row(i)[j],
                 r,
                 z,
                 p_value,
@@ -335,11 +322,23 @@ mod tests {
     #[test]
     fn fisher_z_of_known_values() {
         // atanh(0.5) = 0.549306…; with n − k − 3 = 100, z = 5.49306.
-        let (z, p) = fisher_z(0.5, 104, 1);
+        let (z, p) = fisher_z(
+            0.5,
+            FisherSample {
+                samples: 104,
+                controls: 1,
+            },
+        );
         assert_abs_diff_eq!(z, 5.493_061_443_340_549, epsilon = 1e-12);
         // Two-sided normal tail at 5.49306: 3.951e-8.
         assert!((p - 3.951e-8).abs() < 0.01e-8, "p = {p}");
-        let (z0, p0) = fisher_z(0.0, 50, 0);
+        let (z0, p0) = fisher_z(
+            0.0,
+            FisherSample {
+                samples: 50,
+                controls: 0,
+            },
+        );
         assert_abs_diff_eq!(z0, 0.0);
         assert_abs_diff_eq!(p0, 1.0, epsilon = 1e-15);
     }

@@ -8,9 +8,14 @@ use thiserror::Error;
 #[derive(Debug, Error)]
 #[non_exhaustive]
 pub enum PartialCorrelationError {
-    /// A series is non-finite, constant or of the wrong length.
+    /// The problem does not hold together (counts, lengths, lags, a non-finite
+    /// value), or a series is constant.
     #[error(transparent)]
     Signal(#[from] SignalError),
+    /// A check of `causality` failed: a setting out of its domain
+    /// ([`CausalityError::InvalidSetting`], naming the field).
+    #[error(transparent)]
+    Causality(#[from] CausalityError),
     /// The AR pre-whitening fit failed (too few samples, rank, constant series).
     #[error("pre-whitening filter of {series}: {source}")]
     Whitening {
@@ -18,34 +23,6 @@ pub enum PartialCorrelationError {
         series: String,
         /// The fit's error.
         source: CausalityError,
-    },
-    /// A setting out of its domain.
-    #[error("setting `{field}` is {value}: expected {expected}")]
-    InvalidSetting {
-        /// Field name.
-        field: &'static str,
-        /// The value given.
-        value: String,
-        /// The domain.
-        expected: &'static str,
-    },
-    /// Wrong number of series or lags.
-    #[error("{what} has {got} entries, expected {expected}")]
-    Dimension {
-        /// What was counted.
-        what: String,
-        /// Entries found.
-        got: usize,
-        /// Entries expected.
-        expected: usize,
-    },
-    /// A lag of 0: the regressor would be simultaneous with the residual.
-    #[error("lag of output {output}, input {input} is 0: expected s = d + 1 ≥ 1")]
-    InvalidLag {
-        /// Output, 1-based.
-        output: usize,
-        /// Input, 1-based.
-        input: usize,
     },
     /// Too few samples for the whitening and the regression on the controls.
     #[error(

@@ -40,11 +40,12 @@ mod error;
 mod settings;
 
 pub use analysis::{
-    ChannelCorrelation, PartialCorrelationResult, analyse, fisher_z, partial_correlation,
+    ChannelCorrelation, FisherSample, PartialCorrelationResult, diagnose, fisher_z,
+    partial_correlation,
 };
 pub use error::PartialCorrelationError;
 pub use settings::PartialCorrelationSettings;
-pub use signal::{Channel, Data, Panel};
+pub use signal::{Channel, Data, LagMatrix, Panel, Problem};
 
 /// The README's program, compiled and run as a doctest.
 #[cfg(doctest)]

@@ -1,5 +1,7 @@
 //! The named choices of our reading of Badwe et al. (2009).
 
+use causality::CausalityError;
+
 use crate::error::PartialCorrelationError;
 
 /// Settings of the partial-correlation method. `Default` is our reading of the
@@ -37,11 +39,13 @@ impl PartialCorrelationSettings {
     /// `Ok` when every field is in its domain; otherwise the error names the field.
     pub fn validate(&self) -> Result<(), PartialCorrelationError> {
         let invalid = |field, value: String, expected| {
-            Err(PartialCorrelationError::InvalidSetting {
-                field,
-                value,
-                expected,
-            })
+            Err(PartialCorrelationError::Causality(
+                CausalityError::InvalidSetting {
+                    field,
+                    value,
+                    expected,
+                },
+            ))
         };
         if self.whitening_order == 0 || self.whitening_order > causality::MAX_ORDER {
             return invalid(

@@ -2,9 +2,8 @@
 //! fits, with a configured and with a baseline reference.
 
 use approx::assert_relative_eq;
-use causality::{
-    GrangerSettings, NoiseReference, ReferenceKind, chi_square_survival, diagnose, fit_ar, fit_arx,
-};
+use causality::{ArSpec, ArxSpec, GrangerSettings, InputLags, NoiseReference, ReferenceKind, chi_square_survival, fit_ar, fit_arx};
+use crate::common::{diagnose_lags};
 
 use crate::common::{column, read_csv};
 
@@ -61,7 +60,7 @@ fn check(reference: &NoiseReference, expected: Expected<'_>) {
         ..GrangerSettings::default()
     };
     let lags = vec![vec![2, 4], vec![8, 4]];
-    let diagnosis = diagnose(
+    let diagnosis = diagnose_lags(
         &causality::Data::new(&ds, &inputs),
         &lags,
         reference,
@@ -72,14 +71,14 @@ fn check(reference: &NoiseReference, expected: Expected<'_>) {
     let start = diagnosis.largest_lag;
     assert!(!diagnosis.assistant.is_empty());
     for pair in &diagnosis.assistant {
-        let fit = fit_arx(&ds[pair.output], &inputs[pair.input], n_t, 1, n_t, start).unwrap();
+        let fit = fit_arx(&ds[pair.output], &inputs[pair.input], &ArxSpec { order: n_t, input_lags: InputLags { first: 1, count: n_t }, largest_lag: start }).unwrap();
         let k = 2 * n_t;
         let mut c: Vec<f64> = (0..n_t * n_t)
             .map(|e| fit.covariance[(e / n_t) * k + e % n_t])
             .collect();
         let alpha_ref: Vec<f64> = match expected {
             Expected::Baseline(baseline) => {
-                let ar = fit_ar(&baseline[pair.output], n_t, start).unwrap();
+                let ar = fit_ar(&baseline[pair.output], &ArSpec { order: n_t, largest_lag: start }).unwrap();
                 c.iter_mut().zip(&ar.covariance).for_each(|(c, r)| *c += r);
                 ar.coefficients
             }
@@ -128,7 +127,7 @@ fn wald_with_baseline_reference_adds_its_covariance() {
     let reference = NoiseReference::Baseline(causality::Panel::new(&baseline));
     check(&reference, Expected::Baseline(&baseline));
     let (ds, inputs) = load("data.csv");
-    let diagnosis = diagnose(
+    let diagnosis = diagnose_lags(
         &causality::Data::new(&ds, &inputs),
         &[vec![2, 4], vec![8, 4]],
         &reference,

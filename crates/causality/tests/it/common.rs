@@ -1,5 +1,9 @@
 //! Shared helpers: reference data and simulated ARX systems.
 
+use causality::{
+    CausalityError, Data, Diagnosis, GrangerSettings, JointDiagnosis, LagMatrix, NoiseReference,
+    Problem, Segments, SeriesNames, VerdictSettings,
+};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
@@ -78,4 +82,44 @@ pub fn simulate_arx(
         x[t] = value;
     }
     (x.split_off(burn), z.split_off(burn))
+}
+
+/// [`causality::diagnose`] of `data` with the nominal lags `lags` as one
+/// [`Problem`] over every sample (numbered names): the set-up most tests share.
+pub fn diagnose_lags(
+    data: &Data<'_>,
+    lags: &[Vec<usize>],
+    reference: &NoiseReference<'_>,
+    settings: &GrangerSettings,
+) -> Result<Diagnosis, CausalityError> {
+    let problem = Problem::new(data.clone(), LagMatrix::new(lags.to_vec())?)?;
+    causality::diagnose(&problem, reference, settings)
+}
+
+/// [`causality::diagnose_joint`] with the set-up of [`diagnose_lags`].
+pub fn joint_lags(
+    data: &Data<'_>,
+    lags: &[Vec<usize>],
+    reference: &NoiseReference<'_>,
+    settings: &GrangerSettings,
+    verdicts: &VerdictSettings,
+) -> Result<JointDiagnosis, CausalityError> {
+    let problem = Problem::new(data.clone(), LagMatrix::new(lags.to_vec())?)?;
+    causality::diagnose_joint(&problem, reference, settings, verdicts)
+}
+
+/// [`causality::diagnose`] of `data` in `segments`, series named `names`.
+pub fn diagnose_in(
+    data: &Data<'_>,
+    segments: &Segments,
+    names: &SeriesNames,
+    lags: &[Vec<usize>],
+    reference: &NoiseReference<'_>,
+    settings: &GrangerSettings,
+) -> Result<Diagnosis, CausalityError> {
+    let problem = Problem::builder(data.clone(), LagMatrix::new(lags.to_vec())?)
+        .segments(segments.clone())
+        .names(names.clone())
+        .build()?;
+    causality::diagnose(&problem, reference, settings)
 }

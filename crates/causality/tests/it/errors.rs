@@ -1,9 +1,10 @@
 //! Bad input gives typed errors that say what is wrong and where.
 
 use causality::{
-    CausalityError, GrangerSettings, MAX_ORDER, NoiseReference, diagnose, fit_ar, fit_arx,
-    order_sweep,
+    ArSpec, ArxSpec, CausalityError, Channel, Data, GrangerSettings, InputLags, LagMatrix,
+    MAX_ORDER, NoiseReference, Problem, SweepSpec, diagnose, fit_ar, fit_arx, order_sweep,
 };
+use crate::common::{diagnose_lags};
 use signal::SignalError;
 
 use crate::common::simulate_arx;
@@ -13,7 +14,7 @@ fn data(n: usize) -> (Vec<f64>, Vec<f64>) {
 }
 
 fn run(ds: Vec<f64>, u: Vec<f64>, settings: &GrangerSettings) -> Result<(), CausalityError> {
-    diagnose(
+    diagnose_lags(
         &causality::Data::new(&[ds], &[u]),
         &[vec![2]],
         &NoiseReference::None,
@@ -38,7 +39,7 @@ fn different_lengths_name_both_series() {
     );
     let (x, z) = data(100);
     assert!(matches!(
-        fit_arx(&x, &z[1..], 1, 1, 1, 1),
+        fit_arx(&x, &z[1..], &ArxSpec { order: 1, input_lags: InputLags { first: 1, count: 1 }, largest_lag: 1 }),
         Err(CausalityError::Signal(SignalError::LengthMismatch { .. }))
     ));
 }
@@ -56,7 +57,7 @@ fn non_finite_value_names_series_and_index() {
     }
     let (mut x, _) = data(100);
     x[3] = f64::INFINITY;
-    let err = fit_ar(&x, 1, 1).unwrap_err();
+    let err = fit_ar(&x, &ArSpec { order: 1, largest_lag: 1 }).unwrap_err();
     assert!(err.to_string().contains("index 3"), "{err}");
 }
 
@@ -84,7 +85,7 @@ fn too_few_samples_says_how_many_are_needed() {
     // Absurd orders and lags are too long a window, not an overflow.
     let (x, z) = data(1000);
     assert!(matches!(
-        diagnose(
+        diagnose_lags(
             &causality::Data::new(std::slice::from_ref(&x), std::slice::from_ref(&z)),
             &[vec![usize::MAX]],
             &NoiseReference::None,
@@ -93,11 +94,11 @@ fn too_few_samples_says_how_many_are_needed() {
         Err(CausalityError::TooFewSamples { .. })
     ));
     assert!(matches!(
-        fit_arx(&x, &z, usize::MAX, 1, 1, usize::MAX),
+        fit_arx(&x, &z, &ArxSpec { order: usize::MAX, input_lags: InputLags { first: 1, count: 1 }, largest_lag: usize::MAX }),
         Err(CausalityError::TooFewSamples { .. })
     ));
     let (x, _) = data(60);
-    let err = fit_ar(&x, 5, 20).unwrap_err();
+    let err = fit_ar(&x, &ArSpec { order: 5, largest_lag: 20 }).unwrap_err();
     assert!(err.to_string().contains("N ≥ 70"), "{err}");
 }
 
@@ -112,7 +113,7 @@ fn constant_regressor_is_named() {
         }
     );
     assert!(matches!(
-        fit_ar(&[1.0; 100], 1, 1),
+        fit_ar(&[1.0; 100], &ArSpec { order: 1, largest_lag: 1 }),
         Err(CausalityError::ConstantSeries { .. })
     ));
 }
@@ -153,7 +154,7 @@ fn collinear_regressor_is_rank_deficient() {
     let (x, _) = data(1000);
     let mut z = x[1..].to_vec();
     z.push(0.3);
-    match order_sweep(&x, &z, 3, 2, 4).unwrap_err() {
+    match order_sweep(&x, &z, &SweepSpec { max_order: 3, nominal_lag: 2, largest_lag: 4 }).unwrap_err() {
         CausalityError::RankDeficient { column, .. } => assert_eq!(column, "z(t−3)"),
         other => panic!("unexpected {other:?}"),
     }
@@ -248,14 +249,14 @@ fn max_order_zero_and_other_settings_name_the_field() {
         }
     }
     assert!(matches!(
-        order_sweep(&x, &z, 0, 1, 2),
+        order_sweep(&x, &z, &SweepSpec { max_order: 0, nominal_lag: 1, largest_lag: 2 }),
         Err(CausalityError::InvalidSetting {
             field: "max_order",
             ..
         })
     ));
     assert!(matches!(
-        fit_ar(&x, 0, 1),
+        fit_ar(&x, &ArSpec { order: 0, largest_lag: 1 }),
         Err(CausalityError::InvalidSetting { field: "order", .. })
     ));
 }
@@ -264,42 +265,27 @@ fn max_order_zero_and_other_settings_name_the_field() {
 fn dimensions_and_lags_are_checked() {
     let (x, z) = data(1000);
     let settings = GrangerSettings::default();
-    let err = diagnose(
-        &causality::Data::new(std::slice::from_ref(&x), std::slice::from_ref(&z)),
-        &[vec![2, 3]],
-        &NoiseReference::None,
-        &settings,
-    )
-    .unwrap_err();
+    let one = || Data::new(std::slice::from_ref(&x), std::slice::from_ref(&z));
+    // Lags of another size than the data, and a zero lag, are refused by the
+    // problem, naming the part or the channel.
+    let err = Problem::new(one(), LagMatrix::new(vec![vec![2, 3]]).unwrap()).unwrap_err();
     assert!(matches!(
         err,
-        CausalityError::Dimension {
+        SignalError::Dimension {
             got: 2,
             expected: 1,
             ..
         }
     ));
-    let err = diagnose(
-        &causality::Data::new(std::slice::from_ref(&x), std::slice::from_ref(&z)),
-        &[vec![0]],
-        &NoiseReference::None,
-        &settings,
-    )
-    .unwrap_err();
     assert_eq!(
-        err,
-        CausalityError::InvalidNominalLag {
-            output: 1,
-            input: 1
+        LagMatrix::new(vec![vec![0]]).unwrap_err(),
+        SignalError::ZeroLag {
+            channel: Channel::new(0, 0)
         }
     );
-    let err = diagnose(
-        &causality::Data::new(std::slice::from_ref(&x), std::slice::from_ref(&z)),
-        &[vec![2]],
-        &NoiseReference::Configured(vec![]),
-        &settings,
-    )
-    .unwrap_err();
+    // One noise reference per output.
+    let problem = Problem::new(one(), LagMatrix::new(vec![vec![2]]).unwrap()).unwrap();
+    let err = diagnose(&problem, &NoiseReference::Configured(vec![]), &settings).unwrap_err();
     assert!(matches!(
         err,
         CausalityError::Dimension {
@@ -309,16 +295,14 @@ fn dimensions_and_lags_are_checked() {
         }
     ));
     assert!(matches!(
-        diagnose(
-            &causality::Data::new(&[] as &[Vec<f64>], std::slice::from_ref(&z)),
-            &[],
-            &NoiseReference::None,
-            &settings
+        Problem::new(
+            Data::new(&[] as &[Vec<f64>], std::slice::from_ref(&z)),
+            LagMatrix::new(vec![vec![1]]).unwrap()
         ),
-        Err(CausalityError::Dimension { .. })
+        Err(SignalError::NoSeries { .. })
     ));
     assert!(matches!(
-        fit_ar(&x, 5, 3),
+        fit_ar(&x, &ArSpec { order: 5, largest_lag: 3 }),
         Err(CausalityError::StartBeforeLag {
             start: 3,
             max_lag: 5
@@ -338,7 +322,7 @@ fn a_target_explained_exactly_is_refused_not_read_as_not_causal() {
     x[2..].copy_from_slice(&z[..998]);
     x[0] = 0.3;
     x[1] = -0.2;
-    match order_sweep(&x, &z, 1, 2, 3).unwrap_err() {
+    match order_sweep(&x, &z, &SweepSpec { max_order: 1, nominal_lag: 2, largest_lag: 3 }).unwrap_err() {
         CausalityError::ExactFit { model, ratio } => {
             assert!(model.starts_with("ARX(1, paper-"), "{model}");
             assert!(ratio < 1e-10, "{ratio}");
@@ -374,7 +358,7 @@ fn defaults_validate_with_a_short_sweep_and_its_band_averages_every_order() {
     assert_eq!(GrangerSettings::default().band_orders_used(), 5);
     // The band's benchmark is then the mean of σ²_R(1..3).
     let (x, z) = data(1000);
-    let d = diagnose(
+    let d = diagnose_lags(
         &causality::Data::new(&[x], &[z]),
         &[vec![2]],
         &NoiseReference::None,

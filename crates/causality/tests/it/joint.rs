@@ -1,8 +1,7 @@
 //! The joint Granger rule.
 
-use causality::{
-    GrangerSettings, NoiseReference, Verdict, VerdictSettings, diagnose, joint_diagnose,
-};
+use causality::{GrangerSettings, NoiseReference, Verdict, VerdictSettings};
+use crate::common::{diagnose_lags, joint_lags};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
@@ -21,14 +20,14 @@ fn with_one_input_the_joint_test_is_the_pairwise_full_f_test() {
     let (x, z) = simulate_arx(11, 1500, &[0.6], &[0.3], 2, 0.5);
     let s = settings(5);
     let reference = NoiseReference::Configured(vec![vec![0.6]]);
-    let pairwise = diagnose(
+    let pairwise = diagnose_lags(
         &causality::Data::new(std::slice::from_ref(&x), std::slice::from_ref(&z)),
         &[vec![2]],
         &reference,
         &s,
     )
     .unwrap();
-    let joint = joint_diagnose(
+    let joint = joint_lags(
         &causality::Data::new(&[x], &[z]),
         &[vec![2]],
         &reference,
@@ -76,7 +75,7 @@ fn the_joint_rule_separates_what_pairwise_tests_confound() {
     let reference = NoiseReference::Configured(vec![vec![0.5]]);
     let lags = [vec![1, 1]];
     let (x, z1, z2) = confounded(21, 3000, 0.0);
-    let pairwise = diagnose(
+    let pairwise = diagnose_lags(
         &causality::Data::new(std::slice::from_ref(&x), &[z1.clone(), z2.clone()]),
         &lags,
         &reference,
@@ -87,7 +86,7 @@ fn the_joint_rule_separates_what_pairwise_tests_confound() {
         pairwise.granger[0].causal && pairwise.granger[1].causal,
         "both pairs test causal"
     );
-    let joint = joint_diagnose(
+    let joint = joint_lags(
         &causality::Data::new(&[x], &[z1, z2]),
         &lags,
         &reference,
@@ -106,7 +105,7 @@ fn the_joint_rule_separates_what_pairwise_tests_confound() {
 
     // Both inputs drive x: both blocks located.
     let (x, z1, z2) = confounded(22, 3000, -0.4);
-    let joint = joint_diagnose(
+    let joint = joint_lags(
         &causality::Data::new(&[x], &[z1, z2]),
         &lags,
         &reference,
@@ -125,7 +124,7 @@ fn located_blocks_with_a_rejected_noise_model_are_ambiguous() {
     // The reference is wrong (0.0 instead of 0.5): the joint AR part rejects it.
     let s = settings(3);
     let (x, z1, z2) = confounded(23, 3000, 0.0);
-    let joint = joint_diagnose(
+    let joint = joint_lags(
         &causality::Data::new(&[x], &[z1, z2]),
         &[vec![1, 1]],
         &NoiseReference::Configured(vec![vec![0.0]]),
@@ -137,7 +136,7 @@ fn located_blocks_with_a_rejected_noise_model_are_ambiguous() {
     assert_eq!(joint.verdicts[0].verdict, Verdict::Ambiguous);
     // Without a reference there is no Wald check: located, keys null.
     let (x, z1, z2) = confounded(23, 3000, 0.0);
-    let joint = joint_diagnose(
+    let joint = joint_lags(
         &causality::Data::new(&[x], &[z1, z2]),
         &[vec![1, 1]],
         &NoiseReference::None,
@@ -154,7 +153,7 @@ fn located_blocks_with_a_rejected_noise_model_are_ambiguous() {
 #[test]
 fn too_short_for_the_joint_model_is_refused_with_the_count() {
     let (x, z1, z2) = confounded(24, 80, 0.0);
-    let err = joint_diagnose(
+    let err = joint_lags(
         &causality::Data::new(&[x], &[z1, z2]),
         &[vec![1, 1]],
         &NoiseReference::None,

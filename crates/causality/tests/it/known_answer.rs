@@ -1,7 +1,8 @@
 //! Known answers: a dead time of 8 samples is seen by the `full` window at order 20
 //! and by `paper-1` only when it starts at the right lag.
 
-use causality::{GrangerSettings, NoiseReference, diagnose};
+use causality::{GrangerSettings, NoiseReference};
+use crate::common::{diagnose_lags};
 
 use crate::common::simulate_arx;
 
@@ -10,7 +11,7 @@ fn dead_time_eight_is_found_by_full_window_but_not_by_paper1_at_lag_one() {
     // White z (no autocorrelation), so z(t−1) says nothing about z(t−8).
     let (x, z) = simulate_arx(3, 3000, &[0.7], &[0.5], 8, 0.0);
     let settings = GrangerSettings::default();
-    let diagnosis = diagnose(
+    let diagnosis = diagnose_lags(
         &causality::Data::new(std::slice::from_ref(&x), std::slice::from_ref(&z)),
         &[vec![1]],
         &NoiseReference::None,
@@ -28,7 +29,7 @@ fn dead_time_eight_is_found_by_full_window_but_not_by_paper1_at_lag_one() {
     assert!(pair.sweep.full.p_value[7] < alpha);
 
     // Started at the nominal lag s = d + 1 = 8, paper-1 sees it.
-    let at_eight = diagnose(
+    let at_eight = diagnose_lags(
         &causality::Data::new(&[x], &[z]),
         &[vec![8]],
         &NoiseReference::None,

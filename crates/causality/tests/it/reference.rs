@@ -2,7 +2,8 @@
 //! Wood-Berry G21-gain data (test_data/diagnosis-wood-berry-g21, README there).
 
 use approx::assert_relative_eq;
-use causality::{GrangerSettings, MeanHandling, NoiseReference, diagnose};
+use causality::{GrangerSettings, MeanHandling, NoiseReference};
+use crate::common::{diagnose_lags};
 use serde_json::Value;
 
 use crate::common::{column, read_csv};
@@ -57,7 +58,7 @@ fn diagnosis_matches_reference_implementation() {
     .expect("valid json");
     let (ds, inputs) = data();
     let reference = NoiseReference::Configured(vec![vec![0.8], vec![0.9]]);
-    let diagnosis = diagnose(
+    let diagnosis = diagnose_lags(
         &causality::Data::new(&ds, &inputs),
         &nominal_lags(),
         &reference,
@@ -140,7 +141,7 @@ fn intercept_default_keeps_the_reference_decisions_on_stationary_data() {
     let reference = NoiseReference::Configured(vec![vec![0.8], vec![0.9]]);
     let settings = GrangerSettings::default();
     assert_eq!(settings.mean, MeanHandling::Intercept);
-    let diagnosis = diagnose(
+    let diagnosis = diagnose_lags(
         &causality::Data::new(&ds, &inputs),
         &nominal_lags(),
         &reference,

@@ -1,6 +1,7 @@
 //! The diagnosis serializes to the SPEC §6 report keys, 1-based.
 
-use causality::{GrangerSettings, NoiseReference, diagnose};
+use causality::{GrangerSettings, NoiseReference};
+use crate::common::{diagnose_lags};
 use serde_json::{Value, json};
 
 use crate::common::{column, read_csv};
@@ -14,7 +15,7 @@ fn diagnosis_json(reference: &NoiseReference) -> Value {
     let table = read_csv(&format!("{DIR}data.csv"));
     let ds = vec![column(&table, "ds_y1"), column(&table, "ds_y2")];
     let inputs = vec![column(&table, "u1"), column(&table, "u2")];
-    let diagnosis = diagnose(
+    let diagnosis = diagnose_lags(
         &causality::Data::new(&ds, &inputs),
         &[vec![2, 4], vec![8, 4]],
         reference,
@@ -31,21 +32,8 @@ fn report_has_spec_keys_one_based() {
     let granger = report["granger"].as_array().unwrap();
     assert_eq!(granger.len(), 4);
     let g21 = &granger[2];
-    for key in [
-        "output",
-        "input",
-        "orders",
-        "var_ar",
-        "var_arx",
-        "index",
-        "f_stat",
-        "p_value",
-        "band",
-        "causal",
-        "band_causal",
-        "var_arx_paper1",
-        "var_arx_paper2",
-    ] {
+    let paper_keys = ["var_arx_paper1", "var_arx_paper2"];
+    for key in test_support::SPEC_GRANGER_PAIR_KEYS.iter().chain(&paper_keys) {
         assert!(g21.get(key).is_some(), "missing {key}");
     }
     assert_eq!(g21["output"], json!(2));
@@ -92,7 +80,7 @@ fn wood_berry(settings: &GrangerSettings) -> causality::Diagnosis {
     let table = read_csv(&format!("{DIR}data.csv"));
     let ds = vec![column(&table, "ds_y1"), column(&table, "ds_y2")];
     let inputs = vec![column(&table, "u1"), column(&table, "u2")];
-    diagnose(
+    diagnose_lags(
         &causality::Data::new(&ds, &inputs),
         &[vec![2, 4], vec![8, 4]],
         &NoiseReference::Configured(vec![vec![0.8], vec![0.9]]),
@@ -139,7 +127,7 @@ fn every_orders_coefficients_only_on_request() {
 #[test]
 fn accessors_read_the_test_order() {
     let d = wood_berry(&GrangerSettings::default());
-    let pair = d.pair(1, 0).unwrap();
+    let pair = d.pair(causality::Channel::new(1, 0)).unwrap();
     let n_t = d.settings.test_order;
     assert_eq!(pair.channel(), causality::Channel::new(1, 0));
     assert_eq!(
@@ -164,4 +152,22 @@ fn accessors_read_the_test_order() {
         d.verdicts(&verdicts),
         causality::granger_verdicts(&d, &d.settings, &verdicts)
     );
+}
+
+/// The pairs on the rayon pool and one after the other give the same report,
+/// byte for byte (with every coefficient kept, so nothing is hidden).
+#[test]
+fn parallel_and_sequential_diagnoses_serialize_to_the_same_bytes() {
+    let parallel = GrangerSettings {
+        coefficients: true,
+        ..GrangerSettings::default()
+    };
+    let sequential = GrangerSettings {
+        parallel: false,
+        ..parallel.clone()
+    };
+    let a = serde_json::to_vec(&wood_berry(&parallel)).unwrap();
+    let b = serde_json::to_vec(&wood_berry(&sequential)).unwrap();
+    assert!(a.len() > 100_000, "{} bytes", a.len());
+    assert!(a == b, "the parallel and sequential reports differ");
 }

@@ -1,9 +1,7 @@
 //! Data in segments and the mean handling.
 
-use causality::{
-    GrangerSettings, MeanHandling, NoiseReference, Segments, SeriesNames, diagnose,
-    diagnose_segments,
-};
+use causality::{GrangerSettings, MeanHandling, NoiseReference, Segments, SeriesNames};
+use crate::common::{diagnose_lags, diagnose_in};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
@@ -39,10 +37,10 @@ fn stepped(seed: u64, n: usize, at: usize, step: f64) -> (Vec<f64>, Vec<f64>) {
 }
 
 fn p_value(x: Vec<f64>, z: Vec<f64>, segments: &Segments, mean: MeanHandling) -> f64 {
-    let d = diagnose_segments(
+    let d = diagnose_in(
         &causality::Data::new(&[x], &[z]),
         segments,
-        &SeriesNames::numbered(1, 1),
+        &SeriesNames::numbered(&causality::Data::new(&[[0.0]], &[[0.0]])),
         &[vec![1]],
         &NoiseReference::None,
         &settings(mean),
@@ -105,10 +103,10 @@ fn samples_between_segments_are_never_read() {
             x[t] = fill;
             z[t] = fill;
         }
-        diagnose_segments(
+        diagnose_in(
             &causality::Data::new(&[x], &[z]),
             &segments,
-            &SeriesNames::numbered(1, 1),
+            &SeriesNames::numbered(&causality::Data::new(&[[0.0]], &[[0.0]])),
             &[vec![2]],
             &NoiseReference::None,
             &settings(MeanHandling::Intercept),
@@ -122,16 +120,16 @@ fn samples_between_segments_are_never_read() {
     assert_eq!(a.effective_samples, 295 + 355);
     assert_eq!(a.samples, 660);
     // A single segment equals the plain diagnosis.
-    let whole = diagnose_segments(
+    let whole = diagnose_in(
         &causality::Data::new(std::slice::from_ref(&x), std::slice::from_ref(&z)),
         &Segments::whole(n),
-        &SeriesNames::numbered(1, 1),
+        &SeriesNames::numbered(&causality::Data::new(&[[0.0]], &[[0.0]])),
         &[vec![2]],
         &NoiseReference::None,
         &settings(MeanHandling::Intercept),
     )
     .unwrap();
-    let plain = diagnose(
+    let plain = diagnose_lags(
         &causality::Data::new(&[x], &[z]),
         &[vec![2]],
         &NoiseReference::None,
@@ -150,7 +148,7 @@ fn errors_use_the_given_names() {
         ds: vec!["ds_TI-101".to_owned()],
         inputs: vec!["FIC-7".to_owned()],
     };
-    let err = diagnose_segments(
+    let err = diagnose_in(
         &causality::Data::new(&[x], &[vec![4.0; n]]),
         &Segments::whole(n),
         &names,

@@ -2,14 +2,13 @@
 //! and window equal to 1e-8 relative, the same decisions and located sets; and the
 //! fallback to QR on ill-conditioned designs.
 
-use causality::{
-    Channel, Data, Diagnosis, GrangerSettings, MeanHandling, NoiseReference, Panel, Segments,
-    SeriesNames, Solver, VerdictSettings, diagnose, diagnose_segments, joint_diagnose,
-};
+use causality::{Channel, Data, Diagnosis, GrangerSettings, MeanHandling, NoiseReference, Panel, Segments, SeriesNames, Solver, VerdictSettings};
+use crate::common::{diagnose_lags, joint_lags, diagnose_in};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use crate::common::{column, read_csv, simulate_arx, white};
+use test_support::relative;
 
 const DIR: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
@@ -19,17 +18,6 @@ const DIR: &str = concat!(
 /// The agreement the `gram` solver promises (docs/method.md).
 const TOLERANCE: f64 = 1e-8;
 
-/// `|a − b| / max(|a|, |b|)`, 0 for two equal values; values below 1e-300 (where
-/// a p-value has lost its relative precision to underflow) compare as equal when
-/// both are.
-fn relative(a: f64, b: f64) -> f64 {
-    let scale = a.abs().max(b.abs());
-    if a.to_bits() == b.to_bits() || scale < 1e-300 {
-        0.0
-    } else {
-        (a - b).abs() / scale
-    }
-}
 
 fn worst(a: &[f64], b: &[f64]) -> f64 {
     assert_eq!(a.len(), b.len());
@@ -143,7 +131,7 @@ fn gram_equals_qr_on_the_reference_data_with_both_mean_handlings() {
     let reference = NoiseReference::Configured(vec![vec![0.8], vec![0.9]]);
     for mean in [MeanHandling::Intercept, MeanHandling::Demean] {
         let run = |solver| {
-            diagnose(
+            diagnose_lags(
                 &Data::new(&ds, &inputs),
                 &wood_berry_lags(),
                 &reference,
@@ -175,10 +163,10 @@ fn gram_equals_qr_on_segments_with_a_baseline_reference() {
     let segments = Segments::new(vec![0..1800, 1850..3100, 3105..len], len).unwrap();
     let reference = NoiseReference::Baseline(Panel::new(&baseline));
     let run = |solver| {
-        diagnose_segments(
+        diagnose_in(
             &Data::new(&ds, &inputs),
             &segments,
-            &SeriesNames::numbered(2, 2),
+            &SeriesNames::numbered(&Data::new(&[[0.0], [0.0]], &[[0.0], [0.0]])),
             &wood_berry_lags(),
             &reference,
             &with(solver, MeanHandling::Intercept),
@@ -200,7 +188,7 @@ fn joint_rule_is_the_same_with_both_solvers() {
     let (ds, inputs) = (vec![x1, x2], vec![z1, z2]);
     let reference = NoiseReference::Configured(vec![vec![0.6], vec![0.8]]);
     let run = |solver| {
-        joint_diagnose(
+        joint_lags(
             &Data::new(&ds, &inputs),
             &[vec![3, 3], vec![2, 2]],
             &reference,
@@ -256,7 +244,7 @@ fn ill_conditioned_pairs_fall_back_to_qr() {
         ..with(solver, MeanHandling::Intercept)
     };
     let run = |solver| {
-        diagnose(
+        diagnose_lags(
             &Data::new(&ds, &inputs),
             &lags,
             &reference,
@@ -297,7 +285,7 @@ fn an_exactly_collinear_input_is_still_refused_by_name() {
         test_order: 4,
         ..GrangerSettings::default()
     };
-    let error = diagnose(
+    let error = diagnose_lags(
         &Data::new(&ds, &inputs),
         &[vec![2, 1]],
         &NoiseReference::None,

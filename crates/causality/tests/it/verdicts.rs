@@ -1,9 +1,7 @@
 //! Verdicts and margins of the Granger rules.
 
-use causality::{
-    AssistantPair, GrangerSettings, NoiseReference, Verdict, VerdictSettings, diagnose,
-    granger_verdicts, wald_verdict,
-};
+use causality::{AssistantPair, GrangerSettings, NoiseReference, Verdict, VerdictSettings, granger_verdicts, wald_verdict};
+use crate::common::{diagnose_lags};
 
 use crate::common::simulate_arx;
 
@@ -24,7 +22,7 @@ fn candidate(input: usize, wald: f64, wald_p: f64) -> AssistantPair {
 
 #[test]
 fn a_near_tie_of_wald_statistics_is_ambiguous_not_a_pick() {
-    // The 3 × 2 plant of issue 14: W = 35.38 for G11 and 35.60 for G12, n_t = 20
+    // A 3 × 2 plant seen in a sweep: W = 35.38 for G11 and 35.60 for G12, n_t = 20
     // (p = P(χ²_20 > W) ≈ 0.018, 0.017: neither rejects at 0.01).
     let g11 = candidate(0, 35.38, causality::chi_square_survival(35.38, 20.0));
     let g12 = candidate(1, 35.60, causality::chi_square_survival(35.60, 20.0));
@@ -90,7 +88,7 @@ fn f_test_verdict_is_ambiguous_near_the_corrected_alpha() {
     let verdicts = VerdictSettings::default();
     // A strong effect: located far from the threshold.
     let (x, z) = simulate_arx(3, 2000, &[0.5], &[0.6], 1, 0.0);
-    let d = diagnose(
+    let d = diagnose_lags(
         &causality::Data::new(&[x], &[z]),
         &[vec![1]],
         &NoiseReference::Configured(vec![vec![0.5]]),
@@ -104,7 +102,7 @@ fn f_test_verdict_is_ambiguous_near_the_corrected_alpha() {
     assert_eq!(v.paper[0].verdict, Verdict::Located);
     // No effect: none, and no assistant verdicts (no mismatched output).
     let (x, z) = simulate_arx(4, 2000, &[0.5], &[], 1, 0.0);
-    let d = diagnose(
+    let d = diagnose_lags(
         &causality::Data::new(&[x], &[z]),
         &[vec![1]],
         &NoiseReference::Configured(vec![vec![0.5]]),
@@ -123,7 +121,7 @@ fn f_test_verdict_is_ambiguous_near_the_corrected_alpha() {
     // Search a weak effect whose p lands in the band [α/10, 10 α]: ambiguous.
     let found = (0..200u64).find_map(|seed| {
         let (x, z) = simulate_arx(seed, 600, &[0.5], &[0.12], 1, 0.0);
-        let d = diagnose(
+        let d = diagnose_lags(
             &causality::Data::new(&[x], &[z]),
             &[vec![1]],
             &NoiseReference::None,

@@ -1,7 +1,8 @@
 //! Bad input gives typed errors that name the series, never NaN in a result.
 
 use crate::support::{noise, white, wood_berry_noise};
-use decussation::{DecussationError, DecussationResult, DecussationSettings, Whitening, analyse};
+use crate::support::analyse;
+use decussation::{DecussationError, DecussationResult, DecussationSettings, Whitening};
 use signal::{Arma, SignalError};
 
 const N: usize = 400;
@@ -63,11 +64,11 @@ fn different_lengths_name_both_series() {
         matches!(
             &err,
             DecussationError::Signal(SignalError::LengthMismatch { right, right_len, .. })
-                if right == "data u_2" && *right_len == N - 1
+                if right == "u_2" && *right_len == N - 1
         ),
         "{err:?}"
     );
-    assert!(err.to_string().contains("data ds_1"));
+    assert!(err.to_string().contains("ds_1 has"), "{err}");
 
     let mut case = Case::healthy();
     case.baseline_ds[1].push(0.0);
@@ -84,7 +85,7 @@ fn non_finite_values_name_the_series_and_index() {
         matches!(
             &err,
             DecussationError::Signal(SignalError::NonFinite { what, index: 7, .. })
-                if what == "data u_2"
+                if what == "u_2"
         ),
         "{err:?}"
     );
@@ -104,7 +105,7 @@ fn a_constant_series_is_refused_because_its_correlation_is_undefined() {
     assert_eq!(
         err,
         DecussationError::ConstantSeries {
-            series: "data u_1".to_owned()
+            series: "u_1".to_owned()
         }
     );
 
@@ -130,10 +131,10 @@ fn a_vanishingly_small_series_is_constant_and_named() {
     assert_eq!(
         err,
         DecussationError::ConstantSeries {
-            series: "data u_2".to_owned()
+            series: "u_2".to_owned()
         }
     );
-    assert!(err.to_string().starts_with("data u_2: "), "{err}");
+    assert!(err.to_string().starts_with("u_2: "), "{err}");
 
     // The relative rule: an offset of 1e6 with a wiggle of 1e-9 is constant.
     let mut case = Case::healthy();
@@ -163,7 +164,7 @@ fn counts_lengths_and_noise_models_are_checked() {
     case.ds.clear();
     assert!(matches!(
         case.run().unwrap_err(),
-        DecussationError::NoSeries { what: "data ds" }
+        DecussationError::Signal(SignalError::NoSeries { .. })
     ));
 
     let mut case = Case::healthy();

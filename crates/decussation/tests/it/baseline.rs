@@ -2,7 +2,8 @@
 
 use crate::support::{noise, white};
 use approx::assert_abs_diff_eq;
-use decussation::{DecussationError, DecussationSettings, Whitening, analyse};
+use crate::support::analyse;
+use decussation::{DecussationError, DecussationSettings, Whitening};
 use signal::Arma;
 
 const N: usize = 3000;

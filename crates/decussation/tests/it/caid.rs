@@ -2,7 +2,8 @@
 
 use crate::support::{analyse_wood_berry, noise, white, wood_berry_noise};
 use approx::assert_relative_eq;
-use decussation::{DecussationSettings, Whitening, analyse};
+use crate::support::analyse;
+use decussation::{DecussationSettings, Whitening};
 
 const N: usize = 3000;
 

@@ -1,7 +1,8 @@
 //! The cross rule, and how it invents a channel from two different mismatches.
 
 use crate::support::{noise, white, wood_berry_noise};
-use decussation::{DecussationResult, DecussationSettings, Whitening, analyse, cross};
+use crate::support::analyse;
+use decussation::{DecussationResult, DecussationSettings, Whitening, cross};
 
 #[test]
 fn row_one_and_columns_one_two_locate_g11_and_g12() {

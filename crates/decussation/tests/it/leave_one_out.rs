@@ -1,9 +1,8 @@
 //! The leave-one-out MQI rule and the verdicts of both decussation rules.
 
 use causality::Verdict;
-use decussation::{
-    DecussationResult, DecussationSettings, Whitening, analyse, crossing_verdicts, leave_one_out,
-};
+use crate::support::analyse;
+use decussation::{DecussationResult, DecussationSettings, Whitening, crossing_verdicts, leave_one_out};
 use signal::Arma;
 
 use crate::support::white;

@@ -1,7 +1,8 @@
 //! MQI: 1 on exact noise, below the threshold with an extra term.
 
 use crate::support::{noise, white};
-use decussation::{DecussationSettings, Whitening, analyse};
+use crate::support::analyse;
+use decussation::{DecussationSettings, Whitening};
 use signal::Arma;
 
 const N: usize = 5000;

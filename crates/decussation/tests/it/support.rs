@@ -3,7 +3,21 @@
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
-use signal::Arma;
+use decussation::{Data, DecussationError, DecussationResult, DecussationSettings, Whitening};
+use signal::{Arma, LagMatrix, Problem};
+
+/// [`decussation::diagnose`] on `data` as a [`Problem`] (its lags are not read:
+/// one per channel) against `baseline`.
+pub fn analyse(
+    data: &Data<'_>,
+    baseline: &Data<'_>,
+    whitening: &Whitening<'_>,
+    settings: &DecussationSettings,
+) -> Result<DecussationResult, DecussationError> {
+    let lags = LagMatrix::new(vec![vec![1; data.inputs().max(1)]; data.outputs().max(1)])?;
+    let problem = Problem::new(data.clone(), lags)?;
+    decussation::diagnose(&problem, baseline, whitening, settings)
+}
 
 /// `n` independent standard normal samples from `seed`.
 pub fn white(seed: u64, n: usize) -> Vec<f64> {
@@ -36,7 +50,7 @@ pub fn analyse_wood_berry(
     baseline_inputs: &[Vec<f64>],
 ) -> decussation::DecussationResult {
     let filters = wood_berry_noise();
-    decussation::analyse(
+    analyse(
         &decussation::Data::new(ds, inputs),
         &decussation::Data::new(baseline_ds, baseline_inputs),
         &decussation::Whitening::Configured {

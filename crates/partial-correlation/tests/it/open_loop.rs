@@ -1,7 +1,7 @@
 //! Open-loop Wood-Berry data with a gain error in G21.
 
 use causality::Verdict;
-use partial_correlation::{PartialCorrelationSettings, analyse};
+use partial_correlation::{Data, LagMatrix, PartialCorrelationSettings, Problem, diagnose};
 use plant::{Channel, Mismatch, NoiseGenerator, NoiseModel, TransferMatrix};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -42,12 +42,8 @@ fn locates_g21_and_nothing_else_in_open_loop() {
     };
     let (ds, u) = open_loop(&[g21], 3000, 5);
     let lags = TransferMatrix::wood_berry().discretize().nominal_lags();
-    let result = analyse(
-        &partial_correlation::Data::new(&ds, &u),
-        &lags,
-        &PartialCorrelationSettings::default(),
-    )
-    .unwrap();
+    let problem = Problem::new(Data::new(&ds, &u), lags).unwrap();
+    let result = diagnose(&problem, &PartialCorrelationSettings::default()).unwrap();
     assert_eq!(
         result.located,
         vec![partial_correlation::Channel::new(1, 0)],
@@ -69,12 +65,8 @@ fn locates_g21_and_nothing_else_in_open_loop() {
 fn healthy_open_loop_locates_nothing() {
     let (ds, u) = open_loop(&[], 3000, 9);
     let lags = TransferMatrix::wood_berry().discretize().nominal_lags();
-    let result = analyse(
-        &partial_correlation::Data::new(&ds, &u),
-        &lags,
-        &PartialCorrelationSettings::default(),
-    )
-    .unwrap();
+    let problem = Problem::new(Data::new(&ds, &u), lags).unwrap();
+    let result = diagnose(&problem, &PartialCorrelationSettings::default()).unwrap();
     assert!(result.located.is_empty(), "{:#?}", result.channels);
 }
 
@@ -85,25 +77,15 @@ fn bad_settings_and_lags_are_named() {
         whitening_order: 0,
         ..Default::default()
     };
-    let err = analyse(
-        &partial_correlation::Data::new(&ds, &u),
-        &[vec![1, 1], vec![1, 1]],
-        &settings,
-    )
-    .unwrap_err();
+    let lags = LagMatrix::new(vec![vec![1, 1], vec![1, 1]]).unwrap();
+    let problem = Problem::new(Data::new(&ds, &u), lags).unwrap();
+    let err = diagnose(&problem, &settings).unwrap_err();
     assert!(err.to_string().contains("whitening_order"), "{err}");
-    let err = analyse(
-        &partial_correlation::Data::new(&ds, &u),
-        &[vec![1, 0], vec![1, 1]],
-        &PartialCorrelationSettings::default(),
-    )
-    .unwrap_err();
-    assert!(err.to_string().contains("output 1, input 2"), "{err}");
-    let err = analyse(
-        &partial_correlation::Data::new(&ds, &u),
-        &[vec![1, 1]],
-        &PartialCorrelationSettings::default(),
-    )
-    .unwrap_err();
-    assert!(err.to_string().contains("lags"), "{err}");
+    // A zero lag and a lag matrix of another size are refused before any method
+    // runs, naming the channel and the part.
+    let err = LagMatrix::new(vec![vec![1, 0], vec![1, 1]]).unwrap_err();
+    assert!(err.to_string().contains("G12"), "{err}");
+    let one_row = LagMatrix::new(vec![vec![1, 1]]).unwrap();
+    let err = Problem::new(Data::new(&ds, &u), one_row).unwrap_err();
+    assert!(err.to_string().contains("nominal lags (outputs)"), "{err}");
 }
