@@ -6,7 +6,7 @@
 use std::hint::black_box;
 
 use benches::{WOOD_BERRY_DATA, square_system, synthetic_2x2, wood_berry_from_csv};
-use causality::{Data, GrangerSettings, Solver, diagnose};
+use causality::{GrangerSettings, Solver, diagnose};
 use criterion::{BenchmarkId, Criterion, criterion_group};
 
 fn settings(solver: Solver) -> GrangerSettings {
@@ -25,15 +25,8 @@ fn wood_berry(c: &mut Criterion) {
     for solver in SOLVERS {
         let settings = settings(solver);
         group.bench_function(solver.name(), |b| {
-            b.iter(|| {
-                diagnose(
-                    black_box(&Data::new(&data.ds, &data.inputs)),
-                    &data.nominal_lags,
-                    &data.reference,
-                    &settings,
-                )
-                .expect("diagnosis")
-            })
+            let problem = data.problem();
+            b.iter(|| diagnose(black_box(&problem), &data.reference, &settings).expect("diagnosis"))
         });
     }
     group.finish();
@@ -47,15 +40,8 @@ fn samples(c: &mut Criterion) {
         for solver in SOLVERS {
             let settings = settings(solver);
             group.bench_with_input(BenchmarkId::new(solver.name(), n), &n, |b, _| {
-                b.iter(|| {
-                    diagnose(
-                        black_box(&Data::new(&data.ds, &data.inputs)),
-                        &data.nominal_lags,
-                        &data.reference,
-                        &settings,
-                    )
-                    .expect("diagnosis")
-                })
+                let problem = data.problem();
+                b.iter(|| diagnose(black_box(&problem), &data.reference, &settings).expect("diagnosis"))
             });
         }
     }
@@ -70,15 +56,8 @@ fn channels(c: &mut Criterion) {
         for solver in SOLVERS {
             let settings = settings(solver);
             group.bench_with_input(BenchmarkId::new(solver.name(), size), &size, |b, _| {
-                b.iter(|| {
-                    diagnose(
-                        black_box(&Data::new(&data.ds, &data.inputs)),
-                        &data.nominal_lags,
-                        &data.reference,
-                        &settings,
-                    )
-                    .expect("diagnosis")
-                })
+                let problem = data.problem();
+                b.iter(|| diagnose(black_box(&problem), &data.reference, &settings).expect("diagnosis"))
             });
         }
     }

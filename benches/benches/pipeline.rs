@@ -8,9 +8,9 @@
 use std::hint::black_box;
 
 use benches::fopdt_scenario;
-use causality::{GrangerSettings, NoiseReference, diagnose};
+use causality::{GrangerSettings, NoiseReference, Problem, diagnose};
 use criterion::{Criterion, criterion_group};
-use decussation::{DecussationSettings, Whitening, analyse};
+use decussation::{DecussationSettings, Whitening};
 use scenarios::{Scenario, builtin};
 
 fn closed_loop(c: &mut Criterion) {
@@ -39,10 +39,12 @@ fn decussation_indices(c: &mut Criterion) {
         variances: &variances,
     };
     let settings = DecussationSettings::default();
+    let lags = scenario.model.matrix.discretize().nominal_lags();
+    let problem = Problem::new(data.data(), lags).expect("simulated data");
     c.bench_function("pipeline/decussation_indices_wood_berry", |b| {
         b.iter(|| {
-            analyse(
-                black_box(&data.data()),
+            decussation::diagnose(
+                black_box(&problem),
                 &baseline.data(),
                 &whitening,
                 &settings,
@@ -100,7 +102,8 @@ fn diagnosis_of(
             .map(|h| h.ar_expansion(settings.test_order))
             .collect(),
     );
-    diagnose(&window.data(), &lags, &reference, settings).expect("diagnosis")
+    let problem = Problem::new(window.data(), lags).expect("simulated data");
+    diagnose(&problem, &reference, settings).expect("diagnosis")
 }
 
 fn target_10x10(c: &mut Criterion) {

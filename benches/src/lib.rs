@@ -1,7 +1,7 @@
 //! Seeded inputs shared by the criterion benchmarks in `benches/` and the peer
 //! export (`cargo run -p benches --bin export-peers`): pure functions, no IO.
 
-use causality::NoiseReference;
+use causality::{Data, LagMatrix, NoiseReference, Problem};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
@@ -14,9 +14,22 @@ pub struct GrangerData {
     /// `u_j`, one series per input.
     pub inputs: Vec<Vec<f64>>,
     /// `s_ij = d_ij + 1`.
-    pub nominal_lags: Vec<Vec<usize>>,
+    pub nominal_lags: LagMatrix,
     /// The assistant noise model's reference.
     pub reference: NoiseReference<'static>,
+}
+
+impl GrangerData {
+    /// The series and lags as the problem every method takes.
+    pub fn problem(&self) -> Problem<'_> {
+        Problem::new(Data::new(&self.ds, &self.inputs), self.nominal_lags.clone())
+            .expect("seeded data of one length, finite")
+    }
+}
+
+/// The lag matrix of `rows`, which the callers build rectangular with `s ≥ 1`.
+fn lags(rows: Vec<Vec<usize>>) -> LagMatrix {
+    LagMatrix::new(rows).expect("rectangular lags, every s = d + 1 ≥ 1")
 }
 
 /// Path of the Wood-Berry reference data (`u1, u2, ds_y1, ds_y2`, 5 000 samples).
@@ -37,7 +50,7 @@ pub fn wood_berry_from_csv(text: &str) -> GrangerData {
     GrangerData {
         ds: vec![columns[2].clone(), columns[3].clone()],
         inputs: vec![columns[0].clone(), columns[1].clone()],
-        nominal_lags: vec![vec![2, 4], vec![8, 4]],
+        nominal_lags: lags(vec![vec![2, 4], vec![8, 4]]),
         reference: NoiseReference::Configured(vec![vec![0.8], vec![0.9]]),
     }
 }
@@ -59,7 +72,7 @@ pub fn synthetic_2x2(n: usize) -> GrangerData {
     GrangerData {
         ds,
         inputs: u,
-        nominal_lags: vec![vec![2, 2], vec![8, 2]],
+        nominal_lags: lags(vec![vec![2, 2], vec![8, 2]]),
         reference: NoiseReference::Configured(vec![vec![0.8], vec![0.9]]),
     }
 }
@@ -87,13 +100,15 @@ pub fn square_system(size: usize, n: usize) -> GrangerData {
     GrangerData {
         ds,
         inputs: u,
-        nominal_lags: (0..size)
-            .map(|i| {
-                (0..size)
-                    .map(|j| dead(if i == j { i } else { j }) + 1)
-                    .collect()
-            })
-            .collect(),
+        nominal_lags: lags(
+            (0..size)
+                .map(|i| {
+                    (0..size)
+                        .map(|j| dead(if i == j { i } else { j }) + 1)
+                        .collect()
+                })
+                .collect(),
+        ),
         reference: NoiseReference::Configured(vec![vec![0.8]; size]),
     }
 }

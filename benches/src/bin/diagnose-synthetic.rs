@@ -7,7 +7,7 @@
 use std::time::Instant;
 
 use benches::synthetic_2x2;
-use causality::{Data, GrangerSettings, Solver, diagnose};
+use causality::{GrangerSettings, Solver, diagnose};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);
@@ -26,12 +26,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let start = Instant::now();
     let mut located = Vec::new();
     for _ in 0..repetitions {
-        let diagnosis = diagnose(
-            &Data::new(&data.ds, &data.inputs),
-            &data.nominal_lags,
-            &data.reference,
-            &settings,
-        )?;
+        let diagnosis = diagnose(&data.problem(), &data.reference, &settings)?;
         located = diagnosis.located.granger_wald;
     }
     let elapsed = start.elapsed() / repetitions as u32;

@@ -36,7 +36,9 @@ pub const MAX_CONSTRAINT_ENTRIES: usize = 4_000_000;
 /// - **tunable** (changed on a running controller by [`crate::Mpc::update_settings`],
 ///   the set-point alone by [`crate::Mpc::set_setpoint`]): weights, set-point, bounds.
 ///
-/// [`Default`] is the paper's controller for a 2 × 2 plant ([`MpcSettings::paper`]).
+/// There is no `Default`: the sizes come from the plant. [`MpcSettings::paper`] is
+/// the paper's controller for `n_y` outputs and `n_u` inputs, and
+/// [`MpcSettings::for_model`] sizes it by a model.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MpcSettings {
     /// Prediction horizon `P` (samples), init-only. Must be `≥ M` and longer than the

@@ -264,7 +264,7 @@ fn gram_entries_from_the_structured_tables_equal_the_dense_products() {
     assert!(largest > 0.1, "the check saw real entries: {largest}");
 }
 
-/// Issue 9: the polisher held a dense `rows × rows` Gram and two `rows × n` tables
+/// The polisher once held a dense `rows × rows` Gram and two `rows × n` tables
 /// (P = M = 1 000 with all bounds: 1.27 GB). Now its memory is `4 n²` plus O(rows).
 #[test]
 fn the_polisher_holds_no_table_of_rows_squared() {

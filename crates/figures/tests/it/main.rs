@@ -26,9 +26,11 @@ fn diagnosis() -> Diagnosis {
         coefficients: true,
         ..GrangerSettings::default()
     };
+    let lags = causality::LagMatrix::new(vec![vec![2, 2]]).expect("valid lags");
+    let problem = causality::Problem::new(causality::Data::new(&[ds], &[u1, u2]), lags)
+        .expect("data of one length");
     causality::diagnose(
-        &causality::Data::new(&[ds], &[u1, u2]),
-        &[vec![2, 2]],
+        &problem,
         &NoiseReference::Configured(vec![vec![0.5]]),
         &settings,
     )

@@ -1,4 +1,4 @@
-//! No allocation in the per-sample loops (issue 15): the plant step, the MPC fast
+//! No allocation in the per-sample loops: the plant step, the MPC fast
 //! path and a warm-start hit. `allocation_counter` replaces the global allocator of
 //! this test binary and counts per thread.
 

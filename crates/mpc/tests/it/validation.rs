@@ -330,7 +330,7 @@ fn all_bounds(settings: &mut MpcSettings) {
 
 #[test]
 fn a_constrained_qp_too_large_for_memory_is_refused_on_the_control_horizon() {
-    // Issue 9: P = M = 1 000 with all bounds passed validation, then the polisher's
+    // P = M = 1 000 with all bounds once passed validation, then the polisher's
     // dense tables took 1.27 GB. 8 000 rows × 2 000 moves = 1.6e7 > the cap.
     let error = refused("control_horizon", |s| {
         s.prediction_horizon = 1_000;

@@ -1,4 +1,4 @@
-//! The warm start (issue 15): the previous sample's active set, accepted only when its
+//! The warm start: the previous sample's active set, accepted only when its
 //! KKT conditions hold, gives the trajectory of the Clarabel path to round-off.
 
 use mpc::{Counters, Mpc, MpcSettings, SolvePath};
