@@ -106,17 +106,7 @@ fn json_report_has_the_spec_keys() {
         (pair["output"].as_u64(), pair["input"].as_u64()),
         (Some(2), Some(1))
     );
-    for key in [
-        "orders",
-        "var_ar",
-        "var_arx",
-        "index",
-        "f_stat",
-        "p_value",
-        "band",
-        "causal",
-        "band_causal",
-    ] {
+    for key in test_support::SPEC_GRANGER_PAIR_KEYS {
         assert!(pair.get(key).is_some(), "granger pair lacks {key}");
     }
     for key in [

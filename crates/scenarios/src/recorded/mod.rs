@@ -303,7 +303,8 @@ pub fn segment_record(
             options.skip
         )));
     }
-    let segments = Segments::new(kept, rows).map_err(ScenarioError::Causality)?;
+    let segments =
+        Segments::new(kept, rows).map_err(|e| ScenarioError::Causality(e.into()))?;
     Ok((
         Window {
             inputs,

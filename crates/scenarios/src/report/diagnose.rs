@@ -1,6 +1,6 @@
 //! The diagnosis of one window by every method into the [`Report`].
 
-use causality::{Diagnosis, NoiseReference, ReferenceKind, SeriesNames};
+use causality::{CausalityError, Diagnosis, NoiseReference, Problem, ReferenceKind, SeriesNames};
 use signal::{Channel, Panel};
 
 use super::inputs::{InputMap, RemapInputs};
@@ -50,7 +50,9 @@ pub fn diagnose(
         base_tested = baseline.map(|b| b.with_inputs(map.tested()));
         (&data_tested, base_tested.as_ref())
     };
-    let nominal_lags: Vec<Vec<usize>> = all_lags.iter().map(|row| map.select(row)).collect();
+    let nominal_lags = all_lags
+        .select_inputs(map.tested())
+        .map_err(CausalityError::from)?;
     let names = SeriesNames {
         ds: model
             .output_names
@@ -60,14 +62,12 @@ pub fn diagnose(
         inputs: map.select(&model.input_names),
     };
     let reference = noise_reference(model, baseline, &mut notes);
-    let mut granger = causality::diagnose_segments(
-        &data.data(),
-        &data.segments,
-        &names,
-        &nominal_lags,
-        &reference,
-        &settings.granger,
-    )?;
+    let problem = Problem::builder(data.data(), nominal_lags)
+        .segments(data.segments.clone())
+        .names(names)
+        .build()
+        .map_err(CausalityError::from)?;
+    let mut granger = causality::diagnose(&problem, &reference, &settings.granger)?;
     granger.granger.remap_inputs(&map);
     granger.assistant.remap_inputs(&map);
     granger.located.remap_inputs(&map);
@@ -75,27 +75,20 @@ pub fn diagnose(
     let context = Context {
         model,
         map: &map,
-        nominal_lags: &nominal_lags,
+        problem: &problem,
         reference: &reference,
     };
     // The joint rule and the partial correlation regress across one continuous
-    // window: on segmented data they use the longest segment.
-    let continuous_owned;
-    let continuous = if data.is_whole() {
-        data
-    } else {
-        if data.segments.ranges().len() > 1 {
-            notes.push(
-                "the joint Granger rule and the partial correlation regress across one \
-                 continuous window: they were computed on the longest segment"
-                    .to_owned(),
-            );
-        }
-        continuous_owned = data.longest_segment();
-        &continuous_owned
-    };
-    let joint = methods::joint(&context, continuous).into_result(&mut notes);
-    let partial = methods::partial_correlation(&context, continuous).into_result(&mut notes);
+    // window: on segmented data they read the problem's longest segment.
+    if data.segments.ranges().len() > 1 {
+        notes.push(
+            "the joint Granger rule and the partial correlation regress across one \
+             continuous window: they were computed on the longest segment"
+                .to_owned(),
+        );
+    }
+    let joint = methods::joint(&context).into_result(&mut notes);
+    let partial = methods::partial_correlation(&context).into_result(&mut notes);
 
     // Decussation whitens recursively, which cannot cross a gap.
     let segmented = !data.is_whole() || baseline.is_some_and(|b| !b.is_whole());
@@ -113,7 +106,7 @@ pub fn diagnose(
     } else {
         (data, baseline)
     };
-    let decussation = methods::decussation(&context, data, baseline).into_result(&mut notes);
+    let decussation = methods::decussation(&context, baseline).into_result(&mut notes);
     let leave_one_out = methods::leave_one_out(&context, data, decussation.as_ref())
         .and_then(|run| run.into_result(&mut notes));
 

@@ -33,7 +33,7 @@ impl InputMap {
         names: &[String],
     ) -> (Self, Vec<UntestableInput>) {
         let (tested, constant): (Vec<usize>, Vec<usize>) =
-            (0..inputs.len()).partition(|&j| !is_constant(&inputs[j], segments));
+            (0..inputs.len()).partition(|&j| !signal::is_constant(&inputs[j], segments));
         let untestable = constant
             .into_iter()
             .map(|j| UntestableInput {
@@ -182,29 +182,6 @@ impl RemapInputs for DecussationResult {
     }
 }
 
-/// Constant within every segment (so also after demeaning per segment), by the
-/// shared rule of `signal::check_varying` relative to the series' magnitude.
-fn is_constant(series: &[f64], segments: &Segments) -> bool {
-    let largest = segments
-        .ranges()
-        .iter()
-        .flat_map(|r| series[r.clone()].iter())
-        .fold(0.0_f64, |m, v| m.max(v.abs()));
-    let widest = segments
-        .ranges()
-        .iter()
-        .map(|r| {
-            let part = &series[r.clone()];
-            let (lo, hi) = part
-                .iter()
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
-                    (lo.min(v), hi.max(v))
-                });
-            hi - lo
-        })
-        .fold(0.0_f64, f64::max);
-    widest <= signal::CONSTANT_RELATIVE_RANGE * largest || widest * widest < f64::MIN_POSITIVE
-}
 
 #[cfg(test)]
 mod tests {
@@ -231,18 +208,5 @@ mod tests {
         let wide = map.widen(&[7.0, 8.0], f64::NAN);
         assert_eq!((wide[0], wide[2]), (7.0, 8.0));
         assert!(wide[1].is_nan());
-    }
-
-    #[test]
-    fn a_constant_segment_beside_a_varying_one_is_not_constant() {
-        let series = [1.0, 1.0, 1.0, 1.0, 2.0, 3.0];
-        let both = Segments::new(vec![0..3, 3..6], 6).unwrap();
-        let first = Segments::new(std::iter::once(0..3).collect(), 6).unwrap();
-        assert!(!is_constant(&series, &both));
-        assert!(is_constant(&series, &first));
-        // A step between two constant segments is constant within each of them.
-        let steps = [1.0, 1.0, 1.0, 4.0, 4.0, 4.0];
-        assert!(is_constant(&steps, &both));
-        assert!(!is_constant(&steps, &Segments::whole(6)));
     }
 }

@@ -5,7 +5,7 @@
 //! report (the pairwise Granger diagnosis is the report's core, and it has
 //! already accepted the data).
 
-use causality::{CausalityError, JointDiagnosis, NoiseReference};
+use causality::{CausalityError, JointDiagnosis, NoiseReference, Problem};
 use decussation::{DecussationResult, LeaveOneOut, Whitening};
 use partial_correlation::{
     PartialCorrelationError, PartialCorrelationResult, PartialCorrelationSettings,
@@ -55,21 +55,22 @@ impl<T> MethodRun<T> {
     }
 }
 
-/// What every auxiliary method reads: the model, the tested inputs, their nominal
-/// lags, and the noise reference.
+/// What every auxiliary method reads: the model, the tested inputs, the problem
+/// of the tested inputs (data, segments, names, nominal lags; the methods that
+/// need one continuous window read its longest segment), and the noise reference.
 pub(crate) struct Context<'a> {
     pub model: &'a ModelSpec,
     pub map: &'a InputMap,
-    pub nominal_lags: &'a [Vec<usize>],
+    pub problem: &'a Problem<'a>,
     pub reference: &'a NoiseReference<'a>,
 }
 
-/// The joint Granger rule on one continuous window, inputs remapped to the model.
-pub(crate) fn joint(context: &Context<'_>, continuous: &Window) -> MethodRun<JointDiagnosis> {
+/// The joint Granger rule on the problem's longest segment, inputs remapped to
+/// the model.
+pub(crate) fn joint(context: &Context<'_>) -> MethodRun<JointDiagnosis> {
     let settings = &context.model.analysis;
-    let result = causality::joint_diagnose(
-        &continuous.data(),
-        context.nominal_lags,
+    let result = causality::diagnose_joint(
+        context.problem,
         context.reference,
         &settings.granger,
         &settings.verdicts,
@@ -99,18 +100,15 @@ pub(crate) fn joint(context: &Context<'_>, continuous: &Window) -> MethodRun<Joi
     run
 }
 
-/// Partial correlation on one continuous window, inputs remapped to the model.
-pub(crate) fn partial_correlation(
-    context: &Context<'_>,
-    continuous: &Window,
-) -> MethodRun<PartialCorrelationResult> {
+/// Partial correlation on the problem's longest segment, inputs remapped to the
+/// model.
+pub(crate) fn partial_correlation(context: &Context<'_>) -> MethodRun<PartialCorrelationResult> {
     let settings = &context.model.analysis;
     let partial_settings = PartialCorrelationSettings {
         whitening_order: settings.granger.test_order,
         ..settings.partial_correlation.clone()
     };
-    let result =
-        partial_correlation::analyse(&continuous.data(), context.nominal_lags, &partial_settings);
+    let result = partial_correlation::diagnose(context.problem, &partial_settings);
     let mut run = match result {
         Err(PartialCorrelationError::TooFewSamples { what, .. }) => MethodRun::Skipped(format!(
             "partial correlation: the window is too short for {what}, so it was not computed"
@@ -123,10 +121,10 @@ pub(crate) fn partial_correlation(
     run
 }
 
-/// Decussation (MQI × CAID) against the baseline, widened to the model's inputs.
+/// Decussation (MQI × CAID) on the problem's longest segment against the
+/// baseline (its longest segment), widened to the model's inputs.
 pub(crate) fn decussation(
     context: &Context<'_>,
-    data: &Window,
     baseline: Option<&Window>,
 ) -> MethodRun<DecussationResult> {
     let Some(base) = baseline else {
@@ -143,8 +141,8 @@ pub(crate) fn decussation(
         },
         None => Whitening::Baseline,
     };
-    let result = decussation::analyse(
-        &data.data(),
+    let result = decussation::diagnose(
+        context.problem,
         &base.data(),
         &whitening,
         &context.model.analysis.decussation,

@@ -4,17 +4,8 @@
 //! method.
 
 use scenarios::{BUILTINS, GrangerPair, Report, Scenario, Solver, builtin};
+use test_support::relative;
 
-/// `|a − b| / max(|a|, |b|)`; values below 1e-300 (p-values that underflowed)
-/// compare as equal.
-fn relative(a: f64, b: f64) -> f64 {
-    let scale = a.abs().max(b.abs());
-    if a.to_bits() == b.to_bits() || scale < 1e-300 {
-        0.0
-    } else {
-        (a - b).abs() / scale
-    }
-}
 
 fn worst_p(gram: &GrangerPair, qr: &GrangerPair) -> f64 {
     let (g, q) = (&gram.sweep, &qr.sweep);

@@ -109,29 +109,30 @@ fn paper_windows_start_at_the_dead_time_plus_one_and_match_separate_fits() {
 }
 
 #[test]
-fn every_builtin_reports_the_nominal_lag_of_each_channel() {
-    for b in BUILTINS {
-        let scenario = builtin(b.name).unwrap();
-        let matrix = &scenario.model.matrix;
-        let ts = matrix.sample_time();
-        let lags = matrix.discretize().nominal_lags();
-        for (channel, fopdt) in matrix.channels() {
-            // Whole samples of dead time, rounding 2.9999999999 up as the ZOH does.
-            let whole = (fopdt.dead_time / ts + 1e-9).floor() as usize;
-            assert_eq!(
-                lags[channel.output][channel.input],
-                whole + 1,
-                "{}: {channel}",
-                b.name
-            );
-        }
+fn a_dead_time_at_a_sample_boundary_counts_whole_and_a_hair_below_does_not() {
+    // Ts = 0.1; dead times around 3 samples. 0.3 / 0.1 is 2.9999999999999996 in
+    // f64 and 0.29999999999 / 0.1 is 1e-10 short of 3: both are 3 whole samples,
+    // so s = d + 1 = 4. A microsecond below is 2 samples and a fraction (s = 3),
+    // a microsecond above 3 and a fraction (s = 4).
+    let channel = |dead_time| plant::Fopdt {
+        gain: 1.0,
+        time_constant: 1.0,
+        dead_time,
+    };
+    let dead_times = [0.3 - 1e-6, 0.29999999999, 0.3, 0.3 + 1e-6, 0.4 - 1e-6];
+    let matrix =
+        plant::TransferMatrix::new(vec![dead_times.map(channel).to_vec()], 0.1).unwrap();
+    assert_eq!(
+        matrix.discretize().nominal_lags().to_rows(),
+        vec![vec![3, 4, 4, 4, 4]]
+    );
+}
+
+#[test]
+fn the_wood_berry_builtins_carry_the_specs_dead_times() {
+    // SPEC §2.1: 1, 3 / 7, 3 minutes at Ts = 1, so s = d + 1 = 2, 4 / 8, 4.
+    for b in BUILTINS.iter().filter(|b| b.name.starts_with("wood-berry")) {
+        let lags = builtin(b.name).unwrap().model.matrix.discretize().nominal_lags();
+        assert_eq!(lags.to_rows(), vec![vec![2, 4], vec![8, 4]], "{}", b.name);
     }
-    // And the Wood-Berry built-ins carry exactly SPEC §2.1's dead times.
-    let lags = builtin("wood-berry-healthy")
-        .unwrap()
-        .model
-        .matrix
-        .discretize()
-        .nominal_lags();
-    assert_eq!(lags, vec![vec![2, 4], vec![8, 4]]);
 }

@@ -94,3 +94,31 @@ fn named_correlation_names_the_offending_series() {
         max_relative = 1e-12
     );
 }
+
+#[test]
+fn constant_on_segments_means_constant_within_every_segment() {
+    use signal::{Segments, check_varying_in, is_constant};
+    let series = [1.0, 1.0, 1.0, 1.0, 2.0, 3.0];
+    let both = Segments::new(vec![0..3, 3..6], 6).unwrap();
+    let first = Segments::new(std::iter::once(0..3).collect(), 6).unwrap();
+    assert!(!is_constant(&series, &both));
+    assert!(is_constant(&series, &first));
+    // A step between two constant segments is constant within each of them.
+    let steps = [1.0, 1.0, 1.0, 4.0, 4.0, 4.0];
+    assert!(is_constant(&steps, &both));
+    assert!(!is_constant(&steps, &Segments::whole(6)));
+    // One whole segment is check_varying's rule.
+    assert!(check_varying_in(&steps, &Segments::whole(6), "u_1").is_ok());
+    assert!(matches!(
+        check_varying_in(&steps, &both, "u_1"),
+        Err(SignalError::Constant { what }) if what == "u_1"
+    ));
+    // A NaN outside the segments is not read; inside, it is named with its index.
+    let gap = [1.0, 2.0, f64::NAN, 3.0, 5.0];
+    let around = Segments::new(vec![0..2, 3..5], 5).unwrap();
+    assert!(check_varying_in(&gap, &around, "u_1").is_ok());
+    assert!(matches!(
+        check_varying_in(&gap, &Segments::whole(5), "u_1"),
+        Err(SignalError::NonFinite { index: 2, .. })
+    ));
+}
