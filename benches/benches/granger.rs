@@ -41,7 +41,9 @@ fn samples(c: &mut Criterion) {
             let settings = settings(solver);
             group.bench_with_input(BenchmarkId::new(solver.name(), n), &n, |b, _| {
                 let problem = data.problem();
-                b.iter(|| diagnose(black_box(&problem), &data.reference, &settings).expect("diagnosis"))
+                b.iter(|| {
+                    diagnose(black_box(&problem), &data.reference, &settings).expect("diagnosis")
+                })
             });
         }
     }
@@ -57,7 +59,9 @@ fn channels(c: &mut Criterion) {
             let settings = settings(solver);
             group.bench_with_input(BenchmarkId::new(solver.name(), size), &size, |b, _| {
                 let problem = data.problem();
-                b.iter(|| diagnose(black_box(&problem), &data.reference, &settings).expect("diagnosis"))
+                b.iter(|| {
+                    diagnose(black_box(&problem), &data.reference, &settings).expect("diagnosis")
+                })
             });
         }
     }

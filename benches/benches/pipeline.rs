@@ -43,13 +43,8 @@ fn decussation_indices(c: &mut Criterion) {
     let problem = Problem::new(data.data(), lags).expect("simulated data");
     c.bench_function("pipeline/decussation_indices_wood_berry", |b| {
         b.iter(|| {
-            decussation::diagnose(
-                black_box(&problem),
-                &baseline.data(),
-                &whitening,
-                &settings,
-            )
-            .expect("indices")
+            decussation::diagnose(black_box(&problem), &baseline.data(), &whitening, &settings)
+                .expect("indices")
         })
     });
 }

@@ -8,9 +8,9 @@ use faer::{Mat, Side};
 use serde::Serialize;
 use serde::ser::Serializer;
 
+use crate::bonferroni::pair_alpha;
 use crate::distributions::chi_square_survival;
 use crate::error::CausalityError;
-use crate::bonferroni::pair_alpha;
 use crate::least_squares::{ArSpec, NestedFactor, check_design, fit_ar_segments, sub_block};
 use crate::sample::{Design, MeanHandling, Segments, demeaned_by_segment};
 use crate::settings::{GrangerSettings, NoiseReference};
@@ -259,7 +259,8 @@ impl Diagnosis {
     /// The pair of `channel`; `None` outside the diagnosis.
     pub fn pair(&self, channel: Channel) -> Option<&GrangerPair> {
         if channel.output < self.outputs && channel.input < self.inputs {
-            self.granger.get(channel.output * self.inputs + channel.input)
+            self.granger
+                .get(channel.output * self.inputs + channel.input)
         } else {
             None
         }

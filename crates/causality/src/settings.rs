@@ -4,8 +4,8 @@ use serde::Serialize;
 
 use crate::error::CausalityError;
 use crate::sample::MeanHandling;
-use signal::Segments;
 use signal::Panel;
+use signal::Segments;
 
 /// The largest `max_order` (and so test order) [`GrangerSettings::validate`] accepts.
 /// Callers size buffers by the order (e.g. `signal::Arma::ar_expansion(test_order)`,

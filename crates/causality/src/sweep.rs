@@ -235,8 +235,9 @@ pub(crate) fn sweep_prepared(
         Solver::Gram => {
             let largest = max_order.max(nominal_lag + 1);
             let sums = LaggedSums::new(vec![x, z], largest, design);
-            let factor =
-                |columns: &[Column<'_>]| NestedFactor::from_lagged_sums(&sums, columns, target, design);
+            let factor = |columns: &[Column<'_>]| {
+                NestedFactor::from_lagged_sums(&sums, columns, target, design)
+            };
             match (
                 factor(&full_columns),
                 factor(&paper1_columns),

@@ -1,6 +1,6 @@
 //! `analyse`: whitening, MQI, CAID and the crossing on one window (SPEC §5).
 
-use crate::cross::cross;
+use crate::cross::{Abnormal, cross};
 use crate::error::DecussationError;
 use crate::indices::{
     abnormal_columns, abnormal_rows, caid_matrix, column_shifts, residual_variance,
@@ -55,7 +55,13 @@ pub fn diagnose(
     check_count("baseline inputs", inputs.len(), baseline_inputs.len())?;
     let names = problem.names();
     check_window("", ds, inputs, names, settings.skip)?;
-    check_window("baseline", baseline_ds, baseline_inputs, names, settings.skip)?;
+    check_window(
+        "baseline",
+        baseline_ds,
+        baseline_inputs,
+        names,
+        settings.skip,
+    )?;
 
     let (filters, reference_variance) = match *whitening {
         Whitening::Configured { filters, variances } => configured(ds.len(), filters, variances)?,
@@ -78,7 +84,10 @@ pub fn diagnose(
     let column_shift = column_shifts(&caid, &caid_baseline);
     let rows = abnormal_rows(&mqi, settings.mqi_threshold);
     let columns = abnormal_columns(&column_shift, settings.caid_threshold);
-    let located = cross(&rows, &columns);
+    let located = cross(&Abnormal {
+        rows: &rows,
+        columns: &columns,
+    });
     Ok(DecussationResult {
         mqi,
         caid,

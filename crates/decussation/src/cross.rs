@@ -2,6 +2,16 @@
 
 use signal::Channel;
 
+/// The abnormal rows (outputs) and columns (inputs) of the crossing, 0-based:
+/// named, so the two lists cannot be swapped.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Abnormal<'a> {
+    /// Outputs `i` with `MQI_i` below its threshold.
+    pub rows: &'a [usize],
+    /// Inputs `j` whose CAID moved beyond its threshold.
+    pub columns: &'a [usize],
+}
+
 /// Every channel whose row and column are both abnormal: the
 /// Cartesian product `abnormal_rows × abnormal_columns`, sorted and
 /// without duplicates.
@@ -11,15 +21,15 @@ use signal::Channel;
 /// mismatched at all.
 ///
 /// ```
-/// use decussation::{Channel, cross};
-/// let located = cross(&[0], &[1, 0]);
+/// use decussation::{Abnormal, Channel, cross};
+/// let located = cross(&Abnormal { rows: &[0], columns: &[1, 0] });
 /// assert_eq!(located, vec![Channel::new(0, 0), Channel::new(0, 1)]);
 /// ```
-pub fn cross(abnormal_rows: &[usize], abnormal_columns: &[usize]) -> Vec<Channel> {
-    let mut rows = abnormal_rows.to_vec();
+pub fn cross(abnormal: &Abnormal<'_>) -> Vec<Channel> {
+    let mut rows = abnormal.rows.to_vec();
     rows.sort_unstable();
     rows.dedup();
-    let mut columns = abnormal_columns.to_vec();
+    let mut columns = abnormal.columns.to_vec();
     columns.sort_unstable();
     columns.dedup();
     rows.iter()
@@ -33,14 +43,29 @@ mod tests {
 
     #[test]
     fn empty_side_locates_nothing() {
-        assert!(cross(&[0, 1], &[]).is_empty());
-        assert!(cross(&[], &[0]).is_empty());
+        assert!(
+            cross(&Abnormal {
+                rows: &[0, 1],
+                columns: &[]
+            })
+            .is_empty()
+        );
+        assert!(
+            cross(&Abnormal {
+                rows: &[],
+                columns: &[0]
+            })
+            .is_empty()
+        );
     }
 
     #[test]
     fn duplicates_and_order_do_not_matter() {
         assert_eq!(
-            cross(&[1, 0, 1], &[1, 1]),
+            cross(&Abnormal {
+                rows: &[1, 0, 1],
+                columns: &[1, 1]
+            }),
             vec![Channel::new(0, 1), Channel::new(1, 1)]
         );
     }

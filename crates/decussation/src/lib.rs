@@ -73,7 +73,7 @@ mod result;
 mod settings;
 
 pub use analysis::{Whitening, diagnose};
-pub use cross::cross;
+pub use cross::{Abnormal, cross};
 pub use error::DecussationError;
 pub use loo::{LeaveOneOut, crossing_verdicts, leave_one_out};
 pub use result::DecussationResult;

@@ -50,11 +50,9 @@ fn refit_mqi(
         order,
         largest_lag: order,
     };
-    let fit = causality::fit_ar(series, &spec).map_err(|source| {
-        DecussationError::RefitFailed {
-            series: name.to_owned(),
-            source,
-        }
+    let fit = causality::fit_ar(series, &spec).map_err(|source| DecussationError::RefitFailed {
+        series: name.to_owned(),
+        source,
     })?;
     let filter = Arma::autoregressive(fit.coefficients)?;
     let residual = whitened_residual(series, &filter, settings.skip)?;

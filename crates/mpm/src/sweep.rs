@@ -1,4 +1,4 @@
-//! `mpm sweep`: Monte-Carlo rates of every method (issue 16). The computing is
+//! `mpm sweep`: Monte-Carlo rates of every method. The computing is
 //! `scenarios::sweep`; here are the flags, the thread pool, the progress bar,
 //! Ctrl-C, the files (`rates.json`, `rates.csv`, `counts.json`, the plots) and the
 //! merge of shards.

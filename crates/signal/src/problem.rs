@@ -274,15 +274,28 @@ mod tests {
         // Outside the segments the infinity is not read.
         let ok = Problem::builder(Data::new(&ds, &u), lags())
             .names(names)
-            .segments(Segments::new(vec![0..2], 3).unwrap())
+            .segments(Segments::new(std::iter::once(0..2).collect(), 3).unwrap())
             .build();
         assert!(ok.is_ok());
-        let short = Segments::new(vec![0..2], 2).unwrap();
-        let err = Problem::builder(Data::new(&ds, &u[..1]), LagMatrix::new(vec![vec![1]]).unwrap())
-            .segments(short)
-            .build()
-            .unwrap_err();
-        assert!(matches!(err, SignalError::Dimension { got: 3, expected: 2, .. }), "{err}");
+        let short = Segments::new(std::iter::once(0..2).collect(), 2).unwrap();
+        let err = Problem::builder(
+            Data::new(&ds, &u[..1]),
+            LagMatrix::new(vec![vec![1]]).unwrap(),
+        )
+        .segments(short)
+        .build()
+        .unwrap_err();
+        assert!(
+            matches!(
+                err,
+                SignalError::Dimension {
+                    got: 3,
+                    expected: 2,
+                    ..
+                }
+            ),
+            "{err}"
+        );
         let err = Problem::new(Data::new(&ds, &u[..1]), lags()).unwrap_err();
         assert!(err.to_string().contains("nominal lags (inputs)"), "{err}");
         let none: [Vec<f64>; 0] = [];

@@ -149,9 +149,7 @@ pub fn is_constant(values: &[f64], segments: &Segments) -> bool {
             .iter()
             .map(|r| values.get(r.clone()).unwrap_or(&[]))
     };
-    let largest = parts()
-        .flatten()
-        .fold(0.0_f64, |m, v| m.max(v.abs()));
+    let largest = parts().flatten().fold(0.0_f64, |m, v| m.max(v.abs()));
     let widest = parts()
         .map(|part| {
             let (low, high) = part

@@ -1,9 +1,12 @@
 //! The assistant noise model's Wald rule equals a direct computation from separate
 //! fits, with a configured and with a baseline reference.
 
+use crate::common::diagnose_lags;
 use approx::assert_relative_eq;
-use causality::{ArSpec, ArxSpec, GrangerSettings, InputLags, NoiseReference, ReferenceKind, chi_square_survival, fit_ar, fit_arx};
-use crate::common::{diagnose_lags};
+use causality::{
+    ArSpec, ArxSpec, GrangerSettings, InputLags, NoiseReference, ReferenceKind,
+    chi_square_survival, fit_ar, fit_arx,
+};
 
 use crate::common::{column, read_csv};
 
@@ -71,14 +74,33 @@ fn check(reference: &NoiseReference, expected: Expected<'_>) {
     let start = diagnosis.largest_lag;
     assert!(!diagnosis.assistant.is_empty());
     for pair in &diagnosis.assistant {
-        let fit = fit_arx(&ds[pair.output], &inputs[pair.input], &ArxSpec { order: n_t, input_lags: InputLags { first: 1, count: n_t }, largest_lag: start }).unwrap();
+        let fit = fit_arx(
+            &ds[pair.output],
+            &inputs[pair.input],
+            &ArxSpec {
+                order: n_t,
+                input_lags: InputLags {
+                    first: 1,
+                    count: n_t,
+                },
+                largest_lag: start,
+            },
+        )
+        .unwrap();
         let k = 2 * n_t;
         let mut c: Vec<f64> = (0..n_t * n_t)
             .map(|e| fit.covariance[(e / n_t) * k + e % n_t])
             .collect();
         let alpha_ref: Vec<f64> = match expected {
             Expected::Baseline(baseline) => {
-                let ar = fit_ar(&baseline[pair.output], &ArSpec { order: n_t, largest_lag: start }).unwrap();
+                let ar = fit_ar(
+                    &baseline[pair.output],
+                    &ArSpec {
+                        order: n_t,
+                        largest_lag: start,
+                    },
+                )
+                .unwrap();
                 c.iter_mut().zip(&ar.covariance).for_each(|(c, r)| *c += r);
                 ar.coefficients
             }

@@ -1,10 +1,10 @@
 //! Bad input gives typed errors that say what is wrong and where.
 
+use crate::common::diagnose_lags;
 use causality::{
     ArSpec, ArxSpec, CausalityError, Channel, Data, GrangerSettings, InputLags, LagMatrix,
     MAX_ORDER, NoiseReference, Problem, SweepSpec, diagnose, fit_ar, fit_arx, order_sweep,
 };
-use crate::common::{diagnose_lags};
 use signal::SignalError;
 
 use crate::common::simulate_arx;
@@ -39,7 +39,15 @@ fn different_lengths_name_both_series() {
     );
     let (x, z) = data(100);
     assert!(matches!(
-        fit_arx(&x, &z[1..], &ArxSpec { order: 1, input_lags: InputLags { first: 1, count: 1 }, largest_lag: 1 }),
+        fit_arx(
+            &x,
+            &z[1..],
+            &ArxSpec {
+                order: 1,
+                input_lags: InputLags { first: 1, count: 1 },
+                largest_lag: 1
+            }
+        ),
         Err(CausalityError::Signal(SignalError::LengthMismatch { .. }))
     ));
 }
@@ -57,7 +65,14 @@ fn non_finite_value_names_series_and_index() {
     }
     let (mut x, _) = data(100);
     x[3] = f64::INFINITY;
-    let err = fit_ar(&x, &ArSpec { order: 1, largest_lag: 1 }).unwrap_err();
+    let err = fit_ar(
+        &x,
+        &ArSpec {
+            order: 1,
+            largest_lag: 1,
+        },
+    )
+    .unwrap_err();
     assert!(err.to_string().contains("index 3"), "{err}");
 }
 
@@ -94,11 +109,26 @@ fn too_few_samples_says_how_many_are_needed() {
         Err(CausalityError::TooFewSamples { .. })
     ));
     assert!(matches!(
-        fit_arx(&x, &z, &ArxSpec { order: usize::MAX, input_lags: InputLags { first: 1, count: 1 }, largest_lag: usize::MAX }),
+        fit_arx(
+            &x,
+            &z,
+            &ArxSpec {
+                order: usize::MAX,
+                input_lags: InputLags { first: 1, count: 1 },
+                largest_lag: usize::MAX
+            }
+        ),
         Err(CausalityError::TooFewSamples { .. })
     ));
     let (x, _) = data(60);
-    let err = fit_ar(&x, &ArSpec { order: 5, largest_lag: 20 }).unwrap_err();
+    let err = fit_ar(
+        &x,
+        &ArSpec {
+            order: 5,
+            largest_lag: 20,
+        },
+    )
+    .unwrap_err();
     assert!(err.to_string().contains("N ≥ 70"), "{err}");
 }
 
@@ -113,7 +143,13 @@ fn constant_regressor_is_named() {
         }
     );
     assert!(matches!(
-        fit_ar(&[1.0; 100], &ArSpec { order: 1, largest_lag: 1 }),
+        fit_ar(
+            &[1.0; 100],
+            &ArSpec {
+                order: 1,
+                largest_lag: 1
+            }
+        ),
         Err(CausalityError::ConstantSeries { .. })
     ));
 }
@@ -154,7 +190,17 @@ fn collinear_regressor_is_rank_deficient() {
     let (x, _) = data(1000);
     let mut z = x[1..].to_vec();
     z.push(0.3);
-    match order_sweep(&x, &z, &SweepSpec { max_order: 3, nominal_lag: 2, largest_lag: 4 }).unwrap_err() {
+    match order_sweep(
+        &x,
+        &z,
+        &SweepSpec {
+            max_order: 3,
+            nominal_lag: 2,
+            largest_lag: 4,
+        },
+    )
+    .unwrap_err()
+    {
         CausalityError::RankDeficient { column, .. } => assert_eq!(column, "z(t−3)"),
         other => panic!("unexpected {other:?}"),
     }
@@ -249,14 +295,28 @@ fn max_order_zero_and_other_settings_name_the_field() {
         }
     }
     assert!(matches!(
-        order_sweep(&x, &z, &SweepSpec { max_order: 0, nominal_lag: 1, largest_lag: 2 }),
+        order_sweep(
+            &x,
+            &z,
+            &SweepSpec {
+                max_order: 0,
+                nominal_lag: 1,
+                largest_lag: 2
+            }
+        ),
         Err(CausalityError::InvalidSetting {
             field: "max_order",
             ..
         })
     ));
     assert!(matches!(
-        fit_ar(&x, &ArSpec { order: 0, largest_lag: 1 }),
+        fit_ar(
+            &x,
+            &ArSpec {
+                order: 0,
+                largest_lag: 1
+            }
+        ),
         Err(CausalityError::InvalidSetting { field: "order", .. })
     ));
 }
@@ -302,7 +362,13 @@ fn dimensions_and_lags_are_checked() {
         Err(SignalError::NoSeries { .. })
     ));
     assert!(matches!(
-        fit_ar(&x, &ArSpec { order: 5, largest_lag: 3 }),
+        fit_ar(
+            &x,
+            &ArSpec {
+                order: 5,
+                largest_lag: 3
+            }
+        ),
         Err(CausalityError::StartBeforeLag {
             start: 3,
             max_lag: 5
@@ -322,7 +388,17 @@ fn a_target_explained_exactly_is_refused_not_read_as_not_causal() {
     x[2..].copy_from_slice(&z[..998]);
     x[0] = 0.3;
     x[1] = -0.2;
-    match order_sweep(&x, &z, &SweepSpec { max_order: 1, nominal_lag: 2, largest_lag: 3 }).unwrap_err() {
+    match order_sweep(
+        &x,
+        &z,
+        &SweepSpec {
+            max_order: 1,
+            nominal_lag: 2,
+            largest_lag: 3,
+        },
+    )
+    .unwrap_err()
+    {
         CausalityError::ExactFit { model, ratio } => {
             assert!(model.starts_with("ARX(1, paper-"), "{model}");
             assert!(ratio < 1e-10, "{ratio}");

@@ -1,7 +1,7 @@
 //! The joint Granger rule.
 
-use causality::{GrangerSettings, NoiseReference, Verdict, VerdictSettings};
 use crate::common::{diagnose_lags, joint_lags};
+use causality::{GrangerSettings, NoiseReference, Verdict, VerdictSettings};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 

@@ -1,8 +1,8 @@
 //! Known answers: a dead time of 8 samples is seen by the `full` window at order 20
 //! and by `paper-1` only when it starts at the right lag.
 
+use crate::common::diagnose_lags;
 use causality::{GrangerSettings, NoiseReference};
-use crate::common::{diagnose_lags};
 
 use crate::common::simulate_arx;
 

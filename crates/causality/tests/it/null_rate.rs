@@ -12,7 +12,16 @@ fn rejection_rate_under_the_null_is_nominal() {
         .filter(|&seed| {
             // x AR(1), z an independent AR(1): no input term.
             let (x, z) = simulate_arx(seed, 200, &[0.7], &[], 1, 0.5);
-            let sweep = order_sweep(&x, &z, &SweepSpec { max_order: order, nominal_lag: 1, largest_lag: order }).unwrap();
+            let sweep = order_sweep(
+                &x,
+                &z,
+                &SweepSpec {
+                    max_order: order,
+                    nominal_lag: 1,
+                    largest_lag: order,
+                },
+            )
+            .unwrap();
             sweep.full.p_value[order - 1] < 0.05
         })
         .count();
@@ -29,7 +38,16 @@ fn rejection_rate_under_the_null_is_nominal_at_the_decision_order() {
     let rejections = (0..seeds)
         .filter(|&seed| {
             let (x, z) = simulate_arx(1_000 + seed, 1000, &[0.9], &[], 1, 0.5);
-            let sweep = order_sweep(&x, &z, &SweepSpec { max_order: order, nominal_lag: 1, largest_lag: order }).unwrap();
+            let sweep = order_sweep(
+                &x,
+                &z,
+                &SweepSpec {
+                    max_order: order,
+                    nominal_lag: 1,
+                    largest_lag: order,
+                },
+            )
+            .unwrap();
             sweep.full.p_value[order - 1] < 0.05
         })
         .count();

@@ -11,7 +11,16 @@ fn arx_coefficients_within_four_standard_errors() {
     let a = [0.5, -0.3];
     let b = [1.2, -0.6];
     let (x, z) = simulate_arx(42, 20_000, &a, &b, 3, 0.7);
-    let fit = fit_arx(&x, &z, &ArxSpec { order: 2, input_lags: InputLags { first: 3, count: 2 }, largest_lag: 4 }).unwrap();
+    let fit = fit_arx(
+        &x,
+        &z,
+        &ArxSpec {
+            order: 2,
+            input_lags: InputLags { first: 3, count: 2 },
+            largest_lag: 4,
+        },
+    )
+    .unwrap();
     let se = fit.standard_errors();
     let truth = a.iter().chain(&b);
     let estimates = fit.ar_coefficients.iter().chain(&fit.input_coefficients);
@@ -34,7 +43,14 @@ fn arx_coefficients_within_four_standard_errors() {
         }
     }
     assert_eq!(fit.covariance_at(4, 0), None);
-    let ar = fit_ar(&x, &ArSpec { order: 2, largest_lag: 4 }).unwrap();
+    let ar = fit_ar(
+        &x,
+        &ArSpec {
+            order: 2,
+            largest_lag: 4,
+        },
+    )
+    .unwrap();
     assert_eq!(ar.covariance_at(0, 1), Some(ar.covariance[1]));
     assert_eq!(ar.covariance_at(2, 2), None);
 }
@@ -69,7 +85,16 @@ fn standard_errors_match_the_spread_over_seeds() {
     let mut ar_reported = Vec::new();
     for seed in 0..seeds {
         let (x, z) = simulate_arx(1000 + seed, 600, &[0.6], &[0.8, 0.3], 2, 0.5);
-        let fit = fit_arx(&x, &z, &ArxSpec { order: 1, input_lags: InputLags { first: 2, count: 2 }, largest_lag: 3 }).unwrap();
+        let fit = fit_arx(
+            &x,
+            &z,
+            &ArxSpec {
+                order: 1,
+                input_lags: InputLags { first: 2, count: 2 },
+                largest_lag: 3,
+            },
+        )
+        .unwrap();
         let se = fit.standard_errors();
         let values = fit.ar_coefficients.iter().chain(&fit.input_coefficients);
         for (k, v) in values.enumerate() {
@@ -77,7 +102,14 @@ fn standard_errors_match_the_spread_over_seeds() {
             reported[k].push(se[k]);
         }
         let (pure, _) = simulate_arx(5000 + seed, 600, &[0.6], &[], 1, 0.0);
-        let ar = fit_ar(&pure, &ArSpec { order: 1, largest_lag: 1 }).unwrap();
+        let ar = fit_ar(
+            &pure,
+            &ArSpec {
+                order: 1,
+                largest_lag: 1,
+            },
+        )
+        .unwrap();
         ar_estimates.push(ar.coefficients[0]);
         ar_reported.push(ar.standard_errors()[0]);
     }

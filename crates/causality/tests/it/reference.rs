@@ -1,9 +1,9 @@
 //! The diagnosis reproduces the independent numpy/scipy implementation on the
 //! Wood-Berry G21-gain data (test_data/diagnosis-wood-berry-g21, README there).
 
+use crate::common::diagnose_lags;
 use approx::assert_relative_eq;
 use causality::{GrangerSettings, MeanHandling, NoiseReference};
-use crate::common::{diagnose_lags};
 use serde_json::Value;
 
 use crate::common::{column, read_csv};

@@ -1,7 +1,7 @@
 //! The diagnosis serializes to the SPEC §6 report keys, 1-based.
 
+use crate::common::diagnose_lags;
 use causality::{GrangerSettings, NoiseReference};
-use crate::common::{diagnose_lags};
 use serde_json::{Value, json};
 
 use crate::common::{column, read_csv};
@@ -33,7 +33,10 @@ fn report_has_spec_keys_one_based() {
     assert_eq!(granger.len(), 4);
     let g21 = &granger[2];
     let paper_keys = ["var_arx_paper1", "var_arx_paper2"];
-    for key in test_support::SPEC_GRANGER_PAIR_KEYS.iter().chain(&paper_keys) {
+    for key in test_support::SPEC_GRANGER_PAIR_KEYS
+        .iter()
+        .chain(&paper_keys)
+    {
         assert!(g21.get(key).is_some(), "missing {key}");
     }
     assert_eq!(g21["output"], json!(2));

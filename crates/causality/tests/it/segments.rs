@@ -1,7 +1,7 @@
 //! Data in segments and the mean handling.
 
+use crate::common::{diagnose_in, diagnose_lags};
 use causality::{GrangerSettings, MeanHandling, NoiseReference, Segments, SeriesNames};
-use crate::common::{diagnose_lags, diagnose_in};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 

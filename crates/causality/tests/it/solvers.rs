@@ -2,8 +2,11 @@
 //! and window equal to 1e-8 relative, the same decisions and located sets; and the
 //! fallback to QR on ill-conditioned designs.
 
-use causality::{Channel, Data, Diagnosis, GrangerSettings, MeanHandling, NoiseReference, Panel, Segments, SeriesNames, Solver, VerdictSettings};
-use crate::common::{diagnose_lags, joint_lags, diagnose_in};
+use crate::common::{diagnose_in, diagnose_lags, joint_lags};
+use causality::{
+    Channel, Data, Diagnosis, GrangerSettings, MeanHandling, NoiseReference, Panel, Segments,
+    SeriesNames, Solver, VerdictSettings,
+};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
@@ -17,7 +20,6 @@ const DIR: &str = concat!(
 
 /// The agreement the `gram` solver promises (docs/method.md).
 const TOLERANCE: f64 = 1e-8;
-
 
 fn worst(a: &[f64], b: &[f64]) -> f64 {
     assert_eq!(a.len(), b.len());

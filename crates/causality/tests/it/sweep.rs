@@ -43,7 +43,16 @@ fn data() -> (Vec<f64>, Vec<f64>) {
 #[test]
 fn sweep_equals_normal_equations_on_every_order_and_window() {
     let (x_raw, z_raw) = data();
-    let sweep = order_sweep(&x_raw, &z_raw, &SweepSpec { max_order: MAX_ORDER, nominal_lag: NOMINAL_LAG, largest_lag: START }).unwrap();
+    let sweep = order_sweep(
+        &x_raw,
+        &z_raw,
+        &SweepSpec {
+            max_order: MAX_ORDER,
+            nominal_lag: NOMINAL_LAG,
+            largest_lag: START,
+        },
+    )
+    .unwrap();
     let x = demeaned(&x_raw);
     let z = demeaned(&z_raw);
     let target = &x[START..];
@@ -78,9 +87,25 @@ fn sweep_equals_normal_equations_on_every_order_and_window() {
 #[test]
 fn sweep_equals_separate_fits_for_every_order() {
     let (x, z) = data();
-    let sweep = order_sweep(&x, &z, &SweepSpec { max_order: MAX_ORDER, nominal_lag: NOMINAL_LAG, largest_lag: START }).unwrap();
+    let sweep = order_sweep(
+        &x,
+        &z,
+        &SweepSpec {
+            max_order: MAX_ORDER,
+            nominal_lag: NOMINAL_LAG,
+            largest_lag: START,
+        },
+    )
+    .unwrap();
     for n in 1..=MAX_ORDER {
-        let ar = fit_ar(&x, &ArSpec { order: n, largest_lag: START }).unwrap();
+        let ar = fit_ar(
+            &x,
+            &ArSpec {
+                order: n,
+                largest_lag: START,
+            },
+        )
+        .unwrap();
         assert_relative_eq!(
             ar.residual_variance,
             sweep.ar_variance[n - 1],

@@ -1,7 +1,10 @@
 //! Verdicts and margins of the Granger rules.
 
-use causality::{AssistantPair, GrangerSettings, NoiseReference, Verdict, VerdictSettings, granger_verdicts, wald_verdict};
-use crate::common::{diagnose_lags};
+use crate::common::diagnose_lags;
+use causality::{
+    AssistantPair, GrangerSettings, NoiseReference, Verdict, VerdictSettings, granger_verdicts,
+    wald_verdict,
+};
 
 use crate::common::simulate_arx;
 

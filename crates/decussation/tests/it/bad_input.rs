@@ -1,7 +1,7 @@
 //! Bad input gives typed errors that name the series, never NaN in a result.
 
-use crate::support::{noise, white, wood_berry_noise};
 use crate::support::analyse;
+use crate::support::{noise, white, wood_berry_noise};
 use decussation::{DecussationError, DecussationResult, DecussationSettings, Whitening};
 use signal::{Arma, SignalError};
 

@@ -1,8 +1,8 @@
 //! Whitening by the AR(20) fit of the baseline when no noise model is configured.
 
+use crate::support::analyse;
 use crate::support::{noise, white};
 use approx::assert_abs_diff_eq;
-use crate::support::analyse;
 use decussation::{DecussationError, DecussationSettings, Whitening};
 use signal::Arma;
 

@@ -1,8 +1,8 @@
 //! CAID equals a direct Pearson computation; identical windows move no column.
 
+use crate::support::analyse;
 use crate::support::{analyse_wood_berry, noise, white, wood_berry_noise};
 use approx::assert_relative_eq;
-use crate::support::analyse;
 use decussation::{DecussationSettings, Whitening};
 
 const N: usize = 3000;

@@ -1,13 +1,16 @@
 //! The cross rule, and how it invents a channel from two different mismatches.
 
-use crate::support::{noise, white, wood_berry_noise};
 use crate::support::analyse;
+use crate::support::{noise, white, wood_berry_noise};
 use decussation::{DecussationResult, DecussationSettings, Whitening, cross};
 
 #[test]
 fn row_one_and_columns_one_two_locate_g11_and_g12() {
     // 1-based rows {1}, columns {1, 2} are 0-based {0}, {0, 1}.
-    let located = cross(&[0], &[0, 1]);
+    let located = cross(&decussation::Abnormal {
+        rows: &[0],
+        columns: &[0, 1],
+    });
     assert_eq!(
         located,
         vec![

@@ -1,8 +1,10 @@
 //! The leave-one-out MQI rule and the verdicts of both decussation rules.
 
-use causality::Verdict;
 use crate::support::analyse;
-use decussation::{DecussationResult, DecussationSettings, Whitening, crossing_verdicts, leave_one_out};
+use causality::Verdict;
+use decussation::{
+    DecussationResult, DecussationSettings, Whitening, crossing_verdicts, leave_one_out,
+};
 use signal::Arma;
 
 use crate::support::white;
@@ -76,7 +78,10 @@ fn result(mqi: Vec<f64>, column_shift: Vec<f64>) -> DecussationResult {
         .filter(|&j| column_shift[j] > settings.caid_threshold)
         .collect();
     DecussationResult {
-        located: decussation::cross(&rows, &columns),
+        located: decussation::cross(&decussation::Abnormal {
+            rows: &rows,
+            columns: &columns,
+        }),
         abnormal_rows: rows,
         abnormal_columns: columns,
         caid: vec![],

@@ -1,7 +1,7 @@
 //! MQI: 1 on exact noise, below the threshold with an extra term.
 
-use crate::support::{noise, white};
 use crate::support::analyse;
+use crate::support::{noise, white};
 use decussation::{DecussationSettings, Whitening};
 use signal::Arma;
 

@@ -1,9 +1,9 @@
 //! Seeded signals shared by the tests.
 
+use decussation::{Data, DecussationError, DecussationResult, DecussationSettings, Whitening};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
-use decussation::{Data, DecussationError, DecussationResult, DecussationSettings, Whitening};
 use signal::{Arma, LagMatrix, Problem};
 
 /// [`decussation::diagnose`] on `data` as a [`Problem`] (its lags are not read:

@@ -27,7 +27,8 @@ fn diagnosis() -> Diagnosis {
         ..GrangerSettings::default()
     };
     let lags = causality::LagMatrix::new(vec![vec![2, 2]]).expect("valid lags");
-    let problem = causality::Problem::new(causality::Data::new(&[ds], &[u1, u2]), lags)
+    let (ds, inputs) = ([ds], [u1, u2]);
+    let problem = causality::Problem::new(causality::Data::new(&ds, &inputs), lags)
         .expect("data of one length");
     causality::diagnose(
         &problem,

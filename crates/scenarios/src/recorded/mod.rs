@@ -303,8 +303,7 @@ pub fn segment_record(
             options.skip
         )));
     }
-    let segments =
-        Segments::new(kept, rows).map_err(|e| ScenarioError::Causality(e.into()))?;
+    let segments = Segments::new(kept, rows).map_err(|e| ScenarioError::Causality(e.into()))?;
     Ok((
         Window {
             inputs,

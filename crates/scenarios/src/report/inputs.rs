@@ -182,7 +182,6 @@ impl RemapInputs for DecussationResult {
     }
 }
 
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -62,8 +62,8 @@ impl ClosedLoopData {
     }
 }
 
-/// A signal diverged when its magnitude passes this many times its scale (SPEC §3,
-/// issue 9): growth by six orders of magnitude beyond everything the scenario's own
+/// A signal diverged when its magnitude passes this many times its scale (SPEC §3):
+/// growth by six orders of magnitude beyond everything the scenario's own
 /// signals explain.
 const DIVERGENCE_FACTOR: f64 = 1e6;
 
@@ -237,7 +237,7 @@ pub(crate) struct DivergenceLimits {
     pub(crate) input: f64,
 }
 
-/// `1e6 ×` the scale of each kind of signal (issue 9: the old rule, `1e6 ×` the
+/// `1e6 ×` the scale of each kind of signal (an earlier rule, `1e6 ×` the
 /// noise alone, stopped healthy loops with tiny noise and large set-points).
 ///
 /// - output scale `Y` = the largest of: the stationary standard deviation of the

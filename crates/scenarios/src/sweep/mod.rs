@@ -1,4 +1,4 @@
-//! Monte-Carlo sweeps (issue 16): how often each method finds a mismatch, locates
+//! Monte-Carlo sweeps: how often each method finds a mismatch, locates
 //! it exactly, blames a healthy channel or says "ambiguous", as the mismatch grows
 //! and the data shorten — with Wilson 95 % intervals.
 //!

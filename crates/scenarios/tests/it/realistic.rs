@@ -1,5 +1,5 @@
-//! Issue 13: set-point steps and PRBS, dither, loads, a changed plant noise and a
-//! mismatch that starts mid-run; issue 9 (defect 1): the divergence rule.
+//! Set-point steps and PRBS, dither, loads, a changed plant noise and a
+//! mismatch that starts mid-run; the divergence rule.
 
 use mpc::Mpc;
 use plant::{Channel, DiscretePlant, NoiseGenerator};
@@ -46,7 +46,7 @@ fn variance(x: &[f64]) -> f64 {
 // --- no new table: today's bits --------------------------------------------
 
 /// The closed loop of SPEC §2.4 and §3 written out with the plant, noise and mpc
-/// crates alone, as `simulate` did before issue 13.
+/// crates alone, as `simulate` did before it computed the known signals.
 type Record = Vec<Vec<f64>>;
 
 fn todays_loop(s: &Scenario, seed: u64) -> (Record, Record, Record) {
@@ -108,11 +108,11 @@ fn an_onset_at_zero_is_the_fixed_plant_and_an_onset_after_the_end_is_the_model()
     ));
 }
 
-// --- issue 9, defect 1: the divergence rule ---------------------------------
+// --- the divergence rule ------------------------------------------------------
 
 #[test]
 fn a_stable_loop_with_large_setpoints_and_tiny_noise_runs_and_tracks() {
-    // Before issue 9 this stopped at sample 0: "u1 = 2.68 (limit 2.29); the
+    // An earlier rule stopped this at sample 0: "u1 = 2.68 (limit 2.29); the
     // mismatch makes this MPC loop unstable" — with no mismatch at all.
     let text = HEALTHY
         .replace("variance = [1.0, 1.0]", "variance = [1e-12, 1e-12]")
@@ -552,7 +552,7 @@ fn setpoint_steps_on_a_healthy_plant_raise_no_granger_location() {
 fn a_load_step_on_a_healthy_plant_raises_no_granger_location() {
     // A deterministic part in ds (a step of about two noise standard deviations on
     // y2) is a disturbance, not a model error. Holds with the window demeaned or
-    // with an intercept (issue 9 item 7): p-values here are 0.17 to 0.43.
+    // with an intercept: p-values here are 0.17 to 0.43.
     let text = with_tables(HEALTHY, "[[load]]\noutput = 2\nat = 3000.0\nsize = 5.0\n");
     let report = scenario(&text).run().unwrap().report;
     assert_eq!(report.located.granger, Some(vec![]));

@@ -6,7 +6,6 @@
 use scenarios::{BUILTINS, GrangerPair, Report, Scenario, Solver, builtin};
 use test_support::relative;
 
-
 fn worst_p(gram: &GrangerPair, qr: &GrangerPair) -> f64 {
     let (g, q) = (&gram.sweep, &qr.sweep);
     [

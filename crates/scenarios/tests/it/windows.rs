@@ -120,8 +120,7 @@ fn a_dead_time_at_a_sample_boundary_counts_whole_and_a_hair_below_does_not() {
         dead_time,
     };
     let dead_times = [0.3 - 1e-6, 0.29999999999, 0.3, 0.3 + 1e-6, 0.4 - 1e-6];
-    let matrix =
-        plant::TransferMatrix::new(vec![dead_times.map(channel).to_vec()], 0.1).unwrap();
+    let matrix = plant::TransferMatrix::new(vec![dead_times.map(channel).to_vec()], 0.1).unwrap();
     assert_eq!(
         matrix.discretize().nominal_lags().to_rows(),
         vec![vec![3, 4, 4, 4, 4]]
@@ -132,7 +131,12 @@ fn a_dead_time_at_a_sample_boundary_counts_whole_and_a_hair_below_does_not() {
 fn the_wood_berry_builtins_carry_the_specs_dead_times() {
     // SPEC §2.1: 1, 3 / 7, 3 minutes at Ts = 1, so s = d + 1 = 2, 4 / 8, 4.
     for b in BUILTINS.iter().filter(|b| b.name.starts_with("wood-berry")) {
-        let lags = builtin(b.name).unwrap().model.matrix.discretize().nominal_lags();
+        let lags = builtin(b.name)
+            .unwrap()
+            .model
+            .matrix
+            .discretize()
+            .nominal_lags();
         assert_eq!(lags.to_rows(), vec![vec![2, 4], vec![8, 4]], "{}", b.name);
     }
 }
