@@ -1,4 +1,4 @@
-//! `analyse`: whitening, MQI, CAID and the crossing on one window (SPEC §5).
+//! `diagnose`: whitening, MQI, CAID and the crossing on one window (SPEC §5).
 
 use crate::cross::{Abnormal, cross};
 use crate::error::DecussationError;

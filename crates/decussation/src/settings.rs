@@ -5,7 +5,7 @@ use crate::error::DecussationError;
 /// Thresholds and whitening lengths of the decussation baseline.
 ///
 /// `Default` gives SPEC §5's values. [`DecussationSettings::validate`] names the
-/// first field out of its domain; [`crate::analyse`] calls it.
+/// first field out of its domain; [`crate::diagnose`] calls it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct DecussationSettings {
     /// Row `i` is abnormal when `MQI_i < mqi_threshold` (default 0.95). Positive

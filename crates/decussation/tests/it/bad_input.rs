@@ -1,6 +1,6 @@
 //! Bad input gives typed errors that name the series, never NaN in a result.
 
-use crate::support::analyse;
+use crate::support::diagnose_data;
 use crate::support::{noise, white, wood_berry_noise};
 use decussation::{DecussationError, DecussationResult, DecussationSettings, Whitening};
 use signal::{Arma, SignalError};
@@ -32,7 +32,7 @@ impl Case {
     }
 
     fn run(&self) -> Result<DecussationResult, DecussationError> {
-        analyse(
+        diagnose_data(
             &decussation::Data::new(&self.ds, &self.inputs),
             &decussation::Data::new(&self.baseline_ds, &self.baseline_inputs),
             &Whitening::Configured {

@@ -1,6 +1,6 @@
 //! Whitening by the AR(20) fit of the baseline when no noise model is configured.
 
-use crate::support::analyse;
+use crate::support::diagnose_data;
 use crate::support::{noise, white};
 use approx::assert_abs_diff_eq;
 use decussation::{DecussationError, DecussationSettings, Whitening};
@@ -18,7 +18,7 @@ fn disturbance(seed: u64) -> Vec<f64> {
 fn the_baseline_analysed_against_itself_has_mqi_one_and_no_location() {
     let ds = vec![disturbance(1), disturbance(2)];
     let inputs = vec![white(3, N)];
-    let result = analyse(
+    let result = diagnose_data(
         &decussation::Data::new(&ds, &inputs),
         &decussation::Data::new(&ds, &inputs),
         &Whitening::Baseline,
@@ -40,7 +40,7 @@ fn baseline_whitening_finds_one_on_new_noise_and_flags_an_extra_term() {
     let input = white(12, N);
     let healthy = vec![disturbance(13)];
     let settings = DecussationSettings::default();
-    let result = analyse(
+    let result = diagnose_data(
         &decussation::Data::new(&healthy, std::slice::from_ref(&input)),
         &decussation::Data::new(&baseline_ds, &baseline_inputs),
         &Whitening::Baseline,
@@ -62,7 +62,7 @@ fn baseline_whitening_finds_one_on_new_noise_and_flags_an_extra_term() {
         .zip(&input)
         .map(|(v, u)| v + 0.7 * u)
         .collect();
-    let result = analyse(
+    let result = diagnose_data(
         &decussation::Data::new(&[mismatched], &[input]),
         &decussation::Data::new(&baseline_ds, &baseline_inputs),
         &Whitening::Baseline,
@@ -78,7 +78,7 @@ fn too_short_a_baseline_for_the_ar_fit_names_the_series() {
     let short = 100;
     let baseline_ds = vec![disturbance(20)[..short].to_vec()];
     let baseline_inputs = vec![white(21, short)];
-    let err = analyse(
+    let err = diagnose_data(
         &decussation::Data::new(&[disturbance(22)], &[white(23, N)]),
         &decussation::Data::new(&baseline_ds, &baseline_inputs),
         &Whitening::Baseline,

@@ -1,6 +1,6 @@
 //! CAID equals a direct Pearson computation; identical windows move no column.
 
-use crate::support::analyse;
+use crate::support::diagnose_data;
 use crate::support::{analyse_wood_berry, noise, white, wood_berry_noise};
 use approx::assert_relative_eq;
 use decussation::{DecussationSettings, Whitening};
@@ -61,7 +61,7 @@ fn identical_data_and_baseline_give_no_abnormal_column() {
         caid_threshold: 0.0,
         ..Default::default()
     };
-    let result = analyse(
+    let result = diagnose_data(
         &decussation::Data::new(&ds, &inputs),
         &decussation::Data::new(&ds, &inputs),
         &Whitening::Configured {

@@ -1,6 +1,6 @@
 //! The cross rule, and how it invents a channel from two different mismatches.
 
-use crate::support::analyse;
+use crate::support::diagnose_data;
 use crate::support::{noise, white, wood_berry_noise};
 use decussation::{DecussationResult, DecussationSettings, Whitening, cross};
 
@@ -54,7 +54,7 @@ fn two_different_mismatches_make_the_crossing_locate_a_healthy_channel() {
     let ds2: Vec<f64> = (0..N).map(|t| v2[t] + 0.6 * u2[t]).collect();
     let baseline_ds = vec![noise(&filters[0], 1.0, 5, N), noise(&filters[1], 1.0, 6, N)];
     let baseline_inputs = vec![white(7, N), white(8, N)];
-    let result = analyse(
+    let result = diagnose_data(
         &decussation::Data::new(&[ds1, ds2], &[u1, u2]),
         &decussation::Data::new(&baseline_ds, &baseline_inputs),
         &Whitening::Configured {

@@ -1,6 +1,6 @@
 //! The leave-one-out MQI rule and the verdicts of both decussation rules.
 
-use crate::support::analyse;
+use crate::support::diagnose_data;
 use causality::Verdict;
 use decussation::{
     DecussationResult, DecussationSettings, Whitening, crossing_verdicts, leave_one_out,
@@ -21,7 +21,7 @@ fn removal_of_the_wrong_channel_gives_the_largest_mqi() {
     let contributions = vec![vec![u1.clone(), u2.iter().map(|u| 3.0 * u).collect()]];
     let filters = [Arma::white()];
     let settings = DecussationSettings::default();
-    let result = analyse(
+    let result = diagnose_data(
         &decussation::Data::new(std::slice::from_ref(&ds), &[u1.clone(), u2.clone()]),
         &decussation::Data::new(&[white(4, n)], &[white(5, n), white(6, n)]),
         &Whitening::Configured {

@@ -1,6 +1,6 @@
 //! MQI: 1 on exact noise, below the threshold with an extra term.
 
-use crate::support::analyse;
+use crate::support::diagnose_data;
 use crate::support::{noise, white};
 use decussation::{DecussationSettings, Whitening};
 use signal::Arma;
@@ -28,7 +28,7 @@ fn mqi_is_one_within_sampling_error_when_ds_is_the_configured_noise() {
         .collect();
     let baseline_inputs = vec![white(40, N)];
     let settings = DecussationSettings::default();
-    let result = analyse(
+    let result = diagnose_data(
         &decussation::Data::new(&ds, &inputs),
         &decussation::Data::new(&baseline_ds, &baseline_inputs),
         &Whitening::Configured {
@@ -59,7 +59,7 @@ fn an_extra_term_in_ds_pulls_mqi_below_the_threshold() {
     let ds: Vec<f64> = (0..N)
         .map(|t| v[t] + if t >= 1 { 0.5 * input[t - 1] } else { 0.0 })
         .collect();
-    let result = analyse(
+    let result = diagnose_data(
         &decussation::Data::new(&[ds], &[input]),
         &decussation::Data::new(&[noise(&filter, 1.0, 52, N)], &[white(53, N)]),
         &Whitening::Configured {

@@ -8,7 +8,7 @@ use signal::{Arma, LagMatrix, Problem};
 
 /// [`decussation::diagnose`] on `data` as a [`Problem`] (its lags are not read:
 /// one per channel) against `baseline`.
-pub fn analyse(
+pub fn diagnose_data(
     data: &Data<'_>,
     baseline: &Data<'_>,
     whitening: &Whitening<'_>,
@@ -41,7 +41,7 @@ pub fn wood_berry_noise() -> Vec<Arma> {
     ]
 }
 
-/// `analyse` with Wood-Berry's configured noise (unit innovation variances) and the
+/// `diagnose_data` with Wood-Berry's configured noise (unit innovation variances) and the
 /// default settings, the set-up most tests share.
 pub fn analyse_wood_berry(
     ds: &[Vec<f64>],
@@ -50,7 +50,7 @@ pub fn analyse_wood_berry(
     baseline_inputs: &[Vec<f64>],
 ) -> decussation::DecussationResult {
     let filters = wood_berry_noise();
-    analyse(
+    diagnose_data(
         &decussation::Data::new(ds, inputs),
         &decussation::Data::new(baseline_ds, baseline_inputs),
         &decussation::Whitening::Configured {

@@ -10,7 +10,7 @@ use super::wilson::rate;
 /// Wilson 95 % bounds (`null` when the method ran on no run of the cell).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RateRow {
-    /// Method key ([`Method::key`]).
+    /// Method key ([`Method::key`](crate::sweep::Method::key)).
     pub method: String,
     /// Scenario name.
     pub scenario: String,
@@ -85,13 +85,13 @@ pub fn rows(cells: &[CellCounts]) -> Vec<RateRow> {
 /// The four rates of a row.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Rate {
-    /// [`Outcome::detected`].
+    /// [`Outcome::detected`](crate::sweep::Outcome::detected).
     Detected,
-    /// [`Outcome::exact`].
+    /// [`Outcome::exact`](crate::sweep::Outcome::exact).
     Exact,
-    /// [`Outcome::false_channel`].
+    /// [`Outcome::false_channel`](crate::sweep::Outcome::false_channel).
     FalseChannel,
-    /// [`Outcome::ambiguous`].
+    /// [`Outcome::ambiguous`](crate::sweep::Outcome::ambiguous).
     Ambiguous,
 }
 
