@@ -27,9 +27,12 @@ fn diagnosis() -> Diagnosis {
         coefficients: true,
         ..GrangerSettings::default()
     };
+    let lags = causality::LagMatrix::new(vec![vec![2, 2]]).expect("valid lags");
+    let (ds, inputs) = ([ds], [u1, u2]);
+    let problem = causality::Problem::new(causality::Data::new(&ds, &inputs), lags)
+        .expect("data of one length");
     causality::diagnose(
-        &causality::Data::new(&[ds], &[u1, u2]),
-        &[vec![2, 2]],
+        &problem,
         &NoiseReference::Configured(vec![vec![0.5]]),
         &settings,
     )
