@@ -18,8 +18,9 @@
 
 use serde::Serialize;
 
+use crate::assistant::{check_reference, output_references, wald_statistic};
 use crate::bonferroni::pair_alpha;
-use crate::diagnosis::{check_reference, largest_lag, output_references, wald_statistic};
+use crate::diagnosis::largest_lag;
 use crate::distributions::{chi_square_survival, f_survival};
 use crate::error::CausalityError;
 use crate::gram::LaggedSums;

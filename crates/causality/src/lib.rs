@@ -71,6 +71,7 @@
 #![warn(missing_docs)]
 #![warn(clippy::print_stdout, clippy::print_stderr)]
 
+mod assistant;
 mod bonferroni;
 mod diagnosis;
 mod distributions;
@@ -78,16 +79,15 @@ mod error;
 mod gram;
 mod joint;
 mod least_squares;
+mod pair;
 mod sample;
 mod settings;
 mod sweep;
 mod verdict;
 
+pub use assistant::AssistantPair;
 pub use bonferroni::pair_alpha;
-pub use diagnosis::{
-    AssistantPair, Diagnosis, GrangerPair, Located, NotLocated, ReferenceKind, diagnose,
-    largest_lag,
-};
+pub use diagnosis::{Diagnosis, Located, NotLocated, ReferenceKind, diagnose, largest_lag};
 pub use distributions::{chi_square_survival, f_survival};
 pub use error::CausalityError;
 pub use gram::GRAM_PIVOT_TOLERANCE;
@@ -96,6 +96,7 @@ pub use least_squares::{
     ArFit, ArSpec, ArxFit, ArxSpec, InputLags, RANK_TOLERANCE, SAMPLES_PER_REGRESSOR, fit_ar,
     fit_arx,
 };
+pub use pair::GrangerPair;
 pub use sample::{MeanHandling, Segments};
 pub use settings::{GrangerSettings, MAX_ORDER, NoiseReference, Solver};
 pub use signal::{

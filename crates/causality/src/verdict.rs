@@ -9,7 +9,9 @@
 use serde::Serialize;
 use signal::one_based;
 
-use crate::diagnosis::{AssistantPair, Diagnosis, GrangerPair};
+use crate::assistant::AssistantPair;
+use crate::diagnosis::Diagnosis;
+use crate::pair::GrangerPair;
 use crate::settings::GrangerSettings;
 
 /// How sure a method is about the channels it locates in one output.
