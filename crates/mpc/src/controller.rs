@@ -112,11 +112,11 @@ impl Mpc {
     pub fn new(model: &DiscreteModel, settings: MpcSettings) -> Result<Mpc, MpcError> {
         settings.validate(model)?;
         let (outputs, inputs) = (model.outputs(), model.inputs());
-        let predictor = Predictor::new(model);
         let horizon = settings.prediction_horizon;
+        let predictor = Predictor::new(model, horizon);
         // F: the model's free response per state coordinate, then d̂_i − r_i, which
         // adds to output i over the whole horizon.
-        let model_basis = predictor.free_response_basis(horizon);
+        let model_basis = predictor.free_response_basis();
         let model_states = model_basis.len();
         let basis = Mat::from_fn(outputs * horizon, model_states + outputs, |row, col| {
             if col < model_states {

@@ -1,14 +1,33 @@
 //! The controller's internal model: its state, `ŷ_model(k)`, and the free response
 //! with every future input held at `u(k−1)` (SPEC §3).
+//!
+//! Parametric channels (FOPDT, SOPDT, integrating) keep their ZOH states and the
+//! input history they read. Step-response channels are predicted the DMC way: per
+//! output, the vector `W_i(l)`, `l = 0 … L`, of the curves' part of `ŷ_i(k + l)` with
+//! the inputs held from `k` on (`L = max(P, N)`, `N` the longest curve). Applying
+//! `u(k)` adds `Σ_j s_ij(l) Δu_j(k)` to every entry and shifts the vector by one
+//! sample; the entry that comes in at `L` is `W_i(L) + Σ_j ρ_ij u_j(k)` (exact once
+//! `L ≥ N`: every curve is then held, `ρ = 0`, or ramps by `ρ` per sample). A step
+//! costs `O(L n_y n_u)`; the free response over `P` is `W_i(1 … P)` itself.
 
-use plant::{DiscreteChannel, DiscreteModel};
+use plant::{DiscreteChannel, DiscreteModel, Dynamics};
 
-/// The longest delay `d` (samples) of any channel of `model`, absent ones included
-/// (their delay is 0).
-pub(crate) fn longest_delay(model: &DiscreteModel) -> usize {
+fn is_curve(channel: &DiscreteChannel) -> bool {
+    matches!(channel.dynamics, Dynamics::StepResponse(_)) && !channel.is_absent()
+}
+
+fn channels(model: &DiscreteModel) -> impl Iterator<Item = &DiscreteChannel> {
     (0..model.outputs())
         .flat_map(|i| (0..model.inputs()).map(move |j| (i, j)))
-        .map(|(i, j)| model.channel(i, j).delay)
+        .map(|(i, j)| model.channel(i, j))
+}
+
+/// The longest delay `d` (samples) of any parametric channel of `model`, absent ones
+/// included (their delay is 0); step-response curves keep no input history here.
+pub(crate) fn longest_delay(model: &DiscreteModel) -> usize {
+    channels(model)
+        .filter(|c| !is_curve(c))
+        .map(|c| c.delay)
         .max()
         .unwrap_or(0)
 }
@@ -18,121 +37,243 @@ pub(crate) fn history_depth(model: &DiscreteModel) -> usize {
     longest_delay(model).saturating_add(2)
 }
 
-/// [`Predictor::state_len`] of a predictor of `model`, without building one:
-/// `n_y n_u + n_u (d_max + 2)` (saturating, for validation of absurd models).
-pub(crate) fn state_len(model: &DiscreteModel) -> usize {
+/// Whether `model` has a step-response channel (so the state holds `W_i(1 … P)`).
+fn has_curves(model: &DiscreteModel) -> bool {
+    channels(model).any(is_curve)
+}
+
+/// [`Predictor::state_len`] of a predictor of `model` over `horizon`, without
+/// building one: `n_y n_u + (second-order states) + n_u (d_max + 2)`, `+ n_y P` with
+/// step-response channels (saturating, for validation of absurd models).
+pub(crate) fn state_len(model: &DiscreteModel, horizon: usize) -> usize {
     let (outputs, inputs) = (model.outputs(), model.inputs());
+    let internal: usize = channels(model)
+        .filter(|c| !is_curve(c))
+        .map(DiscreteChannel::internal_len)
+        .sum();
+    let curves = if has_curves(model) {
+        outputs.saturating_mul(horizon)
+    } else {
+        0
+    };
     outputs
         .saturating_mul(inputs)
+        .saturating_add(internal)
         .saturating_add(inputs.saturating_mul(history_depth(model)))
+        .saturating_add(curves)
+}
+
+/// The step-response part of the model as a DMC prediction vector.
+#[derive(Debug, Clone)]
+struct CurvePrediction {
+    /// `L`: the vector holds `W_i(0 … L)`.
+    length: usize,
+    /// `W`, `L + 1` entries per output.
+    vector: Vec<f64>,
+    /// `s_ij(l)` at `(i L + l − 1) n_u + j` for `l = 1 … L` (0 for other channels).
+    steps: Vec<f64>,
+    /// `ρ_ij` at `i n_u + j`.
+    ramps: Vec<f64>,
+    /// `Δu_j(k)`, scratch.
+    moves: Vec<f64>,
 }
 
 /// The nominal model as the controller runs it.
 ///
-/// It advances exactly as [`plant::DiscretePlant`] does (same recurrence, same
-/// floating-point operations, so `d̂` equals the `ds` of SPEC §2.6 bit for bit), but
-/// keeps its state readable: the channel states `x_ij(k)` and the input history. The
-/// free response with the input held at `u(k−1)` is linear in that state, so the
+/// Its parametric channels advance exactly as [`plant::DiscretePlant`] does (same
+/// recurrence, same floating-point operations, so for a model without curves `d̂`
+/// equals the `ds` of SPEC §2.6 bit for bit), and its state stays readable: the
+/// channel states, the input history and the curves' prediction vector. The free
+/// response with the input held at `u(k−1)` is linear in that state, so the
 /// controller precomputes its effect on `g` and on the unconstrained optimum once
 /// ([`Predictor::free_response_basis`]) instead of simulating `P` samples per step.
 #[derive(Debug, Clone)]
 pub(crate) struct Predictor {
     outputs: usize,
     inputs: usize,
-    /// Row-major like the model: channel (i, j) at `i n_u + j`.
+    horizon: usize,
+    /// Row-major like the model: channel (i, j) at `i n_u + j`; curves are absent
+    /// here (they live in `curves`).
     channels: Vec<DiscreteChannel>,
-    /// `x_ij(k)`, row-major.
+    /// `x_ij(k)`, each parametric channel's contribution to `ŷ_i(k)`, row-major.
     states: Vec<f64>,
+    /// The second-order sections' internal states, channel after channel.
+    internal: Vec<f64>,
+    internal_start: Vec<usize>,
     /// Past inputs, newest first: `past[j depth + s] = u_j(k − 1 − s)`.
     past: Vec<f64>,
     /// Entries kept per input: the longest delay + 2 (`u(k−d−1)` is still needed after
     /// `u(k)` is pushed).
     depth: usize,
+    curves: Option<CurvePrediction>,
 }
 
 impl Predictor {
-    /// A model at rest (`x = 0`, `u(k < 0) = 0`). Allocates its state here, once.
-    pub(crate) fn new(model: &DiscreteModel) -> Self {
+    /// A model at rest (`x = 0`, `u(k < 0) = 0`) predicting over `horizon` samples.
+    /// Allocates its state here, once.
+    pub(crate) fn new(model: &DiscreteModel, horizon: usize) -> Self {
         let (outputs, inputs) = (model.outputs(), model.inputs());
-        let channels: Vec<DiscreteChannel> = (0..outputs)
-            .flat_map(|i| (0..inputs).map(move |j| (i, j)))
-            .map(|(i, j)| *model.channel(i, j))
-            .collect();
+        let all: Vec<DiscreteChannel> = channels(model).cloned().collect();
         let depth = history_depth(model);
+        let curves = has_curves(model).then(|| {
+            let longest = all
+                .iter()
+                .filter(|c| is_curve(c))
+                .map(|c| c.deepest_lag())
+                .max()
+                .unwrap_or(0);
+            let length = horizon.max(longest).max(1);
+            let mut steps = vec![0.0; outputs * length * inputs];
+            let mut ramps = vec![0.0; outputs * inputs];
+            for (index, channel) in all.iter().enumerate() {
+                if let Dynamics::StepResponse(curve) = &channel.dynamics {
+                    let (i, j) = (index / inputs, index % inputs);
+                    for l in 1..=length {
+                        steps[(i * length + l - 1) * inputs + j] = curve.at(l);
+                    }
+                    ramps[index] = curve.ramp();
+                }
+            }
+            CurvePrediction {
+                length,
+                vector: vec![0.0; outputs * (length + 1)],
+                steps,
+                ramps,
+                moves: vec![0.0; inputs],
+            }
+        });
+        let channels: Vec<DiscreteChannel> = all
+            .into_iter()
+            .map(|c| {
+                if is_curve(&c) {
+                    DiscreteChannel::ABSENT
+                } else {
+                    c
+                }
+            })
+            .collect();
+        let mut internal_start = Vec::with_capacity(channels.len() + 1);
+        let mut total = 0;
+        for channel in &channels {
+            internal_start.push(total);
+            total += channel.internal_len();
+        }
+        internal_start.push(total);
         Self {
             outputs,
             inputs,
+            horizon,
             states: vec![0.0; channels.len()],
+            internal: vec![0.0; total],
+            internal_start,
             past: vec![0.0; inputs * depth],
             depth,
             channels,
+            curves,
         }
     }
 
-    /// Writes `ŷ_model(k) = Σ_j x_ij(k)`.
+    /// Writes `ŷ_model(k) = Σ_j x_ij(k)` (+ `W_i(0)` with curves).
     pub(crate) fn output(&self, y: &mut [f64]) {
         for (i, yi) in y.iter_mut().enumerate() {
             *yi = self.states[i * self.inputs..(i + 1) * self.inputs]
                 .iter()
                 .sum();
         }
+        if let Some(curves) = &self.curves {
+            for (i, yi) in y.iter_mut().enumerate() {
+                *yi += curves.vector[i * (curves.length + 1)];
+            }
+        }
     }
 
-    /// Adds the free response of the model to `response` (length `n_y P`, sample-major:
-    /// entry `(l − 1) n_y + i` is output i at `k + l`): every future input held at
-    /// `u(k − 1)`, from the current state.
+    /// Adds the free response of the model to `response` (length `n_y P'`, `P' ≤ P`,
+    /// sample-major: entry `(l − 1) n_y + i` is output i at `k + l`): every future
+    /// input held at `u(k − 1)`, from the current state.
     pub(crate) fn add_free_response(&self, response: &mut [f64]) {
         let horizon = response.len() / self.outputs;
+        let mut internal = [0.0; 2];
         for (index, channel) in self.channels.iter().enumerate() {
             let (i, j) = (index / self.inputs, index % self.inputs);
             let past = &self.past[j * self.depth..(j + 1) * self.depth];
             let held = past[0];
             let mut x = self.states[index];
-            // While l ≤ d the delayed inputs are already in the history:
-            // u(k + l − 1 − d) = past[d − l], u(k + l − 2 − d) = past[d + 1 − l].
-            let recorded = channel.delay.min(horizon);
-            for l in 1..=recorded {
-                let delayed = past[channel.delay - l];
-                let older = past[channel.delay + 1 - l];
-                x = channel.a * x + channel.b1 * delayed + channel.b2 * older;
+            let own = &self.internal[self.internal_start[index]..self.internal_start[index + 1]];
+            internal[..own.len()].copy_from_slice(own);
+            for l in 1..=horizon {
+                // At step l the input just applied is u(k + l − 1): u(k + l − 1 − lag)
+                // is recorded (past[lag − l]) while lag ≥ l, else held.
+                channel.advance(&mut x, &mut internal[..own.len()], |lag| {
+                    if lag >= l { past[lag - l] } else { held }
+                });
                 response[(l - 1) * self.outputs + i] += x;
             }
-            for l in recorded + 1..=horizon {
-                x = channel.a * x + channel.b1 * held + channel.b2 * held;
-                response[(l - 1) * self.outputs + i] += x;
+        }
+        if let Some(curves) = &self.curves {
+            for i in 0..self.outputs {
+                let w = &curves.vector[i * (curves.length + 1)..];
+                for l in 1..=horizon {
+                    response[(l - 1) * self.outputs + i] += w[l];
+                }
             }
         }
     }
 
-    /// Length of the state vector: `n_y n_u` channel states, then `depth` past inputs
-    /// per input.
+    /// Length of the state vector: the channel states and second-order internals,
+    /// then `depth` past inputs per input, then `W_i(1 … P)` per output with curves.
     pub(crate) fn state_len(&self) -> usize {
-        self.states.len() + self.past.len()
+        let curves = if self.curves.is_some() {
+            self.outputs * self.horizon
+        } else {
+            0
+        };
+        self.states.len() + self.internal.len() + self.past.len() + curves
     }
 
-    /// Writes the state vector (channel states, then the input history).
+    /// Writes the state vector ([`Predictor::state_len`] order).
     pub(crate) fn write_state(&self, state: &mut [f64]) {
-        let (channels, past) = state.split_at_mut(self.states.len());
+        let (channels, rest) = state.split_at_mut(self.states.len());
         channels.copy_from_slice(&self.states);
+        let (internal, rest) = rest.split_at_mut(self.internal.len());
+        internal.copy_from_slice(&self.internal);
+        let (past, rest) = rest.split_at_mut(self.past.len());
         past.copy_from_slice(&self.past);
+        if let Some(curves) = &self.curves {
+            for (i, chunk) in rest.chunks_exact_mut(self.horizon).enumerate() {
+                let start = i * (curves.length + 1) + 1;
+                chunk.copy_from_slice(&curves.vector[start..start + self.horizon]);
+            }
+        }
     }
 
-    /// The free response over `horizon` samples as a linear map of the state vector:
-    /// column c is the response ([`Predictor::add_free_response`] layout) of a model
-    /// whose state is the c-th unit vector. Allocates the result.
-    pub(crate) fn free_response_basis(&self, horizon: usize) -> Vec<Vec<f64>> {
+    /// The free response over the predictor's horizon as a linear map of the state
+    /// vector: column c is the response ([`Predictor::add_free_response`] layout) of a
+    /// model whose state is the c-th unit vector. Allocates the result.
+    pub(crate) fn free_response_basis(&self) -> Vec<Vec<f64>> {
+        let horizon = self.horizon;
         let mut unit = self.clone();
-        let channels = self.states.len();
+        unit.curves = None;
+        let (channels, internal) = (self.states.len(), self.internal.len());
+        let parametric = channels + internal + self.past.len();
         (0..self.state_len())
             .map(|c| {
+                let mut column = vec![0.0; self.outputs * horizon];
+                if c >= parametric {
+                    // W_i(l), stored output-major: the response at (l − 1) n_y + i.
+                    let (i, l) = ((c - parametric) / horizon, (c - parametric) % horizon + 1);
+                    column[(l - 1) * self.outputs + i] = 1.0;
+                    return column;
+                }
                 unit.states.fill(0.0);
+                unit.internal.fill(0.0);
                 unit.past.fill(0.0);
                 if c < channels {
                     unit.states[c] = 1.0;
+                } else if c < channels + internal {
+                    unit.internal[c - channels] = 1.0;
                 } else {
-                    unit.past[c - channels] = 1.0;
+                    unit.past[c - channels - internal] = 1.0;
                 }
-                let mut column = vec![0.0; self.outputs * horizon];
                 unit.add_free_response(&mut column);
                 column
             })
@@ -148,6 +289,31 @@ impl Predictor {
     /// [`plant::DiscretePlant::advance`] does.
     pub(crate) fn advance(&mut self, u: &[f64]) {
         debug_assert_eq!(u.len(), self.inputs);
+        if let Some(curves) = &mut self.curves {
+            for (j, (moved, &value)) in curves.moves.iter_mut().zip(u).enumerate() {
+                *moved = value - self.past[j * self.depth];
+            }
+            let (length, inputs) = (curves.length, self.inputs);
+            for i in 0..self.outputs {
+                let w = &mut curves.vector[i * (length + 1)..(i + 1) * (length + 1)];
+                let steps = &curves.steps[i * length * inputs..(i + 1) * length * inputs];
+                for (entry, step) in w[1..].iter_mut().zip(steps.chunks_exact(inputs)) {
+                    *entry += step
+                        .iter()
+                        .zip(&curves.moves)
+                        .map(|(s, du)| s * du)
+                        .sum::<f64>();
+                }
+                let ramp: f64 = curves.ramps[i * inputs..(i + 1) * inputs]
+                    .iter()
+                    .zip(u)
+                    .map(|(r, uj)| r * uj)
+                    .sum();
+                let incoming = w[length] + ramp;
+                w.copy_within(1..=length, 0);
+                w[length] = incoming;
+            }
+        }
         for (j, &value) in u.iter().enumerate() {
             let line = &mut self.past[j * self.depth..(j + 1) * self.depth];
             line.copy_within(0..self.depth - 1, 1);
@@ -156,10 +322,9 @@ impl Predictor {
         for (index, channel) in self.channels.iter().enumerate() {
             let j = index % self.inputs;
             let line = &self.past[j * self.depth..(j + 1) * self.depth];
-            let delayed = line[channel.delay];
-            let older = line[channel.delay + 1];
-            self.states[index] =
-                channel.a * self.states[index] + channel.b1 * delayed + channel.b2 * older;
+            let internal =
+                &mut self.internal[self.internal_start[index]..self.internal_start[index + 1]];
+            channel.advance(&mut self.states[index], internal, |lag| line[lag]);
         }
     }
 }
@@ -167,7 +332,9 @@ impl Predictor {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use plant::{DiscretePlant, Fopdt, TransferMatrix};
+    use plant::{
+        ChannelModel, DiscretePlant, Fopdt, Integrating, Sopdt, StepResponse, TransferMatrix,
+    };
     use rand::{RngExt, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
@@ -189,16 +356,78 @@ mod tests {
         .discretize()
     }
 
+    /// Every kind in one 3 × 3: SOPDT (underdamped, with a lead, fractional dead
+    /// time), integrating with and without a lag, curves that settle and ramp (one
+    /// longer than the horizon), blank channels.
+    fn mixed_model() -> DiscreteModel {
+        let curve = |coefficients: Vec<f64>, ramps| {
+            ChannelModel::from(StepResponse {
+                coefficients,
+                ramps,
+            })
+        };
+        let long: Vec<f64> = (1..=45)
+            .map(|l| {
+                if l < 3 {
+                    0.0
+                } else {
+                    1.0 - (-(l as f64 - 2.0) / 9.0).exp()
+                }
+            })
+            .collect();
+        TransferMatrix::new(
+            vec![
+                vec![
+                    ChannelModel::from(Sopdt {
+                        gain: 1.5,
+                        time_constant: 3.0,
+                        damping: 0.5,
+                        lead: 1.0,
+                        dead_time: 1.4,
+                    }),
+                    curve(long, false),
+                    ChannelModel::None,
+                ],
+                vec![
+                    ChannelModel::from(Integrating {
+                        slope: 0.1,
+                        time_constant: 0.0,
+                        dead_time: 2.5,
+                    }),
+                    curve(vec![0.0, 0.2, 0.5, 0.9, 1.4], true),
+                    ChannelModel::from(Sopdt::from_lags(-0.8, [4.0, 2.0], 0.0, 3.0)),
+                ],
+                vec![
+                    ChannelModel::None,
+                    ChannelModel::from(Integrating {
+                        slope: -0.05,
+                        time_constant: 2.0,
+                        dead_time: 0.7,
+                    }),
+                    ChannelModel::from(Fopdt {
+                        gain: 0.7,
+                        time_constant: 1.0,
+                        dead_time: 0.3,
+                    }),
+                ],
+            ],
+            1.0,
+        )
+        .expect("valid model")
+        .discretize()
+    }
+
     #[test]
     fn state_length_without_a_predictor_matches_the_predictor() {
         for model in [
             TransferMatrix::wood_berry().discretize(),
             fractional_model(),
+            mixed_model(),
         ] {
-            let predictor = Predictor::new(&model);
-            assert_eq!(state_len(&model), predictor.state_len());
-            let basis = predictor.free_response_basis(12);
-            assert_eq!(basis.len(), state_len(&model));
+            let predictor = Predictor::new(&model, 12);
+            assert_eq!(state_len(&model, 12), predictor.state_len());
+            let basis = predictor.free_response_basis();
+            assert_eq!(basis.len(), state_len(&model, 12));
             assert!(
                 basis
                     .iter()
@@ -208,7 +437,7 @@ mod tests {
         // Wood-Berry: 2 · 2 channel states + 2 inputs · (longest delay 7 + 2).
         let wood_berry = TransferMatrix::wood_berry().discretize();
         assert_eq!(longest_delay(&wood_berry), 7);
-        assert_eq!(state_len(&wood_berry), 4 + 2 * 9);
+        assert_eq!(state_len(&wood_berry, 12), 4 + 2 * 9);
     }
 
     #[test]
@@ -217,7 +446,7 @@ mod tests {
             TransferMatrix::wood_berry().discretize(),
             fractional_model(),
         ] {
-            let mut predictor = Predictor::new(&model);
+            let mut predictor = Predictor::new(&model, 30);
             let mut plant = DiscretePlant::new(model.clone());
             let mut rng = ChaCha8Rng::seed_from_u64(11);
             let mut ours = vec![0.0; model.outputs()];
@@ -239,14 +468,39 @@ mod tests {
     }
 
     #[test]
+    fn with_curves_the_model_output_is_the_plants_to_round_off() {
+        // The plant runs a curve as an FIR on the input history, the predictor as a
+        // DMC prediction vector: the same numbers by different sums.
+        let model = mixed_model();
+        let mut predictor = Predictor::new(&model, 30);
+        let mut plant = DiscretePlant::new(model.clone());
+        let mut rng = ChaCha8Rng::seed_from_u64(12);
+        let (mut ours, mut theirs) = (vec![0.0; 3], vec![0.0; 3]);
+        let mut u = vec![0.0; 3];
+        for _ in 0..400 {
+            predictor.output(&mut ours);
+            plant.output(&mut theirs).expect("lengths match");
+            for (a, b) in ours.iter().zip(&theirs) {
+                approx::assert_abs_diff_eq!(a, b, epsilon = 1e-11 * (1.0 + b.abs()));
+            }
+            for uj in &mut u {
+                *uj = rng.random_range(-3.0..3.0);
+            }
+            predictor.advance(&u);
+            plant.advance(&u);
+        }
+    }
+
+    #[test]
     fn free_response_equals_simulating_a_copy_with_the_input_held() {
         for model in [
             TransferMatrix::wood_berry().discretize(),
             fractional_model(),
+            mixed_model(),
         ] {
             let (outputs, inputs) = (model.outputs(), model.inputs());
             let horizon = 30;
-            let mut predictor = Predictor::new(&model);
+            let mut predictor = Predictor::new(&model, 30);
             let mut plant = DiscretePlant::new(model.clone());
             let mut scratch = DiscretePlant::new(model.clone());
             let mut rng = ChaCha8Rng::seed_from_u64(5);
@@ -268,7 +522,7 @@ mod tests {
                         approx::assert_abs_diff_eq!(
                             response[(l - 1) * outputs + i],
                             y[i],
-                            epsilon = 1e-12
+                            epsilon = 1e-11 * (1.0 + y[i].abs())
                         );
                     }
                 }
@@ -276,12 +530,16 @@ mod tests {
                     approx::assert_abs_diff_eq!(predictor.last_input(j), uj);
                 }
                 // The same response from the linear map of the state.
-                let basis = predictor.free_response_basis(horizon);
+                let basis = predictor.free_response_basis();
                 let mut state = vec![0.0; predictor.state_len()];
                 predictor.write_state(&mut state);
                 for (row, value) in response.iter().enumerate() {
                     let mapped: f64 = basis.iter().zip(&state).map(|(col, z)| col[row] * z).sum();
-                    approx::assert_abs_diff_eq!(mapped, value, epsilon = 1e-12);
+                    approx::assert_abs_diff_eq!(
+                        mapped,
+                        value,
+                        epsilon = 1e-11 * (1.0 + value.abs())
+                    );
                 }
             }
         }

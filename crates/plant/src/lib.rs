@@ -15,7 +15,7 @@
 //! let model = TransferMatrix::wood_berry().discretize();
 //! let g21 = model.channel(1, 0);
 //! assert_eq!(g21.delay, 7);
-//! assert!((g21.a - 0.912339).abs() < 1e-6);
+//! assert!((g21.first_order().unwrap().a - 0.912339).abs() < 1e-6);
 //! // A unit step on u1: y2 stays zero through the dead time, then rises.
 //! let mut plant = DiscretePlant::new(model);
 //! let mut y = [0.0; 2];
@@ -30,14 +30,18 @@
 
 mod discrete;
 mod error;
+mod expm;
+mod kinds;
 mod model;
 mod noise;
 
 pub use discrete::{
-    DiscreteChannel, DiscreteModel, DiscretePlant, InitialCondition, estimated_disturbance,
-    estimated_disturbance_from, simulate, simulate_from,
+    DiscreteChannel, DiscreteModel, DiscretePlant, Dynamics, FirstOrder, InitialCondition,
+    SecondOrder, StepCurve, estimated_disturbance, estimated_disturbance_from, simulate,
+    simulate_from,
 };
 pub use error::PlantError;
+pub use kinds::{ChannelModel, Integrating, MAX_STEP_RESPONSE_SAMPLES, Sopdt, StepResponse};
 pub use model::{Fopdt, MAX_DELAY_SAMPLES, MAX_TIME_CONSTANT_SAMPLES, Mismatch, TransferMatrix};
 pub use noise::{NoiseGenerator, NoiseModel};
 /// The noise filters and series errors of this crate's API, so that a user needs

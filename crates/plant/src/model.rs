@@ -1,7 +1,8 @@
 //! Continuous FOPDT channels and the validated transfer matrix.
 
-use crate::discrete::{DiscreteChannel, DiscreteModel};
+use crate::discrete::{DiscreteChannel, DiscreteModel, Dynamics, FirstOrder};
 use crate::error::PlantError;
+use crate::kinds::ChannelModel;
 use signal::Channel;
 
 /// First order plus dead time: `G(s) = K e^{−θ s} / (τ s + 1)`.
@@ -80,11 +81,13 @@ impl Fopdt {
             0.0
         };
         DiscreteChannel {
-            a,
-            b1: -self.gain * (-(1.0 - fraction) * ts / self.time_constant).exp_m1(),
-            b2,
             delay,
             fractional: fraction > 0.0,
+            dynamics: Dynamics::FirstOrder(FirstOrder {
+                a,
+                b1: -self.gain * (-(1.0 - fraction) * ts / self.time_constant).exp_m1(),
+                b2,
+            }),
         }
     }
 }
@@ -94,7 +97,7 @@ impl Fopdt {
 const WHOLE_SAMPLE_TOLERANCE: f64 = 1e-9;
 
 /// `θ / Ts = d + f` with integer `d ≥ 0` and `0 ≤ f < 1`.
-fn split_dead_time(dead_time: f64, ts: f64) -> (usize, f64) {
+pub(crate) fn split_dead_time(dead_time: f64, ts: f64) -> (usize, f64) {
     let samples = dead_time / ts;
     let nearest = samples.round();
     if (samples - nearest).abs() < WHOLE_SAMPLE_TOLERANCE {
@@ -104,29 +107,34 @@ fn split_dead_time(dead_time: f64, ts: f64) -> (usize, f64) {
     (whole as usize, samples - whole)
 }
 
-/// A validated `n_y × n_u` matrix of FOPDT channels with a sample time.
+/// A validated `n_y × n_u` matrix of channels (of any [`ChannelModel`] kind) with a
+/// sample time.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TransferMatrix {
     outputs: usize,
     inputs: usize,
     /// Row-major: channel (i, j) at `i * inputs + j`.
-    channels: Vec<Fopdt>,
+    channels: Vec<ChannelModel>,
     sample_time: f64,
 }
 
 impl TransferMatrix {
-    /// A matrix from rows of channels (`rows[i][j]` is the channel input j → output i).
-    pub fn new(rows: Vec<Vec<Fopdt>>, sample_time: f64) -> Result<Self, PlantError> {
+    /// A matrix from rows of channels (`rows[i][j]` is the channel input j → output i):
+    /// [`Fopdt`]s, or [`ChannelModel`]s of any kind.
+    pub fn new<T: Into<ChannelModel>>(
+        rows: Vec<Vec<T>>,
+        sample_time: f64,
+    ) -> Result<Self, PlantError> {
         let inputs = check_rectangular(&rows, "channels")?;
         if !(sample_time.is_finite() && sample_time > 0.0) {
             return Err(PlantError::InvalidSampleTime { value: sample_time });
         }
         let outputs = rows.len();
-        let channels: Vec<Fopdt> = rows.into_iter().flatten().collect();
+        let channels: Vec<ChannelModel> = rows.into_iter().flatten().map(Into::into).collect();
         for (index, channel) in channels.iter().enumerate() {
             let position = Channel::new(index / inputs, index % inputs);
             channel.validate(position)?;
-            check_against_sample_time(channel, position, sample_time)?;
+            channel.check_against_sample_time(position, sample_time)?;
         }
         Ok(Self {
             outputs,
@@ -157,7 +165,7 @@ impl TransferMatrix {
                 });
             }
         }
-        let rows = (0..gain.len())
+        let rows: Vec<Vec<Fopdt>> = (0..gain.len())
             .map(|i| {
                 (0..cols)
                     .map(|j| Fopdt {
@@ -175,10 +183,12 @@ impl TransferMatrix {
     /// `G11 = 12.8 e^{−s}/(16.7s+1)`, `G12 = −18.9 e^{−3s}/(21s+1)`,
     /// `G21 = 6.6 e^{−7s}/(10.9s+1)`, `G22 = −19.4 e^{−3s}/(14.4s+1)`.
     pub fn wood_berry() -> Self {
-        let f = |gain, time_constant, dead_time| Fopdt {
-            gain,
-            time_constant,
-            dead_time,
+        let f = |gain, time_constant, dead_time| {
+            ChannelModel::Fopdt(Fopdt {
+                gain,
+                time_constant,
+                dead_time,
+            })
         };
         Self {
             outputs: 2,
@@ -210,35 +220,62 @@ impl TransferMatrix {
 
     /// The channel from input `channel.input` to output `channel.output`.
     /// Panics when out of range (an index bug, not user input).
-    pub fn channel(&self, channel: Channel) -> &Fopdt {
+    pub fn channel(&self, channel: Channel) -> &ChannelModel {
         assert!(channel.output < self.outputs && channel.input < self.inputs);
         &self.channels[channel.output * self.inputs + channel.input]
     }
 
     /// Every channel with its position, row-major.
-    pub fn channels(&self) -> impl Iterator<Item = (Channel, &Fopdt)> {
-        self.channels.iter().enumerate().map(|(index, fopdt)| {
+    pub fn channels(&self) -> impl Iterator<Item = (Channel, &ChannelModel)> {
+        self.channels.iter().enumerate().map(|(index, model)| {
             (
                 Channel::new(index / self.inputs, index % self.inputs),
-                fopdt,
+                model,
             )
         })
     }
 
-    /// The plant: this model with `changes` applied (gain ×, time constant ×,
-    /// dead time +). Channels not named are left exactly as they are.
+    /// Whether output `output` (0-based) has an integrating channel.
+    pub fn output_integrates(&self, output: usize) -> bool {
+        (0..self.inputs).any(|j| self.channels[output * self.inputs + j].is_integrating())
+    }
+
+    /// The plant: this model with `changes` applied (gain ×, time constant ×, dead
+    /// time +, per kind as [`Mismatch`] says). Channels not named are left exactly
+    /// as they are.
     pub fn with_mismatch(&self, changes: &[Mismatch]) -> Result<Self, PlantError> {
         let mut plant = self.clone();
         for change in changes {
             change.validate(self)?;
-            let slot =
-                &mut plant.channels[change.channel.output * self.inputs + change.channel.input];
-            slot.gain *= change.gain;
-            slot.time_constant *= change.time_constant;
-            slot.dead_time += change.dead_time;
-            slot.validate(change.channel)?;
-            check_against_sample_time(slot, change.channel, self.sample_time)?;
+            let index = change.channel.output * self.inputs + change.channel.input;
+            let changed = plant.channels[index].changed(
+                change.gain,
+                change.time_constant,
+                change.dead_time,
+                self.sample_time,
+                change.channel,
+            )?;
+            changed.validate(change.channel)?;
+            changed.check_against_sample_time(change.channel, self.sample_time)?;
+            plant.channels[index] = changed;
         }
+        Ok(plant)
+    }
+
+    /// The plant: this model with `channel` replaced by `model` (e.g. a channel the
+    /// model leaves blank but the process has: a missing channel).
+    pub fn with_channel(&self, channel: Channel, model: ChannelModel) -> Result<Self, PlantError> {
+        if channel.output >= self.outputs || channel.input >= self.inputs {
+            return Err(PlantError::MismatchOutOfRange {
+                channel,
+                outputs: self.outputs,
+                inputs: self.inputs,
+            });
+        }
+        model.validate(channel)?;
+        model.check_against_sample_time(channel, self.sample_time)?;
+        let mut plant = self.clone();
+        plant.channels[channel.output * self.inputs + channel.input] = model;
         Ok(plant)
     }
 
@@ -263,32 +300,6 @@ pub const MAX_DELAY_SAMPLES: f64 = 1e6;
 /// The longest time constant a present channel may have, in sample times: beyond it
 /// `a = e^{−Ts/τ}` rounds to 1 and the channel would vanish from the discrete model.
 pub const MAX_TIME_CONSTANT_SAMPLES: f64 = 1e9;
-
-/// Checks what only makes sense against the sample time: the delay line fits in
-/// memory and the discretized channel does not round away.
-fn check_against_sample_time(
-    fopdt: &Fopdt,
-    channel: Channel,
-    sample_time: f64,
-) -> Result<(), PlantError> {
-    if !fopdt.is_absent() && fopdt.time_constant / sample_time > MAX_TIME_CONSTANT_SAMPLES {
-        return Err(PlantError::InvalidChannel {
-            channel,
-            field: "time_constant",
-            value: fopdt.time_constant,
-            expected: "at most 1e9 sample times (longer, and the sampled channel rounds to nothing)",
-        });
-    }
-    if fopdt.dead_time / sample_time > MAX_DELAY_SAMPLES {
-        return Err(PlantError::InvalidChannel {
-            channel,
-            field: "dead_time",
-            value: fopdt.dead_time,
-            expected: "at most 1e6 sample times (each input keeps a delay line that long)",
-        });
-    }
-    Ok(())
-}
 
 /// Checks that `rows` is non-empty and rectangular; returns the number of columns.
 fn check_rectangular<T>(rows: &[Vec<T>], field: &'static str) -> Result<usize, PlantError> {

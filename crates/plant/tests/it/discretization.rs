@@ -14,9 +14,10 @@ fn wood_berry_coefficients_match_the_spec_table() {
     ];
     for (i, j, a, b1, d) in table {
         let c = model.channel(i, j);
-        assert_abs_diff_eq!(c.a, a, epsilon = 1e-6);
-        assert_abs_diff_eq!(c.b1, b1, epsilon = 1e-6);
-        assert_abs_diff_eq!(c.b2, 0.0);
+        let section = c.first_order().unwrap();
+        assert_abs_diff_eq!(section.a, a, epsilon = 1e-6);
+        assert_abs_diff_eq!(section.b1, b1, epsilon = 1e-6);
+        assert_abs_diff_eq!(section.b2, 0.0);
         assert_eq!(c.delay, d);
         assert!(!c.fractional);
     }
@@ -31,6 +32,7 @@ fn step_responses_wait_out_the_dead_time_and_settle_to_the_gain() {
     let model = matrix.discretize();
     let s = model.step_response(horizon);
     for (channel, fopdt) in matrix.channels() {
+        let fopdt = fopdt.as_fopdt().unwrap();
         let (i, j) = (channel.output, channel.input);
         let d = model.channel(i, j).delay;
         let at = |l: usize| s[(l - 1) * 4 + i * 2 + j];
@@ -75,7 +77,7 @@ fn fractional_dead_time_matches_the_continuous_response() {
     let model = matrix.discretize();
     let channel = model.channel(0, 0);
     assert_eq!(channel.delay, 2);
-    assert!(channel.fractional && channel.b2 != 0.0);
+    assert!(channel.fractional && channel.first_order().unwrap().b2 != 0.0);
     assert_eq!(model.max_total_lag(), 4);
     let s = model.step_response(40);
     for (l, value) in s.iter().enumerate() {
@@ -141,6 +143,9 @@ fn slow_channels_keep_every_digit_of_their_zoh_coefficients() {
             dead_time: 3.0,
         }
         .discretize(1.0);
+        let delay = whole.delay;
+        let whole = *whole.first_order().unwrap();
+        assert_eq!(delay, 3);
         let x = 1.0 / ratio;
         let b1 = 2.0 * one_minus_exp_neg(x);
         assert!(
@@ -155,6 +160,8 @@ fn slow_channels_keep_every_digit_of_their_zoh_coefficients() {
             dead_time: 2.25,
         }
         .discretize(1.0);
+        assert_eq!(fractional.delay, 2);
+        let fractional = *fractional.first_order().unwrap();
         let c = (-0.75 * x).exp();
         let b1 = 2.0 * one_minus_exp_neg(0.75 * x);
         let b2 = 2.0 * c * one_minus_exp_neg(0.25 * x);
@@ -164,6 +171,5 @@ fn slow_channels_keep_every_digit_of_their_zoh_coefficients() {
             "τ/Ts = {ratio}: b2 {} vs {b2}",
             fractional.b2
         );
-        assert_eq!(fractional.delay, 2);
     }
 }

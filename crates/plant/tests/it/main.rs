@@ -2,6 +2,7 @@
 
 mod discretization;
 mod estimated_disturbance;
+mod kinds;
 mod mismatch;
 mod noise;
 mod validation;

@@ -10,7 +10,8 @@ fn mismatch_changes_exactly_the_named_channels() {
     g21.dead_time = 0.5;
     let plant = model.with_mismatch(&[g12, g21]).unwrap();
     for (channel, nominal) in model.channels() {
-        let changed = plant.channel(channel);
+        let changed = plant.channel(channel).as_fopdt().unwrap();
+        let nominal = nominal.as_fopdt().unwrap();
         match (channel.output, channel.input) {
             (0, 1) => assert_eq!(
                 *changed,
