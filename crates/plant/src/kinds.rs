@@ -233,6 +233,21 @@ impl ChannelModel {
         }
     }
 
+    /// The size of the response `time` time units after a unit step, for scales:
+    /// the steady-state gain, or for an integrating channel its slope × `time`.
+    pub fn gain_over(&self, time: f64, sample_time: f64) -> f64 {
+        match (self.steady_state_gain(), self) {
+            (Some(gain), _) => gain,
+            (None, ChannelModel::Integrating(i)) => i.slope * time,
+            (None, ChannelModel::StepResponse(c)) => {
+                let n = c.coefficients.len();
+                c.coefficients[n - 1]
+                    + (c.coefficients[n - 1] - c.coefficients[n - 2]) * (time / sample_time)
+            }
+            (None, _) => 0.0,
+        }
+    }
+
     /// The time (in time units) after which the response to a step has about
     /// settled, or for an integrating channel ramps at its slope: dead time plus
     /// the slowest time constant's span (`τ`, or `τ/ζ` underdamped; the curve's

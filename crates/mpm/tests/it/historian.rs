@@ -69,7 +69,12 @@ pub fn rows(seed: u64, count: usize, g11: f64) -> Vec<[f64; 6]> {
         .map(|i| {
             let m = matrix(g11);
             (0..3)
-                .map(|j| m.channel(plant::Channel::new(i, j)).gain * OPERATING_POINT_U[j])
+                .map(|j| {
+                    m.channel(plant::Channel::new(i, j))
+                        .steady_state_gain()
+                        .unwrap()
+                        * OPERATING_POINT_U[j]
+                })
                 .sum::<f64>()
         })
         .collect();

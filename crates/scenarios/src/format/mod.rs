@@ -78,15 +78,17 @@ pub const SETTLING_MULTIPLE: f64 = 5.0;
 
 impl ModelSpec {
     /// The settling time in model time units: `[analysis] settling_time`, or
-    /// [`SETTLING_MULTIPLE`] × the largest `θ + τ` of the present channels.
+    /// [`SETTLING_MULTIPLE`] × the largest `θ + τ` of the present channels (per kind:
+    /// [`plant::ChannelModel::settling_time`]).
     pub fn settling_time(&self) -> f64 {
         self.analysis.settling_time.unwrap_or_else(|| {
+            let ts = self.matrix.sample_time();
             SETTLING_MULTIPLE
                 * self
                     .matrix
                     .channels()
-                    .filter(|(_, c)| c.gain != 0.0)
-                    .map(|(_, c)| c.dead_time + c.time_constant)
+                    .filter(|(_, c)| !c.is_absent())
+                    .map(|(_, c)| c.settling_time(ts))
                     .fold(0.0, f64::max)
         })
     }

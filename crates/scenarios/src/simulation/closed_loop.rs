@@ -255,8 +255,13 @@ pub(crate) fn divergence_limits(
 ) -> DivergenceLimits {
     let matrix = &scenario.model.matrix;
     let (ny, nu) = (matrix.outputs(), matrix.inputs());
+    // An integrating channel has no steady-state gain: its step response after the
+    // settling time stands in for it.
+    let settling = scenario.model.settling_time();
     let gains = faer::Mat::from_fn(ny, nu, |i, j| {
-        matrix.channel(plant::Channel::new(i, j)).gain
+        matrix
+            .channel(plant::Channel::new(i, j))
+            .gain_over(settling, matrix.sample_time())
     });
     let peak = |s: &[Vec<f64>]| s.iter().flatten().fold(0.0_f64, |m, x| m.max(x.abs()));
     let dither_peak: Vec<f64> = (0..nu)
@@ -385,6 +390,11 @@ struct SwitchingPlant {
     phases: Vec<(usize, DiscreteModel)>,
     phase: usize,
     states: Vec<f64>,
+    /// The channels' internal states (second-order sections, a curve's ramp sum),
+    /// channel after channel; a mismatch keeps each channel's kind, so the layout is
+    /// the same in every phase.
+    internal: Vec<f64>,
+    internal_start: Vec<usize>,
     inputs: usize,
 }
 
@@ -416,10 +426,17 @@ impl SwitchingPlant {
             scenario.model.matrix.outputs(),
             scenario.model.matrix.inputs(),
         );
+        let mut internal_start = vec![0];
+        for index in 0..ny * nu {
+            let channel = phases[0].1.channel(index / nu, index % nu);
+            internal_start.push(internal_start[index] + channel.internal_len());
+        }
         Ok(Self {
             phases,
             phase: 0,
             states: vec![0.0; ny * nu],
+            internal: vec![0.0; internal_start[ny * nu]],
+            internal_start,
             inputs: nu,
         })
     }
@@ -445,9 +462,10 @@ impl SwitchingPlant {
         for (index, state) in self.states.iter_mut().enumerate() {
             let (i, j) = (index / self.inputs, index % self.inputs);
             let channel = model.channel(i, j);
-            let delayed = past(j, channel.delay);
-            let older = past(j, channel.delay + 1);
-            *state = channel.a * *state + channel.b1 * delayed + channel.b2 * older;
+            let internal =
+                &mut self.internal[self.internal_start[index]..self.internal_start[index + 1]];
+            debug_assert_eq!(internal.len(), channel.internal_len());
+            channel.advance(state, internal, |lag| past(j, lag));
         }
     }
 }

@@ -29,7 +29,8 @@ pub fn at_magnitude(scenario: &Scenario, magnitude: f64) -> Result<Scenario, Sce
             m.time_constant = magnitude;
         }
         if m.dead_time.abs() > NEUTRAL {
-            let nominal = scenario.model.matrix.channel(m.channel).dead_time;
+            let matrix = &scenario.model.matrix;
+            let nominal = matrix.channel(m.channel).dead_time(matrix.sample_time());
             if nominal <= NEUTRAL {
                 return Err(ScenarioError::Sweep {
                     key: "scenario".to_owned(),

@@ -24,7 +24,7 @@ fn the_g21_file_means_what_it_says() {
     assert_eq!(s.truth(), vec![plant::Channel::new(1, 0)]);
     let plant = s.plant().unwrap();
     let g21 = plant.channel(plant::Channel::new(1, 0));
-    assert!((g21.gain - 9.9).abs() < 1e-12);
+    assert!((g21.steady_state_gain().unwrap() - 9.9).abs() < 1e-12);
     assert_eq!(s.mpc.control_horizon, 10);
     assert_eq!(
         (

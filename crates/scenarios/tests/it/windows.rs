@@ -117,7 +117,7 @@ fn every_builtin_reports_the_nominal_lag_of_each_channel() {
         let lags = matrix.discretize().nominal_lags();
         for (channel, fopdt) in matrix.channels() {
             // Whole samples of dead time, rounding 2.9999999999 up as the ZOH does.
-            let whole = (fopdt.dead_time / ts + 1e-9).floor() as usize;
+            let whole = (fopdt.dead_time(ts) / ts + 1e-9).floor() as usize;
             assert_eq!(
                 lags[channel.output][channel.input],
                 whole + 1,
