@@ -13,7 +13,10 @@ use std::time::{Duration, Instant};
 
 use criterion::{BenchmarkId, Criterion, criterion_group};
 use mpc::{Mpc, MpcSettings, SolvePath};
-use plant::{Channel, DiscreteModel, DiscretePlant, Fopdt, Mismatch, TransferMatrix};
+use plant::{
+    Channel, ChannelModel, DiscreteModel, DiscretePlant, Fopdt, Mismatch, StepResponse,
+    TransferMatrix,
+};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
@@ -187,6 +190,57 @@ fn mpc_step(c: &mut Criterion) {
     bench_path(c, "clarabel", constrained, SolvePath::Clarabel, false);
 }
 
+/// Wood-Berry with every channel as its first `n` step-response coefficients, as a
+/// DMC controller stores it.
+fn wood_berry_curves(n: usize) -> DiscreteModel {
+    let fopdt = nominal();
+    let response = fopdt.step_response(n);
+    let rows = (0..2)
+        .map(|i| {
+            (0..2)
+                .map(|j| {
+                    ChannelModel::from(StepResponse {
+                        coefficients: (0..n).map(|l| response[l * 4 + i * 2 + j]).collect(),
+                        ramps: false,
+                    })
+                })
+                .collect()
+        })
+        .collect();
+    TransferMatrix::new(rows, 1.0)
+        .expect("valid curves")
+        .discretize()
+}
+
+/// The fast-path step (P = 100, M = 10) of the FOPDT Wood-Berry controller and of
+/// the same controller with its channels as 120-coefficient step responses
+/// (issue 26: at most 2 × the FOPDT time), on the same replayed measurements.
+fn kinds(c: &mut Criterion) {
+    let settings = MpcSettings::paper(2, 2);
+    let measurements = record(&settings);
+    let mut group = c.benchmark_group("mpc_step/kinds");
+    for (name, model) in [
+        ("fopdt", nominal()),
+        ("step_response_120", wood_berry_curves(120)),
+    ] {
+        let mut mpc = Mpc::new(&model, settings.clone()).expect("valid settings");
+        let fast = measurements
+            .iter()
+            .filter(|y| mpc.step(y.as_slice()).expect("finite").path == SolvePath::FastPath)
+            .count();
+        assert_eq!(fast, SAMPLES, "{name}: every step on the fast path");
+        let mut k = 0;
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                k = (k + 1) % SAMPLES;
+                let outcome = mpc.step(black_box(&measurements[k])).expect("finite");
+                black_box(outcome.input[0])
+            })
+        });
+    }
+    group.finish();
+}
+
 /// The fast-path step and a Clarabel step of Wood-Berry over prediction horizons
 /// P = 25 … 200 (M = 10): how the per-sample cost grows with the horizon.
 fn horizon(c: &mut Criterion) {
@@ -290,6 +344,7 @@ fn plant_step(c: &mut Criterion) {
 criterion_group!(
     benches,
     mpc_step,
+    kinds,
     horizon,
     wood_berry_constrained,
     plant_step,

@@ -154,6 +154,18 @@ pub fn read_source(path: &Path) -> Result<String> {
         .map_err(|err| BadInput::new(format!("{}: cannot read: {err}", path.display())).into())
 }
 
+/// A file a model file names (`model.step_response_file`), read beside the model
+/// file (relative to its folder; to the working directory for standard input).
+pub fn read_beside(model: &Path, name: &str) -> std::result::Result<String, String> {
+    let named = Path::new(name);
+    let path = if named.is_absolute() || model.as_os_str() == "-" {
+        named.to_path_buf()
+    } else {
+        model.parent().unwrap_or(Path::new("")).join(named)
+    };
+    fs::read_to_string(&path).map_err(|err| format!("{}: cannot read: {err}", path.display()))
+}
+
 /// The name of a path in messages: `standard input` for `-`.
 pub fn shown(path: &Path) -> String {
     if path.as_os_str() == "-" {

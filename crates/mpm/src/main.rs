@@ -239,7 +239,9 @@ fn load_scenario(spec: &str, seed: Option<u64>, samples: Option<usize>) -> Resul
     let mut scenario = if spec.ends_with(".toml") || Path::new(spec).is_file() {
         let text = std::fs::read_to_string(spec)
             .map_err(|err| BadInput::new(format!("{spec}: cannot read: {err}")))?;
-        Scenario::from_toml(&text, spec)?
+        Scenario::from_toml_with_files(&text, spec, &|name| {
+            csv_io::read_beside(Path::new(spec), name)
+        })?
     } else {
         scenarios::builtin(spec)?
     };
@@ -431,7 +433,9 @@ fn diagnose(args: &DiagnoseArgs<'_>) -> Result<()> {
         .into());
     }
     let text = read_source(args.model)?;
-    let mut model = ModelSpec::from_toml(&text, &model_name)?;
+    let mut model = ModelSpec::from_toml_with_files(&text, &model_name, &|name| {
+        csv_io::read_beside(args.model, name)
+    })?;
     model.analysis.granger.coefficients |= args.coefficients;
     let data = prepare(args.data, &model, &args.options, args.skip)?;
     let base = args

@@ -84,6 +84,16 @@ pub const BUILTINS: &[Builtin] = &[
         text: include_str!("../../scenarios/siso-dither.toml"),
         paper: None,
     },
+    Builtin {
+        name: "column-level-g22-slope",
+        text: include_str!("../../scenarios/column-level-g22-slope.toml"),
+        paper: None,
+    },
+    Builtin {
+        name: "sopdt-3x3-g22-tau-g31-missing",
+        text: include_str!("../../scenarios/sopdt-3x3-g22-tau-g31-missing.toml"),
+        paper: None,
+    },
 ];
 
 /// The documentation of every scenario table, as TOML comments: `mpm scenarios

@@ -8,6 +8,7 @@
 //! signals (set-points, dither, loads), `[plant_noise]` and mismatch onsets.
 
 mod builtin;
+mod channels;
 mod excitation;
 mod raw;
 mod signals;
@@ -17,7 +18,7 @@ mod validate;
 use causality::GrangerSettings;
 use decussation::DecussationSettings;
 use mpc::MpcSettings;
-use plant::{Channel, Mismatch, NoiseModel, TransferMatrix};
+use plant::{Channel, ChannelModel, Mismatch, NoiseModel, TransferMatrix};
 use toml::Spanned;
 
 use crate::error::ScenarioError;
@@ -26,6 +27,7 @@ use raw::RawFile;
 pub use builtin::{
     BUILTINS, Builtin, PAPER_CASES, PaperOutcome, TABLES_HELP, builtin, find_builtin,
 };
+pub use channels::FileReader;
 pub use excitation::{
     Dither, DitherSignal, Excitation, Load, LoadShape, Prbs, SetpointPrbs, SetpointStep, sample_at,
 };
@@ -140,6 +142,9 @@ pub struct Scenario {
     pub model: ModelSpec,
     /// Changes that make the plant from the model; empty for a healthy plant.
     pub mismatches: Vec<Mismatch>,
+    /// `[[plant_channel]]`: channels of the plant given whole, in place of the
+    /// model's (a missing channel: blank in the model, present in the process).
+    pub plant_channels: Vec<(Channel, ChannelModel)>,
     /// When each entry of `mismatches` starts (same order; `None`: from sample 0,
     /// else the time `at`, before which that channel is the model's).
     pub mismatch_onsets: Vec<Option<f64>>,
@@ -165,9 +170,28 @@ impl Scenario {
     /// Parses and validates a scenario file. `source_name` (a path or built-in
     /// name) prefixes every error message.
     pub fn from_toml(text: &str, source_name: &str) -> Result<Self, ScenarioError> {
+        Self::from_toml_reading(text, source_name, None)
+    }
+
+    /// [`Scenario::from_toml`] for a file that may name other files
+    /// (`model.step_response_file`): `read` gets the name as written and returns
+    /// the text (the caller does the IO and resolves the path).
+    pub fn from_toml_with_files(
+        text: &str,
+        source_name: &str,
+        read: FileReader<'_>,
+    ) -> Result<Self, ScenarioError> {
+        Self::from_toml_reading(text, source_name, Some(read))
+    }
+
+    fn from_toml_reading(
+        text: &str,
+        source_name: &str,
+        read: Option<FileReader<'_>>,
+    ) -> Result<Self, ScenarioError> {
         let ctx = Context { text, source_name };
         let raw: RawFile = ctx.parse()?;
-        let model = ctx.model_spec(&raw)?;
+        let (model, curves) = ctx.model_spec(&raw, read)?;
         let Some(noise) = model.noise.clone() else {
             return Err(ctx.invalid(
                 "noise",
@@ -175,6 +199,7 @@ impl Scenario {
                 "missing table [noise]: a simulation needs a noise model (ar, ma, variance)",
             ));
         };
+        let plant_channels = ctx.plant_channels(&raw, &model.matrix, curves.as_ref())?;
         let mismatches = ctx.mismatches(&raw, &model.matrix)?;
         let mismatch_onsets = ctx.mismatch_onsets(&raw)?;
         let plant_noise = ctx.plant_noise(&raw, model.matrix.outputs())?;
@@ -186,6 +211,7 @@ impl Scenario {
             description: raw.description.clone().unwrap_or_default(),
             model,
             mismatches,
+            plant_channels,
             mismatch_onsets,
             noise,
             plant_noise,
@@ -278,12 +304,28 @@ impl Scenario {
 
     /// The plant: the model with this scenario's mismatches applied.
     pub fn plant(&self) -> Result<TransferMatrix, ScenarioError> {
-        Ok(self.model.matrix.with_mismatch(&self.mismatches)?)
+        Ok(self
+            .plant_channels_applied()?
+            .with_mismatch(&self.mismatches)?)
+    }
+
+    /// The model with the `[[plant_channel]]`s in place (before any mismatch).
+    pub fn plant_channels_applied(&self) -> Result<TransferMatrix, ScenarioError> {
+        let mut plant = self.model.matrix.clone();
+        for (channel, model) in &self.plant_channels {
+            plant = plant.with_channel(*channel, model.clone())?;
+        }
+        Ok(plant)
     }
 
     /// The mismatched channels, sorted.
     pub fn truth(&self) -> Vec<Channel> {
-        let mut channels: Vec<Channel> = self.mismatches.iter().map(|m| m.channel).collect();
+        let mut channels: Vec<Channel> = self
+            .mismatches
+            .iter()
+            .map(|m| m.channel)
+            .chain(self.plant_channels.iter().map(|(c, _)| *c))
+            .collect();
         channels.sort();
         channels.dedup();
         channels
@@ -296,9 +338,28 @@ impl ModelSpec {
     /// `[[mismatch]]`, `[mpc]`, `[simulation]`, `[plant_noise]` and known-signal
     /// tables are checked and ignored.
     pub fn from_toml(text: &str, source_name: &str) -> Result<Self, ScenarioError> {
+        Self::from_toml_reading(text, source_name, None)
+    }
+
+    /// [`ModelSpec::from_toml`] for a file that may name other files
+    /// (`model.step_response_file`); see [`Scenario::from_toml_with_files`].
+    pub fn from_toml_with_files(
+        text: &str,
+        source_name: &str,
+        read: FileReader<'_>,
+    ) -> Result<Self, ScenarioError> {
+        Self::from_toml_reading(text, source_name, Some(read))
+    }
+
+    fn from_toml_reading(
+        text: &str,
+        source_name: &str,
+        read: Option<FileReader<'_>>,
+    ) -> Result<Self, ScenarioError> {
         let ctx = Context { text, source_name };
         let raw: RawFile = ctx.parse()?;
-        let model = ctx.model_spec(&raw)?;
+        let (model, curves) = ctx.model_spec(&raw, read)?;
+        ctx.plant_channels(&raw, &model.matrix, curves.as_ref())?;
         ctx.mismatches(&raw, &model.matrix)?;
         ctx.mismatch_onsets(&raw)?;
         ctx.plant_noise(&raw, model.matrix.outputs())?;

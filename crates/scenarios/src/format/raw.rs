@@ -13,6 +13,8 @@ pub(super) struct RawFile {
     pub(super) model: RawModel,
     #[serde(default)]
     pub(super) mismatch: Vec<Spanned<RawMismatch>>,
+    #[serde(default)]
+    pub(super) plant_channel: Vec<Spanned<RawChannel>>,
     pub(super) noise: Option<Spanned<RawNoise>>,
     pub(super) plant_noise: Option<Spanned<RawNoise>>,
     #[serde(default)]
@@ -33,9 +35,37 @@ pub(super) struct RawFile {
 pub(super) struct RawModel {
     pub(super) inputs: Spanned<Vec<String>>,
     pub(super) outputs: Spanned<Vec<String>>,
-    pub(super) gain: Spanned<Vec<Vec<f64>>>,
-    pub(super) tau: Spanned<Vec<Vec<f64>>>,
-    pub(super) delay: Spanned<Vec<Vec<f64>>>,
+    /// The FOPDT matrices; all three or none (then every channel is a
+    /// `[[model.channel]]`).
+    pub(super) gain: Option<Spanned<Vec<Vec<f64>>>>,
+    pub(super) tau: Option<Spanned<Vec<Vec<f64>>>>,
+    pub(super) delay: Option<Spanned<Vec<Vec<f64>>>>,
+    /// Channels of other kinds (or FOPDT channels given one by one), overriding
+    /// the matrices' entry.
+    #[serde(default)]
+    pub(super) channel: Vec<Spanned<RawChannel>>,
+    /// A CSV of step-response curves, one column per channel (read by `mpm`).
+    pub(super) step_response_file: Option<Spanned<String>>,
+}
+
+/// One `[[model.channel]]` (or `[[plant_channel]]`): its position, kind and the
+/// keys of that kind.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawChannel {
+    pub(super) output: i64,
+    pub(super) input: i64,
+    pub(super) kind: String,
+    pub(super) gain: Option<f64>,
+    pub(super) tau: Option<f64>,
+    pub(super) tau2: Option<f64>,
+    pub(super) damping: Option<f64>,
+    pub(super) lead: Option<f64>,
+    pub(super) slope: Option<f64>,
+    pub(super) delay: Option<f64>,
+    pub(super) coefficients: Option<Vec<f64>>,
+    pub(super) column: Option<String>,
+    pub(super) ramps: Option<bool>,
 }
 
 #[derive(Debug, Deserialize)]

@@ -8,6 +8,7 @@ use toml::Spanned;
 
 use crate::error::ScenarioError;
 
+use super::channels::{CurveTable, FileReader};
 use super::raw::{RawAnalysis, RawFile, RawMpc, RawNoise, RawSimulation};
 use super::spans::Context;
 use super::{
@@ -15,15 +16,13 @@ use super::{
 };
 
 impl Context<'_> {
-    pub(super) fn model_spec(&self, raw: &RawFile) -> Result<ModelSpec, ScenarioError> {
+    pub(super) fn model_spec(
+        &self,
+        raw: &RawFile,
+        read: Option<FileReader<'_>>,
+    ) -> Result<(ModelSpec, Option<CurveTable>), ScenarioError> {
         let m = &raw.model;
-        let matrix = TransferMatrix::from_parameters(
-            m.gain.get_ref(),
-            m.tau.get_ref(),
-            m.delay.get_ref(),
-            *raw.sample_time.get_ref(),
-        )
-        .map_err(|err| self.plant_error(raw, err))?;
+        let (matrix, curves) = self.transfer_matrix(raw, read)?;
         let inputs = self.names(&m.inputs, "model.inputs", matrix.inputs(), "columns")?;
         let outputs = self.names(&m.outputs, "model.outputs", matrix.outputs(), "rows")?;
         if let Some(dup) = inputs.iter().find(|name| outputs.contains(name)) {
@@ -73,29 +72,37 @@ impl Context<'_> {
                 .unwrap_or(self.source_name);
             file.strip_suffix(".toml").unwrap_or(file).to_owned()
         });
-        Ok(ModelSpec {
-            name,
-            matrix,
-            input_names: inputs,
-            output_names: outputs,
-            noise,
-            analysis,
-        })
+        Ok((
+            ModelSpec {
+                name,
+                matrix,
+                input_names: inputs,
+                output_names: outputs,
+                noise,
+                analysis,
+            },
+            curves,
+        ))
     }
 
     pub(super) fn plant_error(&self, raw: &RawFile, err: PlantError) -> ScenarioError {
         let m = &raw.model;
+        let span_of = |matrix: &Option<Spanned<Vec<Vec<f64>>>>| {
+            matrix
+                .as_ref()
+                .map_or_else(|| m.outputs.span(), Spanned::span)
+        };
         let (key, span) = match &err {
             PlantError::InvalidSampleTime { .. } => ("sample_time", raw.sample_time.span()),
             PlantError::InvalidChannel { field, .. }
             | PlantError::RaggedMatrix { field, .. }
             | PlantError::ShapeMismatch { field, .. }
             | PlantError::EmptyMatrix { field } => match *field {
-                "time_constant" => ("model.tau", m.tau.span()),
-                "dead_time" => ("model.delay", m.delay.span()),
-                _ => ("model.gain", m.gain.span()),
+                "time_constant" => ("model.tau", span_of(&m.tau)),
+                "dead_time" => ("model.delay", span_of(&m.delay)),
+                _ => ("model.gain", span_of(&m.gain)),
             },
-            _ => ("model", m.gain.span()),
+            _ => ("model", span_of(&m.gain)),
         };
         let message = match &err {
             PlantError::InvalidChannel {

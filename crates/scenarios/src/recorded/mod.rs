@@ -99,6 +99,38 @@ pub struct RecordReport {
     pub dropped: Vec<SegmentReport>,
     /// Rows lost, by reason.
     pub lost: RowsLost,
+    /// Outputs (1-based) with an integrating channel, whose `ds` was detrended per
+    /// segment (the integrator's balance point is unknown); absent when none.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub detrended_outputs: Vec<usize>,
+}
+
+/// Subtracts the least-squares line `a + b k` from `series`.
+///
+/// An output with an integrating channel has no steady state: simulated from the
+/// segment's first input, the model's integral starts at zero and ramps by
+/// `slope × (u_j(0) − u_balance)` wherever `u_j(0)` is not the (unknown) input at
+/// which the real level stands still, so `ds` carries a line besides the noise and
+/// the mismatch. The line is removed; differencing instead is not used, since with
+/// stationary output noise `Δds` depends on the level `v(k−1)`, which the
+/// controller's past inputs know about (a spurious `u → Δds` causality).
+fn remove_line(series: &mut [f64]) {
+    let n = series.len();
+    if n < 2 {
+        return;
+    }
+    let centre = (n as f64 - 1.0) / 2.0;
+    let mean = series.iter().sum::<f64>() / n as f64;
+    let (mut sxy, mut sxx) = (0.0, 0.0);
+    for (k, y) in series.iter().enumerate() {
+        let x = k as f64 - centre;
+        sxy += x * (y - mean);
+        sxx += x * x;
+    }
+    let slope = sxy / sxx;
+    for (k, y) in series.iter_mut().enumerate() {
+        *y -= mean + slope * (k as f64 - centre);
+    }
 }
 
 fn data_error(message: String) -> ScenarioError {
@@ -236,6 +268,10 @@ pub fn segment_record(
     let min_rows = 2 * largest_lag;
     report.settling_samples = settling;
     report.min_segment_rows = min_rows;
+    report.detrended_outputs = (0..n_y)
+        .filter(|&i| model.matrix.output_integrates(i))
+        .map(|i| i + 1)
+        .collect();
 
     let discrete = model.matrix.discretize();
     let mut inputs = vec![vec![0.0; rows]; n_u];
@@ -280,6 +316,12 @@ pub fn segment_record(
             InitialCondition::SteadyAtFirstInput,
         )?;
         let offset = first_kept - range.start;
+        let mut ds = ds;
+        for (i, series) in ds.iter_mut().enumerate() {
+            if model.matrix.output_integrates(i) {
+                remove_line(&mut series[offset..]);
+            }
+        }
         for (whole, part) in inputs.iter_mut().zip(&seg_inputs) {
             whole[first_kept..range.end].copy_from_slice(&part[offset..]);
         }

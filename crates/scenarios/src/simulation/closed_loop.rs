@@ -109,7 +109,7 @@ pub(crate) fn simulate_scenario_plant(
         process,
         noise,
         seed,
-        !scenario.mismatches.is_empty(),
+        !scenario.mismatches.is_empty() || !scenario.plant_channels.is_empty(),
     )
 }
 
@@ -404,6 +404,7 @@ impl SwitchingPlant {
         let onset = |at: &Option<f64>| at.map_or(0, |t| sample_at(t, ts));
         let mut starts: Vec<usize> = scenario.mismatch_onsets.iter().map(onset).collect();
         starts.push(0);
+        let base = scenario.plant_channels_applied()?;
         starts.sort_unstable();
         starts.dedup();
         let phases = starts
@@ -416,10 +417,7 @@ impl SwitchingPlant {
                     .filter(|(_, at)| onset(at) <= start)
                     .map(|(m, _)| *m)
                     .collect();
-                Ok((
-                    start,
-                    scenario.model.matrix.with_mismatch(&changes)?.discretize(),
-                ))
+                Ok((start, base.with_mismatch(&changes)?.discretize()))
             })
             .collect::<Result<Vec<_>, ScenarioError>>()?;
         let (ny, nu) = (

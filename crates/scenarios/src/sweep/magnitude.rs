@@ -60,6 +60,7 @@ pub fn effective_truth(scenario: &Scenario) -> Vec<Channel> {
                 || m.dead_time.abs() > NEUTRAL
         })
         .map(|m| m.channel)
+        .chain(scenario.plant_channels.iter().map(|(c, _)| *c))
         .collect();
     truth.sort();
     truth.dedup();

@@ -2,6 +2,7 @@
 
 mod end_to_end;
 mod files;
+mod kinds;
 mod realistic;
 mod solvers;
 mod windows;
