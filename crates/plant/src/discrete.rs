@@ -26,13 +26,14 @@ pub struct SecondOrder {
     pub input_old: [f64; 2],
     /// `C`.
     pub output: [f64; 2],
+    /// Whether the section integrates (an integrator behind a lag: state 0 the
+    /// lag's output, state 1 its integral; `Φ` has the eigenvalue 1).
+    pub integrating: bool,
 }
 
 impl SecondOrder {
-    /// Whether the section integrates: `Φ` has the eigenvalue 1 (the integrating
-    /// realization's second column is `(0, 1)`).
     fn integrates(&self) -> bool {
-        self.transition[0][1] == 0.0 && self.transition[1][1] == 1.0
+        self.integrating
     }
 }
 

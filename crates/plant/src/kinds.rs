@@ -46,7 +46,7 @@ impl Sopdt {
         let a = [[0.0, 1.0 / tau], [-1.0 / tau, -2.0 * self.damping / tau]];
         let b = [0.0, 1.0 / tau];
         let output = [self.gain, self.gain * self.lead / tau];
-        second_order_hold(a, b, output, self.dead_time, ts)
+        second_order_hold(a, b, output, self.dead_time, ts, false)
     }
 }
 
@@ -80,7 +80,14 @@ impl Integrating {
         // x₁ the lag's output, x₂ its integral; y = k x₂.
         let tau = self.time_constant;
         let a = [[-1.0 / tau, 0.0], [1.0, 0.0]];
-        second_order_hold(a, [1.0 / tau, 0.0], [0.0, self.slope], self.dead_time, ts)
+        second_order_hold(
+            a,
+            [1.0 / tau, 0.0],
+            [0.0, self.slope],
+            self.dead_time,
+            ts,
+            true,
+        )
     }
 }
 
@@ -94,6 +101,7 @@ fn second_order_hold(
     output: [f64; 2],
     dead_time: f64,
     ts: f64,
+    integrating: bool,
 ) -> DiscreteChannel {
     let (delay, fraction) = split_dead_time(dead_time, ts);
     let (transition, _) = expm::hold(a, b, ts);
@@ -115,6 +123,7 @@ fn second_order_hold(
             input_new,
             input_old,
             output,
+            integrating,
         }),
     }
 }
@@ -422,7 +431,7 @@ impl ChannelModel {
                 ..*s
             }),
             ChannelModel::Integrating(i) => {
-                if i.time_constant == 0.0 && time_constant != 1.0 {
+                if i.time_constant == 0.0 && (time_constant - 1.0).abs() > 1e-12 {
                     return Err(no_lag("time_constant"));
                 }
                 ChannelModel::Integrating(Integrating {

@@ -6,6 +6,7 @@ mod charts;
 mod commands;
 mod golden;
 mod historian;
+mod kinds;
 mod sweep;
 
 use std::path::Path;

@@ -168,7 +168,7 @@ fn every_kind_simulates_any_input_as_the_superposition_of_its_steps() {
         let s = sampled(&oracle, dead_time, ts, samples);
         let mut rng = ChaCha8Rng::seed_from_u64(3);
         let u: Vec<f64> = (0..samples).map(|_| rng.random_range(-1.0..1.0)).collect();
-        let y = plant::simulate(&model, &[u.clone()]).expect("lengths match");
+        let y = plant::simulate(&model, std::slice::from_ref(&u)).expect("lengths match");
         for k in 1..samples {
             let exact: f64 = (0..k)
                 .map(|m| (u[m] - if m == 0 { 0.0 } else { u[m - 1] }) * s[k - m - 1])
