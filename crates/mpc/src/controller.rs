@@ -77,6 +77,8 @@ pub struct Mpc {
     /// `d̂_i − r_i` (see [`CondensedQp`]).
     state: Vec<f64>,
     gradient: Vec<f64>,
+    /// The step-response curves' part of `g` (zeros without curves).
+    curve_gradient: Vec<f64>,
     /// `−H⁻¹g` of the last step.
     unconstrained: Vec<f64>,
     /// `ΔU*` of the last step (zeros when it failed).
@@ -127,7 +129,7 @@ impl Mpc {
                 0.0
             }
         });
-        let qp = CondensedQp::new(model, &settings, basis)?;
+        let qp = CondensedQp::new(model, &settings, basis, predictor.has_curves())?;
         let constraints = Constraints::new(&settings, inputs);
         let solver = QpSolver::new(qp.hessian(), &constraints)?;
         let polisher = Polisher::new(&qp, &constraints);
@@ -136,6 +138,7 @@ impl Mpc {
             state: vec![0.0; model_states + outputs],
             predictor,
             gradient: vec![0.0; size],
+            curve_gradient: vec![0.0; size],
             unconstrained: vec![0.0; size],
             moves: vec![0.0; size],
             input: vec![0.0; inputs],
@@ -178,6 +181,14 @@ impl Mpc {
             *z = d - r;
         }
         self.qp.gradient(&self.state, &mut self.gradient);
+        if self.predictor.has_curves() {
+            self.curve_gradient.fill(0.0);
+            self.predictor
+                .add_curve_gradient(&self.settings.output_weight, &mut self.curve_gradient);
+            for (g, c) in self.gradient.iter_mut().zip(&self.curve_gradient) {
+                *g += c;
+            }
+        }
 
         let (path, status, iterations, polished) = self.solve();
         match path {
@@ -214,7 +225,8 @@ impl Mpc {
     fn solve(&mut self) -> (SolvePath, QpStatus, u32, bool) {
         let predictor = &self.predictor;
         self.constraints.update(|j| predictor.last_input(j));
-        self.qp.unconstrained(&self.state, &mut self.unconstrained);
+        self.qp
+            .unconstrained(&self.state, &self.curve_gradient, &mut self.unconstrained);
         if !self.unconstrained.iter().all(|du| du.is_finite()) {
             return (
                 SolvePath::FastPath,

@@ -9,6 +9,12 @@
 //! sample; the entry that comes in at `L` is `W_i(L) + Σ_j ρ_ij u_j(k)` (exact once
 //! `L ≥ N`: every curve is then held, `ρ = 0`, or ramps by `ρ` per sample). A step
 //! costs `O(L n_y n_u)`; the free response over `P` is `W_i(1 … P)` itself.
+//!
+//! Its part of the gradient, `2 ΘᵀQ̄ W`, is not a product per step: with
+//! `c_imj = Σ_{l=m+1}^{P} s_ij(l − m) W_i(l)` (so `g_mj = 2 Σ_i q_i c_imj`), the
+//! shift gives `c_imj(k+1) = c_i(m+1)j(k) + s_ij(P − m) W_i(k, P+1) +
+//! Σ_j' T_imjj' Δu_j'(k)`, `T_imjj' = Σ_{l=m+1}^{P} s_ij(l − m) s_ij'(l + 1)`
+//! precomputed: `O(P n_y n_u²)` per step, whatever the curves' length beyond `P`.
 
 use plant::{DiscreteChannel, DiscreteModel, Dynamics};
 
@@ -42,25 +48,26 @@ fn has_curves(model: &DiscreteModel) -> bool {
     channels(model).any(is_curve)
 }
 
-/// [`Predictor::state_len`] of a predictor of `model` over `horizon`, without
-/// building one: `n_y n_u + (second-order states) + n_u (d_max + 2)`, `+ n_y P` with
-/// step-response channels (saturating, for validation of absurd models).
-pub(crate) fn state_len(model: &DiscreteModel, horizon: usize) -> usize {
+/// [`Predictor::state_len`] of a predictor of `model`, without building one:
+/// `n_y n_u + (second-order states) + n_u (d_max + 2)` (saturating, for validation
+/// of absurd models). Step-response curves are not in it: their part of the
+/// gradient is kept by the predictor ([`Predictor::add_curve_gradient`]).
+pub(crate) fn state_len(model: &DiscreteModel) -> usize {
     let (outputs, inputs) = (model.outputs(), model.inputs());
     let internal: usize = channels(model)
         .filter(|c| !is_curve(c))
         .map(DiscreteChannel::internal_len)
         .sum();
-    let curves = if has_curves(model) {
-        outputs.saturating_mul(horizon)
-    } else {
-        0
-    };
     outputs
         .saturating_mul(inputs)
         .saturating_add(internal)
         .saturating_add(inputs.saturating_mul(history_depth(model)))
-        .saturating_add(curves)
+}
+
+/// Whether `model` has a step-response channel (its controller then keeps the
+/// curves' gradient sums and needs `H⁻¹`).
+pub(crate) fn model_has_curves(model: &DiscreteModel) -> bool {
+    has_curves(model)
 }
 
 /// The step-response part of the model as a DMC prediction vector.
@@ -76,6 +83,12 @@ struct CurvePrediction {
     ramps: Vec<f64>,
     /// `Δu_j(k)`, scratch.
     moves: Vec<f64>,
+    /// `c_imj` at `(i P + m) n_u + j`, `m = 0 … P−1`.
+    sums: Vec<f64>,
+    /// `s_ij(P − m)`, laid out like `sums`.
+    tail: Vec<f64>,
+    /// `T_imjj'` at `((i P + m) n_u + j) n_u + j'`.
+    cross: Vec<f64>,
 }
 
 /// The nominal model as the controller runs it.
@@ -112,6 +125,7 @@ impl Predictor {
     /// A model at rest (`x = 0`, `u(k < 0) = 0`) predicting over `horizon` samples.
     /// Allocates its state here, once.
     pub(crate) fn new(model: &DiscreteModel, horizon: usize) -> Self {
+        debug_assert!(horizon >= 1);
         let (outputs, inputs) = (model.outputs(), model.inputs());
         let all: Vec<DiscreteChannel> = channels(model).cloned().collect();
         let depth = history_depth(model);
@@ -122,7 +136,8 @@ impl Predictor {
                 .map(|c| c.deepest_lag())
                 .max()
                 .unwrap_or(0);
-            let length = horizon.max(longest).max(1);
+            // W(P + 1) feeds the gradient sums: L ≥ P + 1.
+            let length = (horizon + 1).max(longest);
             let mut steps = vec![0.0; outputs * length * inputs];
             let mut ramps = vec![0.0; outputs * inputs];
             for (index, channel) in all.iter().enumerate() {
@@ -134,12 +149,31 @@ impl Predictor {
                     ramps[index] = curve.ramp();
                 }
             }
+            let step = |i: usize, j: usize, l: usize| steps[(i * length + l - 1) * inputs + j];
+            let mut tail = vec![0.0; outputs * horizon * inputs];
+            let mut cross = vec![0.0; outputs * horizon * inputs * inputs];
+            for i in 0..outputs {
+                for m in 0..horizon {
+                    for j in 0..inputs {
+                        let at = (i * horizon + m) * inputs + j;
+                        tail[at] = step(i, j, horizon - m);
+                        for other in 0..inputs {
+                            cross[at * inputs + other] = (m + 1..=horizon)
+                                .map(|l| step(i, j, l - m) * step(i, other, l + 1))
+                                .sum();
+                        }
+                    }
+                }
+            }
             CurvePrediction {
                 length,
                 vector: vec![0.0; outputs * (length + 1)],
+                moves: vec![0.0; inputs],
+                sums: vec![0.0; outputs * horizon * inputs],
+                tail,
+                cross,
                 steps,
                 ramps,
-                moves: vec![0.0; inputs],
             }
         });
         let channels: Vec<DiscreteChannel> = all
@@ -209,6 +243,12 @@ impl Predictor {
                 response[(l - 1) * self.outputs + i] += x;
             }
         }
+        self.add_curve_response(response);
+    }
+
+    /// Adds the curves' part of the free response, `W_i(1 … P')`.
+    pub(crate) fn add_curve_response(&self, response: &mut [f64]) {
+        let horizon = response.len() / self.outputs;
         if let Some(curves) = &self.curves {
             for i in 0..self.outputs {
                 let w = &curves.vector[i * (curves.length + 1)..];
@@ -220,14 +260,9 @@ impl Predictor {
     }
 
     /// Length of the state vector: the channel states and second-order internals,
-    /// then `depth` past inputs per input, then `W_i(1 … P)` per output with curves.
+    /// then `depth` past inputs per input (curves are not in it).
     pub(crate) fn state_len(&self) -> usize {
-        let curves = if self.curves.is_some() {
-            self.outputs * self.horizon
-        } else {
-            0
-        };
-        self.states.len() + self.internal.len() + self.past.len() + curves
+        self.states.len() + self.internal.len() + self.past.len()
     }
 
     /// Writes the state vector ([`Predictor::state_len`] order).
@@ -236,14 +271,27 @@ impl Predictor {
         channels.copy_from_slice(&self.states);
         let (internal, rest) = rest.split_at_mut(self.internal.len());
         internal.copy_from_slice(&self.internal);
-        let (past, rest) = rest.split_at_mut(self.past.len());
-        past.copy_from_slice(&self.past);
-        if let Some(curves) = &self.curves {
-            for (i, chunk) in rest.chunks_exact_mut(self.horizon).enumerate() {
-                let start = i * (curves.length + 1) + 1;
-                chunk.copy_from_slice(&curves.vector[start..start + self.horizon]);
+        rest.copy_from_slice(&self.past);
+    }
+
+    /// Adds the curves' part of the gradient, `2 ΘᵀQ̄ W` (move-major, `n_u M`
+    /// entries: `g[m n_u + j] += 2 Σ_i q_i c_imj`), for output weights `weights`.
+    pub(crate) fn add_curve_gradient(&self, weights: &[f64], gradient: &mut [f64]) {
+        let Some(curves) = &self.curves else {
+            return;
+        };
+        let (inputs, horizon) = (self.inputs, self.horizon);
+        for (i, &q) in weights.iter().enumerate() {
+            let sums = &curves.sums[i * horizon * inputs..];
+            for (g, c) in gradient.iter_mut().zip(sums) {
+                *g += 2.0 * q * c;
             }
         }
+    }
+
+    /// Whether the model has step-response curves.
+    pub(crate) fn has_curves(&self) -> bool {
+        self.curves.is_some()
     }
 
     /// The free response over the predictor's horizon as a linear map of the state
@@ -254,16 +302,9 @@ impl Predictor {
         let mut unit = self.clone();
         unit.curves = None;
         let (channels, internal) = (self.states.len(), self.internal.len());
-        let parametric = channels + internal + self.past.len();
         (0..self.state_len())
             .map(|c| {
                 let mut column = vec![0.0; self.outputs * horizon];
-                if c >= parametric {
-                    // W_i(l), stored output-major: the response at (l − 1) n_y + i.
-                    let (i, l) = ((c - parametric) / horizon, (c - parametric) % horizon + 1);
-                    column[(l - 1) * self.outputs + i] = 1.0;
-                    return column;
-                }
                 unit.states.fill(0.0);
                 unit.internal.fill(0.0);
                 unit.past.fill(0.0);
@@ -293,8 +334,25 @@ impl Predictor {
             for (j, (moved, &value)) in curves.moves.iter_mut().zip(u).enumerate() {
                 *moved = value - self.past[j * self.depth];
             }
-            let (length, inputs) = (curves.length, self.inputs);
+            let (length, inputs, horizon) = (curves.length, self.inputs, self.horizon);
             for i in 0..self.outputs {
+                // The gradient sums from the vector before its update (W(k, P + 1)).
+                let incoming = curves.vector[i * (length + 1) + horizon + 1];
+                let block = i * horizon * inputs;
+                for m in 0..horizon {
+                    for j in 0..inputs {
+                        let at = block + m * inputs + j;
+                        let shifted = if m + 1 < horizon {
+                            curves.sums[at + inputs]
+                        } else {
+                            0.0
+                        };
+                        let cross = &curves.cross[at * inputs..(at + 1) * inputs];
+                        let moved: f64 =
+                            cross.iter().zip(&curves.moves).map(|(t, du)| t * du).sum();
+                        curves.sums[at] = shifted + curves.tail[at] * incoming + moved;
+                    }
+                }
                 let w = &mut curves.vector[i * (length + 1)..(i + 1) * (length + 1)];
                 let steps = &curves.steps[i * length * inputs..(i + 1) * length * inputs];
                 for (entry, step) in w[1..].iter_mut().zip(steps.chunks_exact(inputs)) {
@@ -425,9 +483,9 @@ mod tests {
             mixed_model(),
         ] {
             let predictor = Predictor::new(&model, 12);
-            assert_eq!(state_len(&model, 12), predictor.state_len());
+            assert_eq!(state_len(&model), predictor.state_len());
             let basis = predictor.free_response_basis();
-            assert_eq!(basis.len(), state_len(&model, 12));
+            assert_eq!(basis.len(), state_len(&model));
             assert!(
                 basis
                     .iter()
@@ -437,7 +495,7 @@ mod tests {
         // Wood-Berry: 2 · 2 channel states + 2 inputs · (longest delay 7 + 2).
         let wood_berry = TransferMatrix::wood_berry().discretize();
         assert_eq!(longest_delay(&wood_berry), 7);
-        assert_eq!(state_len(&wood_berry, 12), 4 + 2 * 9);
+        assert_eq!(state_len(&wood_berry), 4 + 2 * 9);
     }
 
     #[test]
@@ -492,6 +550,59 @@ mod tests {
     }
 
     #[test]
+    fn the_curves_gradient_sums_equal_the_product_with_the_dynamic_matrix() {
+        // g_mj = 2 Σ_i q_i Σ_{l=m+1}^{P} s_ij(l − m) W_i(l), computed directly from the
+        // prediction vector, against the recursion kept by `advance`.
+        let model = mixed_model();
+        let (outputs, inputs, horizon) = (3, 3, 30);
+        let weights = [1.0, 0.5, 2.0];
+        let steps = model.step_response(horizon);
+        let mut predictor = Predictor::new(&model, horizon);
+        assert!(predictor.has_curves());
+        let mut rng = ChaCha8Rng::seed_from_u64(21);
+        let mut u = vec![0.0; inputs];
+        for _ in 0..200 {
+            for uj in &mut u {
+                *uj = rng.random_range(-3.0..3.0);
+            }
+            predictor.advance(&u);
+            let mut w = vec![0.0; outputs * horizon];
+            predictor.add_curve_response(&mut w);
+            let mut ours = vec![0.0; inputs * horizon];
+            predictor.add_curve_gradient(&weights, &mut ours);
+            for m in 0..horizon {
+                for j in 0..inputs {
+                    let direct: f64 = (0..outputs)
+                        .map(|i| {
+                            // Only the curve channels: G12 and G22 of the mixed model.
+                            let curve = matches!(
+                                model.channel(i, j).dynamics,
+                                plant::Dynamics::StepResponse(_)
+                            );
+                            let s = |l: usize| {
+                                if curve {
+                                    steps[(l - 1) * outputs * inputs + i * inputs + j]
+                                } else {
+                                    0.0
+                                }
+                            };
+                            2.0 * weights[i]
+                                * (m + 1..=horizon)
+                                    .map(|l| s(l - m) * w[(l - 1) * outputs + i])
+                                    .sum::<f64>()
+                        })
+                        .sum();
+                    approx::assert_abs_diff_eq!(
+                        ours[m * inputs + j],
+                        direct,
+                        epsilon = 1e-10 * (1.0 + direct.abs())
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
     fn free_response_equals_simulating_a_copy_with_the_input_held() {
         for model in [
             TransferMatrix::wood_berry().discretize(),
@@ -530,11 +641,20 @@ mod tests {
                     approx::assert_abs_diff_eq!(predictor.last_input(j), uj);
                 }
                 // The same response from the linear map of the state.
+                // The same response from the linear map of the state (plus the
+                // curves' prediction vector, which is not in the state).
                 let basis = predictor.free_response_basis();
                 let mut state = vec![0.0; predictor.state_len()];
                 predictor.write_state(&mut state);
+                let mut curves = vec![0.0; outputs * horizon];
+                predictor.add_curve_response(&mut curves);
                 for (row, value) in response.iter().enumerate() {
-                    let mapped: f64 = basis.iter().zip(&state).map(|(col, z)| col[row] * z).sum();
+                    let mapped: f64 = curves[row]
+                        + basis
+                            .iter()
+                            .zip(&state)
+                            .map(|(col, z)| col[row] * z)
+                            .sum::<f64>();
                     approx::assert_abs_diff_eq!(
                         mapped,
                         value,

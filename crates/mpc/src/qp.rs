@@ -41,6 +41,9 @@ pub(crate) struct CondensedQp {
     state_gradient: Vec<f64>,
     /// `−H⁻¹ G F`, row-major `n_u M × n_z`.
     state_moves: Vec<f64>,
+    /// `−H⁻¹`, row-major, when the model has step-response curves (their part of
+    /// `g` comes from the predictor, not from `z`); empty otherwise.
+    negative_inverse: Option<Vec<f64>>,
 }
 
 impl CondensedQp {
@@ -51,6 +54,7 @@ impl CondensedQp {
         model: &DiscreteModel,
         settings: &MpcSettings,
         basis: Mat<f64>,
+        curves: bool,
     ) -> Result<Self, MpcError> {
         let (outputs, inputs) = (model.outputs(), model.inputs());
         let (horizon, moves) = (settings.prediction_horizon, settings.control_horizon);
@@ -73,6 +77,7 @@ impl CondensedQp {
             factor: Mat::zeros(size, size),
             state_gradient: Vec::new(),
             state_moves: Vec::new(),
+            negative_inverse: curves.then(Vec::new),
         };
         qp.set_weights(&settings.output_weight, &settings.move_weight)?;
         Ok(qp)
@@ -164,6 +169,9 @@ impl CondensedQp {
         self.state_moves = row_major(&state_moves);
         self.hessian = hessian;
         self.factor = factor;
+        if self.negative_inverse.is_some() {
+            self.negative_inverse = Some(self.inverse_hessian().iter().map(|x| -x).collect());
+        }
         Ok(())
     }
 
@@ -194,9 +202,15 @@ impl CondensedQp {
         row_major_times(&self.state_gradient, state, gradient);
     }
 
-    /// The unconstrained optimum `ΔU = −H⁻¹ g` for the prediction state `z`.
-    pub(crate) fn unconstrained(&self, state: &[f64], moves: &mut [f64]) {
+    /// The unconstrained optimum `ΔU = −H⁻¹ g` for the prediction state `z`, plus
+    /// `−H⁻¹ g_curves` for the curves' part of the gradient (zeros without curves).
+    pub(crate) fn unconstrained(&self, state: &[f64], curves: &[f64], moves: &mut [f64]) {
         row_major_times(&self.state_moves, state, moves);
+        if let Some(inverse) = &self.negative_inverse {
+            for (value, row) in moves.iter_mut().zip(inverse.chunks_exact(curves.len())) {
+                *value += row.iter().zip(curves).map(|(a, b)| a * b).sum::<f64>();
+            }
+        }
     }
 
     /// `ΔU = −H⁻¹ g` for a given `g`, by the two triangular solves (the reference the

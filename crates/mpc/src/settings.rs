@@ -201,11 +201,10 @@ impl MpcSettings {
         let (outputs, inputs) = (model.outputs(), model.inputs());
         let delay = longest_delay(model);
         // The predictor's state, then one offset d̂_i − r_i per output.
-        let columns = state_len(model, self.prediction_horizon).saturating_add(outputs);
+        let columns = state_len(model).saturating_add(outputs);
         let state = format!(
-            "n_z = n_y n_u + n_u (d_max + 2) + n_y (+ the second-order states, + n_y P with \
-             step-response channels) = {columns} with the model's longest delay d_max = {delay} \
-             samples"
+            "n_z = n_y n_u + n_u (d_max + 2) + n_y (+ the second-order states) = {columns} with \
+             the model's longest delay d_max = {delay} samples"
         );
         let per_step = outputs.saturating_mul(columns).max(1);
         let entries = self.prediction_horizon.saturating_mul(per_step);
