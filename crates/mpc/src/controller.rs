@@ -115,7 +115,8 @@ impl Mpc {
         settings.validate(model)?;
         let (outputs, inputs) = (model.outputs(), model.inputs());
         let horizon = settings.prediction_horizon;
-        let predictor = Predictor::new(model, horizon);
+        let mut predictor = Predictor::new(model, horizon);
+        predictor.set_weights(&settings.output_weight);
         // F: the model's free response per state coordinate, then d̂_i − r_i, which
         // adds to output i over the whole horizon.
         let model_basis = predictor.free_response_basis();
@@ -183,8 +184,7 @@ impl Mpc {
         self.qp.gradient(&self.state, &mut self.gradient);
         if self.predictor.has_curves() {
             self.curve_gradient.fill(0.0);
-            self.predictor
-                .add_curve_gradient(&self.settings.output_weight, &mut self.curve_gradient);
+            self.predictor.add_curve_gradient(&mut self.curve_gradient);
             for (g, c) in self.gradient.iter_mut().zip(&self.curve_gradient) {
                 *g += c;
             }
@@ -333,6 +333,7 @@ impl Mpc {
         let solver = QpSolver::new(qp.hessian(), &constraints)?;
         self.polisher = Polisher::new(&qp, &constraints);
         self.polisher.set_warm_start_rounds(self.warm_start_rounds);
+        self.predictor.set_weights(&settings.output_weight);
         self.qp = qp;
         self.constraints = constraints;
         self.solver = solver;

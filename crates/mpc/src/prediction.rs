@@ -77,18 +77,64 @@ struct CurvePrediction {
     length: usize,
     /// `W`, `L + 1` entries per output.
     vector: Vec<f64>,
-    /// `s_ij(l)` at `(i L + l − 1) n_u + j` for `l = 1 … L` (0 for other channels).
+    /// `s_ij(l)` at `(i n_u + j) L + l − 1` for `l = 1 … L` (0 for other channels).
     steps: Vec<f64>,
     /// `ρ_ij` at `i n_u + j`.
     ramps: Vec<f64>,
     /// `Δu_j(k)`, scratch.
     moves: Vec<f64>,
-    /// `c_imj` at `(i P + m) n_u + j`, `m = 0 … P−1`.
+    /// `C_mj = Σ_i q_i c_imj` at `m n_u + j`, `m = 0 … P−1`.
     sums: Vec<f64>,
-    /// `s_ij(P − m)`, laid out like `sums`.
+    /// `q_i s_ij(P − m)` at `i P n_u + m n_u + j`.
     tail: Vec<f64>,
-    /// `T_imjj'` at `((i P + m) n_u + j) n_u + j'`.
+    /// `Σ_i q_i T_imjj'` at `j' P n_u + m n_u + j`.
     cross: Vec<f64>,
+    /// `W_i(k, P + 1)`, scratch.
+    incoming: Vec<f64>,
+}
+
+impl CurvePrediction {
+    /// `s_ij(l)`, `l = 1 … L`.
+    fn step(&self, i: usize, j: usize, l: usize, inputs: usize) -> f64 {
+        self.steps[(i * inputs + j) * self.length + l - 1]
+    }
+
+    /// The weighted tables for output weights `weights`, and `C` from the current
+    /// prediction vector (allocates).
+    fn set_weights(&mut self, weights: &[f64], horizon: usize, outputs: usize, inputs: usize) {
+        let mut tail = vec![0.0; horizon * inputs * outputs];
+        let mut cross = vec![0.0; horizon * inputs * inputs];
+        for m in 0..horizon {
+            for j in 0..inputs {
+                let at = m * inputs + j;
+                let block = horizon * inputs;
+                for (i, &q) in weights.iter().enumerate() {
+                    tail[i * block + at] = q * self.step(i, j, horizon - m, inputs);
+                    for other in 0..inputs {
+                        cross[other * block + at] += q
+                            * (m + 1..=horizon)
+                                .map(|l| {
+                                    self.step(i, j, l - m, inputs)
+                                        * self.step(i, other, l + 1, inputs)
+                                })
+                                .sum::<f64>();
+                    }
+                }
+                self.sums[at] = weights
+                    .iter()
+                    .enumerate()
+                    .map(|(i, &q)| {
+                        let w = &self.vector[i * (self.length + 1)..];
+                        q * (m + 1..=horizon)
+                            .map(|l| self.step(i, j, l - m, inputs) * w[l])
+                            .sum::<f64>()
+                    })
+                    .sum();
+            }
+        }
+        self.tail = tail;
+        self.cross = cross;
+    }
 }
 
 /// The nominal model as the controller runs it.
@@ -144,37 +190,24 @@ impl Predictor {
                 if let Dynamics::StepResponse(curve) = &channel.dynamics {
                     let (i, j) = (index / inputs, index % inputs);
                     for l in 1..=length {
-                        steps[(i * length + l - 1) * inputs + j] = curve.at(l);
+                        steps[(i * inputs + j) * length + l - 1] = curve.at(l);
                     }
                     ramps[index] = curve.ramp();
                 }
             }
-            let step = |i: usize, j: usize, l: usize| steps[(i * length + l - 1) * inputs + j];
-            let mut tail = vec![0.0; outputs * horizon * inputs];
-            let mut cross = vec![0.0; outputs * horizon * inputs * inputs];
-            for i in 0..outputs {
-                for m in 0..horizon {
-                    for j in 0..inputs {
-                        let at = (i * horizon + m) * inputs + j;
-                        tail[at] = step(i, j, horizon - m);
-                        for other in 0..inputs {
-                            cross[at * inputs + other] = (m + 1..=horizon)
-                                .map(|l| step(i, j, l - m) * step(i, other, l + 1))
-                                .sum();
-                        }
-                    }
-                }
-            }
-            CurvePrediction {
+            let mut curves = CurvePrediction {
                 length,
                 vector: vec![0.0; outputs * (length + 1)],
                 moves: vec![0.0; inputs],
-                sums: vec![0.0; outputs * horizon * inputs],
-                tail,
-                cross,
+                sums: vec![0.0; horizon * inputs],
+                tail: Vec::new(),
+                cross: Vec::new(),
+                incoming: vec![0.0; outputs],
                 steps,
                 ramps,
-            }
+            };
+            curves.set_weights(&vec![1.0; outputs], horizon, outputs, inputs);
+            curves
         });
         let channels: Vec<DiscreteChannel> = all
             .into_iter()
@@ -275,17 +308,22 @@ impl Predictor {
     }
 
     /// Adds the curves' part of the gradient, `2 ΘᵀQ̄ W` (move-major, `n_u M`
-    /// entries: `g[m n_u + j] += 2 Σ_i q_i c_imj`), for output weights `weights`.
-    pub(crate) fn add_curve_gradient(&self, weights: &[f64], gradient: &mut [f64]) {
-        let Some(curves) = &self.curves else {
-            return;
-        };
-        let (inputs, horizon) = (self.inputs, self.horizon);
-        for (i, &q) in weights.iter().enumerate() {
-            let sums = &curves.sums[i * horizon * inputs..];
-            for (g, c) in gradient.iter_mut().zip(sums) {
-                *g += 2.0 * q * c;
+    /// entries: `g[m n_u + j] += 2 C_mj`), for the weights of the last
+    /// [`Predictor::set_weights`].
+    pub(crate) fn add_curve_gradient(&self, gradient: &mut [f64]) {
+        if let Some(curves) = &self.curves {
+            for (g, c) in gradient.iter_mut().zip(&curves.sums) {
+                *g += 2.0 * c;
             }
+        }
+    }
+
+    /// The output weights `q_i` of the curves' gradient (allocates; the sums are
+    /// recomputed from the prediction vector).
+    pub(crate) fn set_weights(&mut self, weights: &[f64]) {
+        let (horizon, outputs, inputs) = (self.horizon, self.outputs, self.inputs);
+        if let Some(curves) = &mut self.curves {
+            curves.set_weights(weights, horizon, outputs, inputs);
         }
     }
 
@@ -335,32 +373,33 @@ impl Predictor {
                 *moved = value - self.past[j * self.depth];
             }
             let (length, inputs, horizon) = (curves.length, self.inputs, self.horizon);
-            for i in 0..self.outputs {
-                // The gradient sums from the vector before its update (W(k, P + 1)).
-                let incoming = curves.vector[i * (length + 1) + horizon + 1];
-                let block = i * horizon * inputs;
-                for m in 0..horizon {
-                    for j in 0..inputs {
-                        let at = block + m * inputs + j;
-                        let shifted = if m + 1 < horizon {
-                            curves.sums[at + inputs]
-                        } else {
-                            0.0
-                        };
-                        let cross = &curves.cross[at * inputs..(at + 1) * inputs];
-                        let moved: f64 =
-                            cross.iter().zip(&curves.moves).map(|(t, du)| t * du).sum();
-                        curves.sums[at] = shifted + curves.tail[at] * incoming + moved;
-                    }
+            // The gradient sums from the vector before its update (W(k, P + 1)).
+            for (i, slot) in curves.incoming.iter_mut().enumerate() {
+                *slot = curves.vector[i * (length + 1) + horizon + 1];
+            }
+            // C(k+1)_m = C(k)_(m+1) + Σ_i q_i s_i(P − m) W_i(P+1) + Σ_j' T_j' Δu_j'.
+            let block = horizon * inputs;
+            curves.sums.copy_within(inputs.., 0);
+            curves.sums[block - inputs..].fill(0.0);
+            for (i, &incoming) in curves.incoming.iter().enumerate() {
+                let tail = &curves.tail[i * block..][..block];
+                for (sum, t) in curves.sums.iter_mut().zip(tail) {
+                    *sum += t * incoming;
                 }
+            }
+            for (j, &du) in curves.moves.iter().enumerate() {
+                let cross = &curves.cross[j * block..][..block];
+                for (sum, t) in curves.sums.iter_mut().zip(cross) {
+                    *sum += t * du;
+                }
+            }
+            for i in 0..self.outputs {
                 let w = &mut curves.vector[i * (length + 1)..(i + 1) * (length + 1)];
-                let steps = &curves.steps[i * length * inputs..(i + 1) * length * inputs];
-                for (entry, step) in w[1..].iter_mut().zip(steps.chunks_exact(inputs)) {
-                    *entry += step
-                        .iter()
-                        .zip(&curves.moves)
-                        .map(|(s, du)| s * du)
-                        .sum::<f64>();
+                for (j, &du) in curves.moves.iter().enumerate() {
+                    let steps = &curves.steps[(i * inputs + j) * length..][..length];
+                    for (entry, step) in w[1..].iter_mut().zip(steps) {
+                        *entry += step * du;
+                    }
                 }
                 let ramp: f64 = curves.ramps[i * inputs..(i + 1) * inputs]
                     .iter()
@@ -559,6 +598,13 @@ mod tests {
         let steps = model.step_response(horizon);
         let mut predictor = Predictor::new(&model, horizon);
         assert!(predictor.has_curves());
+        // Weights changed after a few steps: the sums are rebuilt from W.
+        let mut rng = ChaCha8Rng::seed_from_u64(22);
+        for _ in 0..7 {
+            let u: Vec<f64> = (0..inputs).map(|_| rng.random_range(-3.0..3.0)).collect();
+            predictor.advance(&u);
+        }
+        predictor.set_weights(&weights);
         let mut rng = ChaCha8Rng::seed_from_u64(21);
         let mut u = vec![0.0; inputs];
         for _ in 0..200 {
@@ -569,7 +615,7 @@ mod tests {
             let mut w = vec![0.0; outputs * horizon];
             predictor.add_curve_response(&mut w);
             let mut ours = vec![0.0; inputs * horizon];
-            predictor.add_curve_gradient(&weights, &mut ours);
+            predictor.add_curve_gradient(&mut ours);
             for m in 0..horizon {
                 for j in 0..inputs {
                     let direct: f64 = (0..outputs)
