@@ -64,11 +64,6 @@ pub(crate) fn state_len(model: &DiscreteModel) -> usize {
         .saturating_add(inputs.saturating_mul(history_depth(model)))
 }
 
-/// Whether `model` has a step-response channel (its controller then keeps the
-/// curves' gradient sums and needs `H⁻¹`).
-pub(crate) fn model_has_curves(model: &DiscreteModel) -> bool {
-    has_curves(model)
-}
 
 /// The step-response part of the model as a DMC prediction vector.
 #[derive(Debug, Clone)]
