@@ -9,6 +9,8 @@ use anyhow::{Result, anyhow};
 use figures::Chart;
 use scenarios::sweep::{self, FAMILIES, METHODS, Method, Plan, RATES, Rate, RateRow};
 
+use crate::markdown::{Align, table};
+
 /// Runs per cell of the full evaluation.
 pub const RUNS: usize = 100;
 /// Lengths of the full evaluation.
@@ -89,16 +91,36 @@ pub fn evaluate(quick: bool) -> Result<Evaluation> {
 pub fn charts(evaluation: &Evaluation) -> Result<Vec<(String, Chart)>> {
     let mut out = Vec::new();
     for family in FAMILIES {
-        let rows: Vec<RateRow> = evaluation
+        let rows: Vec<&RateRow> = evaluation
             .rows
             .iter()
             .filter(|r| r.scenario == family.scenario)
-            .cloned()
+            .collect();
+        let methods: Vec<figures::RateMethod> = METHODS
+            .iter()
+            .map(|m| figures::RateMethod {
+                key: m.key(),
+                label: m.label(),
+            })
             .collect();
         for rate in RATES {
+            let points: Vec<figures::RatePoint> = rows
+                .iter()
+                .map(|r| figures::RatePoint {
+                    method: &r.method,
+                    magnitude: r.magnitude,
+                    samples: r.samples,
+                    runs: r.runs,
+                    rate: rate.of(r),
+                })
+                .collect();
+            let name = figures::RateName {
+                key: rate.key(),
+                label: rate.label(),
+            };
             out.push((
                 stem(family.scenario, rate),
-                figures::sweep_rates(family.scenario, &rows, rate)?,
+                figures::sweep_rates(family.scenario, &methods, &points, name)?,
             ));
         }
     }
@@ -138,9 +160,12 @@ fn value(row: Option<&RateRow>, rate: Rate) -> Option<f64> {
 
 /// The CSV of every row (`docs/evaluation-rates.csv`).
 pub fn rates_csv(evaluation: &Evaluation) -> String {
-    let mut out = String::from(
-        "method,scenario,magnitude,samples,runs,detected,detected_lo,detected_hi,exact,exact_lo,exact_hi,false_channel,false_channel_lo,false_channel_hi,ambiguous,ambiguous_lo,ambiguous_hi\n",
-    );
+    let mut out = String::from("method,scenario,magnitude,samples,runs");
+    for rate in RATES {
+        let key = rate.key();
+        let _ = write!(out, ",{key},{key}_lo,{key}_hi");
+    }
+    out.push('\n');
     let f = |x: Option<f64>| x.map_or_else(String::new, |v| format!("{v}"));
     for r in &evaluation.rows {
         let _ = write!(
@@ -189,27 +214,37 @@ fn data_needed(evaluation: &Evaluation, scenario: &str, method: Method, m: f64) 
 
 fn rate_table(out: &mut String, evaluation: &Evaluation, scenario: &str, rate: Rate, n: usize) {
     let ms = magnitudes(evaluation, scenario);
-    let _ = write!(out, "| method |");
-    for m in &ms {
-        let _ = write!(out, " m = {m} |");
-    }
-    let _ = write!(out, "\n|---|");
-    for _ in &ms {
-        let _ = write!(out, "---|");
-    }
-    out.push('\n');
-    for method in METHODS {
-        let _ = write!(out, "| {} |", method.label());
-        for &m in &ms {
-            let _ = write!(
-                out,
-                " {} |",
-                cell(find(evaluation, scenario, method, m, n), rate)
+    let rows: Vec<Vec<String>> = METHODS
+        .iter()
+        .map(|&method| {
+            let mut row = vec![method.label().to_owned()];
+            row.extend(
+                ms.iter()
+                    .map(|&m| cell(find(evaluation, scenario, method, m, n), rate)),
             );
-        }
-        out.push('\n');
-    }
-    out.push('\n');
+            row
+        })
+        .collect();
+    table(
+        out,
+        &magnitude_header(&ms),
+        &aligned(ms.len(), Align::Left),
+        &rows,
+    );
+}
+
+/// `method`, then `m = …` per magnitude.
+fn magnitude_header(ms: &[f64]) -> Vec<String> {
+    let mut header = vec!["method".to_owned()];
+    header.extend(ms.iter().map(|m| format!("m = {m}")));
+    header
+}
+
+/// The method column, then `columns` aligned as `rest`.
+fn aligned(columns: usize, rest: Align) -> Vec<Align> {
+    let mut align = vec![Align::Left];
+    align.extend(std::iter::repeat_n(rest, columns));
+    align
 }
 
 fn plots(out: &mut String, scenario: &str, prefix: &str) {
@@ -269,44 +304,43 @@ fn family_section(out: &mut String, evaluation: &Evaluation, family: &sweep::Fam
                 .collect::<Vec<_>>()
                 .join(", ")
         );
-        let _ = write!(out, "| method |");
-        for m in &ms {
-            let _ = write!(out, " m = {m} |");
-        }
-        let _ = write!(out, "\n|---|");
-        for _ in &ms {
-            let _ = write!(out, "---:|");
-        }
-        out.push('\n');
-        for method in METHODS {
-            let _ = write!(out, "| {} |", method.label());
-            for &m in &ms {
-                let text = data_needed(evaluation, scenario, method, m)
-                    .map_or("—".to_owned(), |n| n.to_string());
-                let _ = write!(out, " {text} |");
-            }
-            out.push('\n');
-        }
-        out.push('\n');
+        let rows: Vec<Vec<String>> = METHODS
+            .iter()
+            .map(|&method| {
+                let mut row = vec![method.label().to_owned()];
+                row.extend(ms.iter().map(|&m| {
+                    data_needed(evaluation, scenario, method, m)
+                        .map_or("—".to_owned(), |n| n.to_string())
+                }));
+                row
+            })
+            .collect();
+        table(
+            out,
+            &magnitude_header(&ms),
+            &aligned(ms.len(), Align::Right),
+            &rows,
+        );
     } else {
         let _ = writeln!(
             out,
-            "No mismatch to scale: every located channel is a false alarm.\n\n\
-             | method | N | false channel | ambiguous |\n|---|---:|---|---|"
+            "No mismatch to scale: every located channel is a false alarm.\n"
         );
+        let header = ["method", "N", "false channel", "ambiguous"].map(str::to_owned);
+        let mut rows = Vec::new();
         for method in METHODS {
             for &n in &evaluation.samples {
                 let row = find(evaluation, scenario, method, 1.0, n);
-                let _ = writeln!(
-                    out,
-                    "| {} | {n} | {} | {} |",
-                    method.label(),
+                rows.push(vec![
+                    method.label().to_owned(),
+                    n.to_string(),
                     cell(row, Rate::FalseChannel),
-                    cell(row, Rate::Ambiguous)
-                );
+                    cell(row, Rate::Ambiguous),
+                ]);
             }
         }
-        out.push('\n');
+        let align = [Align::Left, Align::Right, Align::Left, Align::Left];
+        table(out, &header, &align, &rows);
     }
 }
 
@@ -366,22 +400,28 @@ pub fn document(evaluation: &Evaluation, quick: bool, prefix: &str) -> Result<St
 
     let _ = writeln!(
         out,
-        "## Headline numbers (N = {n}, {} runs)\n\n\
-         | method | false alarm, healthy plant | false alarm, noise change | exact on G21 × 1.5 |\n\
-         |---|---|---|---|",
+        "## Headline numbers (N = {n}, {} runs)\n",
         evaluation.runs
     );
-    for method in METHODS {
-        let _ = writeln!(
-            out,
-            "| {} | {} | {} | {} |",
-            method.label(),
-            cell(find(evaluation, g21, method, 1.0, n), Rate::FalseChannel),
-            cell(find(evaluation, noise, method, 1.0, n), Rate::FalseChannel),
-            cell(find(evaluation, g21, method, 1.5, n), Rate::Exact),
-        );
-    }
-    out.push('\n');
+    let header = [
+        "method",
+        "false alarm, healthy plant",
+        "false alarm, noise change",
+        "exact on G21 × 1.5",
+    ]
+    .map(str::to_owned);
+    let rows: Vec<Vec<String>> = METHODS
+        .iter()
+        .map(|&method| {
+            vec![
+                method.label().to_owned(),
+                cell(find(evaluation, g21, method, 1.0, n), Rate::FalseChannel),
+                cell(find(evaluation, noise, method, 1.0, n), Rate::FalseChannel),
+                cell(find(evaluation, g21, method, 1.5, n), Rate::Exact),
+            ]
+        })
+        .collect();
+    table(&mut out, &header, &[Align::Left; 4], &rows);
     let _ = writeln!(
         out,
         "The F-test's false-alarm rate is `false channel` of the F-test: {} on the healthy \

@@ -64,7 +64,6 @@ pub(crate) fn state_len(model: &DiscreteModel) -> usize {
         .saturating_add(inputs.saturating_mul(history_depth(model)))
 }
 
-
 /// The step-response part of the model as a DMC prediction vector.
 #[derive(Debug, Clone)]
 struct CurvePrediction {

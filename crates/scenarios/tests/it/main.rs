@@ -5,4 +5,5 @@ mod files;
 mod kinds;
 mod realistic;
 mod solvers;
+mod streaming;
 mod windows;

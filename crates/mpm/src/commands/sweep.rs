@@ -1,19 +1,20 @@
-//! `mpm sweep`: Monte-Carlo rates of every method (issue 16). The computing is
+//! `mpm sweep`: Monte-Carlo rates of every method. The computing is
 //! `scenarios::sweep`; here are the flags, the thread pool, the progress bar,
 //! Ctrl-C, the files (`rates.json`, `rates.csv`, `counts.json`, the plots) and the
 //! merge of shards.
 
-use std::fmt::Write as _;
+use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use scenarios::sweep::{self, CellCounts, METHODS, Plan, RATES, RateRow, Tally};
+use scenarios::sweep::{self, CellCounts, METHODS, Plan, RATES, Rate, RateRow, Tally};
 use serde::{Deserialize, Serialize};
 
-use crate::csv_io::{create_dir, write_atomically, write_bytes_atomically};
+use crate::csv_io::create_dir;
 use crate::error::BadInput;
+use crate::output::{to_file, to_stdout, write_atomically, write_json};
 
 /// The flags of `mpm sweep`, as parsed.
 #[derive(clap::Args)]
@@ -79,7 +80,7 @@ struct CountsFile {
 /// second ends the program.
 static CANCEL: AtomicBool = AtomicBool::new(false);
 
-fn parse_shard(text: &str) -> Result<[usize; 2]> {
+fn parse_shard(text: &str) -> Result<sweep::Shard> {
     let bad = || {
         BadInput::new(format!(
             "--shard {text}: expected K/N with 1 ≤ K ≤ N (e.g. --shard 2/4)"
@@ -88,17 +89,14 @@ fn parse_shard(text: &str) -> Result<[usize; 2]> {
     let (k, n) = text.split_once('/').ok_or_else(bad)?;
     let k: usize = k.trim().parse().map_err(|_| bad())?;
     let n: usize = n.trim().parse().map_err(|_| bad())?;
-    if k == 0 || n == 0 || k > n {
-        return Err(bad().into());
-    }
-    Ok([k, n])
+    Ok(sweep::Shard::new(k, n).ok_or_else(bad)?)
 }
 
 /// A family name, a built-in scenario name or a scenario file.
 fn load(spec: &str) -> Result<scenarios::Scenario> {
     match sweep::family(spec) {
         Some(family) => Ok(scenarios::builtin(family.scenario)?),
-        None => crate::load_scenario(spec, None, None).map_err(|err| {
+        None => super::load_scenario(spec, None, None).map_err(|err| {
             let families: Vec<&str> = sweep::FAMILIES.iter().map(|f| f.name).collect();
             err.context(format!(
                 "--scenario {spec}: not a sweep family ({}), a built-in scenario or a \
@@ -130,7 +128,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
     let plan = Plan::new(scenarios, &magnitudes, &samples, args.runs, args.seed)?;
     let shard = args.shard.as_deref().map(parse_shard).transpose()?;
     let runs = match shard {
-        Some([k, n]) => sweep::shard_runs(plan.runs, k, n),
+        Some(shard) => shard.runs(plan.runs),
         None => 0..plan.runs,
     };
     if let Some(dir) = &args.out {
@@ -182,7 +180,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
         magnitudes: plan.magnitudes.clone(),
         samples: plan.samples.clone(),
         methods: METHODS.iter().map(|m| m.key().to_owned()).collect(),
-        shard,
+        shard: shard.map(|s| [s.index(), s.count()]),
         run_range: [runs.start, runs.end],
         partial: tally.partial,
         cells: tally.cells.clone(),
@@ -209,24 +207,22 @@ fn emit_results(
     json: bool,
 ) -> Result<()> {
     let rows = sweep::rows(&file.cells);
-    let rows_json = serde_json::to_string_pretty(&rows)? + "\n";
     if let Some(dir) = out {
-        write_atomically(&dir.join("rates.json"), &rows_json)?;
-        write_atomically(&dir.join("rates.csv"), &rates_csv(&rows)?)?;
-        write_atomically(
-            &dir.join("counts.json"),
-            &(serde_json::to_string_pretty(file)? + "\n"),
-        )?;
+        to_file(&dir.join("rates.json"), |out| write_json(out, &rows))?;
+        to_file(&dir.join("rates.csv"), |out| write_rates_csv(out, &rows))?;
+        to_file(&dir.join("counts.json"), |out| write_json(out, file))?;
         for (stem, chart) in plots(&file.scenarios, &rows)? {
-            write_atomically(&dir.join(format!("{stem}.svg")), &chart.svg)?;
-            write_bytes_atomically(&dir.join(format!("{stem}.png")), &chart.png)?;
+            write_atomically(&dir.join(format!("{stem}.svg")), chart.svg.as_bytes())?;
+            write_atomically(&dir.join(format!("{stem}.png")), &chart.png)?;
         }
     }
-    if json {
-        crate::emit(&rows_json)
-    } else {
-        crate::emit(&markdown(file, tally, wanted, &rows))
-    }
+    to_stdout(|out| {
+        if json {
+            write_json(out, &rows)
+        } else {
+            Ok(write_markdown(out, file, tally, wanted, &rows)?)
+        }
+    })
 }
 
 /// One chart per scenario and rate: `<scenario>-<rate>` (e.g.
@@ -234,26 +230,59 @@ fn emit_results(
 pub fn plots(scenarios: &[String], rows: &[RateRow]) -> Result<Vec<(String, figures::Chart)>> {
     let mut charts = Vec::new();
     for name in scenarios {
-        let mine: Vec<RateRow> = rows
-            .iter()
-            .filter(|r| &r.scenario == name)
-            .cloned()
-            .collect();
+        let mine: Vec<&RateRow> = rows.iter().filter(|r| &r.scenario == name).collect();
         for rate in RATES {
-            let chart = figures::sweep_rates(name, &mine, rate)?;
+            let chart = figures::sweep_rates(
+                name,
+                &chart_methods(),
+                &chart_points(&mine, rate),
+                chart_rate(rate),
+            )?;
             charts.push((format!("{name}-{}", rate.key().replace('_', "-")), chart));
         }
     }
     Ok(charts)
 }
 
-fn rates_csv(rows: &[RateRow]) -> Result<String> {
-    let mut writer = csv::Writer::from_writer(Vec::new());
-    for row in rows {
-        writer.serialize(row)?;
+/// `rate` of each row, as the chart reads it.
+fn chart_points<'a>(rows: &[&'a RateRow], rate: Rate) -> Vec<figures::RatePoint<'a>> {
+    rows.iter()
+        .map(|r| figures::RatePoint {
+            method: &r.method,
+            magnitude: r.magnitude,
+            samples: r.samples,
+            runs: r.runs,
+            rate: rate.of(r),
+        })
+        .collect()
+}
+
+fn chart_rate(rate: Rate) -> figures::RateName<'static> {
+    figures::RateName {
+        key: rate.key(),
+        label: rate.label(),
     }
-    let bytes = writer.into_inner().context("writing rates.csv")?;
-    String::from_utf8(bytes).context("rates.csv is UTF-8")
+}
+
+/// The sweep's methods as the chart draws them, in [`METHODS`] order.
+fn chart_methods() -> Vec<figures::RateMethod<'static>> {
+    METHODS
+        .iter()
+        .map(|m| figures::RateMethod {
+            key: m.key(),
+            label: m.label(),
+        })
+        .collect()
+}
+
+fn write_rates_csv(out: &mut dyn Write, rows: &[RateRow]) -> Result<()> {
+    let mut writer = csv::Writer::from_writer(out);
+    for row in rows {
+        // An IO error inside the csv error becomes the io::Error it wraps.
+        writer.serialize(row).map_err(io::Error::from)?;
+    }
+    writer.flush()?;
+    Ok(())
 }
 
 /// `0.93 [0.86, 0.97]`, or `-` without runs.
@@ -265,16 +294,17 @@ fn cell(rate: [Option<f64>; 3]) -> String {
 }
 
 /// The markdown table of every row.
-pub fn markdown_table(rows: &[RateRow]) -> String {
-    let mut out = String::from(
-        "| scenario | magnitude | N | method | runs | detected | exact | false channel | ambiguous |\n\
-         |---|---:|---:|---|---:|---|---|---|---|\n",
-    );
+fn write_markdown_table(out: &mut dyn Write, rows: &[RateRow]) -> io::Result<()> {
+    out.write_all(
+        b"| scenario | magnitude | N | method | runs | detected | exact | false channel | ambiguous \
+          | confidently false |\n\
+          |---|---:|---:|---|---:|---|---|---|---|---|\n",
+    )?;
     for row in rows {
         let label = sweep::Method::from_key(&row.method).map_or(row.method.as_str(), |m| m.label());
-        let _ = writeln!(
+        writeln!(
             out,
-            "| {} | {} | {} | {label} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {label} | {} | {} | {} | {} | {} | {} |",
             row.scenario,
             row.magnitude,
             row.samples,
@@ -283,15 +313,22 @@ pub fn markdown_table(rows: &[RateRow]) -> String {
             cell(sweep::Rate::Exact.of(row)),
             cell(sweep::Rate::FalseChannel.of(row)),
             cell(sweep::Rate::Ambiguous.of(row)),
-        );
+            cell(sweep::Rate::ConfidentFalse.of(row)),
+        )?;
     }
-    out
+    Ok(())
 }
 
-fn markdown(file: &CountsFile, tally: &Tally, wanted: usize, rows: &[RateRow]) -> String {
-    let mut out = String::new();
+/// What `mpm sweep` prints: the run range and seeds, notes, the table.
+fn write_markdown(
+    out: &mut dyn Write,
+    file: &CountsFile,
+    tally: &Tally,
+    wanted: usize,
+    rows: &[RateRow],
+) -> io::Result<()> {
     let [first, end] = file.run_range;
-    let _ = writeln!(
+    writeln!(
         out,
         "mpm sweep: runs {first}..{end} of {} per cell{}, seed {} (run r: data seed {} + 2r, \
          baseline + 1); rates with Wilson 95 % intervals",
@@ -300,27 +337,26 @@ fn markdown(file: &CountsFile, tally: &Tally, wanted: usize, rows: &[RateRow]) -
             .map_or_else(String::new, |[k, n]| format!(" (shard {k}/{n})")),
         file.seed,
         file.seed
-    );
+    )?;
     if file.partial {
-        let _ = writeln!(
+        writeln!(
             out,
             "PARTIAL: interrupted, {} of {wanted} runs finished",
             tally.finished_runs
-        );
+        )?;
     }
     for c in &file.cells {
         if c.diverged > 0 {
-            let _ = writeln!(
+            writeln!(
                 out,
                 "note: {} at magnitude {}: the closed loop diverged in {} of {} runs (not in \
                  the rates)",
                 c.scenario, c.magnitude, c.diverged, c.finished
-            );
+            )?;
         }
     }
-    out.push('\n');
-    out.push_str(&markdown_table(rows));
-    out
+    writeln!(out)?;
+    write_markdown_table(out, rows)
 }
 
 fn read_counts(dir: &Path) -> Result<CountsFile> {
