@@ -1,8 +1,11 @@
-//! FOPDT MIMO plants for mpm: validated transfer matrices, exact zero-order-hold
+//! MIMO plants for mpm: validated transfer matrices, exact zero-order-hold
 //! discretization (fractional dead times included), delay lines, output noise,
 //! model-plant mismatch and the estimated disturbance.
 //!
-//! Each channel is `G_ij(s) = K e^{−θ s} / (τ s + 1)`. With `θ = (d + f) Ts`,
+//! A channel is one of the [`ChannelModel`] kinds: FOPDT (the default), SOPDT
+//! (two lags or τ and ζ, optional lead), integrating (optional lag), a
+//! step-response curve as a DMC controller stores it, or blank. An FOPDT
+//! channel is `G_ij(s) = K e^{−θ s} / (τ s + 1)`. With `θ = (d + f) Ts`,
 //! `a = e^{−Ts/τ}`, `c = e^{−(1−f) Ts/τ}` (SPEC §2.2):
 //!
 //! `x_ij(k+1) = a x_ij(k) + K(1 − c) u_j(k − d) + K(c − a) u_j(k − d − 1)`,
