@@ -115,7 +115,9 @@ pub fn run(args: DiagnoseArgs) -> Result<()> {
         .into());
     }
     let text = read_source(&args.model)?;
-    let mut model = ModelSpec::from_toml(&text, &model_name)?;
+    let mut model = ModelSpec::from_toml_with_files(&text, &model_name, &|name| {
+        crate::csv_io::read_beside(&args.model, name)
+    })?;
     model.analysis.granger.coefficients |= args.coefficients;
     let data = prepare(&args.data, &model, &options, args.skip)?;
     let base = args

@@ -20,7 +20,9 @@ pub fn load_scenario(spec: &str, seed: Option<u64>, samples: Option<usize>) -> R
     let mut scenario = if spec.ends_with(".toml") || Path::new(spec).is_file() {
         let text = std::fs::read_to_string(spec)
             .map_err(|err| BadInput::new(format!("{spec}: cannot read: {err}")))?;
-        Scenario::from_toml(&text, spec)?
+        Scenario::from_toml_with_files(&text, spec, &|name| {
+            crate::csv_io::read_beside(Path::new(spec), name)
+        })?
     } else {
         scenarios::builtin(spec)?
     };

@@ -357,7 +357,7 @@ fn run_out_writes_data_baseline_and_report() {
 #[test]
 fn scenarios_lists_and_shows_the_builtins() {
     let list = stdout(&mpm(&["scenarios"]));
-    assert_eq!(list.lines().count(), 9, "{list}");
+    assert_eq!(list.lines().count(), 11, "{list}");
     for name in [
         "wood-berry-constrained",
         "wood-berry-noise-change",

@@ -118,7 +118,7 @@ pub(crate) fn scenario_plant(scenario: &Scenario) -> Result<Run<'_>, ScenarioErr
     Ok(Run {
         process: Process::Switching(SwitchingPlant::new(scenario)?),
         noise: scenario.plant_noise.as_ref().unwrap_or(&scenario.noise),
-        mismatched: !scenario.mismatches.is_empty(),
+        mismatched: !scenario.mismatches.is_empty() || !scenario.plant_channels.is_empty(),
     })
 }
 

@@ -41,8 +41,13 @@ pub(super) fn divergence_limits(
     let (setpoint_peak, load_peak) = peaks;
     let matrix = &scenario.model.matrix;
     let (ny, nu) = (matrix.outputs(), matrix.inputs());
+    // An integrating channel has no steady-state gain: its step response after the
+    // settling time stands in for it.
+    let settling = scenario.model.settling_time();
     let gains = faer::Mat::from_fn(ny, nu, |i, j| {
-        matrix.channel(plant::Channel::new(i, j)).gain
+        matrix
+            .channel(plant::Channel::new(i, j))
+            .gain_over(settling, matrix.sample_time())
     });
     let dither_peak: Vec<f64> = (0..nu)
         .map(|j| {

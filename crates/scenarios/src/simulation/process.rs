@@ -41,10 +41,16 @@ pub(super) struct SwitchingPlant {
     phases: Vec<(usize, DiscreteModel)>,
     phase: usize,
     states: Vec<f64>,
+    /// The channels' internal states (second-order sections, a curve's ramp sum),
+    /// channel after channel; a mismatch keeps each channel's kind, so the layout is
+    /// the same in every phase.
+    internal: Vec<f64>,
+    internal_start: Vec<usize>,
     inputs: usize,
     /// The latest applied inputs, `u_j(k)` at `past[j * depth + k % depth]`:
-    /// `depth` is the longest dead time of any phase + 2, so `u_j(k − d − 1)` is
-    /// still there when `u_j(k)` has been stored.
+    /// `depth` is the deepest lag any channel of any phase reads + 1 (the longest
+    /// dead time + 2 for FOPDT channels), so `u_j(k − d − 1)` is still there when
+    /// `u_j(k)` has been stored.
     past: Vec<f64>,
     depth: usize,
 }
@@ -55,6 +61,7 @@ impl SwitchingPlant {
         let onset = |at: &Option<f64>| at.map_or(0, |t| sample_at(t, ts));
         let mut starts: Vec<usize> = scenario.mismatch_onsets.iter().map(onset).collect();
         starts.push(0);
+        let base = scenario.plant_channels_applied()?;
         starts.sort_unstable();
         starts.dedup();
         let phases = starts
@@ -67,10 +74,7 @@ impl SwitchingPlant {
                     .filter(|(_, at)| onset(at) <= start)
                     .map(|(m, _)| *m)
                     .collect();
-                Ok((
-                    start,
-                    scenario.model.matrix.with_mismatch(&changes)?.discretize(),
-                ))
+                Ok((start, base.with_mismatch(&changes)?.discretize()))
             })
             .collect::<Result<Vec<_>, ScenarioError>>()?;
         let (ny, nu) = (
@@ -80,15 +84,23 @@ impl SwitchingPlant {
         let depth = phases
             .iter()
             .flat_map(|(_, model)| {
-                (0..ny).flat_map(move |i| (0..nu).map(move |j| model.channel(i, j).delay))
+                (0..ny).flat_map(move |i| (0..nu).map(move |j| model.channel(i, j).deepest_lag()))
             })
             .max()
             .unwrap_or(0)
-            + 2;
+            .max(1)
+            + 1;
+        let mut internal_start = vec![0];
+        for index in 0..ny * nu {
+            let channel = phases[0].1.channel(index / nu, index % nu);
+            internal_start.push(internal_start[index] + channel.internal_len());
+        }
         Ok(Self {
             phases,
             phase: 0,
             states: vec![0.0; ny * nu],
+            internal: vec![0.0; internal_start[ny * nu]],
+            internal_start,
             inputs: nu,
             past: vec![0.0; nu * depth],
             depth,
@@ -128,9 +140,10 @@ impl SwitchingPlant {
         for (index, state) in self.states.iter_mut().enumerate() {
             let (i, j) = (index / self.inputs, index % self.inputs);
             let channel = model.channel(i, j);
-            let delayed = past(j, channel.delay);
-            let older = past(j, channel.delay + 1);
-            *state = channel.a * *state + channel.b1 * delayed + channel.b2 * older;
+            let internal =
+                &mut self.internal[self.internal_start[index]..self.internal_start[index + 1]];
+            debug_assert_eq!(internal.len(), channel.internal_len());
+            channel.advance(state, internal, |lag| past(j, lag));
         }
     }
 }
