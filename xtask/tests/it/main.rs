@@ -177,7 +177,7 @@ fn quick_run_writes_every_figure_as_svg_and_png_with_titles_and_axes() {
         );
         assert!(png.len() > 10_000, "{stem}.png: only {} bytes", png.len());
     }
-    // Nothing else but the tables, the evaluation and its plots (4 families × 4
+    // Nothing else but the tables, the evaluation and its plots (4 families × 5
     // rates, SVG and PNG).
     let mut written: Vec<String> = std::fs::read_dir(dir)
         .unwrap()
@@ -186,7 +186,7 @@ fn quick_run_writes_every_figure_as_svg_and_png_with_titles_and_axes() {
     written.sort();
     assert_eq!(
         written.len(),
-        2 * FIGURES.len() + 1 + 2 + 2 * 16,
+        2 * FIGURES.len() + 1 + 2 + 2 * 20,
         "{written:?}"
     );
 
