@@ -241,6 +241,14 @@ impl NestedFactor {
         tail + (k..p).map(|i| self.r[(i, p)] * self.r[(i, p)]).sum::<f64>()
     }
 
+    /// `RSS(from) − RSS(to)` for `from ≤ to`, what columns `from … to − 1` explain,
+    /// as the sum of squares `Σ_{i=from}^{to−1} r_i²` of the factor's last column:
+    /// no difference of two large residual sums.
+    pub(crate) fn explained(&self, from: usize, to: usize) -> f64 {
+        let p = self.regressors;
+        (from..to).map(|i| self.r[(i, p)] * self.r[(i, p)]).sum()
+    }
+
     /// Least-squares coefficients of the model on the first `k` columns.
     pub(crate) fn coefficients(&self, k: usize) -> Vec<f64> {
         let p = self.regressors;

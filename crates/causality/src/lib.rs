@@ -63,7 +63,8 @@
 //! Every entry point that locates channels is named `diagnose` (here
 //! [`diagnose`] and [`diagnose_joint`]; `partial_correlation::diagnose`,
 //! `decussation::diagnose`) and takes a [`Problem`]; `fit_*` and [`order_sweep`]
-//! estimate models and decide nothing.
+//! estimate models and decide nothing; [`granger_test`] is the plain two-series
+//! test of R's `lmtest::grangertest` and statsmodels' `grangercausalitytests`.
 //!
 //! Features: `parallel` (default) runs the pairs of a diagnosis on the current
 //! rayon pool ([`GrangerSettings::parallel`]); without it `rayon` is not a
@@ -76,6 +77,7 @@ mod diagnosis;
 mod distributions;
 mod error;
 mod gram;
+mod granger_test;
 mod joint;
 mod least_squares;
 mod sample;
@@ -91,6 +93,7 @@ pub use diagnosis::{
 pub use distributions::{chi_square_survival, f_survival};
 pub use error::CausalityError;
 pub use gram::GRAM_PIVOT_TOLERANCE;
+pub use granger_test::{GrangerTest, GrangerTestSettings, granger_test};
 pub use joint::{JointBlock, JointDiagnosis, JointOutput, diagnose_joint};
 pub use least_squares::{
     ArFit, ArSpec, ArxFit, ArxSpec, InputLags, RANK_TOLERANCE, SAMPLES_PER_REGRESSOR, fit_ar,

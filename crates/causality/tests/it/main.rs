@@ -3,6 +3,7 @@
 mod assistant;
 mod common;
 mod errors;
+mod granger_test;
 mod joint;
 mod known_answer;
 mod null_rate;
