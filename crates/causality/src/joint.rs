@@ -171,8 +171,10 @@ pub fn diagnose_joint(
                 &|k| names[k].clone(),
             )?;
             let rss_full = factor.rss(width);
-            let rss_restricted = factor.rss(width - n);
-            let f_stat = ((rss_restricted - rss_full) / n as f64) / (rss_full / denominator_df);
+            // Block j is last, so what it explains is a sum of squares of one factor.
+            let explained = factor.explained(width - n, width);
+            let rss_restricted = rss_full + explained;
+            let f_stat = (explained / n as f64) / (rss_full / denominator_df);
             if !(f_stat.is_finite() && rss_full > 0.0) {
                 return Err(CausalityError::DegenerateTest {
                     pair: format!("{} on {} given the other inputs", ds_names[i], u_names[j]),
@@ -182,9 +184,6 @@ pub fn diagnose_joint(
                     rss_full,
                 });
             }
-            // A rounding-level negative F (block adds nothing) is clamped, as in the
-            // pairwise sweep.
-            let f_stat = f_stat.max(0.0);
             let p_value = f_survival(f_stat, n as f64, denominator_df);
             let causal = p_value < pair_alpha;
             if causal {

@@ -249,6 +249,45 @@ impl NestedFactor {
         (from..to).map(|i| self.r[(i, p)] * self.r[(i, p)]).sum()
     }
 
+    /// `RSS(keep) − RSS(k)`: what the first `k` columns explain beyond the columns
+    /// `keep` (ascending, a subset of `0 … k − 1`), from this factor alone. With
+    /// `[X | x] = Q R` and `c` the last column of `R`, the model on `keep` leaves
+    /// `RSS(k) + min_β ‖c_{0..k} − R_{0..k, keep} β‖²` (column `j` of `R` is zero
+    /// below row `j`), and that minimum is the sum of squares of the residual of a
+    /// small Householder QR of `[R_{0..k, keep} | c_{0..k}]`: the F numerator of a
+    /// restricted model that is not a prefix, without subtracting two residual
+    /// sums (which cancels: each sum's ~1e-12 error grows by `N_eff/m`).
+    pub(crate) fn explained_beyond(&self, k: usize, keep: &[usize]) -> f64 {
+        let p = self.regressors;
+        let mut columns: Vec<Vec<f64>> = keep
+            .iter()
+            .map(|&j| {
+                (0..k)
+                    .map(|i| if i <= j { self.r[(i, j)] } else { 0.0 })
+                    .collect()
+            })
+            .collect();
+        let mut target: Vec<f64> = (0..k).map(|i| self.r[(i, p)]).collect();
+        for col in 0..keep.len() {
+            let mut v: Vec<f64> = columns[col][col..].to_vec();
+            let norm = v.iter().map(|e| e * e).sum::<f64>().sqrt();
+            if norm == 0.0 {
+                continue;
+            }
+            v[0] += if v[0] > 0.0 { norm } else { -norm };
+            let scale = 2.0 / v.iter().map(|e| e * e).sum::<f64>();
+            let reflect = |w: &mut [f64]| {
+                let d = scale * v.iter().zip(w.iter()).map(|(a, b)| a * b).sum::<f64>();
+                w.iter_mut().zip(&v).for_each(|(wi, vi)| *wi -= d * vi);
+            };
+            for later in &mut columns[col..] {
+                reflect(&mut later[col..]);
+            }
+            reflect(&mut target[col..]);
+        }
+        target[keep.len()..].iter().map(|e| e * e).sum()
+    }
+
     /// Least-squares coefficients of the model on the first `k` columns.
     pub(crate) fn coefficients(&self, k: usize) -> Vec<f64> {
         let p = self.regressors;

@@ -164,7 +164,8 @@ pub(crate) struct PairNames<'a> {
     pub(crate) input: &'a str,
 }
 
-/// The ARX sweeps of one pair on prepared (checked, demeaned) series, with the
+/// The ARX sweeps of one pair on prepared (checked, demeaned) series (each order's
+/// F numerator from its window's factor alone, [`NestedFactor::explained_beyond`]), with the
 /// factor of the `full` family kept for the assistant fit. Every design starts
 /// with the `design.intercepts` intercept columns. With [`Solver::Gram`] the three
 /// ARX families come from one set of lagged sums of `x` and `z`, and all three are
@@ -290,14 +291,20 @@ pub(crate) fn sweep_prepared(
         };
         for &n in &orders {
             let m = window.input_lags(n, NominalLag(nominal_lag)).count;
-            let rss_r = ar_rss[n - 1];
-            let rss_f = factor.rss(c + n + m);
-            let test = f_test(rss_r, rss_f, n + c, m, n_eff).ok_or_else(|| {
+            let k = c + n + m;
+            let rss_f = factor.rss(k);
+            // AR(n) inside ARX(n)'s columns: the intercepts and the own lags.
+            let keep: Vec<usize> = match window {
+                LagWindow::Full => (0..c).chain((0..n).map(|e| c + 2 * e)).collect(),
+                LagWindow::Paper1 | LagWindow::Paper2 => (0..c).chain(c + m..k).collect(),
+            };
+            let explained = factor.explained_beyond(k, &keep);
+            let test = f_test(explained, rss_f, n + c, m, n_eff).ok_or_else(|| {
                 CausalityError::DegenerateTest {
                     pair: format!("{} on {}", names.target, names.input),
                     window: window.name(),
                     order: n,
-                    rss_restricted: rss_r,
+                    rss_restricted: rss_f + explained,
                     rss_full: rss_f,
                 }
             })?;
@@ -343,22 +350,27 @@ pub(crate) struct FTest {
     pub(crate) p_value: f64,
 }
 
-/// AR(n) against ARX(n) with `m` input lags; `n` counts every parameter of the
-/// restricted model (AR lags plus intercepts). The two come from different
-/// factorizations, so when the input adds nothing `RSS_F` may exceed `RSS_R` by a
-/// rounding error; `g` and `F` are then clamped at 0 (their exact values). A
-/// non-finite or non-positive residual sum is never clamped: it is `None`, and the
-/// caller refuses the pair rather than reading it as "not causal".
-pub(crate) fn f_test(rss_r: f64, rss_f: f64, n: usize, m: usize, n_eff: usize) -> Option<FTest> {
-    let valid = |rss: f64| rss.is_finite() && rss > 0.0;
-    if !valid(rss_r) || !valid(rss_f) {
+/// AR(n) against ARX(n) with `m` input lags, from `explained = RSS_R − RSS_F`
+/// (a sum of squares of the ARX factor, [`NestedFactor::explained_beyond`], so
+/// never negative) and `RSS_F`; `n` counts every parameter of the restricted model
+/// (AR lags plus intercepts): `F = (explained/m) / (RSS_F/(N_eff − n − m))`,
+/// `g = ln(1 + explained/RSS_F)`. A non-finite or non-positive `RSS_F`, or a
+/// non-finite `explained`, is `None`, and the caller refuses the pair rather than
+/// reading it as "not causal".
+pub(crate) fn f_test(
+    explained: f64,
+    rss_f: f64,
+    n: usize,
+    m: usize,
+    n_eff: usize,
+) -> Option<FTest> {
+    if !(rss_f.is_finite() && rss_f > 0.0 && explained.is_finite() && explained >= 0.0) {
         return None;
     }
     let dof = (n_eff - n - m) as f64;
-    let at_least_zero = |v: f64| if v < 0.0 { 0.0 } else { v };
-    let f_stat = at_least_zero(((rss_r - rss_f) / m as f64) / (rss_f / dof));
+    let f_stat = (explained / m as f64) / (rss_f / dof);
     let test = FTest {
-        index: at_least_zero((rss_r / rss_f).ln()),
+        index: (explained / rss_f).ln_1p(),
         f_stat,
         p_value: f_survival(f_stat, m as f64, dof),
     };
@@ -446,14 +458,15 @@ mod tests {
         assert!(f_test(0.0, 0.0, 2, 2, 100).is_none());
         assert!(f_test(1.0, 0.0, 2, 2, 100).is_none());
         assert!(f_test(f64::INFINITY, 1.0, 2, 2, 100).is_none());
-        // A rounding-level excess of RSS_F over RSS_R is the exact value 0.
-        let test = f_test(1.0, 1.0 + 1e-15, 2, 2, 100).expect("a valid test");
+        assert!(f_test(-1e-15, 1.0, 2, 2, 100).is_none());
+        // An input that explains nothing: F = g = 0, p = 1.
+        let test = f_test(0.0, 1.0, 2, 2, 100).expect("a valid test");
         assert_eq!(test.f_stat.to_bits(), 0.0f64.to_bits());
         assert_eq!(test.index.to_bits(), 0.0f64.to_bits());
         assert!((test.p_value - 1.0).abs() < 1e-12);
         // Hand value: RSS_R = 2, RSS_F = 1, m = 2, dof = 100 − 2 − 2 = 96:
         // F = (1/2)/(1/96) = 48, g = ln 2.
-        let test = f_test(2.0, 1.0, 2, 2, 100).expect("a valid test");
+        let test = f_test(1.0, 1.0, 2, 2, 100).expect("a valid test");
         assert!((test.f_stat - 48.0).abs() < 1e-12);
         assert!((test.index - std::f64::consts::LN_2).abs() < 1e-15);
     }

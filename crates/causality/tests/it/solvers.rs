@@ -299,3 +299,54 @@ fn an_exactly_collinear_input_is_still_refused_by_name() {
         "{error:?}"
     );
 }
+
+/// `x(t) = φ x(t−1) + e(t)` and an independent white `z`, `n` samples each.
+fn near_unit_root(phi: f64, n: usize, seed: u64) -> (Vec<f64>, Vec<f64>) {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let e = white(&mut rng, n, 1.0);
+    let z = white(&mut rng, n, 1.0);
+    let mut x = vec![0.0; n];
+    for t in 1..n {
+        x[t] = phi * x[t - 1] + e[t];
+    }
+    (x, z)
+}
+
+/// The F numerator is a difference of the restricted and full residual sums; from
+/// two factors it cancels (a ~1e-12 error of each RSS grows by N_eff/m), from one
+/// factor it is a sum of squares. On AR(1) data close to a unit root the Gram
+/// and QR p-values then agree to 1e-8 at every order and window.
+#[test]
+fn gram_and_qr_p_values_agree_near_a_unit_root_at_large_n() {
+    for (phi, n, seed) in [(0.9999, 200_000, 31), (0.999, 50_000, 32)] {
+        let (x, z) = near_unit_root(phi, n, seed);
+        let run = |solver| {
+            diagnose_lags(
+                &Data::new(std::slice::from_ref(&x), std::slice::from_ref(&z)),
+                &[vec![1]],
+                &NoiseReference::None,
+                &with(solver, MeanHandling::Intercept),
+            )
+            .unwrap()
+        };
+        let (gram, qr) = (run(Solver::Gram), run(Solver::Qr));
+        assert_eq!(
+            gram.granger[0].sweep.solver,
+            Solver::Gram,
+            "φ = {phi}: no fallback"
+        );
+        let (g, q) = (&gram.granger[0].sweep, &qr.granger[0].sweep);
+        for (a, b) in [
+            (&g.full, &q.full),
+            (&g.paper1, &q.paper1),
+            (&g.paper2, &q.paper2),
+        ] {
+            let w = worst(&a.p_value, &b.p_value);
+            assert!(
+                w < TOLERANCE,
+                "φ = {phi}, N = {n}, {:?}: p differs by {w:e}",
+                a.window
+            );
+        }
+    }
+}
