@@ -207,19 +207,11 @@ pub struct BoxQp {
 pub fn wood_berry_qp(count: usize) -> BoxQp {
     let model = plant::TransferMatrix::wood_berry().discretize();
     let (outputs, inputs) = (model.outputs(), model.inputs());
-    let (horizon, moves) = (100, 10);
-    let response = model.step_response(horizon);
-    let block = outputs * inputs;
-    let size = inputs * moves;
-    let theta = |row: usize, col: usize| {
-        let (l, i) = (row / outputs + 1, row % outputs);
-        let (m, j) = (col / inputs, col % inputs);
-        if l > m {
-            response[(l - m - 1) * block + i * inputs + j]
-        } else {
-            0.0
-        }
-    };
+    let settings = mpc::MpcSettings::paper(outputs, inputs); // P = 100, M = 10
+    let horizon = settings.prediction_horizon;
+    let size = inputs * settings.control_horizon;
+    let matrix = mpc::dynamic_matrix(&model, &settings);
+    let theta = |row: usize, col: usize| matrix[(row, col)];
     let rows = outputs * horizon;
     let mut hessian = vec![0.0; size * size];
     for a in 0..size {

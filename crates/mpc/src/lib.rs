@@ -81,6 +81,7 @@ mod tests;
 
 pub use controller::{Counters, Mpc, SolvePath, StepOutcome};
 pub use error::MpcError;
+pub use qp::dynamic_matrix;
 pub use settings::{
     MAX_CONSTRAINT_ENTRIES, MAX_DECISION_VARIABLES, MAX_FREE_RESPONSE_ENTRIES,
     MAX_PREDICTED_VALUES, MpcSettings,

@@ -18,6 +18,41 @@ use crate::settings::{MpcSettings, bound};
 /// move weight): `L_ii² ≤ SINGULAR_PIVOT · max_i H_ii`.
 const SINGULAR_PIVOT: f64 = 1e-13;
 
+/// The dynamic matrix `Θ` of SPEC §3 for `model` and the horizons of `settings`
+/// (`P = prediction_horizon`, `M = control_horizon`): `Ŷ = Ŷ_free + Θ ΔU`, so
+/// `Θ` is `n_y P × n_u M` with the block of prediction step `l` (1 … P) and move
+/// `m` (0 … M−1) equal to the step-response coefficients `S_{l−m}` (zero for
+/// `l ≤ m`). Rows are sample-major (`(l − 1) n_y + i`), columns move-major
+/// (`m n_u + j`), as in the controller's QP.
+///
+/// ```
+/// let model = plant::TransferMatrix::wood_berry().discretize();
+/// let settings = mpc::MpcSettings::paper(2, 2);
+/// let theta = mpc::dynamic_matrix(&model, &settings);
+/// assert_eq!((theta.nrows(), theta.ncols()), (2 * 100, 2 * 10));
+/// // The first move acts on y1 at l = 1 through G11's first step coefficient…
+/// let response = model.step_response(100);
+/// assert_eq!(theta[(0, 0)].to_bits(), response[0].to_bits());
+/// // …and the second move (m = 1) not before l = 2.
+/// assert_eq!(theta[(0, 2)].to_bits(), 0.0_f64.to_bits());
+/// assert_eq!(theta[(2, 2)].to_bits(), response[0].to_bits());
+/// ```
+pub fn dynamic_matrix(model: &DiscreteModel, settings: &MpcSettings) -> Mat<f64> {
+    let (outputs, inputs) = (model.outputs(), model.inputs());
+    let (horizon, moves) = (settings.prediction_horizon, settings.control_horizon);
+    let response = model.step_response(horizon);
+    let block = outputs * inputs;
+    Mat::from_fn(outputs * horizon, inputs * moves, |row, col| {
+        let (l, i) = (row / outputs + 1, row % outputs);
+        let (m, j) = (col / inputs, col % inputs);
+        if l > m {
+            response[(l - m - 1) * block + i * inputs + j]
+        } else {
+            0.0
+        }
+    })
+}
+
 /// `Θ`, `H = 2(ΘᵀQ̄Θ + Λ̄)` and its Cholesky factor, and the per-sample maps.
 ///
 /// Orderings: `ΔU` is move-major, entry `m n_u + j` is `Δu_j(k+m)`; `Ŷ` is
@@ -52,20 +87,8 @@ impl CondensedQp {
         settings: &MpcSettings,
         basis: Mat<f64>,
     ) -> Result<Self, MpcError> {
-        let (outputs, inputs) = (model.outputs(), model.inputs());
-        let (horizon, moves) = (settings.prediction_horizon, settings.control_horizon);
-        let response = model.step_response(horizon);
-        let block = outputs * inputs;
-        let theta = Mat::from_fn(outputs * horizon, inputs * moves, |row, col| {
-            let (l, i) = (row / outputs + 1, row % outputs);
-            let (m, j) = (col / inputs, col % inputs);
-            if l > m {
-                response[(l - m - 1) * block + i * inputs + j]
-            } else {
-                0.0
-            }
-        });
-        let size = inputs * moves;
+        let theta = dynamic_matrix(model, settings);
+        let size = model.inputs() * settings.control_horizon;
         let mut qp = Self {
             theta,
             basis,
