@@ -81,7 +81,7 @@ pub fn figures(cases: &[Case]) -> Result<Vec<(String, Chart)>> {
                 &format!(
                     "Figure {number} — {}: {} against the noise model",
                     g21.label,
-                    g21.names().regression(1, input)
+                    g21.names().regression(plant::Channel::new(1, input))
                 ),
                 g21.names(),
                 check,
@@ -124,7 +124,12 @@ pub fn figures(cases: &[Case]) -> Result<Vec<(String, Chart)>> {
                 ),
                 case.names(),
                 TrajectoryView {
-                    data,
+                    data: figures::RunSeries {
+                        outputs: &data.outputs,
+                        inputs: &data.inputs,
+                        disturbance: &data.disturbance,
+                        sample_time: data.sample_time,
+                    },
                     burn_in,
                     shown: 0..(burn_in + TRAJECTORY_SAMPLES).min(data.len()),
                     time_unit: "min",

@@ -9,7 +9,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use scenarios::sweep::{self, CellCounts, METHODS, Plan, RATES, RateRow, Tally};
+use scenarios::sweep::{self, CellCounts, METHODS, Plan, RATES, Rate, RateRow, Tally};
 use serde::{Deserialize, Serialize};
 
 use crate::csv_io::create_dir;
@@ -80,7 +80,7 @@ struct CountsFile {
 /// second ends the program.
 static CANCEL: AtomicBool = AtomicBool::new(false);
 
-fn parse_shard(text: &str) -> Result<[usize; 2]> {
+fn parse_shard(text: &str) -> Result<sweep::Shard> {
     let bad = || {
         BadInput::new(format!(
             "--shard {text}: expected K/N with 1 ≤ K ≤ N (e.g. --shard 2/4)"
@@ -89,10 +89,7 @@ fn parse_shard(text: &str) -> Result<[usize; 2]> {
     let (k, n) = text.split_once('/').ok_or_else(bad)?;
     let k: usize = k.trim().parse().map_err(|_| bad())?;
     let n: usize = n.trim().parse().map_err(|_| bad())?;
-    if k == 0 || n == 0 || k > n {
-        return Err(bad().into());
-    }
-    Ok([k, n])
+    Ok(sweep::Shard::new(k, n).ok_or_else(bad)?)
 }
 
 /// A family name, a built-in scenario name or a scenario file.
@@ -131,7 +128,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
     let plan = Plan::new(scenarios, &magnitudes, &samples, args.runs, args.seed)?;
     let shard = args.shard.as_deref().map(parse_shard).transpose()?;
     let runs = match shard {
-        Some([k, n]) => sweep::shard_runs(plan.runs, k, n),
+        Some(shard) => shard.runs(plan.runs),
         None => 0..plan.runs,
     };
     if let Some(dir) = &args.out {
@@ -183,7 +180,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
         magnitudes: plan.magnitudes.clone(),
         samples: plan.samples.clone(),
         methods: METHODS.iter().map(|m| m.key().to_owned()).collect(),
-        shard,
+        shard: shard.map(|s| [s.index(), s.count()]),
         run_range: [runs.start, runs.end],
         partial: tally.partial,
         cells: tally.cells.clone(),
@@ -233,17 +230,49 @@ fn emit_results(
 pub fn plots(scenarios: &[String], rows: &[RateRow]) -> Result<Vec<(String, figures::Chart)>> {
     let mut charts = Vec::new();
     for name in scenarios {
-        let mine: Vec<RateRow> = rows
-            .iter()
-            .filter(|r| &r.scenario == name)
-            .cloned()
-            .collect();
+        let mine: Vec<&RateRow> = rows.iter().filter(|r| &r.scenario == name).collect();
         for rate in RATES {
-            let chart = figures::sweep_rates(name, &mine, rate)?;
+            let chart = figures::sweep_rates(
+                name,
+                &chart_methods(),
+                &chart_points(&mine, rate),
+                chart_rate(rate),
+            )?;
             charts.push((format!("{name}-{}", rate.key().replace('_', "-")), chart));
         }
     }
     Ok(charts)
+}
+
+/// `rate` of each row, as the chart reads it.
+fn chart_points<'a>(rows: &[&'a RateRow], rate: Rate) -> Vec<figures::RatePoint<'a>> {
+    rows.iter()
+        .map(|r| figures::RatePoint {
+            method: &r.method,
+            magnitude: r.magnitude,
+            samples: r.samples,
+            runs: r.runs,
+            rate: rate.of(r),
+        })
+        .collect()
+}
+
+fn chart_rate(rate: Rate) -> figures::RateName<'static> {
+    figures::RateName {
+        key: rate.key(),
+        label: rate.label(),
+    }
+}
+
+/// The sweep's methods as the chart draws them, in [`METHODS`] order.
+fn chart_methods() -> Vec<figures::RateMethod<'static>> {
+    METHODS
+        .iter()
+        .map(|m| figures::RateMethod {
+            key: m.key(),
+            label: m.label(),
+        })
+        .collect()
 }
 
 fn write_rates_csv(out: &mut dyn Write, rows: &[RateRow]) -> Result<()> {
@@ -267,14 +296,15 @@ fn cell(rate: [Option<f64>; 3]) -> String {
 /// The markdown table of every row.
 fn write_markdown_table(out: &mut dyn Write, rows: &[RateRow]) -> io::Result<()> {
     out.write_all(
-        b"| scenario | magnitude | N | method | runs | detected | exact | false channel | ambiguous |\n\
-          |---|---:|---:|---|---:|---|---|---|---|\n",
+        b"| scenario | magnitude | N | method | runs | detected | exact | false channel | ambiguous \
+          | confidently false |\n\
+          |---|---:|---:|---|---:|---|---|---|---|---|\n",
     )?;
     for row in rows {
         let label = sweep::Method::from_key(&row.method).map_or(row.method.as_str(), |m| m.label());
         writeln!(
             out,
-            "| {} | {} | {} | {label} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {label} | {} | {} | {} | {} | {} | {} |",
             row.scenario,
             row.magnitude,
             row.samples,
@@ -283,6 +313,7 @@ fn write_markdown_table(out: &mut dyn Write, rows: &[RateRow]) -> io::Result<()>
             cell(sweep::Rate::Exact.of(row)),
             cell(sweep::Rate::FalseChannel.of(row)),
             cell(sweep::Rate::Ambiguous.of(row)),
+            cell(sweep::Rate::ConfidentFalse.of(row)),
         )?;
     }
     Ok(())
