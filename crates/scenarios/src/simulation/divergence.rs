@@ -31,6 +31,7 @@ pub(super) struct DivergenceLimits {
 ///   an output offset of size `Y` at steady state, `σ_min` the smallest non-zero
 ///   singular value of `K`), every finite input bound `|u_min|`, `|u_max|`, and
 ///   the dither peaks.
+///
 /// `peaks` are `(max |r_i(k)|, max |load_i(k)|)` over the run.
 pub(super) fn divergence_limits(
     scenario: &Scenario,

@@ -9,7 +9,7 @@ use crate::format::Scenario;
 /// change: the channel is healthy.
 pub(super) const NEUTRAL: f64 = 1e-12;
 
-/// A scenario at magnitude `magnitude` ([module docs](self)): every changed factor
+/// A scenario at magnitude `magnitude` ([module docs](crate::sweep)): every changed factor
 /// of every mismatch replaced. Errors when `magnitude` is not a finite positive
 /// number or a mismatch adds dead time to a channel without any (nothing to
 /// scale).

@@ -10,7 +10,7 @@ use super::wilson::rate;
 /// Wilson 95 % bounds (`null` when the method ran on no run of the cell).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RateRow {
-    /// Method key ([`Method::key`]).
+    /// Method key ([`Method::key`](super::Method::key)).
     pub method: String,
     /// Scenario name.
     pub scenario: String,
@@ -97,15 +97,15 @@ pub fn rows(cells: &[CellCounts]) -> Vec<RateRow> {
 /// The rates of a row.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Rate {
-    /// [`Outcome::detected`].
+    /// [`Outcome::detected`](super::Outcome::detected).
     Detected,
-    /// [`Outcome::exact`].
+    /// [`Outcome::exact`](super::Outcome::exact).
     Exact,
-    /// [`Outcome::false_channel`].
+    /// [`Outcome::false_channel`](super::Outcome::false_channel).
     FalseChannel,
-    /// [`Outcome::ambiguous`].
+    /// [`Outcome::ambiguous`](super::Outcome::ambiguous).
     Ambiguous,
-    /// [`Outcome::confident_false`].
+    /// [`Outcome::confident_false`](super::Outcome::confident_false).
     ConfidentFalse,
 }
 

@@ -258,7 +258,7 @@ fn the_known_signals_are_drawn_table_after_table_from_their_streams() {
         .iter()
         .map(|p| prbs_batch(p.prbs.amplitude, p.prbs.hold, total, &mut rng))
         .collect();
-    for k in 0..total {
+    for (k, (p1, p2)) in prbs[0].iter().zip(&prbs[1]).enumerate() {
         let step = if k >= 600 {
             -0.25
         } else if k >= 300 {
@@ -268,12 +268,12 @@ fn the_known_signals_are_drawn_table_after_table_from_their_streams() {
         };
         assert_eq!(
             run.setpoints[0][k].to_bits(),
-            (0.0 + prbs[0][k]).to_bits(),
+            (0.0 + p1).to_bits(),
             "r1({k})"
         );
         assert_eq!(
             run.setpoints[1][k].to_bits(),
-            (step + prbs[1][k]).to_bits(),
+            (step + p2).to_bits(),
             "r2({k})"
         );
     }
@@ -291,13 +291,9 @@ fn the_known_signals_are_drawn_table_after_table_from_their_streams() {
         })
         .collect();
     let second = prbs_batch(0.5, 4, total, &mut rng);
-    for k in 0..total {
-        let first = if (100..700).contains(&k) {
-            gaussian[k]
-        } else {
-            0.0
-        };
-        let second = if k >= 500 { second[k] } else { 0.0 };
+    for (k, (&g, &p)) in gaussian.iter().zip(&second).enumerate() {
+        let first = if (100..700).contains(&k) { g } else { 0.0 };
+        let second = if k >= 500 { p } else { 0.0 };
         assert_eq!(
             run.dither[0][k].to_bits(),
             first.to_bits(),
