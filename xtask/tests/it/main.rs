@@ -5,6 +5,8 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
 
+use scenarios::sweep::{FAMILIES, RATES};
+
 /// Runs `reproduce-figures --quick --out DIR` in a new temporary folder.
 fn reproduce_quick() -> tempfile::TempDir {
     let dir = tempfile::tempdir().expect("a temporary folder");
@@ -177,8 +179,8 @@ fn quick_run_writes_every_figure_as_svg_and_png_with_titles_and_axes() {
         );
         assert!(png.len() > 10_000, "{stem}.png: only {} bytes", png.len());
     }
-    // Nothing else but the tables, the evaluation and its plots (4 families × 4
-    // rates, SVG and PNG).
+    // Nothing else but the tables, the evaluation and its plots (every family ×
+    // every rate, SVG and PNG).
     let mut written: Vec<String> = std::fs::read_dir(dir)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
@@ -186,7 +188,7 @@ fn quick_run_writes_every_figure_as_svg_and_png_with_titles_and_axes() {
     written.sort();
     assert_eq!(
         written.len(),
-        2 * FIGURES.len() + 1 + 2 + 2 * 16,
+        2 * FIGURES.len() + 1 + 2 + 2 * FAMILIES.len() * RATES.len(),
         "{written:?}"
     );
 
