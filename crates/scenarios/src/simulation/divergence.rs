@@ -6,8 +6,8 @@ use plant::NoiseModel;
 use crate::error::ScenarioError;
 use crate::format::{DitherSignal, Scenario};
 
-/// A signal diverged when its magnitude passes this many times its scale (SPEC §3,
-/// issue 9): growth by six orders of magnitude beyond everything the scenario's own
+/// A signal diverged when its magnitude passes this many times its scale (SPEC §3):
+/// growth by six orders of magnitude beyond everything the scenario's own
 /// signals explain.
 const DIVERGENCE_FACTOR: f64 = 1e6;
 
@@ -20,7 +20,7 @@ pub(super) struct DivergenceLimits {
     pub(super) input: f64,
 }
 
-/// `1e6 ×` the scale of each kind of signal (issue 9: the old rule, `1e6 ×` the
+/// `1e6 ×` the scale of each kind of signal (an earlier rule, `1e6 ×` the
 /// noise alone, stopped healthy loops with tiny noise and large set-points).
 ///
 /// - output scale `Y` = the largest of: the stationary standard deviation of the
