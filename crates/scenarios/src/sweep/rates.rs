@@ -105,7 +105,7 @@ pub enum Rate {
     FalseChannel,
     /// [`Outcome::ambiguous`](crate::sweep::Outcome::ambiguous).
     Ambiguous,
-    /// [`Outcome::confident_false`].
+    /// [`Outcome::confident_false`](crate::sweep::Outcome::confident_false).
     ConfidentFalse,
 }
 
