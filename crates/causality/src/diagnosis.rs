@@ -121,7 +121,7 @@ pub fn largest_lag(settings: &GrangerSettings, nominal_lags: &LagMatrix) -> usiz
 /// Every model uses the rows whose whole lag window lies inside one segment
 /// (`t = a + L … b − 1` of each segment `[a, b)`, `L = max(max_order, max s_ij + 1)`,
 /// [`largest_lag`]), stacked; one segment over every sample gives `t = L … N−1`.
-/// Each series is demeaned per segment, and with [`MeanHandling::Intercept`] every
+/// Each series is demeaned per segment, and with [`MeanHandling::Intercept`](crate::MeanHandling::Intercept) every
 /// regression has one intercept per segment. The pairs' sweeps run on the current
 /// rayon pool when [`GrangerSettings::parallel`] is set and the `parallel` feature
 /// is on; the result is the same bit for bit either way.

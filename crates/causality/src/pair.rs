@@ -26,7 +26,7 @@ pub struct GrangerPair {
     pub test_order: usize,
     /// `α̂_1 … α̂_{n_t}`, the AR part of ARX(n_t, full): what the assistant noise
     /// model compares with its reference (kept when the sweep's every-order
-    /// coefficients are not, see [`GrangerSettings::coefficients`]).
+    /// coefficients are not, see [`GrangerSettings::coefficients`](crate::GrangerSettings::coefficients)).
     pub test_ar_coefficients: Vec<f64>,
 }
 
