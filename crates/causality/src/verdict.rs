@@ -23,15 +23,20 @@ pub enum Verdict {
     Ambiguous,
     /// Nothing located in this output.
     None,
+    /// The output was not tested: the data screen made it untestable (a
+    /// constant or sample-and-hold output); the report's notes say why.
+    #[serde(rename = "not tested")]
+    NotTested,
 }
 
 impl Verdict {
-    /// `located`, `ambiguous`, `none`.
+    /// `located`, `ambiguous`, `none`, `not tested`.
     pub fn name(self) -> &'static str {
         match self {
             Self::Located => "located",
             Self::Ambiguous => "ambiguous",
             Self::None => "none",
+            Self::NotTested => "not tested",
         }
     }
 }

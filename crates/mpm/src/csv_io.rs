@@ -130,7 +130,8 @@ pub struct ReadOptions {
 /// A data file as read: the rows, and what the reader noticed.
 #[derive(Debug)]
 pub struct Recorded {
-    /// Rows for the segmentation (NaN for a missing or bad cell).
+    /// Rows for the segmentation (NaN for a missing or bad cell; the data screen
+    /// adds its own NaN cells).
     pub data: RecordedData,
     /// The time column's text of each row, when there is one.
     pub time_text: Option<Vec<String>>,
@@ -138,6 +139,9 @@ pub struct Recorded {
     pub notes: Vec<String>,
     /// `ds` CSV / report: the time column's name.
     pub time_name: Option<String>,
+    /// Per used column (inputs, then outputs, in model order), per row: why the
+    /// cell's text is not a value (`quality::classify`), `None` for a number.
+    pub flags: Vec<Vec<Option<quality::Kind>>>,
 }
 
 /// The text of a file, or of standard input for `-`.
@@ -296,10 +300,10 @@ pub fn parse_recorded(
         lines: Vec::new(),
     };
     let mut time_text: Option<Vec<String>> = stamps.as_ref().map(|_| Vec::new());
-    let mut bad_cells = 0usize;
-    let mut bad_examples: Vec<String> = Vec::new();
     let mut repeated = 0usize;
     let mut values = vec![0.0; used.len()];
+    let mut kinds: Vec<Option<quality::Kind>> = vec![None; used.len()];
+    let mut flags: Vec<Vec<Option<quality::Kind>>> = vec![Vec::new(); used.len()];
     let mut from_to: Option<(Option<f64>, Option<f64>)> = None;
     for record in reader.records() {
         let record = record.map_err(|err| {
@@ -307,34 +311,22 @@ pub fn parse_recorded(
             BadInput::new(format!("{shown}: line {line}: {}", csv_error_text(&err)))
         })?;
         let line = record.position().map_or(0, |p| p.line()) as usize;
-        for (value, &col) in values.iter_mut().zip(&used) {
+        for ((value, kind), &col) in values.iter_mut().zip(kinds.iter_mut()).zip(&used) {
             let raw = record.get(col).unwrap_or("");
-            *value = match raw.parse::<f64>() {
-                Ok(v) if v.is_finite() => v,
-                Ok(_) if raw.eq_ignore_ascii_case("nan") => f64::NAN,
-                _ if raw.is_empty() => f64::NAN,
-                _ => {
-                    if decimal_comma(raw) {
-                        return Err(BadInput::new(format!(
-                            "{shown}: line {line}, column {} (`{}`): `{raw}` looks like a \
-                             number with a decimal comma; mpm reads a decimal point. Export \
-                             with a decimal point (and a `;` or tab delimiter), or convert \
-                             the file first",
-                            col + 1,
-                            names[col]
-                        ))
-                        .into());
-                    }
-                    bad_cells += 1;
-                    if bad_examples.len() < 5 {
-                        bad_examples.push(format!(
-                            "line {line}, column {} (`{}`): `{raw}`",
-                            col + 1,
-                            names[col]
-                        ));
-                    }
-                    f64::NAN
+            (*value, *kind) = match quality::classify(raw, &model.data.bad_values) {
+                quality::Cell::Value(v) => (v, None),
+                quality::Cell::Missing(quality::Kind::Text) if decimal_comma(raw) => {
+                    return Err(BadInput::new(format!(
+                        "{shown}: line {line}, column {} (`{}`): `{raw}` looks like a \
+                         number with a decimal comma; mpm reads a decimal point. Export \
+                         with a decimal point (and a `;` or tab delimiter), or convert \
+                         the file first",
+                        col + 1,
+                        names[col]
+                    ))
+                    .into());
                 }
+                quality::Cell::Missing(kind) => (f64::NAN, Some(kind)),
             };
         }
         let mut time_value = None;
@@ -385,6 +377,9 @@ pub fn parse_recorded(
             data.time.as_mut().expect("a time column").push(t);
             time_text.as_mut().expect("a time column").push(raw);
         }
+        for (column, kind) in flags.iter_mut().zip(&kinds) {
+            column.push(*kind);
+        }
         for (k, v) in values.iter().enumerate() {
             if k < n_u {
                 data.inputs[k].push(*v);
@@ -404,17 +399,6 @@ pub fn parse_recorded(
             "{shown}: no data rows{why}"
         ))));
     }
-    if bad_cells > 0 {
-        notes.push(format!(
-            "{shown}: {bad_cells} cells are not numbers (the rows are left out): {}{}",
-            bad_examples.join("; "),
-            if bad_cells > bad_examples.len() {
-                "; …"
-            } else {
-                ""
-            }
-        ));
-    }
     if repeated > 0 {
         notes.push(format!(
             "{shown}: {repeated} rows repeat the row before them (same stamp, same values) and were dropped"
@@ -429,6 +413,7 @@ pub fn parse_recorded(
         time_text,
         notes,
         time_name,
+        flags,
     })
 }
 

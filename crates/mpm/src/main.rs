@@ -127,6 +127,11 @@ enum Command {
         /// it a pair keeps the test order's AR part (`ar_coefficients_test`).
         #[arg(long)]
         coefficients: bool,
+        /// A value the historian writes for "no value" (a sentinel such as -9999):
+        /// cells equal to it are missing. Repeat for several; adds to the model
+        /// file's `[data] bad_values`.
+        #[arg(long = "bad-value", value_name = "NUMBER", allow_negative_numbers = true)]
+        bad_values: Vec<f64>,
     },
     /// Monte-Carlo rates of every method: detected, exact location, false channel and
     /// ambiguous, with Wilson 95 % intervals, per magnitude and data length.
@@ -198,6 +203,7 @@ fn dispatch(command: Command) -> Result<()> {
             json,
             out,
             coefficients,
+            bad_values,
         } => {
             let options = ReadOptions {
                 time_column,
@@ -214,6 +220,7 @@ fn dispatch(command: Command) -> Result<()> {
                 options,
                 json,
                 coefficients,
+                bad_values,
                 out: out.as_deref(),
             })
         }
@@ -392,19 +399,21 @@ struct DiagnoseArgs<'a> {
     options: ReadOptions,
     json: bool,
     coefficients: bool,
+    bad_values: Vec<f64>,
     out: Option<&'a Path>,
 }
 
-/// A file read, split into segments, with its ds.
+/// A file read, screened, split into segments, with its ds.
 struct Prepared {
     recorded: Recorded,
+    screen: scenarios::ScreenOutcome,
     window: Window,
     record: scenarios::RecordReport,
 }
 
 fn prepare(path: &Path, model: &ModelSpec, options: &ReadOptions, skip: usize) -> Result<Prepared> {
     let name = shown(path);
-    let recorded = read_recorded(path, model, options)?;
+    let mut recorded = read_recorded(path, model, options)?;
     let rows = recorded.data.lines.len();
     if skip >= rows {
         return Err(BadInput::new(format!(
@@ -412,11 +421,15 @@ fn prepare(path: &Path, model: &ModelSpec, options: &ReadOptions, skip: usize) -
         ))
         .into());
     }
+    let flags = std::mem::take(&mut recorded.flags);
+    let screen = scenarios::screen_record(model, &mut recorded.data, flags)
+        .map_err(|err| BadInput::new(format!("{name}: {err}")))?;
     let (window, record) =
         scenarios::segment_record(model, &recorded.data, &scenarios::RecordOptions { skip })
             .map_err(|err| BadInput::new(format!("{name}: {err}")))?;
     Ok(Prepared {
         recorded,
+        screen,
         window,
         record,
     })
@@ -433,13 +446,31 @@ fn diagnose(args: &DiagnoseArgs<'_>) -> Result<()> {
     let text = read_source(args.model)?;
     let mut model = ModelSpec::from_toml(&text, &model_name)?;
     model.analysis.granger.coefficients |= args.coefficients;
+    model.data.bad_values.extend(&args.bad_values);
     let data = prepare(args.data, &model, &args.options, args.skip)?;
     let base = args
         .baseline
         .map(|path| prepare(path, &model, &args.options, args.baseline_skip))
         .transpose()?;
-    let mut report = scenarios::diagnose(&model, &data.window, base.as_ref().map(|b| &b.window))
-        .map_err(|err| {
+    // An output the screen made untestable in either file is not tested.
+    let mut verdicts = data.screen.verdicts.clone();
+    if let Some(b) = &base {
+        for u in &b.screen.verdicts.untested {
+            if !verdicts.untested.iter().any(|d| d.output == u.output) {
+                verdicts.untested.push(scenarios::UntestedOutput {
+                    output: u.output,
+                    reason: format!("in the baseline, {}", u.reason),
+                });
+            }
+        }
+    }
+    let mut report = scenarios::diagnose_screened(
+        &model,
+        &data.window,
+        base.as_ref().map(|b| &b.window),
+        &verdicts,
+    )
+    .map_err(|err| {
             let files = match args.baseline {
                 Some(b) => format!("{} with baseline {}", shown(args.data), shown(b)),
                 None => shown(args.data),
@@ -447,8 +478,22 @@ fn diagnose(args: &DiagnoseArgs<'_>) -> Result<()> {
             BadInput::new(format!("{files}: {err}"))
         })?;
     let mut notes = data.recorded.notes.clone();
+    let data_name = shown(args.data);
+    notes.extend(
+        data.screen
+            .summary
+            .iter()
+            .map(|line| format!("{data_name}: screen: {line}")),
+    );
     if let Some(b) = &base {
         notes.extend(b.recorded.notes.iter().cloned());
+        let base_name = args.baseline.map(shown).unwrap_or_default();
+        notes.extend(
+            b.screen
+                .summary
+                .iter()
+                .map(|line| format!("{base_name}: screen: {line}")),
+        );
     }
     notes.append(&mut report.notes);
     report.notes = notes;
@@ -461,6 +506,7 @@ fn diagnose(args: &DiagnoseArgs<'_>) -> Result<()> {
         data: data.record.clone(),
         baseline: base.as_ref().map(|b| b.record.clone()),
     });
+    report.quality = Some(data.screen.screen.rows.clone());
     report.files = Some(scenarios::FilesReport {
         model: model_name,
         data: shown(args.data),

@@ -567,9 +567,13 @@ fn header(report: &Report) -> String {
                 r.lost.short_segments
             );
             for (n, seg) in r.used.iter().enumerate() {
+                let cause = match which {
+                    "data" => screen_cause(report, seg.first_line),
+                    _ => String::new(),
+                };
                 let _ = writeln!(
                     out,
-                    "  segment {}: lines {}–{}, {} rows, {} analysed",
+                    "  segment {}: lines {}–{}, {} rows, {} analysed{cause}",
                     n + 1,
                     seg.first_line,
                     seg.last_line,
@@ -586,8 +590,79 @@ fn header(report: &Report) -> String {
             }
         }
     }
+    if let Some(rows) = &report.quality {
+        out.push_str(&screen_summary(rows));
+    }
     for u in &report.untestable_inputs {
         let _ = writeln!(out, "not testable: {} — {}", u.name, u.reason);
     }
     out
+}
+
+/// `screen: TI-1: 1 spike (line 4002); AI-2: 1440 flatline (lines 3002–4441)`:
+/// per column and kind, the cells and the lines of the first stretch.
+fn screen_summary(rows: &[quality::QualityRow]) -> String {
+    if rows.is_empty() {
+        return "screen: nothing found\n".to_owned();
+    }
+    let mut out = String::from("screen (cells per column and kind; every stretch is in the JSON `quality`):\n");
+    let mut columns: Vec<&str> = Vec::new();
+    for row in rows {
+        if !columns.contains(&row.column.as_str()) {
+            columns.push(&row.column);
+        }
+    }
+    for column in columns {
+        let mut kinds: Vec<quality::Kind> = Vec::new();
+        for row in rows.iter().filter(|r| r.column == column) {
+            if !kinds.contains(&row.kind) {
+                kinds.push(row.kind);
+            }
+        }
+        let parts: Vec<String> = kinds
+            .iter()
+            .map(|&kind| {
+                let of_kind: Vec<_> = rows
+                    .iter()
+                    .filter(|r| r.column == column && r.kind == kind)
+                    .collect();
+                if kind.is_column_kind() {
+                    return format!("{} (the whole column)", kind.name());
+                }
+                let cells: usize = of_kind.iter().map(|r| r.count).sum();
+                let first = of_kind[0];
+                let lines = if first.first_line == first.last_line {
+                    format!("line {}", first.first_line)
+                } else {
+                    format!("lines {}–{}", first.first_line, first.last_line)
+                };
+                let more = if of_kind.len() > 1 {
+                    format!(", first of {} stretches", of_kind.len())
+                } else {
+                    String::new()
+                };
+                format!("{cells} {} ({lines}{more})", kind.name())
+            })
+            .collect();
+        let _ = writeln!(out, "  {column}: {}", parts.join(", "));
+    }
+    out
+}
+
+/// ` (starts after the screened TI-1 spike, line 4002)` when a screened stretch
+/// of the data ends on the line before a segment's first line.
+fn screen_cause(report: &Report, first_line: usize) -> String {
+    let Some(rows) = &report.quality else {
+        return String::new();
+    };
+    let causes: Vec<String> = rows
+        .iter()
+        .filter(|r| !r.kind.is_column_kind() && r.last_line + 1 == first_line)
+        .map(|r| format!("{} {} on line {}", r.column, r.kind.name(), r.last_line))
+        .collect();
+    if causes.is_empty() {
+        String::new()
+    } else {
+        format!(" (starts after the screened {})", causes.join(", "))
+    }
 }

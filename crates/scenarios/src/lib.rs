@@ -30,17 +30,18 @@ mod window;
 
 pub use error::{Location, ScenarioError};
 pub use format::{
-    AnalysisSettings, BUILTINS, Builtin, Dither, DitherSignal, Excitation, Load, LoadShape,
+    AnalysisSettings, BUILTINS, DataSettings, MAX_SCREENED_SHARE, Builtin, Dither, DitherSignal, Excitation, Load, LoadShape,
     MAX_SIMULATED_SAMPLES, ModelSpec, PAPER_CASES, PaperOutcome, Prbs, SETTLING_MULTIPLE, Scenario,
     SetpointPrbs, SetpointStep, SimulationSettings, TABLES_HELP, builtin, find_builtin, sample_at,
 };
 pub use recorded::{
     GAP_FACTOR, INTERVAL_TOLERANCE, IRREGULAR_FACTOR, RecordOptions, RecordReport, RecordedData,
-    RowsLost, SegmentReport, segment_record,
+    RowsLost, ScreenOutcome, ScreenVerdicts, SegmentReport, UntestedOutput, screen_record,
+    screen_settings, segment_record,
 };
 pub use report::{
     ChannelName, FilesReport, LocatedReport, Report, SegmentsReport, SettingsReport,
-    UntestableInput, VerdictsReport, diagnose,
+    UntestableInput, VerdictsReport, diagnose, diagnose_screened,
 };
 pub use run::RunOutcome;
 // The types this crate's API takes and returns, so that one dependency suffices to

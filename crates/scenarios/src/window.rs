@@ -85,4 +85,13 @@ impl Window {
             segments: self.segments.clone(),
         }
     }
+
+    /// Only the outputs `keep`, in that order.
+    pub(crate) fn with_outputs(&self, keep: &[usize]) -> Window {
+        Window {
+            inputs: self.inputs.clone(),
+            disturbance: keep.iter().map(|&i| self.disturbance[i].clone()).collect(),
+            segments: self.segments.clone(),
+        }
+    }
 }

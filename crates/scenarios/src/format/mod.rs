@@ -48,6 +48,50 @@ pub struct ModelSpec {
     pub noise: Option<NoiseModel>,
     /// Granger and decussation settings (`[analysis]`).
     pub analysis: AnalysisSettings,
+    /// The screen of recorded data (`[data]`).
+    pub data: DataSettings,
+}
+
+/// The `[data]` table: how recorded data are screened before the diagnosis
+/// (rules and defaults in the `quality` crate's documentation). Times are in the
+/// model's time unit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DataSettings {
+    /// Declared bad values (`bad_values`, plus `mpm diagnose --bad-value`).
+    pub bad_values: Vec<f64>,
+    /// Spike threshold `T` in robust σ of the first differences; `None`: off
+    /// (`spike_threshold = 0`). Default 10.
+    pub spike_threshold: Option<f64>,
+    /// Longest excursion the spike test removes (`spike_max_time`). Default 30
+    /// sample times.
+    pub spike_max_time: Option<f64>,
+    /// Flatline limit of outputs (`flatline_time`; 0: off). Default 5 sample
+    /// times.
+    pub flatline_time: Option<f64>,
+    /// Per-tag flatline limits (`[data.flatline] TAG = time`; 0: off).
+    pub flatline: Vec<(String, f64)>,
+    /// Declared hold periods (`[data.hold] TAG = time`; one sample time: not held).
+    pub hold: Vec<(String, f64)>,
+    /// An output whose screen removed more than this share of its cells gets
+    /// no confident location (`max_screened_share`). Default 0.2.
+    pub max_screened_share: f64,
+}
+
+/// Default of [`DataSettings::max_screened_share`].
+pub const MAX_SCREENED_SHARE: f64 = 0.2;
+
+impl Default for DataSettings {
+    fn default() -> Self {
+        Self {
+            bad_values: Vec::new(),
+            spike_threshold: quality::ScreenSettings::default().spike_threshold,
+            spike_max_time: None,
+            flatline_time: None,
+            flatline: Vec::new(),
+            hold: Vec::new(),
+            max_screened_share: MAX_SCREENED_SHARE,
+        }
+    }
 }
 
 /// The `[analysis]` table: settings of every diagnosis method.
@@ -77,6 +121,35 @@ pub struct AnalysisSettings {
 pub const SETTLING_MULTIPLE: f64 = 5.0;
 
 impl ModelSpec {
+    /// The model with only the outputs `keep` (rows of the matrix, names, noise
+    /// filters), in that order: for a diagnosis that leaves untestable outputs out.
+    pub(crate) fn with_outputs(&self, keep: &[usize]) -> Result<ModelSpec, ScenarioError> {
+        let rows = keep
+            .iter()
+            .map(|&i| {
+                (0..self.matrix.inputs())
+                    .map(|j| *self.matrix.channel(Channel::new(i, j)))
+                    .collect()
+            })
+            .collect();
+        let matrix = TransferMatrix::new(rows, self.matrix.sample_time())?;
+        let noise = self
+            .noise
+            .as_ref()
+            .map(|n| {
+                NoiseModel::new(
+                    keep.iter().map(|&i| n.filters()[i].clone()).collect(),
+                    keep.iter().map(|&i| n.variances()[i]).collect(),
+                )
+            })
+            .transpose()?;
+        Ok(ModelSpec {
+            matrix,
+            output_names: keep.iter().map(|&i| self.output_names[i].clone()).collect(),
+            noise,
+            ..self.clone()
+        })
+    }
     /// The settling time in model time units: `[analysis] settling_time`, or
     /// [`SETTLING_MULTIPLE`] × the largest `θ + τ` of the present channels.
     pub fn settling_time(&self) -> f64 {

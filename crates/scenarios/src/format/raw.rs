@@ -26,6 +26,7 @@ pub(super) struct RawFile {
     pub(super) mpc: Option<Spanned<RawMpc>>,
     pub(super) simulation: Option<Spanned<RawSimulation>>,
     pub(super) analysis: Option<Spanned<RawAnalysis>>,
+    pub(super) data: Option<Spanned<RawData>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -141,4 +142,20 @@ pub(super) struct RawAnalysis {
     pub(super) coefficients: Option<bool>,
     pub(super) settling_time: Option<f64>,
     pub(super) time_unit: Option<String>,
+}
+
+/// `[data]`: the screen of recorded data (crate `quality`).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawData {
+    #[serde(default)]
+    pub(super) bad_values: Vec<f64>,
+    pub(super) spike_threshold: Option<f64>,
+    pub(super) spike_max_time: Option<f64>,
+    pub(super) flatline_time: Option<f64>,
+    pub(super) max_screened_share: Option<f64>,
+    #[serde(default)]
+    pub(super) flatline: std::collections::BTreeMap<String, f64>,
+    #[serde(default)]
+    pub(super) hold: std::collections::BTreeMap<String, f64>,
 }

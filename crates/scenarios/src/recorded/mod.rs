@@ -22,6 +22,12 @@ use crate::error::ScenarioError;
 use crate::format::ModelSpec;
 use crate::window::Window;
 
+mod screen;
+
+pub use screen::{
+    ScreenOutcome, ScreenVerdicts, UntestedOutput, screen_record, screen_settings,
+};
+
 /// A step between stamps above this many sample times is a gap.
 pub const GAP_FACTOR: f64 = 1.5;
 /// A step between stamps below this many sample times is irregular sampling.

@@ -15,6 +15,10 @@ use crate::recorded::RecordReport;
 use crate::simulation::ControllerReport;
 use crate::window::Window;
 
+mod screened;
+
+pub use screened::diagnose_screened;
+
 /// A channel as the report names it: `G<output><input>` (1-based) with the tags.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
 pub struct ChannelName {
@@ -185,6 +189,10 @@ pub struct Report {
     pub segments: Option<SegmentsReport>,
     /// Files read; `null` for a simulation.
     pub files: Option<FilesReport>,
+    /// What the data screen found in the data file, one row per screened stretch
+    /// of one column (`{column, kind, first_line, last_line, count}`, every row);
+    /// `null` for a simulation.
+    pub quality: Option<Vec<quality::QualityRow>>,
     /// The mpm version that wrote the report.
     pub version: &'static str,
 }
@@ -540,6 +548,7 @@ pub fn diagnose(
         },
         segments: None,
         files: None,
+        quality: None,
         version: env!("CARGO_PKG_VERSION"),
     })
 }
