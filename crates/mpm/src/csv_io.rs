@@ -305,12 +305,13 @@ pub fn parse_recorded(
     let mut kinds: Vec<Option<quality::Kind>> = vec![None; used.len()];
     let mut flags: Vec<Vec<Option<quality::Kind>>> = vec![Vec::new(); used.len()];
     let mut from_to: Option<(Option<f64>, Option<f64>)> = None;
+    let mut lines = LineCounter::new(text);
     for record in reader.records() {
         let record = record.map_err(|err| {
             let line = err.position().map_or(0, |p| p.line());
             BadInput::new(format!("{shown}: line {line}: {}", csv_error_text(&err)))
         })?;
-        let line = record.position().map_or(0, |p| p.line()) as usize;
+        let line = lines.line_at(record.position().map_or(0, |p| p.byte() as usize));
         for ((value, kind), &col) in values.iter_mut().zip(kinds.iter_mut()).zip(&used) {
             let raw = record.get(col).unwrap_or("");
             (*value, *kind) = match quality::classify(raw, &model.data.bad_values) {
@@ -415,6 +416,37 @@ pub fn parse_recorded(
         time_name,
         flags,
     })
+}
+
+/// File lines of records from their byte offsets. The csv reader's own line
+/// count is one short on CRLF files (a record's position is taken before the
+/// `\n` of the previous line's `\r\n` is consumed), so the lines are counted
+/// here: skip the line ends at the offset, count the `\n` before it, plus one.
+struct LineCounter<'a> {
+    bytes: &'a [u8],
+    offset: usize,
+    line: usize,
+}
+
+impl<'a> LineCounter<'a> {
+    fn new(text: &'a str) -> Self {
+        Self {
+            bytes: text.as_bytes(),
+            offset: 0,
+            line: 1,
+        }
+    }
+
+    /// The 1-based line of the record starting at byte `offset` (increasing).
+    fn line_at(&mut self, mut offset: usize) -> usize {
+        while offset < self.bytes.len() && matches!(self.bytes[offset], b'\r' | b'\n') {
+            offset += 1;
+        }
+        let from = self.offset.min(offset);
+        self.line += self.bytes[from..offset].iter().filter(|&&b| b == b'\n').count();
+        self.offset = offset;
+        self.line
+    }
 }
 
 /// Parses a time column: all numbers (model time units) or all date-times.

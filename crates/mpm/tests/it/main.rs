@@ -5,6 +5,7 @@ mod charts;
 mod commands;
 mod golden;
 mod historian;
+mod screen;
 mod sweep;
 
 use std::path::Path;
