@@ -40,7 +40,7 @@ pub use recorded::{
     screen_settings, segment_record,
 };
 pub use report::{
-    ChannelName, FilesReport, LocatedReport, Report, SegmentsReport, SettingsReport,
+    ChannelName, FilesReport, LocatedReport, MethodRun, Report, SegmentsReport, SettingsReport,
     UntestableInput, VerdictsReport, diagnose, diagnose_screened,
 };
 pub use run::RunOutcome;
