@@ -443,7 +443,10 @@ impl<'a> LineCounter<'a> {
             offset += 1;
         }
         let from = self.offset.min(offset);
-        self.line += self.bytes[from..offset].iter().filter(|&&b| b == b'\n').count();
+        self.line += self.bytes[from..offset]
+            .iter()
+            .filter(|&&b| b == b'\n')
+            .count();
         self.offset = offset;
         self.line
     }

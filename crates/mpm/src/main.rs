@@ -130,7 +130,11 @@ enum Command {
         /// A value the historian writes for "no value" (a sentinel such as -9999):
         /// cells equal to it are missing. Repeat for several; adds to the model
         /// file's `[data] bad_values`.
-        #[arg(long = "bad-value", value_name = "NUMBER", allow_negative_numbers = true)]
+        #[arg(
+            long = "bad-value",
+            value_name = "NUMBER",
+            allow_negative_numbers = true
+        )]
         bad_values: Vec<f64>,
     },
     /// Monte-Carlo rates of every method: detected, exact location, false channel and
@@ -471,12 +475,12 @@ fn diagnose(args: &DiagnoseArgs<'_>) -> Result<()> {
         &verdicts,
     )
     .map_err(|err| {
-            let files = match args.baseline {
-                Some(b) => format!("{} with baseline {}", shown(args.data), shown(b)),
-                None => shown(args.data),
-            };
-            BadInput::new(format!("{files}: {err}"))
-        })?;
+        let files = match args.baseline {
+            Some(b) => format!("{} with baseline {}", shown(args.data), shown(b)),
+            None => shown(args.data),
+        };
+        BadInput::new(format!("{files}: {err}"))
+    })?;
     let mut notes = data.recorded.notes.clone();
     let data_name = shown(args.data);
     notes.extend(

@@ -605,7 +605,9 @@ fn screen_summary(rows: &[quality::QualityRow]) -> String {
     if rows.is_empty() {
         return "screen: nothing found\n".to_owned();
     }
-    let mut out = String::from("screen (cells per column and kind; every stretch is in the JSON `quality`):\n");
+    let mut out = String::from(
+        "screen (cells per column and kind; every stretch is in the JSON `quality`):\n",
+    );
     let mut columns: Vec<&str> = Vec::new();
     for row in rows {
         if !columns.contains(&row.column.as_str()) {

@@ -122,8 +122,24 @@ pub const STATUS_STRINGS: &[&str] = &[
 
 /// Text a spreadsheet or a program writes for "no number".
 const NAN_STRINGS: &[&str] = &[
-    "nan", "-nan", "+nan", "#n/a", "n/a", "na", "#value!", "#div/0!", "#ref!", "#num!", "null",
-    "none", "inf", "-inf", "+inf", "infinity", "-infinity", "+infinity",
+    "nan",
+    "-nan",
+    "+nan",
+    "#n/a",
+    "n/a",
+    "na",
+    "#value!",
+    "#div/0!",
+    "#ref!",
+    "#num!",
+    "null",
+    "none",
+    "inf",
+    "-inf",
+    "+inf",
+    "infinity",
+    "-infinity",
+    "+infinity",
 ];
 
 /// A declared bad value matches a number within this fraction of its magnitude

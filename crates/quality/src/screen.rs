@@ -436,7 +436,9 @@ fn update_phase(values: &[f64], period: usize) -> usize {
     for r in change_rows(values) {
         counts[r % period] += 1;
     }
-    (0..period).max_by_key(|&p| (counts[p], usize::MAX - p)).unwrap_or(0)
+    (0..period)
+        .max_by_key(|&p| (counts[p], usize::MAX - p))
+        .unwrap_or(0)
 }
 
 /// Share of the steps between changes that must be multiples of the period.

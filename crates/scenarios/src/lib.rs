@@ -30,9 +30,10 @@ mod window;
 
 pub use error::{Location, ScenarioError};
 pub use format::{
-    AnalysisSettings, BUILTINS, DataSettings, MAX_SCREENED_SHARE, Builtin, Dither, DitherSignal, Excitation, Load, LoadShape,
-    MAX_SIMULATED_SAMPLES, ModelSpec, PAPER_CASES, PaperOutcome, Prbs, SETTLING_MULTIPLE, Scenario,
-    SetpointPrbs, SetpointStep, SimulationSettings, TABLES_HELP, builtin, find_builtin, sample_at,
+    AnalysisSettings, BUILTINS, Builtin, DataSettings, Dither, DitherSignal, Excitation, Load,
+    LoadShape, MAX_SCREENED_SHARE, MAX_SIMULATED_SAMPLES, ModelSpec, PAPER_CASES, PaperOutcome,
+    Prbs, SETTLING_MULTIPLE, Scenario, SetpointPrbs, SetpointStep, SimulationSettings, TABLES_HELP,
+    builtin, find_builtin, sample_at,
 };
 pub use recorded::{
     GAP_FACTOR, INTERVAL_TOLERANCE, IRREGULAR_FACTOR, RecordOptions, RecordReport, RecordedData,

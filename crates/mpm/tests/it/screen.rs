@@ -211,7 +211,14 @@ fn diagnose(dir: &Path, name: &str, text: &str, extra: &[&str]) -> Value {
     }
     let data = write(dir, name, text);
     let out = mpm(&[
-        &["diagnose", "--model", path(&model), "--data", path(&data), "--json"],
+        &[
+            "diagnose",
+            "--model",
+            path(&model),
+            "--data",
+            path(&data),
+            "--json",
+        ],
         extra,
     ]
     .concat());
@@ -223,11 +230,7 @@ fn diagnose(dir: &Path, name: &str, text: &str, extra: &[&str]) -> Value {
 fn located(report: &Value, rule: &str) -> Vec<String> {
     report["located"][rule]
         .as_array()
-        .map(|list| {
-            list.iter()
-                .map(|c| format!("G{}{}", c[0], c[1]))
-                .collect()
-        })
+        .map(|list| list.iter().map(|c| format!("G{}{}", c[0], c[1])).collect())
         .unwrap_or_default()
 }
 
@@ -282,7 +285,11 @@ fn healthy_plant_with_each_fault_locates_nothing() {
     let placements: Vec<(Fault, usize)> = FAULTS
         .iter()
         .map(|&f| (f, 4))
-        .chain([(Fault::Constant, 2), (Fault::Sentinel, 3), (Fault::Sentinel, 0)])
+        .chain([
+            (Fault::Constant, 2),
+            (Fault::Sentinel, 3),
+            (Fault::Sentinel, 0),
+        ])
         .collect();
     let mut cases = Vec::new();
     let mut meta = Vec::new();
@@ -331,7 +338,11 @@ fn healthy_plant_with_each_fault_locates_nothing() {
                 .iter()
                 .find(|v| v["output"] == output)
                 .map(|v| v["verdict"].clone());
-            assert_eq!(verdict, Some(Value::from("not tested")), "seed {seed}, {fault:?}");
+            assert_eq!(
+                verdict,
+                Some(Value::from("not tested")),
+                "seed {seed}, {fault:?}"
+            );
         }
     }
 }
@@ -346,7 +357,11 @@ fn one_wrong_channel_is_still_located_through_each_fault() {
     let placements: Vec<(Fault, usize)> = FAULTS
         .iter()
         .map(|&f| (f, 5))
-        .chain([(Fault::Constant, 1), (Fault::Sentinel, 4), (Fault::Sentinel, 0)])
+        .chain([
+            (Fault::Constant, 1),
+            (Fault::Sentinel, 4),
+            (Fault::Sentinel, 0),
+        ])
         .collect();
     let mut cases = Vec::new();
     let mut meta = Vec::new();
@@ -404,9 +419,8 @@ fn the_quality_rows_name_every_fault_by_column_kind_and_line() {
         row("TI-101", "spike", 4002, 4002, 1),
         row("TI-101", "status", 6002, 6031, 30),
     ]);
-    expected.extend(
-        (0..ROWS / DAY).map(|d| row("AI-201", "spike", d * DAY + 302, d * DAY + 311, 10)),
-    );
+    expected
+        .extend((0..ROWS / DAY).map(|d| row("AI-201", "spike", d * DAY + 302, d * DAY + 311, 10)));
     expected.push(row("PI-301", "flatline", 3002, 3002 + DAY - 1, DAY));
     for newline in ["\n", "\r\n"] {
         let report = diagnose(dir.path(), "all.csv", &csv(&all, newline), &[]);
@@ -462,7 +476,12 @@ fn declared_bad_values_are_missing() {
         .as_array()
         .unwrap()
         .iter()
-        .map(|r| (r["kind"].as_str().unwrap().to_owned(), r["first_line"].as_u64().unwrap()))
+        .map(|r| {
+            (
+                r["kind"].as_str().unwrap().to_owned(),
+                r["first_line"].as_u64().unwrap(),
+            )
+        })
         .collect();
     assert_eq!(
         kinds,

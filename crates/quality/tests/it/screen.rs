@@ -139,9 +139,14 @@ fn a_real_step_is_not_a_spike() {
 fn a_frozen_day_is_a_flatline_and_the_limit_is_per_tag() {
     let mut values = series(5, 10_000);
     let frozen = values[3000];
-    values[3000..3000 + 1440].iter_mut().for_each(|v| *v = frozen);
+    values[3000..3000 + 1440]
+        .iter_mut()
+        .for_each(|v| *v = frozen);
     let (_, result) = run(values.clone(), Role::Output, &ScreenSettings::default());
-    assert_eq!(kinds(&result), vec![(Kind::Flatline, 3002, 3002 + 1439, 1440)]);
+    assert_eq!(
+        kinds(&result),
+        vec![(Kind::Flatline, 3002, 3002 + 1439, 1440)]
+    );
     assert!((result.columns[0].screened_share() - 0.144).abs() < 1e-12);
     // Inputs: off by default, on per tag.
     let (_, result) = run(values.clone(), Role::Input, &ScreenSettings::default());
@@ -149,7 +154,10 @@ fn a_frozen_day_is_a_flatline_and_the_limit_is_per_tag() {
     let mut columns = vec![Column::from_values("FIC-1", Role::Input, values.clone())];
     columns[0].flatline_samples = Some(Some(60));
     let result = screen(&mut columns, &lines(10_000), &ScreenSettings::default()).unwrap();
-    assert_eq!(kinds(&result), vec![(Kind::Flatline, 3002, 3002 + 1439, 1440)]);
+    assert_eq!(
+        kinds(&result),
+        vec![(Kind::Flatline, 3002, 3002 + 1439, 1440)]
+    );
     // A run of exactly the limit + 1 identical values stays; one more is flagged.
     for (run_len, flagged) in [(6, false), (7, true)] {
         let mut values = series(6, 1000);
@@ -180,7 +188,10 @@ fn a_held_analyzer_is_detected_with_its_period_and_phase() {
         let (_, result) = run(held.clone(), Role::Output, &ScreenSettings::default());
         let c = &result.columns[0];
         let hold = c.hold.expect("held");
-        assert_eq!((hold.period, hold.phase, hold.declared), (period, phase, false));
+        assert_eq!(
+            (hold.period, hold.phase, hold.declared),
+            (period, phase, false)
+        );
         assert_eq!(c.untestable, Some(Untestable::Held(hold)));
         assert_eq!(kinds(&result), vec![(Kind::Hold, 2, 10_001, 10_000)]);
         // A held input is reported but stays testable.
@@ -254,7 +265,17 @@ fn a_constant_column_is_untestable_even_with_bad_cells() {
 fn bad_settings_and_lengths_are_refused_by_name() {
     let mut columns = vec![Column::from_values("AI-2", Role::Output, vec![1.0; 10])];
     let err = screen(&mut columns, &lines(9), &ScreenSettings::default()).unwrap_err();
-    assert!(matches!(err, QualityError::Length { len: 10, rows: 9, .. }), "{err}");
+    assert!(
+        matches!(
+            err,
+            QualityError::Length {
+                len: 10,
+                rows: 9,
+                ..
+            }
+        ),
+        "{err}"
+    );
     let bad = ScreenSettings {
         spike_threshold: Some(-1.0),
         ..ScreenSettings::default()

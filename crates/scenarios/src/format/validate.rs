@@ -164,9 +164,10 @@ impl Context<'_> {
         };
         for (name, &v) in &r.flatline {
             tag("flatline", name)?;
-            settings
-                .flatline
-                .push((name.clone(), time(&format!("data.flatline.{name}"), v, true)?));
+            settings.flatline.push((
+                name.clone(),
+                time(&format!("data.flatline.{name}"), v, true)?,
+            ));
         }
         for (name, &v) in &r.hold {
             tag("hold", name)?;

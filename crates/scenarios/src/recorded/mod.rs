@@ -24,9 +24,7 @@ use crate::window::Window;
 
 mod screen;
 
-pub use screen::{
-    ScreenOutcome, ScreenVerdicts, UntestedOutput, screen_record, screen_settings,
-};
+pub use screen::{ScreenOutcome, ScreenVerdicts, UntestedOutput, screen_record, screen_settings};
 
 /// A step between stamps above this many sample times is a gap.
 pub const GAP_FACTOR: f64 = 1.5;

@@ -58,11 +58,9 @@ pub fn screen_settings(data: &DataSettings, sample_time: f64) -> ScreenSettings 
     let defaults = ScreenSettings::default();
     ScreenSettings {
         spike_threshold: data.spike_threshold,
-        spike_max_samples: data
-            .spike_max_time
-            .map_or(defaults.spike_max_samples, |t| {
-                samples(t, sample_time).max(1)
-            }),
+        spike_max_samples: data.spike_max_time.map_or(defaults.spike_max_samples, |t| {
+            samples(t, sample_time).max(1)
+        }),
         output_flatline_samples: match data.flatline_time {
             None => defaults.output_flatline_samples,
             Some(t) => Some(samples(t, sample_time)).filter(|&n| n > 0),
@@ -81,7 +79,11 @@ pub fn screen_record(
     let sample_time = model.matrix.sample_time();
     let data = &model.data;
     let n_u = record.inputs.len();
-    let names: Vec<&String> = model.input_names.iter().chain(&model.output_names).collect();
+    let names: Vec<&String> = model
+        .input_names
+        .iter()
+        .chain(&model.output_names)
+        .collect();
     if flags.len() != names.len() {
         return Err(ScenarioError::Data(
             "screen: one flag column per model signal expected".to_owned(),
@@ -95,9 +97,8 @@ pub fn screen_record(
         .zip(&names)
         .enumerate()
         .map(|(c, ((values, flags), name))| {
-            let per_tag = |table: &[(String, f64)]| {
-                table.iter().find(|(t, _)| t == *name).map(|(_, v)| *v)
-            };
+            let per_tag =
+                |table: &[(String, f64)]| table.iter().find(|(t, _)| t == *name).map(|(_, v)| *v);
             Column {
                 name: (*name).clone(),
                 role: if c < n_u { Role::Input } else { Role::Output },
@@ -155,7 +156,11 @@ pub fn screen_record(
 /// Fills the missing cells of a column taken out of the segmentation: the last
 /// value before (the first value for leading cells), 0 when none is finite.
 fn fill(values: &mut [f64]) {
-    let first = values.iter().copied().find(|v| v.is_finite()).unwrap_or(0.0);
+    let first = values
+        .iter()
+        .copied()
+        .find(|v| v.is_finite())
+        .unwrap_or(0.0);
     let mut last = first;
     for v in values.iter_mut() {
         if v.is_finite() {
