@@ -379,7 +379,7 @@ fn flag_spikes(column: &mut Column, threshold: f64, max_samples: usize) -> Optio
     // diffs[m] is the step from finite cell m to m + 1.
     let jump = |m: usize| {
         let d = diffs[m] - centre;
-        (d.abs() > limit).then_some(d.signum())
+        (d.abs() > limit).then_some(d > 0.0)
     };
     let mut spikes: Vec<usize> = Vec::new();
     let mut m = 0;

@@ -71,10 +71,8 @@ fn a_sentinel_is_a_spike_and_the_test_can_be_turned_off() {
 fn a_sentinel_between_status_cells_is_found_and_the_reader_kinds_are_kept() {
     let mut values = series(2, 2000);
     let mut column = Column::from_values("TI-1", Role::Output, values.clone());
-    for r in 700..730 {
-        column.flags[r] = Some(Kind::Status);
-        values[r] = f64::NAN;
-    }
+    column.flags[700..730].fill(Some(Kind::Status));
+    values[700..730].fill(f64::NAN);
     column.values = values;
     column.values[730] = -9999.0;
     column.flags[1000] = Some(Kind::Empty);
@@ -234,7 +232,7 @@ fn a_declared_period_overrides_the_detection() {
         }
         *v = last;
     }
-    let mut columns = vec![Column::from_values("AI-2", Role::Output, held)];
+    let mut columns = vec![Column::from_values("AI-2", Role::Output, jittered)];
     columns[0].hold = Some(10);
     let result = screen(&mut columns, &lines(3000), &ScreenSettings::default()).unwrap();
     let hold = result.columns[0].hold.unwrap();
