@@ -8,7 +8,9 @@ Plain Python (no numpy), seeded, so the file is the same on every machine.
     python3 make-data.py ROWS OUT.csv [--g11 1.6] [--damage]
 
 --damage adds what historians do: a dropped row, a repeated row, a 30-minute
-outage and a few empty or bad cells.
+outage, a few empty or bad cells, a -9999 sentinel in FIC-101, the AI-2
+analyzer's daily 10-minute calibration (it reads 0.0) and AI-2 as a
+sample-and-hold analyzer that updates every 5 minutes.
 """
 import math
 import random
@@ -42,6 +44,7 @@ def main():
     offset = [sum(gain[i][j] * U0[j] for j in range(3)) for i in range(2)]
     start = datetime(2024, 1, 1, tzinfo=timezone.utc)
     lines = ["t," + ",".join(INPUTS + OUTPUTS)]
+    held = None
     for k in range(rows):
         y = [sum(x[i]) - offset[i] + Y0[i] for i in range(2)]
         v = [0.8 * v[0] + rng.gauss(0, 0.1), 0.6 * v[1] + rng.gauss(0, 0.02)]
@@ -49,7 +52,13 @@ def main():
              0.7 * w[2] + rng.gauss(0, 0.14)]
         u = [U0[j] + w[j] for j in range(3)]
         stamp = (start + timedelta(minutes=k)).strftime("%Y-%m-%dT%H:%M:%SZ")
-        cells = [f"{c:.6g}" for c in u] + [f"{y[0] + v[0]:.6g}", f"{y[1] + v[1]:.6g}"]
+        analyzer = y[1] + v[1]
+        if damage:
+            # The analyzer reports a new value every 5 minutes.
+            if k % 5 == 0:
+                held = analyzer
+            analyzer = held
+        cells = [f"{c:.6g}" for c in u] + [f"{y[0] + v[0]:.6g}", f"{analyzer:.6g}"]
         lines.append(stamp + "," + ",".join(cells))
         for j in range(3):
             history[j] = [u[j]] + history[j][:-1]
@@ -58,6 +67,15 @@ def main():
                 x[i][j] = a[i][j] * x[i][j] + gain[i][j] * (1 - a[i][j]) * history[j][DELAY[i][j]]
     if damage:
         # From the end, so earlier indices stay put. Line n is data row n - 1.
+        for day in range(rows // 1440 + 1):
+            for k in range(day * 1440 + 600, day * 1440 + 610):
+                if k + 1 < len(lines):
+                    cal = lines[k + 1].split(",")
+                    cal[5] = "0"
+                    lines[k + 1] = ",".join(cal)
+        sentinel = lines[2700].split(",")
+        sentinel[1] = "-9999"
+        lines[2700] = ",".join(sentinel)
         bad = lines[2400].split(",")
         bad[5] = "Bad Input"
         lines[2400] = ",".join(bad)

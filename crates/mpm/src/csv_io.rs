@@ -301,6 +301,8 @@ pub fn parse_recorded(
     };
     let mut time_text: Option<Vec<String>> = stamps.as_ref().map(|_| Vec::new());
     let mut repeated = 0usize;
+    let mut text_cells = 0usize;
+    let mut text_examples: Vec<String> = Vec::new();
     let mut values = vec![0.0; used.len()];
     let mut kinds: Vec<Option<quality::Kind>> = vec![None; used.len()];
     let mut flags: Vec<Vec<Option<quality::Kind>>> = vec![Vec::new(); used.len()];
@@ -327,7 +329,21 @@ pub fn parse_recorded(
                     ))
                     .into());
                 }
-                quality::Cell::Missing(kind) => (f64::NAN, Some(kind)),
+                quality::Cell::Missing(kind) => {
+                    // Unknown text is shown as written: it may be a status
+                    // string mpm does not know, or a broken export.
+                    if kind == quality::Kind::Text {
+                        text_cells += 1;
+                        if text_examples.len() < 5 {
+                            text_examples.push(format!(
+                                "line {line}, column {} (`{}`): `{raw}`",
+                                col + 1,
+                                names[col]
+                            ));
+                        }
+                    }
+                    (f64::NAN, Some(kind))
+                }
             };
         }
         let mut time_value = None;
@@ -399,6 +415,18 @@ pub fn parse_recorded(
         return Err(anyhow!(BadInput::new(format!(
             "{shown}: no data rows{why}"
         ))));
+    }
+    if text_cells > 0 {
+        notes.push(format!(
+            "{shown}: {text_cells} cells are text that is not a number or a known status \
+             (they are missing): {}{}",
+            text_examples.join("; "),
+            if text_cells > text_examples.len() {
+                "; …"
+            } else {
+                ""
+            }
+        ));
     }
     if repeated > 0 {
         notes.push(format!(

@@ -342,6 +342,14 @@ fn verdict_lines(model: &ModelSpec, report: &Report) -> String {
     ];
     if let Some(wald) = &v.granger_wald {
         for w in wald {
+            if w.verdict == causality::Verdict::NotTested {
+                let _ = writeln!(
+                    out,
+                    "  {}: Wald rule: not tested (the data screen; see the notes)",
+                    name(w.output)
+                );
+                continue;
+            }
             let mut candidates: Vec<&causality::AssistantPair> = report
                 .assistant
                 .iter()
@@ -376,6 +384,14 @@ fn verdict_lines(model: &ModelSpec, report: &Report) -> String {
     }
     for (method, unit, verdicts) in methods {
         for verdict in verdicts.into_iter().flatten() {
+            if verdict.verdict == causality::Verdict::NotTested {
+                let _ = writeln!(
+                    out,
+                    "  {}: {method}: not tested (the data screen; see the notes)",
+                    name(verdict.output)
+                );
+                continue;
+            }
             let _ = writeln!(
                 out,
                 "  {}: {method}: {} ({}{})",

@@ -129,6 +129,8 @@ pub struct Hold {
     pub phase: usize,
     /// Whether the period was declared (`[data.hold]`) rather than detected.
     pub declared: bool,
+    /// The first row that changes at the phase (`None`: no change there).
+    pub first_update: Option<usize>,
 }
 
 /// Why a whole column cannot be used.
@@ -257,11 +259,7 @@ fn screen_column(
     } else {
         match column.hold {
             Some(1) => None,
-            Some(period) => Some(Hold {
-                period,
-                phase: update_phase(&column.values, period),
-                declared: true,
-            }),
+            Some(period) => Some(hold_at(&column.values, period, true)),
             None => detect_hold(&column.values, settings.max_hold_period),
         }
     };
@@ -468,11 +466,20 @@ fn detect_hold(values: &[f64], max_period: usize) -> Option<Hold> {
     if (multiples as f64) < HOLD_SHARE * gaps.len() as f64 {
         return None;
     }
-    Some(Hold {
+    Some(hold_at(values, period, false))
+}
+
+/// The hold of period `period`: the phase and the first change at it.
+fn hold_at(values: &[f64], period: usize, declared: bool) -> Hold {
+    let phase = update_phase(values, period);
+    Hold {
         period,
-        phase: update_phase(values, period),
-        declared: false,
-    })
+        phase,
+        declared,
+        first_update: change_rows(values)
+            .into_iter()
+            .find(|r| r % period == phase),
+    }
 }
 
 /// Flags runs of identical consecutive finite values longer than `limit` rows.

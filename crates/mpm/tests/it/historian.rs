@@ -432,7 +432,41 @@ fn the_committed_historian_example_gives_what_the_docs_say() {
     let g11 = serde_json::json!([[1, 1]]);
     assert_eq!(report["located"]["granger"], g11);
     assert_eq!(report["located"]["granger_wald"], g11);
-    assert_eq!(report["located"]["decussation"], g11);
+    // AI-2 is a held analyzer: not tested, so decussation (every output
+    // together) is not computed.
+    assert_eq!(report["located"]["decussation"], Value::Null);
+    let ai2 = report["verdicts"]["granger_wald"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|v| v["output"] == 2)
+        .unwrap()
+        .clone();
+    assert_eq!(ai2["verdict"], "not tested");
+    let kinds: Vec<(String, String, u64)> = report["quality"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| {
+            (
+                r["column"].as_str().unwrap().to_owned(),
+                r["kind"].as_str().unwrap().to_owned(),
+                r["first_line"].as_u64().unwrap(),
+            )
+        })
+        .collect();
+    let row = |c: &str, k: &str, l: u64| (c.to_owned(), k.to_owned(), l);
+    assert_eq!(
+        kinds,
+        vec![
+            row("FIC-101", "bad_value", 2671),
+            row("TIC-202", "empty", 1771),
+            row("AI-2", "spike", 601),
+            row("AI-2", "spike", 2012),
+            row("AI-2", "status", 2371),
+            row("AI-2", "hold", 2),
+        ]
+    );
     let data = &report["segments"]["data"];
     assert_eq!(data["used"].as_array().unwrap().len(), 5);
     assert_eq!(data["rows_used"], 2667);

@@ -439,7 +439,10 @@ fn the_quality_rows_name_every_fault_by_column_kind_and_line() {
     );
     let notes = report["notes"].to_string();
     assert!(notes.contains("changes only every 10 samples"), "{notes}");
-    assert!(notes.contains("updates on line 5"), "{notes}");
+    assert!(
+        notes.contains("first update on line 5, then every 10 rows"),
+        "{notes}"
+    );
     // Declared not held: the staircase is analysed (and flatlines are what is left).
     let model = dir.path().join("declared.toml");
     fs::write(
@@ -492,4 +495,74 @@ fn declared_bad_values_are_missing() {
     let report = diagnose(dir.path(), "s.csv", &text, &[]);
     assert_eq!(report["quality"][0]["kind"], "spike");
     assert_eq!(report["quality"].as_array().unwrap().len(), 1);
+}
+
+/// Output numbers after an untested output are mapped back: with AI-201 (output
+/// 2) held and the plant's G32 wrong, the Wald rule locates G32, not G22.
+#[test]
+fn channels_after_an_untested_output_keep_their_names() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases: Vec<(String, String)> = (0..4)
+        .map(|seed| {
+            let data = rows(300 + seed, Some((2, 1, 2.0)));
+            (
+                format!("g32-{seed}.csv"),
+                csv(&cells(&data, &[(Fault::Staircase, 4)]), "\n"),
+            )
+        })
+        .collect();
+    for report in run_all(dir.path(), cases) {
+        assert_eq!(located(&report, "granger_wald"), ["G32"]);
+        assert_eq!(report["channels"].as_array().unwrap().len(), 9);
+        let outputs: Vec<u64> = report["granger"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|p| p["output"].as_u64().unwrap())
+            .collect();
+        assert!(outputs.iter().all(|&o| o == 1 || o == 3), "{outputs:?}");
+    }
+}
+
+/// An output the screen weakened (a frozen stretch of 30 % of its samples) gives
+/// no confident location: the wrong G13 is `ambiguous`, not located, and a note
+/// says how much was removed. Below the share it is located.
+#[test]
+fn a_weakened_output_gives_no_confident_location() {
+    let dir = tempfile::tempdir().unwrap();
+    let data = rows(400, Some((0, 2, 2.0)));
+    let mut frozen = cells(&data, &[]);
+    let stuck = frozen[2000][3].clone();
+    for row in &mut frozen[2000..5000] {
+        row[3] = stuck.clone();
+    }
+    let report = diagnose(dir.path(), "weak.csv", &csv(&frozen, "\n"), &[]);
+    assert!(located(&report, "granger_wald").is_empty(), "{report:#}");
+    let wald = &report["verdicts"]["granger_wald"][0];
+    assert_eq!(
+        (wald["output"].as_u64(), wald["verdict"].as_str()),
+        (Some(1), Some("ambiguous"))
+    );
+    assert!(
+        report["notes"]
+            .to_string()
+            .contains("removed 30.0 % of TI-101's cells"),
+        "{}",
+        report["notes"]
+    );
+    // The same stretch allowed by max_screened_share: located.
+    let model = dir.path().join("lenient.toml");
+    fs::write(&model, model_toml() + "[data]\nmax_screened_share = 0.5\n").unwrap();
+    let data_path = dir.path().join("weak.csv");
+    let out = mpm(&[
+        "diagnose",
+        "--model",
+        path(&model),
+        "--data",
+        path(&data_path),
+        "--json",
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let report: Value = serde_json::from_str(&stdout(&out)).unwrap();
+    assert_eq!(located(&report, "granger_wald"), ["G13"]);
 }

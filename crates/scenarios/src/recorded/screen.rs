@@ -172,11 +172,14 @@ fn fill(values: &mut [f64]) {
 }
 
 fn hold_text(tag: &str, hold: quality::Hold, lines: &[usize], sample_time: f64) -> String {
-    let first = lines.get(hold.phase).copied().unwrap_or(0);
+    let first = hold.first_update.and_then(|r| lines.get(r)).map_or_else(
+        || "no update found".to_owned(),
+        |l| format!("first update on line {l}"),
+    );
     format!(
-        "changes only every {} samples ({} time units; updates on line {first} and every {} \
-         rows after{}): a sample-and-hold analyzer. Declare its period with `[data.hold] \
-         \"{tag}\" = {}` (one sample time: not held)",
+        "changes only every {} samples ({} time units; {first}, then every {} rows{}): a \
+         sample-and-hold analyzer. Declare its period with `[data.hold] \"{tag}\" = {}` (one \
+         sample time: not held)",
         hold.period,
         hold.period as f64 * sample_time,
         hold.period,
