@@ -89,16 +89,36 @@ pub fn evaluate(quick: bool) -> Result<Evaluation> {
 pub fn charts(evaluation: &Evaluation) -> Result<Vec<(String, Chart)>> {
     let mut out = Vec::new();
     for family in FAMILIES {
-        let rows: Vec<RateRow> = evaluation
+        let rows: Vec<&RateRow> = evaluation
             .rows
             .iter()
             .filter(|r| r.scenario == family.scenario)
-            .cloned()
+            .collect();
+        let methods: Vec<figures::RateMethod> = METHODS
+            .iter()
+            .map(|m| figures::RateMethod {
+                key: m.key(),
+                label: m.label(),
+            })
             .collect();
         for rate in RATES {
+            let points: Vec<figures::RatePoint> = rows
+                .iter()
+                .map(|r| figures::RatePoint {
+                    method: &r.method,
+                    magnitude: r.magnitude,
+                    samples: r.samples,
+                    runs: r.runs,
+                    rate: rate.of(r),
+                })
+                .collect();
+            let name = figures::RateName {
+                key: rate.key(),
+                label: rate.label(),
+            };
             out.push((
                 stem(family.scenario, rate),
-                figures::sweep_rates(family.scenario, &rows, rate)?,
+                figures::sweep_rates(family.scenario, &methods, &points, name)?,
             ));
         }
     }
@@ -138,9 +158,12 @@ fn value(row: Option<&RateRow>, rate: Rate) -> Option<f64> {
 
 /// The CSV of every row (`docs/evaluation-rates.csv`).
 pub fn rates_csv(evaluation: &Evaluation) -> String {
-    let mut out = String::from(
-        "method,scenario,magnitude,samples,runs,detected,detected_lo,detected_hi,exact,exact_lo,exact_hi,false_channel,false_channel_lo,false_channel_hi,ambiguous,ambiguous_lo,ambiguous_hi\n",
-    );
+    let mut out = String::from("method,scenario,magnitude,samples,runs");
+    for rate in RATES {
+        let key = rate.key();
+        let _ = write!(out, ",{key},{key}_lo,{key}_hi");
+    }
+    out.push('\n');
     let f = |x: Option<f64>| x.map_or_else(String::new, |v| format!("{v}"));
     for r in &evaluation.rows {
         let _ = write!(
