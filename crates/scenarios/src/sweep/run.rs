@@ -1,10 +1,9 @@
 //! One run of a scenario at every magnitude and length, and the parallel sweep.
 
+use std::ops::Range;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use rayon::prelude::*;
-
-use std::ops::Range;
 
 use super::compare::outcomes;
 use super::counts::{CellCounts, RunResult, Tally};
