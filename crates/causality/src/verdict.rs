@@ -9,7 +9,9 @@
 use serde::Serialize;
 use signal::one_based;
 
-use crate::diagnosis::{AssistantPair, Diagnosis, GrangerPair};
+use crate::assistant::AssistantPair;
+use crate::diagnosis::Diagnosis;
+use crate::pair::GrangerPair;
 use crate::settings::GrangerSettings;
 
 /// How sure a method is about the channels it locates in one output.
@@ -170,6 +172,15 @@ pub struct GrangerVerdicts {
     pub paper: Vec<OutputVerdict>,
     /// Wald rule ([`wald_verdict`]) on the mismatched outputs.
     pub wald: Vec<OutputVerdict>,
+}
+
+impl Diagnosis {
+    /// The verdict and margin per output of the F-test and of both assistant rules
+    /// ([`granger_verdicts`]). Defined here, beside the rules, so that the
+    /// diagnosis does not depend on its verdicts.
+    pub fn verdicts(&self, verdict_settings: &VerdictSettings) -> GrangerVerdicts {
+        granger_verdicts(self, &self.settings, verdict_settings)
+    }
 }
 
 /// The verdict of one output from its tests, `(input, p-value, significant)` per

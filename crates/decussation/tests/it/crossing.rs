@@ -1,12 +1,16 @@
 //! The cross rule, and how it invents a channel from two different mismatches.
 
+use crate::support::diagnose_data;
 use crate::support::{noise, white, wood_berry_noise};
-use decussation::{DecussationResult, DecussationSettings, Whitening, analyse, cross};
+use decussation::{DecussationResult, DecussationSettings, Whitening, cross};
 
 #[test]
 fn row_one_and_columns_one_two_locate_g11_and_g12() {
     // 1-based rows {1}, columns {1, 2} are 0-based {0}, {0, 1}.
-    let located = cross(&[0], &[0, 1]);
+    let located = cross(&decussation::Abnormal {
+        rows: &[0],
+        columns: &[0, 1],
+    });
     assert_eq!(
         located,
         vec![
@@ -50,7 +54,7 @@ fn two_different_mismatches_make_the_crossing_locate_a_healthy_channel() {
     let ds2: Vec<f64> = (0..N).map(|t| v2[t] + 0.6 * u2[t]).collect();
     let baseline_ds = vec![noise(&filters[0], 1.0, 5, N), noise(&filters[1], 1.0, 6, N)];
     let baseline_inputs = vec![white(7, N), white(8, N)];
-    let result = analyse(
+    let result = diagnose_data(
         &decussation::Data::new(&[ds1, ds2], &[u1, u2]),
         &decussation::Data::new(&baseline_ds, &baseline_inputs),
         &Whitening::Configured {

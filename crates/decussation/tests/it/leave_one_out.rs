@@ -1,8 +1,9 @@
 //! The leave-one-out MQI rule and the verdicts of both decussation rules.
 
+use crate::support::diagnose_data;
 use causality::Verdict;
 use decussation::{
-    DecussationResult, DecussationSettings, Whitening, analyse, crossing_verdicts, leave_one_out,
+    DecussationResult, DecussationSettings, Whitening, crossing_verdicts, leave_one_out,
 };
 use signal::Arma;
 
@@ -20,7 +21,7 @@ fn removal_of_the_wrong_channel_gives_the_largest_mqi() {
     let contributions = vec![vec![u1.clone(), u2.iter().map(|u| 3.0 * u).collect()]];
     let filters = [Arma::white()];
     let settings = DecussationSettings::default();
-    let result = analyse(
+    let result = diagnose_data(
         &decussation::Data::new(std::slice::from_ref(&ds), &[u1.clone(), u2.clone()]),
         &decussation::Data::new(&[white(4, n)], &[white(5, n), white(6, n)]),
         &Whitening::Configured {
@@ -77,7 +78,10 @@ fn result(mqi: Vec<f64>, column_shift: Vec<f64>) -> DecussationResult {
         .filter(|&j| column_shift[j] > settings.caid_threshold)
         .collect();
     DecussationResult {
-        located: decussation::cross(&rows, &columns),
+        located: decussation::cross(&decussation::Abnormal {
+            rows: &rows,
+            columns: &columns,
+        }),
         abnormal_rows: rows,
         abnormal_columns: columns,
         caid: vec![],

@@ -1,5 +1,4 @@
 use approx::assert_relative_eq;
-use signal::lag::{lag_columns, lagged};
 use signal::{
     SignalError, check_varying, correlation, correlation_named, covariance, demeaned, mean,
     variance,
@@ -32,24 +31,6 @@ fn undefined_statistics_are_errors() {
             right_len: 3,
             ..
         })
-    ));
-}
-
-#[test]
-fn lagged_columns_align_on_the_estimation_sample() {
-    let x: Vec<f64> = (0..10).map(f64::from).collect();
-    // start = 3: t = 3..9, lag 2 → x(1..7)
-    assert_eq!(
-        lagged(&x, 2, 3).unwrap(),
-        &[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0]
-    );
-    assert_relative_eq!(lagged(&x, 0, 3).unwrap()[0], 3.0);
-    let cols = lag_columns(&x, 1, 3, 3).unwrap();
-    assert_eq!(cols.len(), 3);
-    assert_relative_eq!(cols[2][0], 0.0);
-    assert!(matches!(
-        lagged(&x, 4, 3),
-        Err(SignalError::LagTooLong { lag: 4, start: 3 })
     ));
 }
 
@@ -112,4 +93,32 @@ fn named_correlation_names_the_offending_series() {
         1.0,
         max_relative = 1e-12
     );
+}
+
+#[test]
+fn constant_on_segments_means_constant_within_every_segment() {
+    use signal::{Segments, check_varying_in, is_constant};
+    let series = [1.0, 1.0, 1.0, 1.0, 2.0, 3.0];
+    let both = Segments::new(vec![0..3, 3..6], 6).unwrap();
+    let first = Segments::new(std::iter::once(0..3).collect(), 6).unwrap();
+    assert!(!is_constant(&series, &both));
+    assert!(is_constant(&series, &first));
+    // A step between two constant segments is constant within each of them.
+    let steps = [1.0, 1.0, 1.0, 4.0, 4.0, 4.0];
+    assert!(is_constant(&steps, &both));
+    assert!(!is_constant(&steps, &Segments::whole(6)));
+    // One whole segment is check_varying's rule.
+    assert!(check_varying_in(&steps, &Segments::whole(6), "u_1").is_ok());
+    assert!(matches!(
+        check_varying_in(&steps, &both, "u_1"),
+        Err(SignalError::Constant { what }) if what == "u_1"
+    ));
+    // A NaN outside the segments is not read; inside, it is named with its index.
+    let gap = [1.0, 2.0, f64::NAN, 3.0, 5.0];
+    let around = Segments::new(vec![0..2, 3..5], 5).unwrap();
+    assert!(check_varying_in(&gap, &around, "u_1").is_ok());
+    assert!(matches!(
+        check_varying_in(&gap, &Segments::whole(5), "u_1"),
+        Err(SignalError::NonFinite { index: 2, .. })
+    ));
 }
