@@ -337,6 +337,14 @@ fn verdict_lines(out: &mut dyn Write, model: &ModelSpec, report: &Report) -> io:
     ];
     if let Some(wald) = &v.granger_wald {
         for w in wald {
+            if w.verdict == causality::Verdict::NotTested {
+                writeln!(
+                    out,
+                    "  {}: Wald rule: not tested (the data screen; see the notes)",
+                    name(w.output)
+                )?;
+                continue;
+            }
             let mut candidates: Vec<&causality::AssistantPair> = report
                 .assistant
                 .iter()
@@ -371,6 +379,14 @@ fn verdict_lines(out: &mut dyn Write, model: &ModelSpec, report: &Report) -> io:
     }
     for (method, unit, verdicts) in methods {
         for verdict in verdicts.into_iter().flatten() {
+            if verdict.verdict == causality::Verdict::NotTested {
+                writeln!(
+                    out,
+                    "  {}: {method}: not tested (the data screen; see the notes)",
+                    name(verdict.output)
+                )?;
+                continue;
+            }
             writeln!(
                 out,
                 "  {}: {method}: {} ({}{})",
@@ -568,9 +584,13 @@ fn header(out: &mut dyn Write, report: &Report) -> io::Result<()> {
                 r.lost.short_segments
             )?;
             for (n, seg) in r.used.iter().enumerate() {
+                let cause = match which {
+                    "data" => screen_cause(report, seg.first_line),
+                    _ => String::new(),
+                };
                 writeln!(
                     out,
-                    "  segment {}: lines {}–{}, {} rows, {} analysed",
+                    "  segment {}: lines {}–{}, {} rows, {} analysed{cause}",
                     n + 1,
                     seg.first_line,
                     seg.last_line,
@@ -587,8 +607,82 @@ fn header(out: &mut dyn Write, report: &Report) -> io::Result<()> {
             }
         }
     }
+    if let Some(rows) = &report.quality {
+        screen_summary(out, rows)?;
+    }
     for u in &report.untestable_inputs {
         writeln!(out, "not testable: {} — {}", u.name, u.reason)?;
     }
     Ok(())
+}
+
+/// `screen: TI-1: 1 spike (line 4002); AI-2: 1440 flatline (lines 3002–4441)`:
+/// per column and kind, the cells and the lines of the first stretch.
+fn screen_summary(out: &mut dyn Write, rows: &[quality::QualityRow]) -> io::Result<()> {
+    if rows.is_empty() {
+        return writeln!(out, "screen: nothing found");
+    }
+    writeln!(
+        out,
+        "screen (cells per column and kind; every stretch is in the JSON `quality`):"
+    )?;
+    let mut columns: Vec<&str> = Vec::new();
+    for row in rows {
+        if !columns.contains(&row.column.as_str()) {
+            columns.push(&row.column);
+        }
+    }
+    for column in columns {
+        let mut kinds: Vec<quality::Kind> = Vec::new();
+        for row in rows.iter().filter(|r| r.column == column) {
+            if !kinds.contains(&row.kind) {
+                kinds.push(row.kind);
+            }
+        }
+        let parts: Vec<String> = kinds
+            .iter()
+            .map(|&kind| {
+                let of_kind: Vec<_> = rows
+                    .iter()
+                    .filter(|r| r.column == column && r.kind == kind)
+                    .collect();
+                if kind.is_column_kind() {
+                    return format!("{} (the whole column)", kind.name());
+                }
+                let cells: usize = of_kind.iter().map(|r| r.count).sum();
+                let first = of_kind[0];
+                let lines = if first.first_line == first.last_line {
+                    format!("line {}", first.first_line)
+                } else {
+                    format!("lines {}–{}", first.first_line, first.last_line)
+                };
+                let more = if of_kind.len() > 1 {
+                    format!(", first of {} stretches", of_kind.len())
+                } else {
+                    String::new()
+                };
+                format!("{cells} {} ({lines}{more})", kind.name())
+            })
+            .collect();
+        writeln!(out, "  {column}: {}", parts.join(", "))?;
+    }
+    Ok(())
+}
+
+/// ` (starts after the screened TI-1 spike, line 4002)` when a screened stretch
+/// of the data ends on the line before a segment's first line.
+fn screen_cause(report: &Report, first_line: usize) -> String {
+    let Some(rows) = &report.quality else {
+        return String::new();
+    };
+    let causes: Vec<String> = rows
+        .iter()
+        .filter(|r| !r.kind.is_column_kind() && r.last_line + 1 == first_line)
+        .map(|r| format!("{} {} on line {}", r.column, r.kind.name(), r.last_line))
+        .collect();
+    if causes.is_empty() {
+        String::new()
+    } else {
+        format!(" (starts after the screened {})", causes.join(", "))
+    }
 }

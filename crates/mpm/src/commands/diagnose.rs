@@ -58,6 +58,15 @@ pub struct DiagnoseArgs {
     /// it a pair keeps the test order's AR part (`ar_coefficients_test`).
     #[arg(long)]
     pub coefficients: bool,
+    /// A value the historian writes for "no value" (a sentinel such as -9999):
+    /// cells equal to it are missing. Repeat for several; adds to the model
+    /// file's `[data] bad_values`.
+    #[arg(
+        long = "bad-value",
+        value_name = "NUMBER",
+        allow_negative_numbers = true
+    )]
+    pub bad_values: Vec<f64>,
 }
 
 fn parse_delimiter(text: &str) -> Result<u8> {
@@ -71,16 +80,17 @@ fn parse_delimiter(text: &str) -> Result<u8> {
     }
 }
 
-/// A file read, split into segments, with its ds.
+/// A file read, screened, split into segments, with its ds.
 struct Prepared {
     recorded: Recorded,
+    screen: scenarios::ScreenOutcome,
     window: Window,
     record: scenarios::RecordReport,
 }
 
 fn prepare(path: &Path, model: &ModelSpec, options: &ReadOptions, skip: usize) -> Result<Prepared> {
     let name = shown(path);
-    let recorded = read_recorded(path, model, options)?;
+    let mut recorded = read_recorded(path, model, options)?;
     let rows = recorded.data.lines.len();
     if skip >= rows {
         return Err(BadInput::new(format!(
@@ -88,11 +98,15 @@ fn prepare(path: &Path, model: &ModelSpec, options: &ReadOptions, skip: usize) -
         ))
         .into());
     }
+    let flags = std::mem::take(&mut recorded.flags);
+    let screen = scenarios::screen_record(model, &mut recorded.data, flags)
+        .map_err(|err| BadInput::new(format!("{name}: {err}")))?;
     let (window, record) =
         scenarios::segment_record(model, &recorded.data, &scenarios::RecordOptions { skip })
             .map_err(|err| BadInput::new(format!("{name}: {err}")))?;
     Ok(Prepared {
         recorded,
+        screen,
         window,
         record,
     })
@@ -119,23 +133,55 @@ pub fn run(args: DiagnoseArgs) -> Result<()> {
         crate::csv_io::read_beside(&args.model, name)
     })?;
     model.analysis.granger.coefficients |= args.coefficients;
+    model.data.bad_values.extend(&args.bad_values);
     let data = prepare(&args.data, &model, &options, args.skip)?;
     let base = args
         .baseline
         .as_deref()
         .map(|path| prepare(path, &model, &options, baseline_skip))
         .transpose()?;
-    let mut report = scenarios::diagnose(&model, &data.window, base.as_ref().map(|b| &b.window))
-        .map_err(|err| {
-            let files = match &args.baseline {
-                Some(b) => format!("{} with baseline {}", shown(&args.data), shown(b)),
-                None => shown(&args.data),
-            };
-            BadInput::new(format!("{files}: {err}"))
-        })?;
+    // An output the screen made untestable in either file is not tested.
+    let mut verdicts = data.screen.verdicts.clone();
+    if let Some(b) = &base {
+        for u in &b.screen.verdicts.untested {
+            if !verdicts.untested.iter().any(|d| d.output == u.output) {
+                verdicts.untested.push(scenarios::UntestedOutput {
+                    output: u.output,
+                    reason: format!("in the baseline, {}", u.reason),
+                });
+            }
+        }
+    }
+    let mut report = scenarios::diagnose_screened(
+        &model,
+        &data.window,
+        base.as_ref().map(|b| &b.window),
+        &verdicts,
+    )
+    .map_err(|err| {
+        let files = match &args.baseline {
+            Some(b) => format!("{} with baseline {}", shown(&args.data), shown(b)),
+            None => shown(&args.data),
+        };
+        BadInput::new(format!("{files}: {err}"))
+    })?;
     let mut notes = data.recorded.notes.clone();
+    let data_name = shown(&args.data);
+    notes.extend(
+        data.screen
+            .summary
+            .iter()
+            .map(|line| format!("{data_name}: screen: {line}")),
+    );
     if let Some(b) = &base {
         notes.extend(b.recorded.notes.iter().cloned());
+        let base_name = args.baseline.as_deref().map(shown).unwrap_or_default();
+        notes.extend(
+            b.screen
+                .summary
+                .iter()
+                .map(|line| format!("{base_name}: screen: {line}")),
+        );
     }
     notes.append(&mut report.notes);
     report.notes = notes;
@@ -148,6 +194,7 @@ pub fn run(args: DiagnoseArgs) -> Result<()> {
         data: data.record.clone(),
         baseline: base.as_ref().map(|b| b.record.clone()),
     });
+    report.quality = Some(data.screen.screen.rows.clone());
     report.files = Some(scenarios::FilesReport {
         model: model_name,
         data: shown(&args.data),

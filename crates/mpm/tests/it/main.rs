@@ -7,6 +7,7 @@ mod commands;
 mod golden;
 mod historian;
 mod kinds;
+mod screen;
 mod sweep;
 
 use std::path::Path;

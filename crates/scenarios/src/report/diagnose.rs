@@ -166,6 +166,7 @@ pub fn diagnose(
         },
         segments: None,
         files: None,
+        quality: None,
         version: env!("CARGO_PKG_VERSION"),
     })
 }

@@ -17,3 +17,6 @@ pub use types::{
     ChannelName, FilesReport, LocatedReport, Report, SegmentsReport, SettingsReport,
     UntestableInput, VerdictsReport,
 };
+
+mod screened;
+pub use screened::diagnose_screened;

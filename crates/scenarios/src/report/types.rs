@@ -181,6 +181,10 @@ pub struct Report {
     pub segments: Option<SegmentsReport>,
     /// Files read; `null` for a simulation.
     pub files: Option<FilesReport>,
+    /// What the data screen found in the data file, one row per screened stretch
+    /// of one column (`{column, kind, first_line, last_line, count}`, every row);
+    /// `null` for a simulation.
+    pub quality: Option<Vec<quality::QualityRow>>,
     /// The mpm version that wrote the report.
     pub version: &'static str,
 }
