@@ -108,3 +108,51 @@ fn the_sample_rule_is_a_setting_and_bad_input_is_named() {
         }
     );
 }
+
+#[test]
+fn both_pairs_at_orders_one_to_nine_are_statsmodels_grangercausalitytests() {
+    // Exported once by test_data/macrodata/export-statsmodels.py (statsmodels
+    // 0.15.0, `ssr_ftest`); the same per-lag sample as R.
+    let exported = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../test_data/macrodata/statsmodels-granger.csv"
+    ))
+    .expect("the exported values");
+    let pairs = [
+        (
+            "realcons~realgdp",
+            growth(&macro_column("realcons"), 1.0),
+            growth(&macro_column("realgdp"), 1.0),
+        ),
+        (
+            "realgdp~realinv",
+            growth(&macro_column("realgdp"), 400.0),
+            growth(&macro_column("realinv"), 400.0),
+        ),
+    ];
+    let mut checked = 0;
+    for line in exported.lines().skip(1) {
+        let cells: Vec<&str> = line.split(',').collect();
+        let (_, target, cause) = pairs
+            .iter()
+            .find(|(name, ..)| *name == cells[0])
+            .expect("a known pair");
+        let order: usize = cells[1].parse().unwrap();
+        let (f, p): (f64, f64) = (cells[2].parse().unwrap(), cells[3].parse().unwrap());
+        let df: (usize, usize) = (cells[4].parse().unwrap(), cells[5].parse().unwrap());
+        let test = granger_test(target, cause, order, &GrangerTestSettings::default()).unwrap();
+        assert_eq!((test.df_num, test.df_denom), df, "{line}");
+        assert!(
+            (test.f_stat - f).abs() <= 1e-10 * f,
+            "{line}: F = {}",
+            test.f_stat
+        );
+        assert!(
+            (test.p_value - p).abs() <= 1e-10 * p,
+            "{line}: p = {}",
+            test.p_value
+        );
+        checked += 1;
+    }
+    assert_eq!(checked, 18);
+}
