@@ -92,3 +92,8 @@ pub use error::QualityError;
 pub use screen::{
     Column, ColumnScreen, Hold, QualityRow, Role, Screen, ScreenSettings, Untestable, screen,
 };
+
+/// The README's program, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;
