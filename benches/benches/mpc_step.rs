@@ -179,13 +179,19 @@ fn mpc_step(c: &mut Criterion) {
     bench_path(
         c,
         "fast_path",
-        MpcSettings::paper(2, 2),
+        MpcSettings::paper(mpc::Size {
+            outputs: 2,
+            inputs: 2,
+        }),
         SolvePath::FastPath,
         true,
     );
     let constrained = MpcSettings {
         du_max: vec![Some(0.05), Some(0.05)],
-        ..MpcSettings::paper(2, 2)
+        ..MpcSettings::paper(mpc::Size {
+            outputs: 2,
+            inputs: 2,
+        })
     };
     bench_path(c, "clarabel", constrained, SolvePath::Clarabel, false);
 }
@@ -216,7 +222,10 @@ fn wood_berry_curves(n: usize) -> DiscreteModel {
 /// the same controller with its channels as 120-coefficient step responses
 /// (issue 26: at most 2 × the FOPDT time), on the same replayed measurements.
 fn kinds(c: &mut Criterion) {
-    let settings = MpcSettings::paper(2, 2);
+    let settings = MpcSettings::paper(mpc::Size {
+        outputs: 2,
+        inputs: 2,
+    });
     let measurements = record(&settings);
     let mut group = c.benchmark_group("mpc_step/kinds");
     for (name, model) in [
@@ -248,7 +257,10 @@ fn horizon(c: &mut Criterion) {
     for p in [25, 50, 100, 200] {
         let settings = MpcSettings {
             prediction_horizon: p,
-            ..MpcSettings::paper(2, 2)
+            ..MpcSettings::paper(mpc::Size {
+                outputs: 2,
+                inputs: 2,
+            })
         };
         let measurements = record(&settings);
         let mut mpc = Mpc::new(&nominal(), settings.clone()).expect("valid settings");

@@ -222,7 +222,7 @@ pub struct BoxQp {
 pub fn wood_berry_qp(count: usize) -> BoxQp {
     let model = plant::TransferMatrix::wood_berry().discretize();
     let (outputs, inputs) = (model.outputs(), model.inputs());
-    let settings = mpc::MpcSettings::paper(outputs, inputs); // P = 100, M = 10
+    let settings = mpc::MpcSettings::paper(mpc::Size { outputs, inputs }); // P = 100, M = 10
     let horizon = settings.prediction_horizon;
     let size = inputs * settings.control_horizon;
     let matrix = mpc::dynamic_matrix(&model, &settings);

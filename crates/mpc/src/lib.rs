@@ -44,7 +44,7 @@
 //! use plant::{DiscretePlant, TransferMatrix};
 //!
 //! let model = TransferMatrix::wood_berry().discretize();
-//! let mut settings = MpcSettings::paper(2, 2);
+//! let mut settings = MpcSettings::paper(mpc::Size { outputs: 2, inputs: 2 });
 //! settings.setpoint = vec![1.0, 0.0];
 //! settings.du_max = vec![Some(0.05), Some(0.05)];
 //! let mut mpc = Mpc::new(&model, settings)?;
@@ -84,7 +84,7 @@ pub use error::MpcError;
 pub use qp::dynamic_matrix;
 pub use settings::{
     MAX_CONSTRAINT_ENTRIES, MAX_DECISION_VARIABLES, MAX_FREE_RESPONSE_ENTRIES,
-    MAX_PREDICTED_VALUES, MpcSettings,
+    MAX_PREDICTED_VALUES, MpcSettings, Size,
 };
 pub use solver::{QpFailure, QpStatus};
 

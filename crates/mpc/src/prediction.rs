@@ -16,7 +16,7 @@
 //! Σ_j' T_imjj' Δu_j'(k)`, `T_imjj' = Σ_{l=m+1}^{P} s_ij(l − m) s_ij'(l + 1)`
 //! precomputed: `O(P n_y n_u²)` per step, whatever the curves' length beyond `P`.
 
-use plant::{DiscreteChannel, DiscreteModel, Dynamics};
+use plant::{Channel, DiscreteChannel, DiscreteModel, Dynamics};
 
 fn is_curve(channel: &DiscreteChannel) -> bool {
     matches!(channel.dynamics, Dynamics::StepResponse(_)) && !channel.is_absent()
@@ -25,7 +25,7 @@ fn is_curve(channel: &DiscreteChannel) -> bool {
 fn channels(model: &DiscreteModel) -> impl Iterator<Item = &DiscreteChannel> {
     (0..model.outputs())
         .flat_map(|i| (0..model.inputs()).map(move |j| (i, j)))
-        .map(|(i, j)| model.channel(i, j))
+        .map(|(i, j)| model.channel(Channel::new(i, j)))
 }
 
 /// The longest delay `d` (samples) of any parametric channel of `model`, absent ones
@@ -616,7 +616,7 @@ mod tests {
                         .map(|i| {
                             // Only the curve channels: G12 and G22 of the mixed model.
                             let curve = matches!(
-                                model.channel(i, j).dynamics,
+                                model.channel(Channel::new(i, j)).dynamics,
                                 plant::Dynamics::StepResponse(_)
                             );
                             let s = |l: usize| {

@@ -27,7 +27,7 @@ const SINGULAR_PIVOT: f64 = 1e-13;
 ///
 /// ```
 /// let model = plant::TransferMatrix::wood_berry().discretize();
-/// let settings = mpc::MpcSettings::paper(2, 2);
+/// let settings = mpc::MpcSettings::paper(mpc::Size { outputs: 2, inputs: 2 });
 /// let theta = mpc::dynamic_matrix(&model, &settings);
 /// assert_eq!((theta.nrows(), theta.ncols()), (2 * 100, 2 * 10));
 /// // The first move acts on y1 at l = 1 through G11's first step coefficient…

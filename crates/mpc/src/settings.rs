@@ -61,15 +61,30 @@ pub struct MpcSettings {
     pub du_max: Vec<Option<f64>>,
 }
 
+/// The size of a multivariable controller: how many outputs it controls and how
+/// many inputs it moves.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Size {
+    /// Controlled outputs `n_y`.
+    pub outputs: usize,
+    /// Manipulated inputs `n_u`.
+    pub inputs: usize,
+}
+
 impl MpcSettings {
     /// [`MpcSettings::paper`] sized by `model`: one weight and set-point per output,
     /// one move weight per input.
     pub fn for_model(model: &DiscreteModel) -> Self {
-        Self::paper(model.outputs(), model.inputs())
+        Self::paper(crate::Size {
+            outputs: model.outputs(),
+            inputs: model.inputs(),
+        })
     }
 
-    /// The paper's controller: `P = 100`, `M = 10`, `q = 1`, `λ = 1`, `r = 0`, no bounds.
-    pub fn paper(outputs: usize, inputs: usize) -> Self {
+    /// The paper's controller: `P = 100`, `M = 10`, `q = 1`, `λ = 1`, `r = 0`, no bounds,
+    /// for a plant of `size`.
+    pub fn paper(size: Size) -> Self {
+        let Size { outputs, inputs } = size;
         Self {
             prediction_horizon: 100,
             control_horizon: 10,

@@ -49,7 +49,7 @@ proptest! {
             u_min: vec![Some(-1e3), Some(-1e3)],
             u_max: vec![Some(1e3), None],
             du_max: vec![Some(1e2), Some(1e2)],
-            ..MpcSettings::paper(2, 2)
+            ..MpcSettings::paper(crate::Size { outputs: 2, inputs: 2 })
         };
         let mut mpc = driven(settings, seed, steps, scale);
         let y = [scale * 0.5, -scale * 0.25];
@@ -112,7 +112,10 @@ fn constrained_solutions_meet_the_kkt_conditions_with_active_bounds() {
         u_min: vec![Some(-0.3), Some(-0.2)],
         u_max: vec![Some(0.25), Some(0.3)],
         du_max: vec![Some(0.03), Some(0.05)],
-        ..MpcSettings::paper(2, 2)
+        ..MpcSettings::paper(crate::Size {
+            outputs: 2,
+            inputs: 2,
+        })
     };
     let mut checked = 0;
     for seed in 0..12 {
@@ -171,7 +174,10 @@ fn polishing_reaches_the_optimum_from_any_starting_guess() {
         u_min: vec![Some(-0.3), Some(-0.2)],
         u_max: vec![Some(0.25), Some(0.3)],
         du_max: vec![Some(0.03), Some(0.05)],
-        ..MpcSettings::paper(2, 2)
+        ..MpcSettings::paper(crate::Size {
+            outputs: 2,
+            inputs: 2,
+        })
     };
     let mut rng = ChaCha8Rng::seed_from_u64(99);
     let mut checked = 0;
@@ -220,7 +226,10 @@ fn all_bounds(prediction_horizon: usize, control_horizon: usize) -> MpcSettings 
         u_min: vec![Some(-0.3), Some(-0.2)],
         u_max: vec![Some(0.25), Some(0.3)],
         du_max: vec![Some(0.03), Some(0.05)],
-        ..MpcSettings::paper(2, 2)
+        ..MpcSettings::paper(crate::Size {
+            outputs: 2,
+            inputs: 2,
+        })
     }
 }
 
@@ -289,7 +298,10 @@ fn a_polish_that_gives_up_applies_clarabels_answer_and_is_counted() {
         u_min: vec![None, Some(0.0)],
         u_max: vec![None, Some(0.0)],
         du_max: vec![Some(0.05), Some(0.05)],
-        ..MpcSettings::paper(2, 2)
+        ..MpcSettings::paper(crate::Size {
+            outputs: 2,
+            inputs: 2,
+        })
     };
     let run = |round_limit: Option<usize>| {
         let mut mpc = Mpc::new(&model, settings.clone()).expect("valid settings");

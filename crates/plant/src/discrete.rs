@@ -1,7 +1,7 @@
 //! Discretized channels, step responses and the simulation state of a plant.
 
 use crate::error::PlantError;
-use signal::LagMatrix;
+use signal::{Channel, LagMatrix};
 
 /// One first-order section: `x(k+1) = a x(k) + b1 u(k−d) + b2 u(k−d−1)`, the
 /// channel's output is `x` (SPEC §2.2; `a = 1` is an integrator).
@@ -343,8 +343,9 @@ impl DiscreteModel {
         self.sample_time
     }
 
-    /// Channel input `input` → output `output` (0-based). Panics when out of range.
-    pub fn channel(&self, output: usize, input: usize) -> &DiscreteChannel {
+    /// The discretized `channel`. Panics when out of range.
+    pub fn channel(&self, channel: Channel) -> &DiscreteChannel {
+        let (output, input) = (channel.output, channel.input);
         assert!(output < self.outputs && input < self.inputs);
         &self.channels[output * self.inputs + input]
     }
@@ -357,7 +358,7 @@ impl DiscreteModel {
         let rows = (0..self.outputs)
             .map(|i| {
                 (0..self.inputs)
-                    .map(|j| self.channel(i, j).delay + 1)
+                    .map(|j| self.channel(Channel::new(i, j)).delay + 1)
                     .collect()
             })
             .collect();
@@ -390,7 +391,7 @@ impl DiscreteModel {
 
     /// Whether output `output` (0-based) has an integrating channel.
     pub fn output_integrates(&self, output: usize) -> bool {
-        (0..self.inputs).any(|j| self.channel(output, j).is_integrating())
+        (0..self.inputs).any(|j| self.channel(Channel::new(output, j)).is_integrating())
     }
 }
 

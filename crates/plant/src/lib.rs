@@ -14,9 +14,9 @@
 //! estimated disturbance is `ds = y − Ĝ u` (SPEC §2.6).
 //!
 //! ```
-//! use plant::{DiscretePlant, TransferMatrix};
+//! use plant::{Channel, DiscretePlant, TransferMatrix};
 //! let model = TransferMatrix::wood_berry().discretize();
-//! let g21 = model.channel(1, 0);
+//! let g21 = model.channel(Channel::new(1, 0));
 //! assert_eq!(g21.delay, 7);
 //! assert!((g21.first_order().unwrap().a - 0.912339).abs() < 1e-6);
 //! // A unit step on u1: y2 stays zero through the dead time, then rises.

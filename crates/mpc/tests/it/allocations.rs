@@ -50,7 +50,14 @@ fn advancing_the_plant_allocates_nothing() {
 #[test]
 fn the_fast_path_allocates_nothing() {
     let model = TransferMatrix::wood_berry().discretize();
-    let mut mpc = Mpc::new(&model, MpcSettings::paper(2, 2)).expect("valid settings");
+    let mut mpc = Mpc::new(
+        &model,
+        MpcSettings::paper(mpc::Size {
+            outputs: 2,
+            inputs: 2,
+        }),
+    )
+    .expect("valid settings");
     let mut count = 0;
     let mut on_fast_path = 0;
     for k in 0..200 {
@@ -73,7 +80,10 @@ fn a_warm_start_hit_allocates_nothing() {
     let model = TransferMatrix::wood_berry().discretize();
     let settings = MpcSettings {
         du_max: vec![Some(0.6), Some(0.6)],
-        ..MpcSettings::paper(2, 2)
+        ..MpcSettings::paper(mpc::Size {
+            outputs: 2,
+            inputs: 2,
+        })
     };
     let mut mpc = Mpc::new(&model, settings).expect("valid settings");
     let mut plant = DiscretePlant::new(model);

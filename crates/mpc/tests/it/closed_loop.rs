@@ -39,7 +39,10 @@ fn a_setpoint_step_on_y1_is_tracked_without_offset_and_y2_returns() {
     let (outputs, _, mpc) = run(
         &model,
         model.clone(),
-        MpcSettings::paper(2, 2),
+        MpcSettings::paper(mpc::Size {
+            outputs: 2,
+            inputs: 2,
+        }),
         500,
         |k| if k >= 20 { [1.0, 0.0] } else { [0.0, 0.0] },
         |_| [0.0, 0.0],
@@ -72,7 +75,10 @@ fn a_step_output_disturbance_is_rejected_without_offset() {
     let (outputs, _, mpc) = run(
         &model,
         model.clone(),
-        MpcSettings::paper(2, 2),
+        MpcSettings::paper(mpc::Size {
+            outputs: 2,
+            inputs: 2,
+        }),
         500,
         |_| [0.0, 0.0],
         disturbance,
@@ -101,7 +107,10 @@ fn with_a_mismatched_plant_the_loop_is_still_offset_free() {
     let (outputs, _, _) = run(
         &nominal.discretize(),
         plant_model,
-        MpcSettings::paper(2, 2),
+        MpcSettings::paper(mpc::Size {
+            outputs: 2,
+            inputs: 2,
+        }),
         700,
         |k| if k >= 10 { [1.0, -0.5] } else { [0.0, 0.0] },
         |_| [0.0, 0.0],

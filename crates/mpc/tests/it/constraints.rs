@@ -43,7 +43,10 @@ fn no_applied_move_exceeds_du_max() {
     let du_max = [0.04, 0.03];
     let settings = MpcSettings {
         du_max: vec![Some(du_max[0]), Some(du_max[1])],
-        ..MpcSettings::paper(2, 2)
+        ..MpcSettings::paper(mpc::Size {
+            outputs: 2,
+            inputs: 2,
+        })
     };
     let v = noise(3, 350);
     let (_, inputs, mpc) = run(
@@ -80,7 +83,10 @@ fn no_applied_input_leaves_the_box() {
     let settings = MpcSettings {
         u_min: vec![Some(lo[0]), Some(lo[1])],
         u_max: vec![Some(hi[0]), Some(hi[1])],
-        ..MpcSettings::paper(2, 2)
+        ..MpcSettings::paper(mpc::Size {
+            outputs: 2,
+            inputs: 2,
+        })
     };
     let v = noise(4, 350);
     let (_, inputs, mpc) = run(
@@ -115,7 +121,10 @@ fn an_infeasible_qp_is_a_status_and_the_input_is_held() {
     let mut settings = MpcSettings {
         setpoint: vec![1.0, 0.0],
         du_max: vec![Some(0.1), Some(0.1)],
-        ..MpcSettings::paper(2, 2)
+        ..MpcSettings::paper(mpc::Size {
+            outputs: 2,
+            inputs: 2,
+        })
     };
     let mut mpc = Mpc::new(&model, settings.clone()).expect("valid settings");
     let mut plant = DiscretePlant::new(model);

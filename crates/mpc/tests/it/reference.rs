@@ -49,7 +49,14 @@ fn replaying_the_reference_noise_reproduces_u_y_and_ds() {
         .expect("valid mismatch");
     let model = nominal.discretize();
     let mut plant = DiscretePlant::new(mismatched.discretize());
-    let mut mpc = Mpc::new(&model, MpcSettings::paper(2, 2)).expect("paper settings");
+    let mut mpc = Mpc::new(
+        &model,
+        MpcSettings::paper(mpc::Size {
+            outputs: 2,
+            inputs: 2,
+        }),
+    )
+    .expect("paper settings");
 
     let rows = read_trajectory();
     assert_eq!(rows.len(), 600);

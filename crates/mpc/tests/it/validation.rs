@@ -11,7 +11,10 @@ fn wood_berry() -> DiscreteModel {
 /// and `Mpc::new`, naming `field`; returns the error for further checks.
 fn refused(field: &str, change: impl FnOnce(&mut MpcSettings)) -> MpcError {
     let model = wood_berry();
-    let mut settings = MpcSettings::paper(2, 2);
+    let mut settings = MpcSettings::paper(mpc::Size {
+        outputs: 2,
+        inputs: 2,
+    });
     change(&mut settings);
     let error = settings.validate(&model).expect_err("invalid settings");
     assert_eq!(error.field(), Some(field), "{error}");
@@ -24,7 +27,13 @@ fn refused(field: &str, change: impl FnOnce(&mut MpcSettings)) -> MpcError {
 #[test]
 fn the_paper_settings_sized_by_the_model_are_valid() {
     let settings = MpcSettings::for_model(&wood_berry());
-    assert_eq!(settings, MpcSettings::paper(2, 2));
+    assert_eq!(
+        settings,
+        MpcSettings::paper(mpc::Size {
+            outputs: 2,
+            inputs: 2
+        })
+    );
     let channel = plant::Fopdt {
         gain: 2.0,
         time_constant: 5.0,
@@ -74,7 +83,10 @@ fn bad_horizons_are_refused() {
         s.control_horizon = 500;
     });
     assert!(error.to_string().contains("dynamic matrix"), "{error}");
-    let mut largest = MpcSettings::paper(2, 2);
+    let mut largest = MpcSettings::paper(mpc::Size {
+        outputs: 2,
+        inputs: 2,
+    });
     largest.prediction_horizon = mpc::MAX_PREDICTED_VALUES / 2;
     largest
         .validate(&wood_berry())
@@ -108,7 +120,10 @@ fn bad_bounds_are_refused_with_the_input_named() {
     refused("du_max", |s| s.du_max = vec![None, Some(-1.0)]);
     refused("u_max", |s| s.u_max = vec![Some(f64::INFINITY), None]);
     // Equal bounds pin the input: legal.
-    let mut pinned = MpcSettings::paper(2, 2);
+    let mut pinned = MpcSettings::paper(mpc::Size {
+        outputs: 2,
+        inputs: 2,
+    });
     pinned.u_min = vec![Some(0.0), None];
     pinned.u_max = vec![Some(0.0), None];
     pinned
@@ -154,7 +169,10 @@ fn an_input_nothing_weighted_sees_needs_a_move_weight() {
     let settings = MpcSettings {
         output_weight: vec![1.0, 0.0],
         move_weight: vec![1.0, 0.0],
-        ..MpcSettings::paper(2, 2)
+        ..MpcSettings::paper(mpc::Size {
+            outputs: 2,
+            inputs: 2,
+        })
     };
     settings.validate(&model).expect("each field is in range");
     let error = Mpc::new(&model, settings.clone()).expect_err("H is singular");
@@ -169,7 +187,14 @@ fn an_input_nothing_weighted_sees_needs_a_move_weight() {
 
 #[test]
 fn bad_measurements_are_errors_and_change_nothing() {
-    let mut mpc = Mpc::new(&wood_berry(), MpcSettings::paper(2, 2)).expect("valid");
+    let mut mpc = Mpc::new(
+        &wood_berry(),
+        MpcSettings::paper(mpc::Size {
+            outputs: 2,
+            inputs: 2,
+        }),
+    )
+    .expect("valid");
     let error = mpc.step(&[1.0]).expect_err("one entry short");
     assert_eq!(
         error,
@@ -198,22 +223,41 @@ fn bad_measurements_are_errors_and_change_nothing() {
 
 #[test]
 fn horizons_cannot_change_on_a_running_controller() {
-    let mut mpc = Mpc::new(&wood_berry(), MpcSettings::paper(2, 2)).expect("valid");
+    let mut mpc = Mpc::new(
+        &wood_berry(),
+        MpcSettings::paper(mpc::Size {
+            outputs: 2,
+            inputs: 2,
+        }),
+    )
+    .expect("valid");
     let error = mpc
         .update_settings(MpcSettings {
             control_horizon: 5,
-            ..MpcSettings::paper(2, 2)
+            ..MpcSettings::paper(mpc::Size {
+                outputs: 2,
+                inputs: 2,
+            })
         })
         .expect_err("init-only");
     assert_eq!(error.field(), Some("control_horizon"));
     let error = mpc
         .update_settings(MpcSettings {
             move_weight: vec![-1.0, 1.0],
-            ..MpcSettings::paper(2, 2)
+            ..MpcSettings::paper(mpc::Size {
+                outputs: 2,
+                inputs: 2,
+            })
         })
         .expect_err("negative weight");
     assert_eq!(error.field(), Some("move_weight"));
-    assert_eq!(mpc.settings(), &MpcSettings::paper(2, 2));
+    assert_eq!(
+        mpc.settings(),
+        &MpcSettings::paper(mpc::Size {
+            outputs: 2,
+            inputs: 2
+        })
+    );
 }
 
 /// A 2 × 2 model whose channel (1, 2) has a dead time of `delay` samples.
@@ -241,7 +285,10 @@ fn a_free_response_map_too_large_for_memory_is_refused() {
     let model = long_delay_model(20_000.0);
     let settings = MpcSettings {
         prediction_horizon: 20_005,
-        ..MpcSettings::paper(2, 2)
+        ..MpcSettings::paper(mpc::Size {
+            outputs: 2,
+            inputs: 2,
+        })
     };
     assert!(settings.prediction_horizon * model.outputs() <= mpc::MAX_PREDICTED_VALUES);
     let error = settings.validate(&model).expect_err("F is too large");
@@ -264,9 +311,12 @@ fn a_free_response_map_too_large_for_memory_is_refused() {
 
     // The paper's Wood-Berry controller is far below the cap:
     // F is 200 × (4 + 2 · 9 + 2) = 4800 entries.
-    MpcSettings::paper(2, 2)
-        .validate(&wood_berry())
-        .expect("Wood-Berry with P = 100");
+    MpcSettings::paper(mpc::Size {
+        outputs: 2,
+        inputs: 2,
+    })
+    .validate(&wood_berry())
+    .expect("Wood-Berry with P = 100");
 }
 
 #[test]
@@ -277,7 +327,10 @@ fn the_free_response_cap_is_exactly_the_allocated_size() {
     let largest = mpc::MAX_FREE_RESPONSE_ENTRIES / (2 * 210);
     let accepted = MpcSettings {
         prediction_horizon: largest,
-        ..MpcSettings::paper(2, 2)
+        ..MpcSettings::paper(mpc::Size {
+            outputs: 2,
+            inputs: 2,
+        })
     };
     accepted.validate(&model).expect("at the cap");
     let refused = MpcSettings {
@@ -311,7 +364,7 @@ fn state_maps_too_large_for_memory_are_refused_on_the_control_horizon() {
     let settings = MpcSettings {
         prediction_horizon: 99,
         control_horizon: 1,
-        ..MpcSettings::paper(1, inputs)
+        ..MpcSettings::paper(mpc::Size { outputs: 1, inputs })
     };
     let error = settings.validate(&model).expect_err("G F is too large");
     assert_eq!(error.field(), Some("control_horizon"), "{error}");
@@ -343,7 +396,10 @@ fn a_constrained_qp_too_large_for_memory_is_refused_on_the_control_horizon() {
     // The largest M it names passes, one more does not: rows · n = 16 M² ≤ 4e6.
     let most = (mpc::MAX_CONSTRAINT_ENTRIES as f64 / 16.0).sqrt().floor() as usize;
     assert!(text.contains(&format!("at most {most} ")), "{text}");
-    let mut settings = MpcSettings::paper(2, 2);
+    let mut settings = MpcSettings::paper(mpc::Size {
+        outputs: 2,
+        inputs: 2,
+    });
     all_bounds(&mut settings);
     settings.prediction_horizon = 1_000;
     settings.control_horizon = most;
@@ -354,7 +410,10 @@ fn a_constrained_qp_too_large_for_memory_is_refused_on_the_control_horizon() {
     let free = MpcSettings {
         prediction_horizon: 1_000,
         control_horizon: 1_000,
-        ..MpcSettings::paper(2, 2)
+        ..MpcSettings::paper(mpc::Size {
+            outputs: 2,
+            inputs: 2,
+        })
     };
     free.validate(&wood_berry()).expect("no constraint rows");
     assert_eq!(free.constraint_rows(2), 0);

@@ -24,7 +24,10 @@ pub(crate) fn constrained_run(warm_start: Option<usize>, samples: usize) -> Run 
         .discretize();
     let settings = MpcSettings {
         du_max: vec![Some(0.6), Some(0.6)],
-        ..MpcSettings::paper(2, 2)
+        ..MpcSettings::paper(mpc::Size {
+            outputs: 2,
+            inputs: 2,
+        })
     };
     let mut mpc = Mpc::new(&nominal.discretize(), settings).expect("valid settings");
     mpc.set_warm_start(warm_start.is_some());

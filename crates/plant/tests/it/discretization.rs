@@ -1,5 +1,5 @@
 use approx::assert_abs_diff_eq;
-use plant::{DiscretePlant, Fopdt, TransferMatrix};
+use plant::{Channel, DiscretePlant, Fopdt, TransferMatrix};
 use proptest::prelude::*;
 
 #[test]
@@ -13,7 +13,7 @@ fn wood_berry_coefficients_match_the_spec_table() {
         (1, 1, 0.932912, -1.301508, 3),
     ];
     for (i, j, a, b1, d) in table {
-        let c = model.channel(i, j);
+        let c = model.channel(Channel::new(i, j));
         let section = c.first_order().unwrap();
         assert_abs_diff_eq!(section.a, a, epsilon = 1e-6);
         assert_abs_diff_eq!(section.b1, b1, epsilon = 1e-6);
@@ -34,7 +34,7 @@ fn step_responses_wait_out_the_dead_time_and_settle_to_the_gain() {
     for (channel, fopdt) in matrix.channels() {
         let fopdt = fopdt.as_fopdt().unwrap();
         let (i, j) = (channel.output, channel.input);
-        let d = model.channel(i, j).delay;
+        let d = model.channel(Channel::new(i, j)).delay;
         let at = |l: usize| s[(l - 1) * 4 + i * 2 + j];
         for l in 1..=d {
             assert_abs_diff_eq!(at(l), 0.0);
@@ -75,7 +75,7 @@ fn fractional_dead_time_matches_the_continuous_response() {
     };
     let matrix = TransferMatrix::new(vec![vec![fopdt]], 1.0).unwrap();
     let model = matrix.discretize();
-    let channel = model.channel(0, 0);
+    let channel = model.channel(Channel::new(0, 0));
     assert_eq!(channel.delay, 2);
     assert!(channel.fractional && channel.first_order().unwrap().b2 != 0.0);
     assert_eq!(model.max_total_lag(), 4);
@@ -96,7 +96,7 @@ fn dead_time_of_whole_samples_at_a_small_sample_time_is_whole() {
     let model = TransferMatrix::new(vec![vec![fopdt]], 0.1)
         .unwrap()
         .discretize();
-    let c = model.channel(0, 0);
+    let c = model.channel(Channel::new(0, 0));
     assert_eq!((c.delay, c.fractional), (30, false));
 }
 

@@ -151,7 +151,7 @@ fn every_kind_samples_its_continuous_step_response_exactly() {
             );
         }
         // The dead time: zero through d, non-zero from d + 1 on.
-        let d = model.channel(0, 0).delay;
+        let d = model.channel(Channel::new(0, 0)).delay;
         assert_eq!(d, (dead_time / ts).floor() as usize, "{name}");
         let s = model.step_response(d + 1);
         assert!(s[..d].iter().all(|&x| x == 0.0) && s[d] != 0.0, "{name}");
@@ -219,8 +219,11 @@ fn a_curve_built_from_a_channels_step_response_simulates_as_that_channel() {
     for (channel, ramps) in cases {
         let parametric = single(channel.clone(), 1.0).discretize();
         let curve = single(curve_of(channel.clone(), 1.0, 400, ramps), 1.0).discretize();
-        assert_eq!(curve.channel(0, 0).delay, parametric.channel(0, 0).delay);
-        assert_eq!(curve.channel(0, 0).is_integrating(), ramps);
+        assert_eq!(
+            curve.channel(Channel::new(0, 0)).delay,
+            parametric.channel(Channel::new(0, 0)).delay
+        );
+        assert_eq!(curve.channel(Channel::new(0, 0)).is_integrating(), ramps);
         let u = random_inputs(9, 1, 2000);
         let a = plant::simulate(&parametric, &u).unwrap();
         let b = plant::simulate(&curve, &u).unwrap();
@@ -252,8 +255,11 @@ fn a_blank_channel_is_exactly_zero_and_a_ramping_curve_goes_on_rising() {
     )
     .unwrap();
     let model = matrix.discretize();
-    assert!(model.channel(0, 0).is_absent() && model.channel(0, 0).total_lag() == 0);
-    assert_eq!(model.channel(0, 1).delay, 2);
+    assert!(
+        model.channel(Channel::new(0, 0)).is_absent()
+            && model.channel(Channel::new(0, 0)).total_lag() == 0
+    );
+    assert_eq!(model.channel(Channel::new(0, 1)).delay, 2);
     assert_eq!(model.nominal_lags().to_rows(), vec![vec![1, 3]]);
     assert!(model.output_integrates(0) && matrix.output_integrates(0));
     let s = model.step_response(8);

@@ -1,4 +1,4 @@
-use plant::{DiscretePlant, Fopdt, PlantError, TransferMatrix};
+use plant::{Channel, DiscretePlant, Fopdt, PlantError, TransferMatrix};
 
 fn one(gain: f64, time_constant: f64, dead_time: f64) -> Result<TransferMatrix, PlantError> {
     let ok = Fopdt {
@@ -132,5 +132,5 @@ fn a_sample_time_too_small_for_the_time_constant_is_refused() {
     let model = TransferMatrix::new(vec![vec![fopdt]], 1e-6)
         .unwrap()
         .discretize();
-    assert!(!model.channel(0, 0).is_absent());
+    assert!(!model.channel(Channel::new(0, 0)).is_absent());
 }

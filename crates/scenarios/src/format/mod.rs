@@ -319,7 +319,7 @@ impl Scenario {
         let discrete = self.model.matrix.discretize();
         let longest_window_lag = (0..discrete.outputs())
             .flat_map(|i| (0..discrete.inputs()).map(move |j| (i, j)))
-            .map(|(i, j)| discrete.channel(i, j).delay + 2)
+            .map(|(i, j)| discrete.channel(Channel::new(i, j)).delay + 2)
             .max()
             .unwrap_or(0);
         let largest_lag = order.max(longest_window_lag);

@@ -369,7 +369,10 @@ impl Context<'_> {
         model: &ModelSpec,
     ) -> Result<MpcSettings, ScenarioError> {
         let (ny, nu) = (model.matrix.outputs(), model.matrix.inputs());
-        let mut settings = MpcSettings::paper(ny, nu);
+        let mut settings = MpcSettings::paper(mpc::Size {
+            outputs: ny,
+            inputs: nu,
+        });
         let Some(raw) = raw else {
             self.check_mpc(&settings, model, None)?;
             return Ok(settings);

@@ -1,7 +1,7 @@
 //! The plant of a closed-loop run: fixed from sample 0, or switching channels at
 //! the mismatch onsets.
 
-use plant::{DiscreteModel, DiscretePlant, Mismatch};
+use plant::{Channel, DiscreteModel, DiscretePlant, Mismatch};
 
 use crate::error::ScenarioError;
 use crate::format::{Scenario, sample_at};
@@ -84,7 +84,9 @@ impl SwitchingPlant {
         let depth = phases
             .iter()
             .flat_map(|(_, model)| {
-                (0..ny).flat_map(move |i| (0..nu).map(move |j| model.channel(i, j).deepest_lag()))
+                (0..ny).flat_map(move |i| {
+                    (0..nu).map(move |j| model.channel(Channel::new(i, j)).deepest_lag())
+                })
             })
             .max()
             .unwrap_or(0)
@@ -92,7 +94,7 @@ impl SwitchingPlant {
             + 1;
         let mut internal_start = vec![0];
         for index in 0..ny * nu {
-            let channel = phases[0].1.channel(index / nu, index % nu);
+            let channel = phases[0].1.channel(Channel::new(index / nu, index % nu));
             internal_start.push(internal_start[index] + channel.internal_len());
         }
         Ok(Self {
@@ -139,7 +141,7 @@ impl SwitchingPlant {
         };
         for (index, state) in self.states.iter_mut().enumerate() {
             let (i, j) = (index / self.inputs, index % self.inputs);
-            let channel = model.channel(i, j);
+            let channel = model.channel(Channel::new(i, j));
             let internal =
                 &mut self.internal[self.internal_start[index]..self.internal_start[index + 1]];
             debug_assert_eq!(internal.len(), channel.internal_len());

@@ -117,7 +117,7 @@ fn a_three_by_three_process_with_fractional_dead_times_locates_its_mismatch() {
     let scenario = Scenario::from_toml(text, "three-by-three.toml").unwrap();
     let discrete = scenario.model.matrix.discretize();
     assert!(
-        discrete.channel(0, 1).fractional,
+        discrete.channel(Channel::new(0, 1)).fractional,
         "1.3 min at Ts = 0.5 is 2.6 samples"
     );
     let report = scenario.run().unwrap().report;
