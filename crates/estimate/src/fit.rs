@@ -1,0 +1,418 @@
+//! The estimator of one channel: a grid over the dead time, Levenberg–Marquardt
+//! over gain and time constant at each grid point, intervals from the Jacobian at
+//! the optimum. One algorithm, read top to bottom: [`estimate`] prepares the fixed
+//! parts of the objective, `fit_at` solves one dead time, `conclude` checks the
+//! optimum and computes the intervals.
+
+use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
+use nalgebra::storage::Owned;
+use nalgebra::{DVector, Dyn, OMatrix, U2, Vector2};
+use plant::{Fopdt, TransferMatrix};
+use signal::{Channel, Problem, Segments};
+use statrs::distribution::{ContinuousCDF, StudentsT};
+
+use crate::error::EstimateError;
+use crate::response::{Whitening, respond};
+use crate::result::{ChannelEstimate, DeadTimeProfile, IllPosed, Interval, Outcome};
+use crate::settings::EstimateSettings;
+
+/// Parameters of the fit: `K`, `τ`, `θ`.
+const PARAMETERS: usize = 3;
+
+/// Estimates channel `channel`'s FOPDT parameters from `problem`'s data: the
+/// prediction-error fit
+///
+/// `min Σ_t [H_i⁻¹(q)(ds_i(t) − (G(K, τ, θ) − Ĝ_ij)(q) u_j(t))]²`
+///
+/// over the residual rows of every segment, with `Ĝ_ij` the model's channel,
+/// the other channels of output `i` taken as right, and `H_i⁻¹(q) = 1 − Σ_k α_k
+/// q^{−k}` from `noise` (`α_1 … α_n`, the AR form of output `i`'s noise model, as
+/// the assistant noise model uses: `signal::Arma::ar_expansion`, or the AR fit of
+/// the baseline's `ds_i`). `G(K, τ, θ)` is `plant::Fopdt::discretize`, the plant's
+/// exact ZOH discretization.
+///
+/// An ill-posed fit is an `Ok(Outcome::IllPosed(reason))`; `Err` is bad input.
+pub fn estimate(
+    problem: &Problem<'_>,
+    model: &TransferMatrix,
+    channel: Channel,
+    noise: &[f64],
+    settings: &EstimateSettings,
+) -> Result<Outcome, EstimateError> {
+    settings.validate()?;
+    check_sizes(problem, model, channel)?;
+    if let Some(index) = noise.iter().position(|a| !a.is_finite()) {
+        return Err(EstimateError::NoiseFilter {
+            output: channel.output + 1,
+            index: index + 1,
+        });
+    }
+    let model_channel = model.channel(channel);
+    let start = match model_channel.as_fopdt() {
+        Some(f) if !f.is_absent() => *f,
+        _ => {
+            let model_kind = if model_channel.is_absent() {
+                "absent"
+            } else {
+                model_channel.kind()
+            };
+            return Ok(Outcome::IllPosed(IllPosed::UnsupportedChannel {
+                model_kind,
+            }));
+        }
+    };
+    let segments = problem.segments();
+    let input = problem.data().inputs.series()[channel.input];
+    if signal::is_constant(input, segments) {
+        return Ok(Outcome::IllPosed(IllPosed::NoExcitation));
+    }
+    let ts = model.sample_time();
+    let warm_up = settings
+        .warm_up
+        .unwrap_or_else(|| (5.0 * start.time_constant / ts + start.dead_time / ts).ceil() as usize)
+        .max(noise.len());
+    let whitening = Whitening::new(noise, segments, warm_up);
+    if whitening.rows() < 10 * PARAMETERS {
+        return Ok(Outcome::IllPosed(IllPosed::TooFewSamples {
+            rows: whitening.rows(),
+        }));
+    }
+
+    // ds_i + Ĝ_ij u_j: what the estimated channel must explain, whitened once.
+    let ds = problem.data().disturbance.series()[channel.output];
+    let mut base = vec![0.0; ds.len()];
+    respond(&model_channel.discretize(ts), input, segments, &mut base);
+    base.iter_mut().zip(ds).for_each(|(b, d)| *b += d);
+    let mut target = vec![0.0; whitening.rows()];
+    whitening.apply(&base, &mut target);
+
+    let fixed = Fixed {
+        input,
+        segments,
+        whitening,
+        target,
+        sample_time: ts,
+        bounds: (
+            start.time_constant / settings.time_constant_range,
+            start.time_constant * settings.time_constant_range,
+        ),
+    };
+    let grid = dead_time_grid(start.dead_time, ts, settings.dead_time_span);
+    let fits: Vec<GridFit> = grid
+        .iter()
+        .map(|&dead_time| fit_at(&fixed, &start, dead_time, settings))
+        .collect();
+    Ok(conclude(&fixed, &start, channel, &fits, settings))
+}
+
+fn check_sizes(
+    problem: &Problem<'_>,
+    model: &TransferMatrix,
+    channel: Channel,
+) -> Result<(), EstimateError> {
+    for (what, m, d) in [
+        ("outputs", model.outputs(), problem.outputs()),
+        ("inputs", model.inputs(), problem.inputs()),
+    ] {
+        if m != d {
+            return Err(EstimateError::Dimension {
+                what,
+                model: m,
+                data: d,
+            });
+        }
+    }
+    if channel.output >= model.outputs() || channel.input >= model.inputs() {
+        return Err(EstimateError::UnknownChannel {
+            channel,
+            outputs: model.outputs(),
+            inputs: model.inputs(),
+        });
+    }
+    Ok(())
+}
+
+/// `θ̂ + k Ts` for `k = −span … span`, the negative ones left out.
+fn dead_time_grid(model: f64, ts: f64, span: usize) -> Vec<f64> {
+    let span = span as i64;
+    (-span..=span)
+        .map(|k| model + k as f64 * ts)
+        // A tolerance of a millionth of a sample keeps θ̂ − θ̂ = 0 on the grid.
+        .filter(|&theta| theta >= -1e-6 * ts)
+        .map(|theta| theta.max(0.0))
+        .collect()
+}
+
+/// What every grid point shares.
+struct Fixed<'a> {
+    input: &'a [f64],
+    segments: &'a Segments,
+    whitening: Whitening,
+    /// `H⁻¹(ds + Ĝ u)` on the residual rows.
+    target: Vec<f64>,
+    sample_time: f64,
+    /// `τ`'s bounds.
+    bounds: (f64, f64),
+}
+
+impl Fixed<'_> {
+    /// `H⁻¹ G(1, τ, θ) u` on the residual rows: the response is linear in `K`.
+    fn unit_response(&self, time_constant: f64, dead_time: f64, scratch: &mut [f64]) -> Vec<f64> {
+        let unit = Fopdt {
+            gain: 1.0,
+            time_constant,
+            dead_time,
+        };
+        respond(
+            &unit.discretize(self.sample_time),
+            self.input,
+            self.segments,
+            scratch,
+        );
+        let mut whitened = vec![0.0; self.whitening.rows()];
+        self.whitening.apply(scratch, &mut whitened);
+        whitened
+    }
+}
+
+/// Levenberg–Marquardt's view of one dead time: parameters `(K, τ)`, residuals
+/// `e = H⁻¹(ds + Ĝu) − K H⁻¹ G(1, τ, θ) u`.
+struct DeadTimeProblem<'a> {
+    fixed: &'a Fixed<'a>,
+    dead_time: f64,
+    parameters: Vector2<f64>,
+    /// `H⁻¹ G(1, τ, θ) u` at the current `τ`.
+    unit: Vec<f64>,
+    scratch: Vec<f64>,
+}
+
+impl DeadTimeProblem<'_> {
+    /// The Jacobian's τ column by a central difference of the unit response
+    /// (relative step 1e-5: truncation and rounding errors both near 1e-10).
+    fn time_constant_derivative(&mut self) -> Vec<f64> {
+        let tau = self.parameters[1];
+        let h = 1e-5 * tau;
+        let up = self
+            .fixed
+            .unit_response(tau + h, self.dead_time, &mut self.scratch);
+        let down = self
+            .fixed
+            .unit_response(tau - h, self.dead_time, &mut self.scratch);
+        up.iter()
+            .zip(&down)
+            .map(|(u, d)| (u - d) / (2.0 * h))
+            .collect()
+    }
+
+    fn objective(&self) -> f64 {
+        let k = self.parameters[0];
+        self.fixed
+            .target
+            .iter()
+            .zip(&self.unit)
+            .map(|(t, g)| (t - k * g).powi(2))
+            .sum()
+    }
+}
+
+impl LeastSquaresProblem<f64, Dyn, U2> for DeadTimeProblem<'_> {
+    type ParameterStorage = Owned<f64, U2>;
+    type ResidualStorage = Owned<f64, Dyn>;
+    type JacobianStorage = Owned<f64, Dyn, U2>;
+
+    fn set_params(&mut self, parameters: &Vector2<f64>) {
+        let (low, high) = self.fixed.bounds;
+        self.parameters = Vector2::new(parameters[0], parameters[1].clamp(low, high));
+        self.unit = self
+            .fixed
+            .unit_response(self.parameters[1], self.dead_time, &mut self.scratch);
+    }
+
+    fn params(&self) -> Vector2<f64> {
+        self.parameters
+    }
+
+    fn residuals(&self) -> Option<DVector<f64>> {
+        let k = self.parameters[0];
+        let e = DVector::from_iterator(
+            self.unit.len(),
+            self.fixed
+                .target
+                .iter()
+                .zip(&self.unit)
+                .map(|(t, g)| t - k * g),
+        );
+        e.iter().all(|v| v.is_finite()).then_some(e)
+    }
+
+    fn jacobian(&self) -> Option<OMatrix<f64, Dyn, U2>> {
+        let mut this = DeadTimeProblem {
+            fixed: self.fixed,
+            dead_time: self.dead_time,
+            parameters: self.parameters,
+            unit: Vec::new(),
+            scratch: vec![0.0; self.scratch.len()],
+        };
+        let d_tau = this.time_constant_derivative();
+        let k = self.parameters[0];
+        let rows = self.unit.len();
+        let jacobian = OMatrix::<f64, Dyn, U2>::from_fn(rows, |r, c| {
+            if c == 0 { -self.unit[r] } else { -k * d_tau[r] }
+        });
+        jacobian.iter().all(|v| v.is_finite()).then_some(jacobian)
+    }
+}
+
+/// The optimum at one dead time.
+struct GridFit {
+    dead_time: f64,
+    gain: f64,
+    time_constant: f64,
+    objective: f64,
+    /// `JᵀJ` at the optimum, `[[a, b], [b, c]]`.
+    information: [f64; 3],
+    converged: Result<(), String>,
+}
+
+fn fit_at(
+    fixed: &Fixed<'_>,
+    start: &Fopdt,
+    dead_time: f64,
+    settings: &EstimateSettings,
+) -> GridFit {
+    let mut problem = DeadTimeProblem {
+        fixed,
+        dead_time,
+        parameters: Vector2::zeros(),
+        unit: Vec::new(),
+        scratch: vec![0.0; fixed.input.len()],
+    };
+    problem.set_params(&Vector2::new(start.gain, start.time_constant));
+    let (mut problem, report) = LevenbergMarquardt::new()
+        .with_patience(settings.max_evaluations)
+        .minimize(problem);
+    let converged = if report.termination.was_successful() {
+        Ok(())
+    } else {
+        Err(format!("{:?}", report.termination))
+    };
+    let d_tau = problem.time_constant_derivative();
+    let k = problem.parameters[0];
+    let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+    let information = [
+        dot(&problem.unit, &problem.unit),
+        k * dot(&problem.unit, &d_tau),
+        k * k * dot(&d_tau, &d_tau),
+    ];
+    GridFit {
+        dead_time,
+        gain: k,
+        time_constant: problem.parameters[1],
+        objective: problem.objective(),
+        information,
+        converged,
+    }
+}
+
+/// The best grid point, checked for every ill-posed case, with its intervals.
+fn conclude(
+    fixed: &Fixed<'_>,
+    start: &Fopdt,
+    channel: Channel,
+    fits: &[GridFit],
+    settings: &EstimateSettings,
+) -> Outcome {
+    let ill = Outcome::IllPosed;
+    let Some((best_index, best)) = fits
+        .iter()
+        .enumerate()
+        .filter(|(_, f)| f.objective.is_finite())
+        .min_by(|a, b| a.1.objective.total_cmp(&b.1.objective))
+    else {
+        return ill(IllPosed::FlatObjective);
+    };
+    if let Err(termination) = &best.converged {
+        return ill(IllPosed::NotConverged {
+            termination: termination.clone(),
+        });
+    }
+    let (low, high) = fixed.bounds;
+    for bound in [low, high] {
+        if (best.time_constant - bound).abs() <= 1e-9 * bound {
+            return ill(IllPosed::TimeConstantAtBound { bound });
+        }
+    }
+    let below = best_index.checked_sub(1).map(|i| fits[i].objective);
+    let above = fits.get(best_index + 1).map(|f| f.objective);
+    let flat = |s: Option<f64>| s.is_none_or(|s| s - best.objective <= 1e-12 * best.objective);
+    if flat(below) && flat(above) {
+        return ill(IllPosed::FlatObjective);
+    }
+    // The lower end of the grid is an edge unless it is θ = 0, a true bound.
+    let at_lower_edge = best_index == 0 && best.dead_time > 0.0;
+    if at_lower_edge || best_index + 1 == fits.len() {
+        return ill(IllPosed::DeadTimeAtGridEdge {
+            dead_time: best.dead_time,
+        });
+    }
+    let [a, b, c] = best.information;
+    let determinant = a * c - b * b;
+    if !(a > 0.0 && c > 0.0 && determinant > 1e-12 * a * c) {
+        return ill(IllPosed::FlatObjective);
+    }
+    let rows = fixed.whitening.rows();
+    let residual_variance = best.objective / (rows - PARAMETERS) as f64;
+    let quantile = StudentsT::new(0.0, 1.0, (rows - PARAMETERS) as f64)
+        .map(|t| t.inverse_cdf(0.5 + settings.confidence / 2.0))
+        .unwrap_or(f64::NAN);
+    let half_gain = quantile * (residual_variance * c / determinant).sqrt();
+    let half_tau = quantile * (residual_variance * a / determinant).sqrt();
+    for (parameter, half, value) in [
+        ("gain", half_gain, best.gain),
+        ("time_constant", half_tau, best.time_constant),
+    ] {
+        let relative_half_width = half / value.abs();
+        // A NaN width (no quantile, a zero estimate) is ill-posed too.
+        if relative_half_width.is_nan() || relative_half_width > settings.max_relative_half_width {
+            return ill(IllPosed::LittleExcitation {
+                parameter,
+                relative_half_width,
+            });
+        }
+    }
+    let interval = |value: f64, half: f64| Interval {
+        value,
+        low: value - half,
+        high: value + half,
+    };
+    Outcome::Estimated(ChannelEstimate {
+        channel,
+        model: *start,
+        gain: interval(best.gain, half_gain),
+        time_constant: interval(best.time_constant, half_tau),
+        dead_time: best.dead_time,
+        dead_time_profile: DeadTimeProfile {
+            below,
+            at: best.objective,
+            above,
+        },
+        residual_variance,
+        residual_rows: rows,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_grid_keeps_the_fraction_and_stops_at_zero() {
+        let grid = dead_time_grid(2.5, 1.0, 3);
+        let expected = [0.5, 1.5, 2.5, 3.5, 4.5, 5.5];
+        assert_eq!(grid.len(), expected.len());
+        for (g, e) in grid.iter().zip(expected) {
+            approx::assert_abs_diff_eq!(*g, e, epsilon = 1e-12);
+        }
+        assert_eq!(dead_time_grid(2.0, 1.0, 2).len(), 5);
+    }
+}
