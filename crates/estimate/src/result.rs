@@ -117,6 +117,20 @@ pub enum IllPosed {
 }
 
 impl IllPosed {
+    /// The reason's key, as serialized in `kind`: `no-excitation`, …
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Self::NoExcitation => "no-excitation",
+            Self::LittleExcitation { .. } => "little-excitation",
+            Self::FlatObjective => "flat-objective",
+            Self::TimeConstantAtBound { .. } => "time-constant-at-bound",
+            Self::DeadTimeAtGridEdge { .. } => "dead-time-at-grid-edge",
+            Self::NotConverged { .. } => "not-converged",
+            Self::TooFewSamples { .. } => "too-few-samples",
+            Self::UnsupportedChannel { .. } => "unsupported-channel",
+        }
+    }
+
     /// One sentence for a report.
     pub fn describe(&self) -> String {
         match self {

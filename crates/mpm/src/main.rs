@@ -6,8 +6,10 @@
 
 mod charts;
 mod commands;
+mod corrected;
 mod csv_io;
 mod error;
+mod estimates_text;
 mod output;
 mod progress;
 mod text;

@@ -213,6 +213,7 @@ fn analysis_body(out: &mut dyn Write, model: &ModelSpec, report: &Report) -> io:
     }
     other_methods(out, report)?;
     verdict_lines(out, model, report)?;
+    crate::estimates_text::write_estimates(out, report)?;
     for note in &report.notes {
         writeln!(out, "Note: {note}")?;
     }

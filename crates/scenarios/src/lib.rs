@@ -19,6 +19,7 @@
 #![warn(missing_docs)]
 #![warn(clippy::print_stdout, clippy::print_stderr)]
 
+mod corrected;
 mod error;
 mod format;
 mod recorded;
@@ -28,6 +29,7 @@ mod simulation;
 pub mod sweep;
 mod window;
 
+pub use corrected::corrected_model;
 pub use error::{Location, ScenarioError};
 pub use format::{
     AnalysisSettings, BUILTINS, Builtin, DataSettings, Dither, DitherSignal, Excitation, Load,
@@ -41,8 +43,9 @@ pub use recorded::{
     screen_settings, segment_record,
 };
 pub use report::{
-    ChannelName, FilesReport, LocatedReport, MethodRun, Report, SegmentsReport, SettingsReport,
-    UntestableInput, VerdictsReport, diagnose, diagnose_screened,
+    ChannelName, EstimateOptions, EstimateRow, EstimateRule, EstimatesReport, FilesReport,
+    LocatedReport, MethodRun, NotEstimated, Report, SegmentsReport, SettingsReport,
+    UntestableInput, VerdictsReport, diagnose, diagnose_screened, estimate_located,
 };
 pub use run::RunOutcome;
 // The types this crate's API takes and returns, so that one dependency suffices to
@@ -52,6 +55,7 @@ pub use causality::{
     ReferenceKind, Segments, Solver,
 };
 pub use decussation::{DecussationResult, DecussationSettings, LeaveOneOut};
+pub use estimate::{ChannelEstimate, EstimateSettings, IllPosed, Interval};
 pub use mpc::MpcSettings;
 pub use partial_correlation::PartialCorrelationResult;
 pub use plant::{Channel, Mismatch, NoiseModel, TransferMatrix};

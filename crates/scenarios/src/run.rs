@@ -2,7 +2,7 @@
 
 use crate::error::ScenarioError;
 use crate::format::Scenario;
-use crate::report::{Report, diagnose};
+use crate::report::{EstimateOptions, Report, diagnose, estimate_located};
 use crate::simulation::{ClosedLoopData, ControllerReport, Sample, healthy, scenario_plant};
 use crate::window::Window;
 
@@ -87,11 +87,10 @@ impl Scenario {
         data: &ClosedLoopData,
         baseline: &ClosedLoopData,
     ) -> Result<Report, ScenarioError> {
-        let mut report = diagnose(
-            &self.model,
-            &self.window(data),
-            Some(&self.window(baseline)),
-        )?;
+        let window = self.window(data);
+        let mut report = diagnose(&self.model, &window, Some(&self.window(baseline)))?;
+        report.estimates =
+            estimate_located(&self.model, &window, &report, &EstimateOptions::default());
         report.scenario = self.name.clone();
         report.notes.extend(self.window_notes());
         report.truth = Some(self.truth());

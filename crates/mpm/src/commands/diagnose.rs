@@ -50,7 +50,9 @@ pub struct DiagnoseArgs {
     /// Also write report.json, report.txt, the ds series (ds.csv,
     /// baseline-ds.csv) and the charts of every pair (variance against order,
     /// coefficients against the noise reference; SVG and PNG, named
-    /// `G21-y2-u1-variance.svg`, …) and of the Wald statistics here.
+    /// `G21-y2-u1-variance.svg`, …) and of the Wald statistics here; and, when
+    /// a located channel was estimated, model-corrected.toml (the model file with
+    /// those channels replaced by the estimates, comments and other keys kept).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Also write every order's coefficients of every model (AR, ARX full,
@@ -207,6 +209,12 @@ pub fn run(args: DiagnoseArgs) -> Result<()> {
         to_file(&dir.join("report.txt"), |out| {
             Ok(text::diagnosis_report(out, &model, &report)?)
         })?;
+        crate::corrected::write_corrected(
+            &dir.join("model-corrected.toml"),
+            &text,
+            &shown(&args.model),
+            &report,
+        )?;
         to_file(&dir.join("ds.csv"), |out| {
             Ok(write_ds(out, &model, &data.recorded, &data.window)?)
         })?;

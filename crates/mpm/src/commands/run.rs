@@ -26,7 +26,9 @@ pub struct RunArgs {
     #[arg(long)]
     pub json: bool,
     /// Also write each scenario's data CSV, baseline CSV, JSON report and charts
-    /// (SVG and PNG per pair, named `<scenario>-G21-y2-u1-variance.svg`, …) here.
+    /// (SVG and PNG per pair, named `<scenario>-G21-y2-u1-variance.svg`, …) here,
+    /// and `<scenario>-model-corrected.toml` when a located channel was estimated
+    /// (the scenario file with its `[model]` channels replaced by the estimates).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Samples to drop before the diagnosed window (data and baseline). Default:
@@ -69,7 +71,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
     progress.finish();
 
     if let Some(dir) = &args.out {
-        for (scenario, outcome) in scenarios.iter().zip(&outcomes) {
+        for ((scenario, outcome), spec) in scenarios.iter().zip(&outcomes).zip(&names) {
             let name = &scenario.name;
             to_file(&dir.join(format!("{name}.csv")), |out| {
                 Ok(write_run(out, &scenario.model, &outcome.data)?)
@@ -81,6 +83,12 @@ pub fn run(args: &RunArgs) -> Result<()> {
                 write_json(out, &outcome.report)
             })?;
             charts::write_charts(dir, Some(name), &scenario.model, &outcome.report)?;
+            crate::corrected::write_corrected(
+                &dir.join(format!("{name}-model-corrected.toml")),
+                &crate::corrected::scenario_text(spec)?,
+                spec,
+                &outcome.report,
+            )?;
         }
     }
     let reports: Vec<&Report> = outcomes.iter().map(|o| &o.report).collect();

@@ -148,6 +148,7 @@ pub fn diagnose(
         partial_correlation: partial,
         located,
         verdicts,
+        estimates: None,
         controller: None,
         notes,
         inputs: model.input_names.clone(),

@@ -3,15 +3,20 @@
 //! Arrows inside: `diagnose` runs the pairwise Granger diagnosis and, through
 //! `methods` (one [`MethodRun`] rule for every auxiliary method), the others;
 //! `inputs` maps the tested inputs back to the model's once; `types` holds what
-//! is serialized; `contributions` the leave-one-out MQI's channel contributions.
+//! is serialized; `contributions` the leave-one-out MQI's channel contributions;
+//! `estimates` the FOPDT estimates of the located channels.
 
 mod contributions;
 mod diagnose;
+mod estimates;
 mod inputs;
 mod methods;
 mod types;
 
 pub use diagnose::diagnose;
+pub use estimates::{
+    EstimateOptions, EstimateRow, EstimateRule, EstimatesReport, NotEstimated, estimate_located,
+};
 pub use methods::MethodRun;
 pub use types::{
     ChannelName, FilesReport, LocatedReport, Report, SegmentsReport, SettingsReport,

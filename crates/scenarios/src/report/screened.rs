@@ -73,6 +73,8 @@ pub fn diagnose_screened(
             w.reason
         ));
     }
+    // Estimated last, from the final verdicts (a weakened output locates nothing).
+    report.estimates = super::estimate_located(model, data, &report, &Default::default());
     Ok(report)
 }
 

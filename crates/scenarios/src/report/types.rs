@@ -163,6 +163,10 @@ pub struct Report {
     pub reference: ReferenceKind,
     /// Mismatched outputs whose input a Granger rule did not locate.
     pub not_located: NotLocated,
+    /// The FOPDT estimates of the located channels and the channels not estimated
+    /// (`null` when the location rule did not run, and from [`crate::diagnose()`]
+    /// alone: a run and `diagnose_screened` fill it, sweeps do not).
+    pub estimates: Option<super::EstimatesReport>,
     /// Controller counters of the simulated run; `null` for recorded data.
     pub controller: Option<ControllerReport>,
     /// What could not be computed and why.

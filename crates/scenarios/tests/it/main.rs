@@ -1,6 +1,7 @@
 //! Integration tests of the `scenarios` crate.
 
 mod end_to_end;
+mod estimates;
 mod files;
 mod kinds;
 mod realistic;

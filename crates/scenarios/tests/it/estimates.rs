@@ -1,0 +1,130 @@
+//! Closing the loop (issue 24): estimate the located channels, write the
+//! corrected model, diagnose the same data against it — nothing is located.
+
+use scenarios::{
+    Channel, EstimateOptions, ModelSpec, Window, corrected_model, diagnose, estimate_located,
+    find_builtin,
+};
+
+/// Runs `name` at seeds `0..10`, each: simulate, diagnose (configured noise
+/// model, no baseline), estimate, correct the model file, recompute `ds` with the
+/// corrected model from the same `u`, `y`, diagnose again. Every estimated
+/// channel's output is no longer mismatched (no causal pair) and nothing
+/// estimated is located again; when the first diagnosis located every true
+/// channel, the second locates nothing at all. A channel the first diagnosis
+/// calls `ambiguous` has no estimate, so its output cannot be corrected. Returns
+/// the seeds that closed completely.
+fn close_the_loop(name: &str) -> usize {
+    let builtin = find_builtin(name).unwrap();
+    let mut closed = 0;
+    for seed in 0..10 {
+        let mut scenario = scenarios::builtin(name).unwrap();
+        scenario.simulation.seed = seed;
+        let truth = scenario.truth();
+        let data = scenario.simulate_data().unwrap();
+        let window = scenario.window(&data);
+        let report = diagnose(&scenario.model, &window, None).unwrap();
+        let estimates = estimate_located(
+            &scenario.model,
+            &window,
+            &report,
+            &EstimateOptions::default(),
+        )
+        .unwrap();
+        let estimated: Vec<Channel> = estimates.rows.iter().map(|r| r.estimate.channel).collect();
+        assert!(
+            estimated.iter().all(|c| truth.contains(c))
+                && estimates
+                    .not_estimated
+                    .iter()
+                    .all(|n| n.kind == "ambiguous"),
+            "{name} seed {seed}: {estimates:?}"
+        );
+
+        let text = corrected_model(builtin.text, &estimates, name).unwrap();
+        let corrected = ModelSpec::from_toml(&text, "model-corrected.toml").unwrap();
+        let ds = plant::estimated_disturbance(
+            &corrected.matrix.discretize(),
+            &data.inputs,
+            &data.outputs,
+        )
+        .unwrap();
+        let again = Window::from_record(&data.inputs, &ds, scenario.window_start());
+        let second = diagnose(&corrected, &again, None).unwrap();
+        let located = second.located.granger_wald.clone().unwrap();
+        for c in &estimated {
+            assert!(
+                !located.contains(c) && !second.mismatched_outputs.contains(&c.output),
+                "{name} seed {seed}: {c} still mismatched after the correction {:?}",
+                estimates.rows
+            );
+        }
+        if estimated == truth {
+            assert_eq!(located, vec![], "{name} seed {seed}: {:?}", estimates.rows);
+            closed += 1;
+        }
+    }
+    eprintln!("{name}: {closed} of 10 seeds closed completely");
+    closed
+}
+
+#[test]
+fn the_corrected_g21_gain_model_locates_nothing_on_the_same_data() {
+    assert_eq!(close_the_loop("wood-berry-g21-gain"), 10);
+}
+
+/// G21 (τ × 2) is located and corrected on every seed; G12 (gain × 1.5) only
+/// where the Wald rule is not ambiguous on y1 (2 of these 10 seeds without a
+/// baseline), and there the corrected model locates nothing.
+#[test]
+fn the_corrected_two_mismatch_model_locates_nothing_on_the_same_data() {
+    assert!(close_the_loop("wood-berry-g12-gain-g21-tau") >= 2);
+}
+
+#[test]
+fn the_corrected_file_keeps_comments_and_other_keys() {
+    let name = "wood-berry-g21-gain";
+    let builtin = find_builtin(name).unwrap();
+    let scenario = scenarios::builtin(name).unwrap();
+    let data = scenario.simulate_data().unwrap();
+    let window = scenario.window(&data);
+    let report = diagnose(&scenario.model, &window, None).unwrap();
+    let estimates = estimate_located(
+        &scenario.model,
+        &window,
+        &report,
+        &EstimateOptions::default(),
+    )
+    .unwrap();
+    let text = corrected_model(builtin.text, &estimates, name).unwrap();
+    // Every comment line of the built-in is still there, and the [[mismatch]].
+    for line in builtin
+        .text
+        .lines()
+        .filter(|l| l.trim_start().starts_with('#'))
+    {
+        assert!(text.contains(line), "lost comment {line:?}");
+    }
+    assert!(text.contains("[[mismatch]]"));
+    assert!(text.contains("# G21: gain 6.6 → "), "{text}");
+    let corrected = ModelSpec::from_toml(&text, "corrected").unwrap();
+    let g21 = corrected
+        .matrix
+        .channel(Channel::new(1, 0))
+        .as_fopdt()
+        .unwrap();
+    let row = &estimates.rows[0].estimate;
+    approx::assert_relative_eq!(g21.gain, row.gain.value, max_relative = 1e-3);
+    approx::assert_relative_eq!(
+        g21.time_constant,
+        row.time_constant.value,
+        max_relative = 1e-3
+    );
+    // The other channels are untouched.
+    let g11 = corrected
+        .matrix
+        .channel(Channel::new(0, 0))
+        .as_fopdt()
+        .unwrap();
+    approx::assert_abs_diff_eq!(g11.gain, 12.8, epsilon = 0.0);
+}
