@@ -128,3 +128,29 @@ fn the_corrected_file_keeps_comments_and_other_keys() {
         .unwrap();
     approx::assert_abs_diff_eq!(g11.gain, 12.8, epsilon = 0.0);
 }
+
+/// An ambiguous verdict gives a reason, not numbers: the two-mismatch case at
+/// seed 0, where the Wald rule cannot pick between G11 and G12 on y1.
+#[test]
+fn an_ambiguous_channel_is_listed_with_its_reason_not_estimated() {
+    let mut scenario = scenarios::builtin("wood-berry-g12-gain-g21-tau").unwrap();
+    scenario.simulation.seed = 0;
+    let window = scenario.window(&scenario.simulate_data().unwrap());
+    let report = diagnose(&scenario.model, &window, None).unwrap();
+    let estimates = estimate_located(
+        &scenario.model,
+        &window,
+        &report,
+        &EstimateOptions::default(),
+    )
+    .unwrap();
+    let g12 = Channel::new(0, 1);
+    assert!(estimates.rows.iter().all(|r| r.estimate.channel != g12));
+    let listed = estimates
+        .not_estimated
+        .iter()
+        .find(|n| n.channel == g12)
+        .expect("G12 listed");
+    assert_eq!(listed.kind, "ambiguous");
+    assert!(listed.reason.contains("ambiguous"), "{}", listed.reason);
+}
