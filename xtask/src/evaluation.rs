@@ -233,6 +233,62 @@ fn rate_table(out: &mut String, evaluation: &Evaluation, scenario: &str, rate: R
     );
 }
 
+/// The largest confidently-false rate of `method` over the family's magnitudes at
+/// `n`, as its row (the cell to print), or `None` when no row has the rate.
+fn worst_confident<'a>(
+    evaluation: &'a Evaluation,
+    scenario: &str,
+    method: Method,
+    n: usize,
+) -> Option<&'a RateRow> {
+    magnitudes(evaluation, scenario)
+        .into_iter()
+        .filter_map(|m| find(evaluation, scenario, method, m, n))
+        .filter(|r| Rate::ConfidentFalse.of(r)[0].is_some())
+        .max_by(|a, b| {
+            let v = |r: &RateRow| Rate::ConfidentFalse.of(r)[0].unwrap_or(0.0);
+            v(a).total_cmp(&v(b))
+        })
+}
+
+/// Per method and swept length, the worst confidently-false rate over the
+/// magnitudes (with the magnitude where it happens): how often a verdict says
+/// `located` and names a healthy channel.
+fn confident_table(out: &mut String, evaluation: &Evaluation, scenario: &str) {
+    let _ = writeln!(
+        out,
+        "Confidently false (a healthy channel in the located set of an output whose verdict \
+         is `located`), the worst magnitude at each N:\n"
+    );
+    let mut header = vec!["method".to_owned()];
+    header.extend(evaluation.samples.iter().map(|n| format!("N = {n}")));
+    let rows: Vec<Vec<String>> = METHODS
+        .iter()
+        .map(|&method| {
+            let mut row = vec![method.label().to_owned()];
+            row.extend(evaluation.samples.iter().map(|&n| {
+                worst_confident(evaluation, scenario, method, n).map_or_else(
+                    || "not computed".to_owned(),
+                    |r| {
+                        format!(
+                            "{} (m = {})",
+                            cell(Some(r), Rate::ConfidentFalse),
+                            r.magnitude
+                        )
+                    },
+                )
+            }));
+            row
+        })
+        .collect();
+    table(
+        out,
+        &header,
+        &aligned(evaluation.samples.len(), Align::Left),
+        &rows,
+    );
+}
+
 /// `method`, then `m = …` per magnitude.
 fn magnitude_header(ms: &[f64]) -> Vec<String> {
     let mut header = vec!["method".to_owned()];
@@ -289,6 +345,7 @@ fn family_section(out: &mut String, evaluation: &Evaluation, family: &sweep::Fam
         let n = headline_samples(evaluation);
         let _ = writeln!(out, "False-channel rate, N = {n}:\n");
         rate_table(out, evaluation, scenario, Rate::FalseChannel, n);
+        confident_table(out, evaluation, scenario);
         let ms: Vec<f64> = magnitudes(evaluation, scenario)
             .into_iter()
             .filter(|&m| (m - 1.0).abs() > 1e-9)
@@ -524,6 +581,39 @@ fn reading(evaluation: &Evaluation) -> String {
     } else {
         "Short data fail by blaming as often as by missing"
     };
+    let wald_confident = FAMILIES
+        .iter()
+        .filter(|f| f.name != "noise-change")
+        .flat_map(|f| {
+            evaluation.samples.iter().filter_map(move |&n| {
+                worst_confident(evaluation, f.scenario, Method::GrangerWald, n)
+                    .map(|r| (f.name, n, r))
+            })
+        })
+        .max_by(|a, b| {
+            let v = |r: &RateRow| Rate::ConfidentFalse.of(r)[0].unwrap_or(0.0);
+            v(a.2).total_cmp(&v(b.2))
+        });
+    let within = if wald_confident
+        .and_then(|(_, _, r)| Rate::ConfidentFalse.of(r)[0])
+        .is_some_and(|v| v <= 0.02)
+    {
+        "within 2 %: when it names a channel with the verdict `located`, the channel is \
+         rarely healthy"
+    } else {
+        "above 2 %: a `located` verdict of this rule can name a healthy channel, check the \
+         family and length before acting on one"
+    };
+    let confidence = wald_confident.map_or_else(
+        || "not computed".to_owned(),
+        |(name, n, r)| {
+            format!(
+                "{} (the `{name}` family, m = {}, N = {n})",
+                cell(Some(r), Rate::ConfidentFalse),
+                r.magnitude
+            )
+        },
+    );
     let mut out = String::from("## Reading\n\n");
     let _ = writeln!(
         out,
@@ -547,6 +637,13 @@ fn reading(evaluation: &Evaluation) -> String {
         example,
         exact(g21, Method::PartialCorrelation, 1.5, shortest),
         exact(g21, Method::PartialCorrelation, 1.5, n),
+    );
+    let _ = writeln!(
+        out,
+        "- **How often a location is confidently wrong.** The Wald rule's worst \
+         confidently-false rate over every family, magnitude and swept N is {confidence}, \
+         {within}; where the data cannot separate the candidates the verdict says `ambiguous` instead \
+         (each family's last table)."
     );
     let _ = writeln!(
         out,

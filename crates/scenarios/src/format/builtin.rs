@@ -94,6 +94,11 @@ pub const BUILTINS: &[Builtin] = &[
         text: include_str!("../../scenarios/sopdt-3x3-g22-tau-g31-missing.toml"),
         paper: None,
     },
+    Builtin {
+        name: "random-8x8-g34-gain",
+        text: include_str!("../../scenarios/random-8x8-g34-gain.toml"),
+        paper: None,
+    },
 ];
 
 /// The documentation of every scenario table, as TOML comments: `mpm scenarios

@@ -13,7 +13,7 @@ pub struct Family {
 
 /// The built-in families: the ones `cargo xtask reproduce-figures` writes into
 /// `docs/evaluation.md`.
-pub const FAMILIES: [Family; 4] = [
+pub const FAMILIES: [Family; 6] = [
     Family {
         name: "g21-gain",
         scenario: "wood-berry-g21-gain",
@@ -34,6 +34,18 @@ pub const FAMILIES: [Family; 4] = [
         scenario: "wood-berry-g11-tau",
         description: "Wood-Berry, G11 τ × magnitude: the paper's band misses it, its \
                       coefficient rule blames G12, the Wald rule locates it",
+    },
+    Family {
+        name: "level-slope",
+        scenario: "column-level-g22-slope",
+        description: "A 2 × 2 with an integrating reboiler level (y2), G22 slope × magnitude: \
+                      the differenced analysis of an integrating output",
+    },
+    Family {
+        name: "random-8x8",
+        scenario: "random-8x8-g34-gain",
+        description: "A seeded random stable 8 × 8 FOPDT plant under the paper's MPC, G34 \
+                      gain × magnitude: 64 channels, 8 candidates per output",
     },
 ];
 
