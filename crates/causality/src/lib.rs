@@ -96,8 +96,8 @@ pub use gram::GRAM_PIVOT_TOLERANCE;
 pub use granger_test::{GrangerTest, GrangerTestSettings, granger_test};
 pub use joint::{JointBlock, JointDiagnosis, JointOutput, diagnose_joint};
 pub use least_squares::{
-    ArFit, ArSpec, ArxFit, ArxSpec, InputLags, RANK_TOLERANCE, SAMPLES_PER_REGRESSOR, fit_ar,
-    fit_arx,
+    ArFit, ArSpec, ArxFit, ArxSpec, CovarianceEntry, InputLags, RANK_TOLERANCE,
+    SAMPLES_PER_REGRESSOR, fit_ar, fit_arx,
 };
 pub use pair::GrangerPair;
 pub use sample::{MeanHandling, Segments};

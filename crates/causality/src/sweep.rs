@@ -6,123 +6,23 @@
 //! - AR: `x(t−1), x(t−2), …, x(t−P)`; AR(n) is the first `n` columns;
 //! - ARX `full`: `x(t−1), z(t−1), x(t−2), z(t−2), …`; ARX(n) is the first `2n`;
 //! - ARX `paper-1`: `z(t−s), x(t−1), …, x(t−P)`; ARX(n) is the first `n + 1`;
-//! - ARX `paper-2`: `z(t−s), z(t−s−1), x(t−1), …`; ARX(n) is the first `n + 2`.
+//! - ARX `paper-2`: `z(t−s), z(t−s−1), x(t−1), …`; ARX(n) is the first `n + 2`.//!
+//! Files, arrows one way: this file (the families and [`order_sweep`]) →
+//! `results.rs` (windows and curves), `f_test.rs` (the test of one order).
 
-use serde::Serialize;
+mod f_test;
+mod results;
 
-use crate::distributions::f_survival;
+pub(crate) use f_test::f_test;
+pub use results::{LagWindow, NominalLag, OrderSweep, WindowSweep};
+
 use crate::error::CausalityError;
 use crate::gram::LaggedSums;
 use crate::least_squares::{
-    InputLags, NestedFactor, check_samples, check_start, column_label, nested_factor, prepared,
+    NestedFactor, check_samples, check_start, column_label, nested_factor, prepared,
 };
 use crate::sample::{Column, Design, MeanHandling, Segments, intercept_label};
 use crate::settings::Solver;
-
-/// Which lags of the input enter the ARX model of order `n` (SPEC §4).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum LagWindow {
-    /// `z(t−1) … z(t−n)`: as many input lags as AR lags. The window decisions use.
-    Full,
-    /// `z(t−s)` only, `s = d + 1` the nominal total lag (the paper's "one step" curve).
-    Paper1,
-    /// `z(t−s), z(t−s−1)` (the paper's "two step" curve).
-    Paper2,
-}
-
-impl LagWindow {
-    /// The window's report name: `full`, `paper-1`, `paper-2`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Full => "full",
-            Self::Paper1 => "paper-1",
-            Self::Paper2 => "paper-2",
-        }
-    }
-
-    /// The input lags of ARX(`order`) in this window, for the channel's nominal lag
-    /// `s = d + 1`.
-    pub fn input_lags(self, order: usize, nominal_lag: NominalLag) -> InputLags {
-        let s = nominal_lag.0;
-        match self {
-            Self::Full => InputLags {
-                first: 1,
-                count: order,
-            },
-            Self::Paper1 => InputLags { first: s, count: 1 },
-            Self::Paper2 => InputLags { first: s, count: 2 },
-        }
-    }
-}
-
-/// The ARX curves of one lag window, indexed by order `n − 1`.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct WindowSweep {
-    /// The lag window.
-    pub window: LagWindow,
-    /// `σ²_F(n) = RSS_F/N_eff`.
-    pub residual_variance: Vec<f64>,
-    /// Granger index `g(n) = ln(σ²_R(n)/σ²_F(n))`.
-    pub index: Vec<f64>,
-    /// `F = ((RSS_R − RSS_F)/m) / (RSS_F/(N_eff − c − n − m))`, `m` the input lags
-    /// of the window, `c` the intercepts of the design (one per segment with
-    /// [`MeanHandling::Intercept`], the default; none with [`MeanHandling::Demean`]).
-    pub f_stat: Vec<f64>,
-    /// Survival of `F(m, N_eff − c − n − m)` at `f_stat`.
-    pub p_value: Vec<f64>,
-    /// `α̂_1 … α̂_n` of ARX(n).
-    pub ar_coefficients: Vec<Vec<f64>>,
-    /// Input coefficients of ARX(n), in the order of their lags.
-    pub input_coefficients: Vec<Vec<f64>>,
-}
-
-/// Every order of one (output, input) pair on one estimation sample.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct OrderSweep {
-    /// `1 … max_order`.
-    pub orders: Vec<usize>,
-    /// `N_eff = N − L`.
-    pub effective_samples: usize,
-    /// `s = d + 1`, first input lag of the paper windows.
-    pub nominal_lag: usize,
-    /// `σ²_R(n) = RSS_R/N_eff` of AR(n).
-    pub ar_variance: Vec<f64>,
-    /// `α̂_1 … α̂_n` of AR(n).
-    pub ar_coefficients: Vec<Vec<f64>>,
-    /// Window `full`.
-    pub full: WindowSweep,
-    /// Window `paper-1`.
-    pub paper1: WindowSweep,
-    /// Window `paper-2`.
-    pub paper2: WindowSweep,
-    /// How this pair's families were factorized: [`Solver::Gram`] when the AR
-    /// family and all three ARX families came from the Gram path, [`Solver::Qr`]
-    /// when QR was asked for or any of them fell back to it. Not serialized.
-    #[serde(skip)]
-    pub solver: Solver,
-}
-
-impl OrderSweep {
-    /// Empties every coefficient list (the curves stay), see
-    /// [`crate::GrangerSettings::coefficients`].
-    pub fn drop_coefficients(&mut self) {
-        self.ar_coefficients = Vec::new();
-        for w in [&mut self.full, &mut self.paper1, &mut self.paper2] {
-            w.ar_coefficients = Vec::new();
-            w.input_coefficients = Vec::new();
-        }
-    }
-
-    /// The curves of `window`.
-    pub fn window(&self, window: LagWindow) -> &WindowSweep {
-        match window {
-            LagWindow::Full => &self.full,
-            LagWindow::Paper1 => &self.paper1,
-            LagWindow::Paper2 => &self.paper2,
-        }
-    }
-}
 
 /// The AR family of one output: shared by all its pairs.
 pub(crate) struct ArFamily {
@@ -342,46 +242,6 @@ pub(crate) fn sweep_prepared(
     Ok((sweep, full_factor))
 }
 
-/// The Granger index, F statistic and p-value of one nested pair of models.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct FTest {
-    pub(crate) index: f64,
-    pub(crate) f_stat: f64,
-    pub(crate) p_value: f64,
-}
-
-/// AR(n) against ARX(n) with `m` input lags, from `explained = RSS_R − RSS_F`
-/// (a sum of squares of the ARX factor, [`NestedFactor::explained_beyond`], so
-/// never negative) and `RSS_F`; `n` counts every parameter of the restricted model
-/// (AR lags plus intercepts): `F = (explained/m) / (RSS_F/(N_eff − n − m))`,
-/// `g = ln(1 + explained/RSS_F)`. A non-finite or non-positive `RSS_F`, or a
-/// non-finite `explained`, is `None`, and the caller refuses the pair rather than
-/// reading it as "not causal".
-pub(crate) fn f_test(
-    explained: f64,
-    rss_f: f64,
-    n: usize,
-    m: usize,
-    n_eff: usize,
-) -> Option<FTest> {
-    if !(rss_f.is_finite() && rss_f > 0.0 && explained.is_finite() && explained >= 0.0) {
-        return None;
-    }
-    let dof = (n_eff - n - m) as f64;
-    let f_stat = (explained / m as f64) / (rss_f / dof);
-    let test = FTest {
-        index: (explained / rss_f).ln_1p(),
-        f_stat,
-        p_value: f_survival(f_stat, m as f64, dof),
-    };
-    (test.index.is_finite() && test.f_stat.is_finite() && !test.p_value.is_nan()).then_some(test)
-}
-
-/// The channel's nominal lag `s = d + 1`, the first input lag of the `paper-1` and
-/// `paper-2` windows (a newtype, so it is not taken for an order).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct NominalLag(pub usize);
-
 /// What [`order_sweep`] fits: orders `1 … max_order` of every model family on
 /// `t = L … N−1`, `L = largest_lag ≥ max(max_order, s + 1)`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -445,29 +305,4 @@ pub fn order_sweep(
 /// has `P + 2`.
 pub(crate) fn largest_regressor_count(max_order: usize) -> usize {
     max_order.saturating_mul(2).max(max_order.saturating_add(2))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn f_test_refuses_nan_and_empty_residuals_instead_of_reading_not_causal() {
-        assert!(f_test(f64::NAN, 1.0, 2, 2, 100).is_none());
-        assert!(f_test(1.0, f64::NAN, 2, 2, 100).is_none());
-        assert!(f_test(0.0, 0.0, 2, 2, 100).is_none());
-        assert!(f_test(1.0, 0.0, 2, 2, 100).is_none());
-        assert!(f_test(f64::INFINITY, 1.0, 2, 2, 100).is_none());
-        assert!(f_test(-1e-15, 1.0, 2, 2, 100).is_none());
-        // An input that explains nothing: F = g = 0, p = 1.
-        let test = f_test(0.0, 1.0, 2, 2, 100).expect("a valid test");
-        assert_eq!(test.f_stat.to_bits(), 0.0f64.to_bits());
-        assert_eq!(test.index.to_bits(), 0.0f64.to_bits());
-        assert!((test.p_value - 1.0).abs() < 1e-12);
-        // Hand value: RSS_R = 2, RSS_F = 1, m = 2, dof = 100 − 2 − 2 = 96:
-        // F = (1/2)/(1/96) = 48, g = ln 2.
-        let test = f_test(1.0, 1.0, 2, 2, 100).expect("a valid test");
-        assert!((test.f_stat - 48.0).abs() < 1e-12);
-        assert!((test.index - std::f64::consts::LN_2).abs() < 1e-15);
-    }
 }

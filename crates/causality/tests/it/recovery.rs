@@ -1,7 +1,7 @@
 //! A known ARX system is recovered within its standard errors, and the standard
 //! errors are the spread of the estimates over seeds.
 
-use causality::{ArSpec, ArxSpec, InputLags, fit_ar, fit_arx};
+use causality::{ArSpec, ArxSpec, CovarianceEntry, InputLags, fit_ar, fit_arx};
 use proptest::prelude::*;
 
 use crate::common::simulate_arx;
@@ -36,13 +36,20 @@ fn arx_coefficients_within_four_standard_errors() {
     // The accessor reads the row-major matrix: symmetric, its diagonal the squared
     // standard errors, nothing outside 4 × 4.
     for (k, se_k) in se.iter().enumerate() {
-        let variance = fit.covariance_at(k, k).unwrap();
+        let variance = fit.covariance_at(CovarianceEntry::variance(k)).unwrap();
         approx::assert_relative_eq!(variance, se_k * se_k, max_relative = 1e-14);
         for l in 0..4 {
-            assert_eq!(fit.covariance_at(k, l), fit.covariance_at(l, k));
+            let entry = |row, column| CovarianceEntry { row, column };
+            assert_eq!(
+                fit.covariance_at(entry(k, l)),
+                fit.covariance_at(entry(l, k))
+            );
         }
     }
-    assert_eq!(fit.covariance_at(4, 0), None);
+    assert_eq!(
+        fit.covariance_at(CovarianceEntry { row: 4, column: 0 }),
+        None
+    );
     let ar = fit_ar(
         &x,
         &ArSpec {
@@ -51,8 +58,11 @@ fn arx_coefficients_within_four_standard_errors() {
         },
     )
     .unwrap();
-    assert_eq!(ar.covariance_at(0, 1), Some(ar.covariance[1]));
-    assert_eq!(ar.covariance_at(2, 2), None);
+    assert_eq!(
+        ar.covariance_at(CovarianceEntry { row: 0, column: 1 }),
+        Some(ar.covariance[1])
+    );
+    assert_eq!(ar.covariance_at(CovarianceEntry::variance(2)), None);
 }
 
 proptest! {

@@ -1,0 +1,166 @@
+//! The Gram path against explicit design matrices and a hand factor.
+
+use super::*;
+
+/// The design's columns and the target, filled out row by row: what the Gram
+/// matrix must equal as `XᵀX`.
+fn explicit_columns(columns: &[Column<'_>], target: Column<'_>, design: &Design) -> Vec<Vec<f64>> {
+    columns
+        .iter()
+        .chain([&target])
+        .map(|c| {
+            let mut out = vec![0.0; design.effective_samples];
+            c.fill(&design.rows, &mut out);
+            out
+        })
+        .collect()
+}
+use crate::sample::{MeanHandling, Segments};
+
+/// A deterministic, non-periodic series.
+fn series(len: usize, seed: f64) -> Vec<f64> {
+    (0..len)
+        .map(|t| {
+            let t = t as f64;
+            (t * 0.37 + seed).sin() + 0.5 * (t * 0.011 * seed).cos() + 0.1 * seed
+        })
+        .collect()
+}
+
+/// The Gram entries from lagged sums equal the explicit `XᵀX` of the filled
+/// columns: segments, intercepts and both orders of a pair of series. The
+/// Toeplitz approximation (one sum per lag difference) would differ by the edge
+/// terms, far beyond the tolerance.
+#[test]
+fn lagged_sums_give_the_explicit_gram_matrix() {
+    let len = 400;
+    let x = series(len, 1.3);
+    let z = series(len, 2.9);
+    let segments = Segments::new(vec![0..150, 160..170, 180..400], len).unwrap();
+    let start = 6;
+    for mean in [MeanHandling::Intercept, MeanHandling::Demean] {
+        let design = Design::new(&segments, start, mean);
+        let sums = LaggedSums::new(vec![&x, &z], start, &design);
+        let mut columns: Vec<Column<'_>> = (0..design.intercepts).map(Column::Intercept).collect();
+        for lag in [1, 6, 3, 0, 2] {
+            columns.push(Column::Lag { series: &z, lag });
+            columns.push(Column::Lag { series: &x, lag });
+        }
+        let target = Column::Lag { series: &x, lag: 0 };
+        let gram = sums.gram(&columns, target).expect("covered");
+        let filled = explicit_columns(&columns, target, &design);
+        let n = filled.len();
+        for i in 0..n {
+            for j in 0..n {
+                let want: f64 = filled[i].iter().zip(&filled[j]).map(|(a, b)| a * b).sum();
+                let got = gram[i * n + j];
+                assert!(
+                    (got - want).abs() <= 1e-12 * want.abs().max(1.0),
+                    "{mean:?} ({i}, {j}): {got} against {want}"
+                );
+            }
+        }
+    }
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+    /// Any segments, largest lag and column order: the lookup equals the
+    /// explicit product of the filled columns.
+    #[test]
+    fn any_segments_and_lags_give_the_explicit_gram_matrix(
+        cuts in proptest::collection::btree_set(1usize..299, 0..6),
+        start in 0usize..8,
+        lags in proptest::collection::vec((0usize..8, proptest::bool::ANY), 1..6),
+        intercept in proptest::bool::ANY,
+    ) {
+        let len = 300;
+        let x = series(len, 0.7);
+        let z = series(len, 3.1);
+        // Segments between the cuts, each shortened by one sample so that
+        // borders are gaps too.
+        let bounds: Vec<usize> = std::iter::once(0).chain(cuts).chain([len]).collect();
+        let ranges: Vec<std::ops::Range<usize>> = bounds
+            .windows(2)
+            .filter(|w| w[1] - w[0] > 1)
+            .map(|w| w[0]..w[1] - 1)
+            .collect();
+        let segments = Segments::new(ranges, len).unwrap();
+        let mean = if intercept { MeanHandling::Intercept } else { MeanHandling::Demean };
+        let design = Design::new(&segments, start, mean);
+        proptest::prop_assume!(design.effective_samples > 0);
+        let sums = LaggedSums::new(vec![&x, &z], start, &design);
+        let mut columns: Vec<Column<'_>> =
+            (0..design.intercepts).map(Column::Intercept).collect();
+        for (lag, of_x) in lags {
+            let lag = lag.min(start);
+            columns.push(Column::Lag { series: if of_x { &x } else { &z }, lag });
+        }
+        let target = Column::Lag { series: &x, lag: 0 };
+        let gram = sums.gram(&columns, target).expect("covered");
+        let filled = explicit_columns(&columns, target, &design);
+        let n = filled.len();
+        for i in 0..n {
+            for j in 0..n {
+                let want: f64 = filled[i].iter().zip(&filled[j]).map(|(a, b)| a * b).sum();
+                let got = gram[i * n + j];
+                proptest::prop_assert!(
+                    (got - want).abs() <= 1e-11 * want.abs().max(1.0),
+                    "({}, {}): {} against {}", i, j, got, want
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn a_series_or_lag_not_summed_is_not_covered() {
+    let x = series(100, 1.0);
+    let other = series(100, 2.0);
+    let design = Design::new(&Segments::whole(100), 3, MeanHandling::Intercept);
+    let sums = LaggedSums::new(vec![&x], 3, &design);
+    let target = Column::Lag { series: &x, lag: 0 };
+    assert!(
+        sums.gram(&[Column::Lag { series: &x, lag: 3 }], target)
+            .is_some()
+    );
+    assert!(
+        sums.gram(&[Column::Lag { series: &x, lag: 4 }], target)
+            .is_none()
+    );
+    assert!(
+        sums.gram(
+            &[Column::Lag {
+                series: &other,
+                lag: 1
+            }],
+            target
+        )
+        .is_none()
+    );
+    assert!(sums.gram(&[Column::Intercept(1)], target).is_none());
+}
+
+#[test]
+fn cholesky_factor_matches_a_hand_factor_and_refuses_small_pivots() {
+    // G = [[4, 2], [2, 5]]: R = [[2, 1], [0, 2]].
+    let r = cholesky_factor(&[4.0, 2.0, 2.0, 5.0], 2).expect("well conditioned");
+    let want = [[2.0, 1.0], [0.0, 2.0]];
+    for (i, row) in want.iter().enumerate() {
+        for (j, w) in row.iter().enumerate() {
+            assert!((r[(i, j)] - w).abs() < 1e-15);
+        }
+    }
+    // Columns at angle θ: ρ_2 = sin θ. Just above and below the tolerance.
+    for (sine, accepted) in [
+        (1.01 * GRAM_PIVOT_TOLERANCE, true),
+        (0.99 * GRAM_PIVOT_TOLERANCE, false),
+    ] {
+        let cosine = (1.0f64 - sine * sine).sqrt();
+        let g = [1.0, cosine, cosine, 1.0];
+        assert_eq!(cholesky_factor(&g, 2).is_some(), accepted, "sin θ = {sine}");
+    }
+    assert!(cholesky_factor(&[0.0, 0.0, 0.0, 1.0], 2).is_none());
+    assert!(cholesky_factor(&[f64::NAN, 0.0, 0.0, 1.0], 2).is_none());
+    assert!(cholesky_factor(&[1.0, 2.0, 2.0, 1.0], 2).is_none());
+}
