@@ -41,6 +41,10 @@
 //! `n × n` tables built once, each entry O(1) to read; Gram entries are formed only
 //! for the working set, while it is factored. Memory is `4 n²` (with the working
 //! set's factor) plus O(rows), whatever the number of rows.
+//!
+//! One algorithm that reads best whole: the working-set solve, the drop phase and
+//! the dual steps share the tables, the working set's factor and its updates, so
+//! the file is kept in one piece past the workspace's ~400 lines.
 
 use crate::qp::{CondensedQp, Constraints, RowShape};
 

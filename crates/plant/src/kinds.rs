@@ -1,11 +1,16 @@
 //! The channel kinds beyond FOPDT: second order plus dead time, integrating, a
 //! step-response curve as a controller stores it, and the blank channel.
+//!
+//! Files, arrows one way: `validate.rs` (the domain of every parameter, and the
+//! checks against the sample time) and `mismatch.rs` (a channel changed by a
+//! mismatch's factors) add methods to [`ChannelModel`] and read this file.
 
 use crate::discrete::{DiscreteChannel, Dynamics, FirstOrder, SecondOrder, StepCurve};
-use crate::error::PlantError;
 use crate::expm;
 use crate::model::{Fopdt, split_dead_time};
-use signal::Channel;
+
+mod mismatch;
+mod validate;
 
 /// Second order plus dead time with an optional lead:
 /// `G(s) = K (τ_lead s + 1) e^{−θ s} / (τ² s² + 2ζτ s + 1)`.
@@ -278,83 +283,6 @@ impl ChannelModel {
         }
     }
 
-    /// Checks the domain of each parameter; the error names `channel` and the field.
-    pub fn validate(&self, channel: Channel) -> Result<(), PlantError> {
-        let invalid = |field, value, expected| PlantError::InvalidChannel {
-            channel,
-            field,
-            value,
-            expected,
-        };
-        let finite = |field, value: f64| {
-            if value.is_finite() {
-                Ok(())
-            } else {
-                Err(invalid(field, value, "a finite number"))
-            }
-        };
-        let dead_time = |value: f64| {
-            if value.is_finite() && value >= 0.0 {
-                Ok(())
-            } else {
-                Err(invalid("dead_time", value, "a finite number ≥ 0"))
-            }
-        };
-        match self {
-            ChannelModel::Fopdt(f) => f.validate(channel),
-            ChannelModel::Sopdt(s) => {
-                finite("gain", s.gain)?;
-                if !(s.time_constant.is_finite() && s.time_constant > 0.0) {
-                    return Err(invalid(
-                        "time_constant",
-                        s.time_constant,
-                        "a finite number > 0 (two lags: both > 0)",
-                    ));
-                }
-                if !(s.damping.is_finite() && s.damping > 0.0) {
-                    return Err(invalid("damping", s.damping, "a finite number > 0"));
-                }
-                finite("lead", s.lead)?;
-                dead_time(s.dead_time)
-            }
-            ChannelModel::Integrating(i) => {
-                finite("slope", i.slope)?;
-                if !(i.time_constant.is_finite() && i.time_constant >= 0.0) {
-                    return Err(invalid(
-                        "time_constant",
-                        i.time_constant,
-                        "a finite number ≥ 0 (0: no lag)",
-                    ));
-                }
-                dead_time(i.dead_time)
-            }
-            ChannelModel::StepResponse(c) => {
-                if c.coefficients.is_empty() {
-                    return Err(invalid("coefficients", 0.0, "at least one coefficient"));
-                }
-                if c.coefficients.len() > MAX_STEP_RESPONSE_SAMPLES {
-                    return Err(invalid(
-                        "coefficients",
-                        c.coefficients.len() as f64,
-                        "at most 1e6 coefficients (each input keeps a delay line that long)",
-                    ));
-                }
-                if let Some(&bad) = c.coefficients.iter().find(|s| !s.is_finite()) {
-                    return Err(invalid("coefficients", bad, "finite numbers"));
-                }
-                if c.ramps && c.coefficients.len() < 2 {
-                    return Err(invalid(
-                        "coefficients",
-                        c.coefficients.len() as f64,
-                        "at least two coefficients for a ramping (integrating) curve: its slope is s_N − s_{N−1}",
-                    ));
-                }
-                Ok(())
-            }
-            ChannelModel::None => Ok(()),
-        }
-    }
-
     /// The dead time, in time units (a curve's leading zeros count as dead time).
     pub fn dead_time(&self, sample_time: f64) -> f64 {
         match self {
@@ -397,157 +325,4 @@ impl ChannelModel {
             ChannelModel::None => DiscreteChannel::ABSENT,
         }
     }
-
-    /// This channel changed by `change`'s factors (gain ×, time constant ×, dead
-    /// time +); for a curve: values × gain, time stretched by the time-constant
-    /// factor (linear interpolation between samples, `s_0 = 0`), shifted by whole
-    /// samples of dead time. The result is validated by the caller.
-    pub(crate) fn changed(
-        &self,
-        gain: f64,
-        time_constant: f64,
-        dead_time_added: f64,
-        sample_time: f64,
-        channel: Channel,
-    ) -> Result<ChannelModel, PlantError> {
-        let no_lag = |field| PlantError::InvalidMismatch {
-            channel,
-            field,
-            value: time_constant,
-            expected: "1 (this integrating channel has no lag for a time-constant factor to act on)",
-        };
-        Ok(match self {
-            ChannelModel::Fopdt(f) => {
-                let mut slot = *f;
-                slot.gain *= gain;
-                slot.time_constant *= time_constant;
-                slot.dead_time += dead_time_added;
-                ChannelModel::Fopdt(slot)
-            }
-            ChannelModel::Sopdt(s) => ChannelModel::Sopdt(Sopdt {
-                gain: s.gain * gain,
-                time_constant: s.time_constant * time_constant,
-                dead_time: s.dead_time + dead_time_added,
-                ..*s
-            }),
-            ChannelModel::Integrating(i) => {
-                if i.time_constant == 0.0 && (time_constant - 1.0).abs() > 1e-12 {
-                    return Err(no_lag("time_constant"));
-                }
-                ChannelModel::Integrating(Integrating {
-                    slope: i.slope * gain,
-                    time_constant: i.time_constant * time_constant,
-                    dead_time: i.dead_time + dead_time_added,
-                })
-            }
-            ChannelModel::StepResponse(c) => ChannelModel::StepResponse(changed_curve(
-                c,
-                gain,
-                time_constant,
-                dead_time_added,
-                sample_time,
-                channel,
-            )?),
-            ChannelModel::None => ChannelModel::None,
-        })
-    }
-
-    /// Checks what only makes sense against the sample time: the delay line fits in
-    /// memory and the discretized channel does not round away.
-    pub(crate) fn check_against_sample_time(
-        &self,
-        channel: Channel,
-        sample_time: f64,
-    ) -> Result<(), PlantError> {
-        if self.is_absent() {
-            return Ok(());
-        }
-        if self.time_constant() / sample_time > crate::MAX_TIME_CONSTANT_SAMPLES {
-            return Err(PlantError::InvalidChannel {
-                channel,
-                field: "time_constant",
-                value: self.time_constant(),
-                expected: "at most 1e9 sample times (longer, and the sampled channel rounds to nothing)",
-            });
-        }
-        if self.dead_time(sample_time) / sample_time > crate::MAX_DELAY_SAMPLES {
-            return Err(PlantError::InvalidChannel {
-                channel,
-                field: "dead_time",
-                value: self.dead_time(sample_time),
-                expected: "at most 1e6 sample times (each input keeps a delay line that long)",
-            });
-        }
-        Ok(())
-    }
-}
-
-/// A curve × `gain`, stretched in time by `stretch`, shifted by `shift` time units
-/// (whole samples only: a fraction of a sample has no exact meaning for sampled data).
-fn changed_curve(
-    curve: &StepResponse,
-    gain: f64,
-    stretch: f64,
-    shift: f64,
-    sample_time: f64,
-    channel: Channel,
-) -> Result<StepResponse, PlantError> {
-    let samples = shift / sample_time;
-    let whole = samples.round();
-    if (samples - whole).abs() > 1e-9 {
-        return Err(PlantError::InvalidMismatch {
-            channel,
-            field: "dead_time",
-            value: shift,
-            expected: "a whole number of sample times (a step-response curve is sampled)",
-        });
-    }
-    let original = &curve.coefficients;
-    let at = |t: f64| -> f64 {
-        // s(t) by linear interpolation, s(0) = 0; past the end: held or ramped.
-        let n = original.len();
-        let value = |l: usize| -> f64 {
-            if l == 0 {
-                0.0
-            } else if l <= n {
-                original[l - 1]
-            } else if curve.ramps {
-                original[n - 1] + (l - n) as f64 * (original[n - 1] - original[n - 2])
-            } else {
-                original[n - 1]
-            }
-        };
-        let below = t.floor();
-        let weight = t - below;
-        let l = below as usize;
-        if weight == 0.0 {
-            value(l)
-        } else {
-            (1.0 - weight) * value(l) + weight * value(l + 1)
-        }
-    };
-    let stretched_len = ((original.len() as f64) * stretch).ceil().max(1.0) as usize;
-    let stretched: Vec<f64> = (1..=stretched_len)
-        .map(|l| gain * at(l as f64 / stretch))
-        .collect();
-    let coefficients = if whole >= 0.0 {
-        let mut shifted = vec![0.0; whole as usize];
-        shifted.extend(stretched);
-        shifted
-    } else {
-        let drop = (-whole) as usize;
-        if stretched.iter().take(drop).any(|&s| s != 0.0) {
-            return Err(PlantError::InvalidMismatch {
-                channel,
-                field: "dead_time",
-                value: shift,
-                expected: "a shift that keeps the curve's non-zero samples (only leading zeros can be removed)",
-            });
-        }
-        stretched[drop.min(stretched.len())..].to_vec()
-    };
-    Ok(StepResponse {
-        coefficients,
-        ramps: curve.ramps,
-    })
 }
