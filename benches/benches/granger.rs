@@ -5,7 +5,7 @@
 
 use std::hint::black_box;
 
-use benches::{WOOD_BERRY_DATA, square_system, synthetic_2x2, wood_berry_from_csv};
+use benches::{SquareSystem, WOOD_BERRY_DATA, square_system, synthetic_2x2, wood_berry_from_csv};
 use causality::{GrangerSettings, Solver, diagnose};
 use criterion::{BenchmarkId, Criterion, criterion_group};
 
@@ -54,7 +54,10 @@ fn channels(c: &mut Criterion) {
     let mut group = c.benchmark_group("granger/channels");
     group.sample_size(10);
     for size in [2, 5, 10] {
-        let data = square_system(size, 5_000);
+        let data = square_system(SquareSystem {
+            size,
+            samples: 5_000,
+        });
         for solver in SOLVERS {
             let settings = settings(solver);
             group.bench_with_input(BenchmarkId::new(solver.name(), size), &size, |b, _| {

@@ -7,7 +7,7 @@
 
 use std::hint::black_box;
 
-use benches::fopdt_scenario;
+use benches::{FopdtScenario, fopdt_scenario};
 use causality::{GrangerSettings, NoiseReference, Problem, diagnose};
 use criterion::{Criterion, criterion_group};
 use decussation::{DecussationSettings, Whitening};
@@ -51,8 +51,17 @@ fn decussation_indices(c: &mut Criterion) {
 
 /// The 10 × 10 target scenario: 500 burn-in + 4 500 analysed = 5 000 simulated.
 fn fopdt_10x10() -> Scenario {
-    Scenario::from_toml(&fopdt_scenario(10, 50, 5, 4_500, 500), "fopdt-10x10")
-        .expect("a valid scenario")
+    Scenario::from_toml(
+        &fopdt_scenario(&FopdtScenario {
+            size: 10,
+            prediction_horizon: 50,
+            control_horizon: 5,
+            samples: 4_500,
+            burn_in: 500,
+        }),
+        "fopdt-10x10",
+    )
+    .expect("a valid scenario")
 }
 
 /// Simulates the loop and diagnoses every pair with the configured noise reference.

@@ -77,10 +77,20 @@ pub fn synthetic_2x2(n: usize) -> GrangerData {
     }
 }
 
+/// The shape of [`square_system`]'s data set.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SquareSystem {
+    /// Inputs = outputs.
+    pub size: usize,
+    /// Samples per series.
+    pub samples: usize,
+}
+
 /// A seeded `size × size` data set of `n` samples: AR(1) inputs, each mixing in
 /// its predecessor; AR(1) disturbances; output `i` driven by input `i` with dead
 /// time `1 + i mod 5` (a diagonal mismatch).
-pub fn square_system(size: usize, n: usize) -> GrangerData {
+pub fn square_system(shape: SquareSystem) -> GrangerData {
+    let SquareSystem { size, samples: n } = shape;
     let mut rng = ChaCha8Rng::seed_from_u64(size as u64);
     let mut draw = move || -> f64 { StandardNormal.sample(&mut rng) };
     let mut u = vec![vec![0.0; n]; size];
@@ -113,18 +123,34 @@ pub fn square_system(size: usize, n: usize) -> GrangerData {
     }
 }
 
+/// The sizes of [`fopdt_scenario`]'s scenario.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct FopdtScenario {
+    /// Inputs = outputs.
+    pub size: usize,
+    /// The MPC's `prediction_horizon`.
+    pub prediction_horizon: usize,
+    /// The MPC's `control_horizon`.
+    pub control_horizon: usize,
+    /// Analysed samples.
+    pub samples: usize,
+    /// Simulated samples before them.
+    pub burn_in: usize,
+}
+
 /// A scenario file for a seeded, diagonally dominant `size × size` FOPDT plant
 /// (diagonal gains 5 … 10, off-diagonal −2 … 2, time constants 5 … 25, dead times
 /// 0 … 6 samples), the diagonal channel of output 1 with gain × 1.3 in the plant,
 /// AR(1) noise 0.8, MPC with `prediction_horizon`, `control_horizon`, and
 /// `burn_in + samples` simulated samples.
-pub fn fopdt_scenario(
-    size: usize,
-    prediction_horizon: usize,
-    control_horizon: usize,
-    samples: usize,
-    burn_in: usize,
-) -> String {
+pub fn fopdt_scenario(spec: &FopdtScenario) -> String {
+    let FopdtScenario {
+        size,
+        prediction_horizon,
+        control_horizon,
+        samples,
+        burn_in,
+    } = *spec;
     let mut rng = ChaCha8Rng::seed_from_u64(0xF0_9D7);
     let mut uniform = |low: f64, high: f64| -> f64 {
         let z: f64 = StandardNormal.sample(&mut rng);

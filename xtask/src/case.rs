@@ -5,6 +5,7 @@ use anyhow::{Context, Result, anyhow};
 use causality::GrangerPair;
 use figures::Names;
 use scenarios::{Report, RunOutcome, Scenario};
+use signal::Channel;
 
 /// Analysed samples of `--quick` (the burn-in stays): enough for ARX(20, full),
 /// small enough for the test suite.
@@ -32,13 +33,13 @@ impl Case {
         }
     }
 
-    /// The Granger pair (output, input), 0-based.
-    pub fn pair(&self, output: usize, input: usize) -> Result<&GrangerPair> {
+    /// The Granger pair of `channel`.
+    pub fn pair(&self, channel: Channel) -> Result<&GrangerPair> {
         self.report()
             .granger
             .iter()
-            .find(|p| p.output == output && p.input == input)
-            .ok_or_else(|| anyhow!("{}: no pair ({output}, {input})", self.scenario.name))
+            .find(|p| p.output == channel.output && p.input == channel.input)
+            .ok_or_else(|| anyhow!("{}: no pair {channel}", self.scenario.name))
     }
 
     /// The assistant reference of `output`: the one the diagnosis used when the

@@ -7,6 +7,7 @@ use std::time::Instant;
 
 use anyhow::{Context, Result, anyhow};
 use figures::{Chart, CoefficientCheck, ConvergencePanel, DecussationThresholds, TrajectoryView};
+use signal::Channel;
 
 use crate::case::{Case, run_cases};
 use crate::tables;
@@ -62,11 +63,11 @@ pub fn figures(cases: &[Case]) -> Result<Vec<(String, Chart)>> {
             g21.names(),
             &[
                 ConvergencePanel {
-                    pair: g21.pair(1, 0)?,
+                    pair: g21.pair(Channel::new(1, 0))?,
                     reference: Some(&reference_2),
                 },
                 ConvergencePanel {
-                    pair: g21.pair(1, 1)?,
+                    pair: g21.pair(Channel::new(1, 1))?,
                     reference: Some(&reference_2),
                 },
             ],
@@ -179,7 +180,7 @@ fn coefficient_check<'a>(
     {
         return Ok(CoefficientCheck::from_assistant(a, tolerance));
     }
-    let pair = case.pair(output, input)?;
+    let pair = case.pair(Channel::new(output, input))?;
     Ok(CoefficientCheck {
         output,
         input,

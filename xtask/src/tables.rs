@@ -4,6 +4,7 @@
 use std::fmt::Write;
 
 use anyhow::{Result, anyhow};
+use signal::Channel;
 
 use crate::case::Case;
 
@@ -148,7 +149,7 @@ fn caid_table(out: &mut String, number: usize, case: &Case, paper: &str) -> Resu
 }
 
 fn benchmark(case: &Case, output: usize) -> Result<f64> {
-    let pair = case.pair(output, 0)?;
+    let pair = case.pair(Channel::new(output, 0))?;
     Ok(0.5 * (pair.band[0] + pair.band[1]))
 }
 
@@ -183,13 +184,13 @@ fn stated(out: &mut String, cases: &[Case]) -> Result<()> {
         .as_ref()
         .ok_or_else(|| anyhow!("no decussation"))?
         .mqi[1];
-    let g21_pair = g21.pair(1, 0)?;
+    let g21_pair = g21.pair(Channel::new(1, 0))?;
     let mean_arx = g21_pair.sweep.full.residual_variance.iter().sum::<f64>()
         / g21_pair.sweep.full.residual_variance.len() as f64;
     let n_t = g21.scenario.model.analysis.granger.test_order;
     let max_over = g21.scenario.model.analysis.granger.max_over_limit;
     let alpha1 = |case: &Case, o: usize, i: usize| -> Result<f64> {
-        Ok(case.pair(o, i)?.test_ar_coefficients[0])
+        Ok(case.pair(Channel::new(o, i))?.test_ar_coefficients[0])
     };
     writeln!(
         out,

@@ -50,6 +50,8 @@ mod layout;
 mod names;
 mod rates;
 mod render;
+#[cfg(feature = "sweep")]
+mod sweep;
 mod trajectory;
 mod variance;
 mod wald;
@@ -62,6 +64,8 @@ pub use indices::{DecussationThresholds, decussation_indices};
 pub use names::Names;
 pub use rates::{RateMethod, RateName, RatePoint, sweep_rates};
 pub use render::{Chart, register_font};
+#[cfg(feature = "sweep")]
+pub use sweep::{SweepChart, sweep_charts, sweep_stem};
 pub use trajectory::{RunSeries, TrajectoryView, trajectories};
 pub use variance::variance_orders;
 pub use wald::{chi_square_critical, wald_statistics};

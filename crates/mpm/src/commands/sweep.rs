@@ -3,18 +3,25 @@
 //! Ctrl-C, the files (`rates.json`, `rates.csv`, `counts.json`, the plots) and the
 //! merge of shards.
 
-use std::io::{self, Write};
-use std::path::{Path, PathBuf};
+//!
+//! Files, arrows one way: this file (the flags, the run) → `merge.rs` (`--merge`)
+//! → `emit.rs` (the files and the table) → `counts.rs` (`counts.json`).
+
+mod counts;
+mod emit;
+mod merge;
+
+use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use scenarios::sweep::{self, CellCounts, METHODS, Plan, RATES, Rate, RateRow, Tally};
-use serde::{Deserialize, Serialize};
+use scenarios::sweep::{self, METHODS, Plan};
 
 use crate::csv_io::create_dir;
 use crate::error::BadInput;
-use crate::output::{to_file, to_stdout, write_atomically, write_json};
+use counts::{COUNTS_FORMAT, CountsFile};
+use emit::emit_results;
 
 /// The flags of `mpm sweep`, as parsed.
 #[derive(clap::Args)]
@@ -53,29 +60,6 @@ pub struct SweepArgs {
     pub merge: Vec<PathBuf>,
 }
 
-/// Format tag of `counts.json`.
-const COUNTS_FORMAT: &str = "mpm-sweep-counts-1";
-
-/// `counts.json`: everything needed to merge shards into the result of one run.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-struct CountsFile {
-    format: String,
-    seed: u64,
-    runs: usize,
-    scenarios: Vec<String>,
-    magnitudes: Vec<f64>,
-    samples: Vec<usize>,
-    /// Method keys, the order of every cell's `methods`.
-    methods: Vec<String>,
-    /// `[K, N]` of `--shard K/N`; `null` for a whole sweep or a merge.
-    shard: Option<[usize; 2]>,
-    /// The runs this file covers, `[first, end)`.
-    run_range: [usize; 2],
-    /// Interrupted (Ctrl-C): some runs of the range are missing.
-    partial: bool,
-    cells: Vec<CellCounts>,
-}
-
 /// Ctrl-C: the first sets this (running runs finish, the rest are skipped), the
 /// second ends the program.
 static CANCEL: AtomicBool = AtomicBool::new(false);
@@ -109,7 +93,18 @@ fn load(spec: &str) -> Result<scenarios::Scenario> {
 
 pub fn run(args: SweepArgs) -> Result<()> {
     if !args.merge.is_empty() {
-        return merge(&args);
+        if !args.scenarios.is_empty()
+            || args.magnitudes.is_some()
+            || args.samples.is_some()
+            || args.shard.is_some()
+        {
+            return Err(BadInput::new(
+                "--merge takes the settings from the shards' counts.json: give only --out and \
+                 --json beside it",
+            )
+            .into());
+        }
+        return merge::merge(&args.merge, args.out.as_deref(), args.json);
     }
     let specs = if args.scenarios.is_empty() {
         vec![sweep::FAMILIES[0].name.to_owned()]
@@ -196,303 +191,4 @@ pub fn run(args: SweepArgs) -> Result<()> {
         std::process::exit(130);
     }
     Ok(())
-}
-
-/// Writes the files and prints the table (or the JSON rows).
-fn emit_results(
-    file: &CountsFile,
-    tally: &Tally,
-    wanted: usize,
-    out: Option<&Path>,
-    json: bool,
-) -> Result<()> {
-    let rows = sweep::rows(&file.cells);
-    if let Some(dir) = out {
-        to_file(&dir.join("rates.json"), |out| write_json(out, &rows))?;
-        to_file(&dir.join("rates.csv"), |out| write_rates_csv(out, &rows))?;
-        to_file(&dir.join("counts.json"), |out| write_json(out, file))?;
-        for (stem, chart) in plots(&file.scenarios, &rows)? {
-            write_atomically(&dir.join(format!("{stem}.svg")), chart.svg.as_bytes())?;
-            write_atomically(&dir.join(format!("{stem}.png")), &chart.png)?;
-        }
-    }
-    to_stdout(|out| {
-        if json {
-            write_json(out, &rows)
-        } else {
-            Ok(write_markdown(out, file, tally, wanted, &rows)?)
-        }
-    })
-}
-
-/// One chart per scenario and rate: `<scenario>-<rate>` (e.g.
-/// `wood-berry-g21-gain-exact`).
-pub fn plots(scenarios: &[String], rows: &[RateRow]) -> Result<Vec<(String, figures::Chart)>> {
-    let mut charts = Vec::new();
-    for name in scenarios {
-        let mine: Vec<&RateRow> = rows.iter().filter(|r| &r.scenario == name).collect();
-        for rate in RATES {
-            let chart = figures::sweep_rates(
-                name,
-                &chart_methods(),
-                &chart_points(&mine, rate),
-                chart_rate(rate),
-            )?;
-            charts.push((format!("{name}-{}", rate.key().replace('_', "-")), chart));
-        }
-    }
-    Ok(charts)
-}
-
-/// `rate` of each row, as the chart reads it.
-fn chart_points<'a>(rows: &[&'a RateRow], rate: Rate) -> Vec<figures::RatePoint<'a>> {
-    rows.iter()
-        .map(|r| figures::RatePoint {
-            method: &r.method,
-            magnitude: r.magnitude,
-            samples: r.samples,
-            runs: r.runs,
-            rate: rate.of(r),
-        })
-        .collect()
-}
-
-fn chart_rate(rate: Rate) -> figures::RateName<'static> {
-    figures::RateName {
-        key: rate.key(),
-        label: rate.label(),
-    }
-}
-
-/// The sweep's methods as the chart draws them, in [`METHODS`] order.
-fn chart_methods() -> Vec<figures::RateMethod<'static>> {
-    METHODS
-        .iter()
-        .map(|m| figures::RateMethod {
-            key: m.key(),
-            label: m.label(),
-        })
-        .collect()
-}
-
-fn write_rates_csv(out: &mut dyn Write, rows: &[RateRow]) -> Result<()> {
-    let mut writer = csv::Writer::from_writer(out);
-    for row in rows {
-        // An IO error inside the csv error becomes the io::Error it wraps.
-        writer.serialize(row).map_err(io::Error::from)?;
-    }
-    writer.flush()?;
-    Ok(())
-}
-
-/// `0.93 [0.86, 0.97]`, or `-` without runs.
-fn cell(rate: [Option<f64>; 3]) -> String {
-    match rate {
-        [Some(r), Some(lo), Some(hi)] => format!("{r:.2} [{lo:.2}, {hi:.2}]"),
-        _ => "-".to_owned(),
-    }
-}
-
-/// The markdown table of every row.
-fn write_markdown_table(out: &mut dyn Write, rows: &[RateRow]) -> io::Result<()> {
-    out.write_all(
-        b"| scenario | magnitude | N | method | runs | detected | exact | false channel | ambiguous \
-          | confidently false |\n\
-          |---|---:|---:|---|---:|---|---|---|---|---|\n",
-    )?;
-    for row in rows {
-        let label = sweep::Method::from_key(&row.method).map_or(row.method.as_str(), |m| m.label());
-        writeln!(
-            out,
-            "| {} | {} | {} | {label} | {} | {} | {} | {} | {} | {} |",
-            row.scenario,
-            row.magnitude,
-            row.samples,
-            row.runs,
-            cell(sweep::Rate::Detected.of(row)),
-            cell(sweep::Rate::Exact.of(row)),
-            cell(sweep::Rate::FalseChannel.of(row)),
-            cell(sweep::Rate::Ambiguous.of(row)),
-            cell(sweep::Rate::ConfidentFalse.of(row)),
-        )?;
-    }
-    Ok(())
-}
-
-/// What `mpm sweep` prints: the run range and seeds, notes, the table.
-fn write_markdown(
-    out: &mut dyn Write,
-    file: &CountsFile,
-    tally: &Tally,
-    wanted: usize,
-    rows: &[RateRow],
-) -> io::Result<()> {
-    let [first, end] = file.run_range;
-    writeln!(
-        out,
-        "mpm sweep: runs {first}..{end} of {} per cell{}, seed {} (run r: data seed {} + 2r, \
-         baseline + 1); rates with Wilson 95 % intervals",
-        file.runs,
-        file.shard
-            .map_or_else(String::new, |[k, n]| format!(" (shard {k}/{n})")),
-        file.seed,
-        file.seed
-    )?;
-    if file.partial {
-        writeln!(
-            out,
-            "PARTIAL: interrupted, {} of {wanted} runs finished",
-            tally.finished_runs
-        )?;
-    }
-    for c in &file.cells {
-        if c.diverged > 0 {
-            writeln!(
-                out,
-                "note: {} at magnitude {}: the closed loop diverged in {} of {} runs (not in \
-                 the rates)",
-                c.scenario, c.magnitude, c.diverged, c.finished
-            )?;
-        }
-    }
-    writeln!(out)?;
-    write_markdown_table(out, rows)
-}
-
-fn read_counts(dir: &Path) -> Result<CountsFile> {
-    let path = dir.join("counts.json");
-    let text = std::fs::read_to_string(&path)
-        .map_err(|err| BadInput::new(format!("{}: cannot read: {err}", path.display())))?;
-    let file: CountsFile = serde_json::from_str(&text).map_err(|err| {
-        BadInput::new(format!(
-            "{}: line {}, column {}: not a sweep counts file: {err}",
-            path.display(),
-            err.line(),
-            err.column()
-        ))
-    })?;
-    if file.format != COUNTS_FORMAT {
-        return Err(BadInput::new(format!(
-            "{}: format `{}`, expected `{COUNTS_FORMAT}`",
-            path.display(),
-            file.format
-        ))
-        .into());
-    }
-    Ok(file)
-}
-
-/// `--merge DIR...`: the shards' counts added into the files of one whole sweep.
-fn merge(args: &SweepArgs) -> Result<()> {
-    if !args.scenarios.is_empty()
-        || args.magnitudes.is_some()
-        || args.samples.is_some()
-        || args.shard.is_some()
-    {
-        return Err(BadInput::new(
-            "--merge takes the settings from the shards' counts.json: give only --out and --json \
-             beside it",
-        )
-        .into());
-    }
-    let files = args
-        .merge
-        .iter()
-        .map(|d| read_counts(d).map(|f| (d, f)))
-        .collect::<Result<Vec<_>>>()?;
-    let (first_dir, first) = &files[0];
-    let mut covered = vec![false; first.runs];
-    let mut merged = first.clone();
-    merged.cells.iter_mut().for_each(|c| {
-        let methods = c.methods.len();
-        *c = CellCounts {
-            finished: 0,
-            diverged: 0,
-            methods: vec![sweep::Counts::default(); methods],
-            ..c.clone()
-        };
-    });
-    for (dir, file) in &files {
-        let name = dir.join("counts.json").display().to_string();
-        let differs = |what: &str| {
-            BadInput::new(format!(
-                "{name}: {what} differs from {}'s: not shards of one sweep",
-                first_dir.join("counts.json").display()
-            ))
-        };
-        if file.partial {
-            return Err(BadInput::new(format!(
-                "{name}: a partial (interrupted) shard; run it again before merging"
-            ))
-            .into());
-        }
-        if file.seed != first.seed {
-            return Err(differs("the seed").into());
-        }
-        if file.runs != first.runs {
-            return Err(differs("the number of runs").into());
-        }
-        if file.scenarios != first.scenarios {
-            return Err(differs("the scenario list").into());
-        }
-        if file.samples != first.samples {
-            return Err(differs("the lengths (--samples)").into());
-        }
-        if file.methods != first.methods {
-            return Err(differs("the method list").into());
-        }
-        if file.magnitudes.len() != first.magnitudes.len()
-            || file
-                .magnitudes
-                .iter()
-                .zip(&first.magnitudes)
-                .any(|(a, b)| (a - b).abs() > 1e-12)
-            || file.cells.len() != merged.cells.len()
-            || file
-                .cells
-                .iter()
-                .zip(&merged.cells)
-                .any(|(a, b)| !a.same_cell(b))
-        {
-            return Err(differs("the magnitudes").into());
-        }
-        let [start, end] = file.run_range;
-        if start > end || end > first.runs {
-            return Err(BadInput::new(format!(
-                "{name}: run range {start}..{end} outside 0..{}",
-                first.runs
-            ))
-            .into());
-        }
-        for (run, seen) in covered.iter_mut().enumerate().take(end).skip(start) {
-            if std::mem::replace(seen, true) {
-                return Err(BadInput::new(format!(
-                    "{name}: run {run} is also in another shard: each run must be merged once"
-                ))
-                .into());
-            }
-        }
-        for (total, cell) in merged.cells.iter_mut().zip(&file.cells) {
-            total.merge(cell);
-        }
-    }
-    if let Some(missing) = covered.iter().position(|c| !c) {
-        return Err(BadInput::new(format!(
-            "run {missing} of 0..{} is in none of the shards given: merge every shard",
-            first.runs
-        ))
-        .into());
-    }
-    merged.shard = None;
-    merged.run_range = [0, first.runs];
-    if let Some(dir) = &args.out {
-        create_dir(dir)?;
-    }
-    let wanted = merged.scenarios.len() * merged.runs;
-    let tally = Tally {
-        cells: merged.cells.clone(),
-        finished_runs: wanted,
-        partial: false,
-    };
-    emit_results(&merged, &tally, wanted, args.out.as_deref(), args.json)
 }
