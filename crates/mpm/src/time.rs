@@ -68,6 +68,8 @@ pub fn parse_date_time(raw: &str) -> Result<f64, String> {
     }
     let zone = match rest {
         "" | "Z" | "z" => 0,
+        // Byte positions below are character positions only in ASCII text.
+        _ if !rest.is_ascii() => return Err(bad()),
         _ => {
             let sign = match rest.as_bytes()[0] {
                 b'+' => 1,
@@ -153,8 +155,33 @@ mod tests {
             "2024-03-01X",
             "2024-3-1",
             "2024-03-01T12:00:00.Z",
+            // Multibyte text where the zone's digits go (once a panic).
+            "2024-01-01T00:02:00+0€",
+            "2024-01-01T00:02:00+€",
+            "2024-01-01T00:02:00+01:€",
+            "2024-01-01T00:02€",
+            "2024-01-01€00:02",
+            "2024-01-0€",
+            "€€€€-01-01",
         ] {
             assert!(parse_date_time(raw).is_err(), "{raw}");
+        }
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(2000))]
+        /// Any text, and any text after a valid date's prefix, gives a value
+        /// or an error, never a panic; a value is finite.
+        #[test]
+        fn any_text_is_a_value_or_an_error(
+            raw in "\\PC{0,30}",
+            tail in "[0-9:+\\-.TZ €é]{0,12}",
+        ) {
+            for text in [raw.clone(), format!("2024-03-01{tail}"), format!("2024-03-01T12:00{tail}")] {
+                if let Ok(v) = parse_date_time(&text) {
+                    proptest::prop_assert!(v.is_finite(), "{text}: {v}");
+                }
+            }
         }
     }
 }

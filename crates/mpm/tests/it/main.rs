@@ -4,6 +4,7 @@ mod auxiliary;
 mod bad_input;
 mod charts;
 mod commands;
+mod exports;
 mod golden;
 mod historian;
 mod kinds;

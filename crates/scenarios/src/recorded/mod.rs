@@ -23,6 +23,9 @@ use crate::format::ModelSpec;
 use crate::window::Window;
 
 mod screen;
+mod stamps;
+
+use stamps::check_time;
 
 pub use screen::{ScreenOutcome, ScreenVerdicts, UntestedOutput, screen_record, screen_settings};
 
@@ -141,66 +144,6 @@ fn data_error(message: String) -> ScenarioError {
     ScenarioError::Data(message)
 }
 
-/// Checks the time stamps: increasing, at `sample_time` within 1 % (median step).
-/// Returns the breaks: row indices `r` where a gap lies between rows `r − 1` and
-/// `r`, with the samples missing there.
-fn check_time(
-    time: &[f64],
-    lines: &[usize],
-    sample_time: f64,
-) -> Result<Vec<(usize, usize)>, ScenarioError> {
-    let mut steps = Vec::with_capacity(time.len().saturating_sub(1));
-    for r in 1..time.len() {
-        let step = time[r] - time[r - 1];
-        if step <= 0.0 || step.is_nan() {
-            return Err(data_error(format!(
-                "line {}: time stamp {} {} the one on line {} ({}); stamps must increase",
-                lines[r],
-                time[r],
-                if step == 0.0 { "repeats" } else { "is before" },
-                lines[r - 1],
-                time[r - 1]
-            )));
-        }
-        steps.push(step);
-    }
-    if steps.is_empty() {
-        return Ok(Vec::new());
-    }
-    let mut sorted = steps.clone();
-    sorted.sort_by(f64::total_cmp);
-    let median = sorted[sorted.len() / 2];
-    if (median - sample_time).abs() > INTERVAL_TOLERANCE * sample_time {
-        return Err(data_error(format!(
-            "the data are sampled every {median} time units (the median step of the time \
-             column), but the model's sample_time is {sample_time}; they must agree within 1 %. \
-             The channels are continuous FOPDT, so setting sample_time = {median} in the model \
-             file analyses the data at their own interval (a [noise] table is per sample and \
-             would have to be re-identified at that interval); or resample the data to \
-             {sample_time}"
-        )));
-    }
-    let mut breaks = Vec::new();
-    for (index, &step) in steps.iter().enumerate() {
-        let r = index + 1;
-        if step < IRREGULAR_FACTOR * sample_time {
-            return Err(data_error(format!(
-                "line {}: only {step} time units after line {} (sample_time {sample_time}); \
-                 the sampling is irregular there",
-                lines[r],
-                lines[r - 1]
-            )));
-        }
-        if step > GAP_FACTOR * sample_time {
-            let missing = ((step / sample_time).round() as usize)
-                .saturating_sub(1)
-                .max(1);
-            breaks.push((r, missing));
-        }
-    }
-    Ok(breaks)
-}
-
 /// Splits `record` into segments, computes `ds` in each from its own steady state,
 /// and drops settling time, `skip` and short segments. Errors (exit code 2 in
 /// `mpm`) for bad stamps, a wrong interval, or no usable segment.
@@ -227,7 +170,12 @@ pub fn segment_record(
     }
     let sample_time = model.matrix.sample_time();
     let breaks = match &record.time {
-        Some(time) => check_time(time, &record.lines, sample_time)?,
+        Some(time) => check_time(
+            time,
+            &record.lines,
+            sample_time,
+            model.analysis.time_unit_seconds,
+        )?,
         None => Vec::new(),
     };
     let usable = |r: usize| {
@@ -241,7 +189,10 @@ pub fn segment_record(
         rows,
         ..RecordReport::default()
     };
-    report.lost.gap_samples = breaks.iter().map(|&(_, m)| m).sum();
+    // Saturating: stamps near 1e19 make gaps of that many samples.
+    report.lost.gap_samples = breaks
+        .iter()
+        .fold(0usize, |sum, &(_, m)| sum.saturating_add(m));
     let mut raw_segments: Vec<Range<usize>> = Vec::new();
     let mut open: Option<usize> = None;
     let mut next_break = breaks.iter().peekable();
@@ -282,8 +233,10 @@ pub fn segment_record(
     let mut disturbance = vec![vec![0.0; rows]; n_y];
     let mut kept: Vec<Range<usize>> = Vec::new();
     for range in raw_segments {
-        let first_kept = (range.start + settling).max(options.skip).min(range.end);
-        let settled = (range.start + settling).min(range.end) - range.start;
+        // Saturating: a settling time of 1e30 is usize::MAX samples.
+        let settled_end = range.start.saturating_add(settling).min(range.end);
+        let first_kept = settled_end.max(options.skip).min(range.end);
+        let settled = settled_end - range.start;
         let skipped = first_kept - range.start - settled.min(first_kept - range.start);
         let segment = SegmentReport {
             first_line: record.lines[range.start],

@@ -1,0 +1,208 @@
+//! The header row: the delimiter, the model's columns and the time column.
+//!
+//! The time column is found by name (`t`, `time`, `timestamp`, `time stamp`,
+//! `date`, `datetime`, any case, see [`TIME_NAMES`]), by `--time-column`, or —
+//! when no header has such a name — as the first column that is no model tag
+//! and whose first cell is a date-time (with a note). A column that looks like
+//! time and is not read is named in a note, never ignored silently.
+
+use anyhow::Result;
+use scenarios::ModelSpec;
+
+use super::stamps::looks_like_date;
+use crate::error::BadInput;
+
+/// Header names (trimmed, lower case) read as the time column.
+pub const TIME_NAMES: [&str; 9] = [
+    "t",
+    "time",
+    "timestamp",
+    "time stamp",
+    "time_stamp",
+    "date",
+    "datetime",
+    "date time",
+    "date_time",
+];
+
+/// A header that names a time column.
+fn is_time_name(header: &str) -> bool {
+    TIME_NAMES.contains(&header.trim().to_lowercase().as_str())
+}
+
+/// `,`, or the delimiter the header line shows when it has no comma.
+pub(super) fn guess_delimiter(text: &str) -> (u8, Option<&'static str>) {
+    let header = text.lines().next().unwrap_or("");
+    if header.contains(',') {
+        (b',', None)
+    } else if header.contains(';') {
+        (b';', Some("semicolon"))
+    } else if header.contains('\t') {
+        (b'\t', Some("tab"))
+    } else {
+        (b',', None)
+    }
+}
+
+/// The columns a diagnosis reads, 0-based positions in the header.
+pub(super) struct Columns {
+    /// The model's inputs, in model order.
+    pub inputs: Vec<usize>,
+    /// The model's outputs, in model order.
+    pub outputs: Vec<usize>,
+    /// The time column, when there is one.
+    pub time: Option<usize>,
+}
+
+/// Finds the model's columns and the time column in `names`; `first` is the
+/// first data row (for a time column recognised by its content). Notes what it
+/// decided that a user should know.
+pub(super) fn columns(
+    names: &[&str],
+    first: Option<&csv::StringRecord>,
+    model: &ModelSpec,
+    time_column: Option<&str>,
+    shown: &str,
+    notes: &mut Vec<String>,
+) -> Result<Columns> {
+    for (index, name) in names.iter().enumerate() {
+        if let Some(first) = names[..index].iter().position(|n| n == name) {
+            return Err(BadInput::new(format!(
+                "{shown}: line 1: column `{name}` appears twice (columns {} and {}); \
+                 every column needs its own name",
+                first + 1,
+                index + 1
+            ))
+            .into());
+        }
+    }
+    let missing = |name: &str, role: String| {
+        let one_column = if names.len() == 1 {
+            " (one column only: is the delimiter right? --delimiter sets it)"
+        } else {
+            ""
+        };
+        anyhow::Error::from(BadInput::new(format!(
+            "{shown}: no column `{name}` ({role}); the header has: {}{one_column}",
+            names.join(", ")
+        )))
+    };
+    let find = |name: &str, role: String| -> Result<usize> {
+        names
+            .iter()
+            .position(|h| *h == name)
+            .ok_or_else(|| missing(name, role))
+    };
+    let inputs = model
+        .input_names
+        .iter()
+        .enumerate()
+        .map(|(j, n)| find(n, format!("the model's input {}", j + 1)))
+        .collect::<Result<Vec<_>>>()?;
+    let outputs = model
+        .output_names
+        .iter()
+        .enumerate()
+        .map(|(i, n)| find(n, format!("the model's output {}", i + 1)))
+        .collect::<Result<Vec<_>>>()?;
+    let used: Vec<usize> = inputs.iter().chain(&outputs).copied().collect();
+    let time = match time_column {
+        Some(name) => Some(named_time_column(names, name, shown, &missing)?),
+        None => found_time_column(names, &used, first, shown, notes)?,
+    };
+    // Every other column that looks like time is named, so none is ignored
+    // without a word.
+    let first_cell = |c: usize| first.and_then(|r| r.get(c)).unwrap_or("");
+    let ignored: Vec<String> = (0..names.len())
+        .filter(|c| !used.contains(c) && Some(*c) != time)
+        .filter(|&c| is_time_name(names[c]) || looks_like_date(first_cell(c)))
+        .map(|c| format!("`{}` (column {})", names[c], c + 1))
+        .collect();
+    if !ignored.is_empty() {
+        let read = time.map_or("no time column is read".to_owned(), |c| {
+            format!("the time column is `{}`", names[c])
+        });
+        notes.push(format!(
+            "{shown}: {} {} like time but {} not read ({read}; --time-column chooses)",
+            ignored.join(", "),
+            if ignored.len() == 1 { "looks" } else { "look" },
+            if ignored.len() == 1 { "is" } else { "are" },
+        ));
+    }
+    Ok(Columns {
+        inputs,
+        outputs,
+        time,
+    })
+}
+
+/// `--time-column NAME`: the column of that name, or the one column that
+/// matches it after trimming and case folding.
+fn named_time_column(
+    names: &[&str],
+    name: &str,
+    shown: &str,
+    missing: &dyn Fn(&str, String) -> anyhow::Error,
+) -> Result<usize> {
+    if let Some(c) = names.iter().position(|h| *h == name) {
+        return Ok(c);
+    }
+    let folded = name.trim().to_lowercase();
+    let matches: Vec<usize> = (0..names.len())
+        .filter(|&c| names[c].trim().to_lowercase() == folded)
+        .collect();
+    match matches.as_slice() {
+        [c] => Ok(*c),
+        [] => Err(missing(name, "--time-column".to_owned())),
+        several => Err(two_time_columns(names, several, shown)),
+    }
+}
+
+/// The time column by name, else the first unused column whose first cell is a
+/// date-time (noted), else none.
+fn found_time_column(
+    names: &[&str],
+    used: &[usize],
+    first: Option<&csv::StringRecord>,
+    shown: &str,
+    notes: &mut Vec<String>,
+) -> Result<Option<usize>> {
+    let by_name: Vec<usize> = (0..names.len())
+        .filter(|c| !used.contains(c) && is_time_name(names[*c]))
+        .collect();
+    match by_name.as_slice() {
+        [c] => return Ok(Some(*c)),
+        [] => {}
+        several => return Err(two_time_columns(names, several, shown)),
+    }
+    let Some(first) = first else {
+        return Ok(None);
+    };
+    let by_content = (0..names.len()).find(|c| {
+        !used.contains(c) && crate::time::parse_date_time(first.get(*c).unwrap_or("")).is_ok()
+    });
+    if let Some(c) = by_content {
+        notes.push(format!(
+            "{shown}: column {} (`{}`) is read as the time column: it is no model tag and \
+             its first cell `{}` is a date-time (--time-column chooses another)",
+            c + 1,
+            names[c],
+            first.get(c).unwrap_or("")
+        ));
+    }
+    Ok(by_content)
+}
+
+fn two_time_columns(names: &[&str], columns: &[usize], shown: &str) -> anyhow::Error {
+    let list: Vec<String> = columns
+        .iter()
+        .map(|&c| format!("`{}` (column {})", names[c], c + 1))
+        .collect();
+    BadInput::new(format!(
+        "{shown}: line 1: {} all look like the time column; name the one to read with \
+         --time-column (mpm reads one column of whole stamps: a date and a time of day in \
+         two columns must be joined in the export)",
+        list.join(", ")
+    ))
+    .into()
+}

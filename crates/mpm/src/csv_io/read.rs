@@ -1,0 +1,313 @@
+//! Reading a user's data file: the model's columns, the time column, every
+//! cell through the data screen's classification, and what a user should know
+//! about the file as notes.
+
+use std::path::Path;
+
+use anyhow::{Result, anyhow};
+use scenarios::{ModelSpec, RecordedData};
+
+use super::header::{columns, guess_delimiter};
+use super::lines::LineCounter;
+use super::stamps::TimeColumn;
+use super::{read_source, shown};
+use crate::error::BadInput;
+
+/// How to read a data file.
+#[derive(Debug, Clone, Default)]
+pub struct ReadOptions {
+    /// `--time-column`: that column must exist. `None`: `t` when present.
+    pub time_column: Option<String>,
+    /// `--delimiter`; `None`: `,`, or `;` / tab when the header is one column
+    /// that contains them.
+    pub delimiter: Option<u8>,
+    /// `--from`, `--to` as typed (numbers or date-times).
+    pub from: Option<String>,
+    /// See `from`.
+    pub to: Option<String>,
+}
+
+/// A data file as read: the rows, and what the reader noticed.
+#[derive(Debug)]
+pub struct Recorded {
+    /// Rows for the segmentation (NaN for a missing or bad cell; the data screen
+    /// adds its own NaN cells).
+    pub data: RecordedData,
+    /// The time column's text of each row, when there is one.
+    pub time_text: Option<Vec<String>>,
+    /// What a user should know: delimiter guessed, bad cells, repeated rows.
+    pub notes: Vec<String>,
+    /// `ds` CSV / report: the time column's name.
+    pub time_name: Option<String>,
+    /// Per used column (inputs, then outputs, in model order), per row: why the
+    /// cell's text is not a value (`quality::classify`), `None` for a number.
+    pub flags: Vec<Vec<Option<quality::Kind>>>,
+}
+
+/// Reads the model's input and output columns (found by name) and the time column
+/// from a CSV file (`-` for standard input). Every error names the file, and where
+/// it applies the line, column and name.
+pub fn read_recorded(path: &Path, model: &ModelSpec, options: &ReadOptions) -> Result<Recorded> {
+    let text = read_source(path)?;
+    parse_recorded(&text, &shown(path), model, options)
+}
+
+/// Looks like a number written with a decimal comma: `12,5`, `-0,25`.
+fn decimal_comma(raw: &str) -> bool {
+    let body = raw.strip_prefix(['-', '+']).unwrap_or(raw);
+    let mut parts = body.split(',');
+    let (Some(a), Some(b), None) = (parts.next(), parts.next(), parts.next()) else {
+        return false;
+    };
+    !a.is_empty()
+        && !b.is_empty()
+        && a.bytes().all(|c| c.is_ascii_digit())
+        && b.bytes().all(|c| c.is_ascii_digit())
+}
+
+/// [`read_recorded`] on text already in memory; `shown` names it in messages.
+pub fn parse_recorded(
+    text: &str,
+    shown: &str,
+    model: &ModelSpec,
+    options: &ReadOptions,
+) -> Result<Recorded> {
+    let mut notes = Vec::new();
+    let delimiter = match options.delimiter {
+        Some(d) => d,
+        None => {
+            let (d, guessed) = guess_delimiter(text);
+            if let Some(name) = guessed {
+                notes.push(format!(
+                    "{shown}: the header has no comma; read as {name}-separated (--delimiter to choose)"
+                ));
+            }
+            d
+        }
+    };
+    let mut reader = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .delimiter(delimiter)
+        .from_reader(text.as_bytes());
+    let header = reader
+        .headers()
+        .map_err(|err| BadInput::new(format!("{shown}: cannot read the header row: {err}")))?
+        .clone();
+    let names: Vec<&str> = header.iter().collect();
+    let mut lines = LineCounter::new(text);
+    let mut records = reader.records().peekable();
+    let first = records.peek().and_then(|r| r.as_ref().ok()).cloned();
+    let columns = columns(
+        &names,
+        first.as_ref(),
+        model,
+        options.time_column.as_deref(),
+        shown,
+        &mut notes,
+    )?;
+    let (input_cols, output_cols, time_col) = (columns.inputs, columns.outputs, columns.time);
+    let time_name = time_col.map(|c| names[c].to_owned());
+    let unit = model.analysis.time_unit_seconds;
+    let mut stamps = time_col.map(|_| TimeColumn::new(unit));
+    let bounds =
+        |raw: &Option<String>, flag: &str, stamps: &mut TimeColumn| -> Result<Option<f64>> {
+            raw.as_ref()
+                .map(|text| {
+                    stamps
+                        .parse(text.trim())
+                        .map_err(|why| BadInput::new(format!("{flag} {text}: {why}")).into())
+                })
+                .transpose()
+        };
+    if stamps.is_none() && (options.from.is_some() || options.to.is_some()) {
+        return Err(BadInput::new(format!(
+            "{shown}: --from/--to need a time column (a header `t`, `time`, `timestamp`, `date` \
+             or `datetime`, or name it with --time-column)"
+        ))
+        .into());
+    }
+    let used: Vec<usize> = input_cols.iter().chain(&output_cols).copied().collect();
+    let n_u = input_cols.len();
+    let mut data = RecordedData {
+        time: stamps.as_ref().map(|_| Vec::new()),
+        inputs: vec![Vec::new(); n_u],
+        outputs: vec![Vec::new(); output_cols.len()],
+        lines: Vec::new(),
+    };
+    let mut time_text: Option<Vec<String>> = stamps.as_ref().map(|_| Vec::new());
+    let mut repeated = 0usize;
+    let mut text_cells = 0usize;
+    let mut text_examples: Vec<String> = Vec::new();
+    let mut values = vec![0.0; used.len()];
+    let mut kinds: Vec<Option<quality::Kind>> = vec![None; used.len()];
+    let mut flags: Vec<Vec<Option<quality::Kind>>> = vec![Vec::new(); used.len()];
+    let mut from_to: Option<(Option<f64>, Option<f64>)> = None;
+    // The last row kept with a stamp: its time, the stamp as written, its line.
+    let mut previous: Option<(f64, String, usize)> = None;
+    for record in records {
+        let record = record.map_err(|err| {
+            let line = err
+                .position()
+                .map_or(0, |p| lines.line_at(p.byte() as usize));
+            BadInput::new(format!("{shown}: line {line}: {}", csv_error_text(&err)))
+        })?;
+        let line = lines.line_at(record.position().map_or(0, |p| p.byte() as usize));
+        for ((value, kind), &col) in values.iter_mut().zip(kinds.iter_mut()).zip(&used) {
+            let raw = record.get(col).unwrap_or("");
+            (*value, *kind) = match quality::classify(raw, &model.data.bad_values) {
+                quality::Cell::Value(v) => (v, None),
+                quality::Cell::Missing(quality::Kind::Text) if decimal_comma(raw) => {
+                    return Err(BadInput::new(format!(
+                        "{shown}: line {line}, column {} (`{}`): `{raw}` looks like a \
+                         number with a decimal comma; mpm reads a decimal point. Export \
+                         with a decimal point (and a `;` or tab delimiter), or convert \
+                         the file first",
+                        col + 1,
+                        names[col]
+                    ))
+                    .into());
+                }
+                quality::Cell::Missing(kind) => {
+                    // Unknown text is shown as written: it may be a status
+                    // string mpm does not know, or a broken export.
+                    if kind == quality::Kind::Text {
+                        text_cells += 1;
+                        if text_examples.len() < 5 {
+                            text_examples.push(format!(
+                                "line {line}, column {} (`{}`): `{raw}`",
+                                col + 1,
+                                names[col]
+                            ));
+                        }
+                    }
+                    (f64::NAN, Some(kind))
+                }
+            };
+        }
+        let mut time_value = None;
+        if let (Some(col), Some(stamps)) = (time_col, stamps.as_mut()) {
+            let raw = record.get(col).unwrap_or("");
+            let t = stamps.parse(raw).map_err(|why| {
+                BadInput::new(format!(
+                    "{shown}: line {line}, column {} (`{}`): `{raw}`: {why}",
+                    col + 1,
+                    names[col]
+                ))
+            })?;
+            let (from, to) = match from_to {
+                Some(b) => b,
+                None => {
+                    let b = (
+                        bounds(&options.from, "--from", stamps)?,
+                        bounds(&options.to, "--to", stamps)?,
+                    );
+                    from_to = Some(b);
+                    b
+                }
+            };
+            if from.is_some_and(|f| t < f) || to.is_some_and(|x| t > x) {
+                continue;
+            }
+            if let Some((before, before_raw, before_line)) = &previous {
+                if t == *before {
+                    // A row repeated by the logger: same stamp, same values.
+                    // Dropped, so the samples keep their places.
+                    if same_values(&values, &data) {
+                        repeated += 1;
+                        continue;
+                    }
+                    return Err(BadInput::new(format!(
+                        "{shown}: lines {before_line} and {line} have the same time stamp \
+                         (`{before_raw}`, `{raw}`) but different values; one row per stamp \
+                         is needed (remove one of them)"
+                    ))
+                    .into());
+                }
+                if t < *before {
+                    return Err(BadInput::new(format!(
+                        "{shown}: line {line}: time stamp `{raw}` is before `{before_raw}` on \
+                         line {before_line}; stamps must increase (export oldest first; local \
+                         time across a daylight-saving change needs its UTC offset in the \
+                         stamps)"
+                    ))
+                    .into());
+                }
+            }
+            previous = Some((t, raw.to_owned(), line));
+            time_value = Some((t, raw.to_owned()));
+        }
+        if let Some((t, raw)) = time_value {
+            data.time.as_mut().expect("a time column").push(t);
+            time_text.as_mut().expect("a time column").push(raw);
+        }
+        for (column, kind) in flags.iter_mut().zip(&kinds) {
+            column.push(*kind);
+        }
+        for (k, v) in values.iter().enumerate() {
+            if k < n_u {
+                data.inputs[k].push(*v);
+            } else {
+                data.outputs[k - n_u].push(*v);
+            }
+        }
+        data.lines.push(line);
+    }
+    if data.lines.is_empty() {
+        let why = if options.from.is_some() || options.to.is_some() {
+            " in the --from/--to window"
+        } else {
+            " after the header"
+        };
+        return Err(anyhow!(BadInput::new(format!(
+            "{shown}: no data rows{why}"
+        ))));
+    }
+    if text_cells > 0 {
+        notes.push(format!(
+            "{shown}: {text_cells} cells are text that is not a number or a known status \
+             (they are missing): {}{}",
+            text_examples.join("; "),
+            if text_cells > text_examples.len() {
+                "; …"
+            } else {
+                ""
+            }
+        ));
+    }
+    if repeated > 0 {
+        notes.push(format!(
+            "{shown}: {repeated} rows repeat the row before them (same stamp, same values) and were dropped"
+        ));
+    }
+    // Date-times become model time units relative to the first stamp.
+    if let (Some(stamps), Some(time)) = (&stamps, data.time.as_mut()) {
+        stamps.finish(time);
+    }
+    Ok(Recorded {
+        data,
+        time_text,
+        notes,
+        time_name,
+        flags,
+    })
+}
+
+/// The row's values equal the last row kept, bit for bit (NaN cells alike).
+fn same_values(values: &[f64], data: &RecordedData) -> bool {
+    let mut last = data.inputs.iter().chain(&data.outputs).map(|s| s.last());
+    values.iter().all(|v| {
+        last.next()
+            .flatten()
+            .is_some_and(|l| l.to_bits() == v.to_bits())
+    })
+}
+
+fn csv_error_text(err: &csv::Error) -> String {
+    match err.kind() {
+        csv::ErrorKind::UnequalLengths {
+            expected_len, len, ..
+        } => format!("{len} fields, but the header has {expected_len}"),
+        csv::ErrorKind::Utf8 { .. } => "not valid UTF-8 text".to_owned(),
+        _ => err.to_string(),
+    }
+}
