@@ -209,7 +209,7 @@ pub fn parse_recorded(
                 continue;
             }
             if let Some((before, before_raw, before_line)) = &previous {
-                if t == *before {
+                if t.total_cmp(before).is_eq() {
                     // A row repeated by the logger: same stamp, same values.
                     // Dropped, so the samples keep their places.
                     if same_values(&values, &data) {
