@@ -1,5 +1,9 @@
 //! The header row: the delimiter, the model's columns and the time column.
 //!
+//! A model name matches the header `[tags]` gives it, else the header equal to
+//! it, else the one header equal to it after [`fold`] (with a note; two are an
+//! error listing both).
+//!
 //! The time column is found by name (`t`, `time`, `timestamp`, `time stamp`,
 //! `date`, `datetime`, any case, see [`TIME_NAMES`]), by `--time-column`, or —
 //! when no header has such a name — as the first column that is no model tag
@@ -28,6 +32,24 @@ pub const TIME_NAMES: [&str; 9] = [
 /// A header that names a time column.
 fn is_time_name(header: &str) -> bool {
     TIME_NAMES.contains(&header.trim().to_lowercase().as_str())
+}
+
+/// A header as compared with a model name when no header equals it: trimmed,
+/// lower case, without a PI path (`\\\\PISRV01\\FIC-101.SP` → `fic-101.sp`) or a
+/// unit suffix (`FIC-101.SP [t/h]`, `TI-1 (degC)` → `fic-101.sp`, `ti-1`). A
+/// point attribute (`.SP`, `.PV`) is part of the name: the set point and the
+/// measurement are different columns.
+pub(super) fn fold(header: &str) -> String {
+    let mut h = header.trim();
+    if let Some(path) = h.strip_prefix("\\\\") {
+        h = path.rsplit('\\').next().unwrap_or(path);
+    }
+    if h.ends_with([']', ')'])
+        && let Some(open) = h.rfind(['[', '(']).filter(|&open| open > 0)
+    {
+        h = &h[..open];
+    }
+    h.trim().to_lowercase()
 }
 
 /// `,`, or the delimiter the header line shows when it has no comma.
@@ -87,11 +109,36 @@ pub(super) fn columns(
             names.join(", ")
         )))
     };
-    let find = |name: &str, role: String| -> Result<usize> {
-        names
-            .iter()
-            .position(|h| *h == name)
-            .ok_or_else(|| missing(name, role))
+    let mut folded = Vec::new();
+    let mut find = |name: &str, role: String| -> Result<usize> {
+        let tagged = model.data.tags.iter().find(|(n, _)| n == name);
+        let wanted = tagged.map_or(name, |(_, header)| header.as_str());
+        if let Some(c) = names.iter().position(|h| *h == wanted) {
+            return Ok(c);
+        }
+        let candidates: Vec<usize> = (0..names.len())
+            .filter(|&c| fold(names[c]) == fold(wanted))
+            .collect();
+        match candidates.as_slice() {
+            [c] => {
+                folded.push(format!("`{}` → {name}", names[*c]));
+                Ok(*c)
+            }
+            [] => Err(match tagged {
+                Some((_, header)) => missing(header, format!("[tags] {name}, {role}")),
+                None => missing(name, role),
+            }),
+            several => Err(BadInput::new(format!(
+                "{shown}: line 1: {} all match `{wanted}` ({role}); name its column in the \
+                 model file's [tags] table",
+                several
+                    .iter()
+                    .map(|&c| format!("`{}` (column {})", names[c], c + 1))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ))
+            .into()),
+        }
     };
     let inputs = model
         .input_names
@@ -105,6 +152,13 @@ pub(super) fn columns(
         .enumerate()
         .map(|(i, n)| find(n, format!("the model's output {}", i + 1)))
         .collect::<Result<Vec<_>>>()?;
+    if !folded.is_empty() {
+        notes.push(format!(
+            "{shown}: columns matched after trimming, case folding and dropping a PI path or a \
+             unit suffix: {} ([tags] in the model file names them exactly)",
+            folded.join(", ")
+        ));
+    }
     let used: Vec<usize> = inputs.iter().chain(&outputs).copied().collect();
     let time = match time_column {
         Some(name) => Some(named_time_column(names, name, shown, &missing)?),
@@ -205,4 +259,21 @@ fn two_time_columns(names: &[&str], columns: &[usize], shown: &str) -> anyhow::E
         list.join(", ")
     ))
     .into()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::fold;
+
+    #[test]
+    fn folding_drops_case_space_a_pi_path_and_a_unit_suffix_only() {
+        assert_eq!(fold("  FIC-101.SP [t/h] "), "fic-101.sp");
+        assert_eq!(fold("\\\\PISRV01\\FIC-101.SP"), "fic-101.sp");
+        assert_eq!(fold("\\\\PISRV01\\UNIT7\\TI-1 (degC)"), "ti-1");
+        assert_eq!(fold("ti-1"), "ti-1");
+        // A point attribute stays; a bracket inside the name stays.
+        assert_ne!(fold("FIC-101.PV"), fold("FIC-101.SP"));
+        assert_eq!(fold("[x]"), "[x]");
+        assert_eq!(fold("A(1)B"), "a(1)b");
+    }
 }

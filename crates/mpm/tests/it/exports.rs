@@ -419,3 +419,75 @@ fn merge_refuses_counts_that_no_shard_wrote_without_allocating_them() {
     let out = mpm(&["sweep", "--merge", path(forged.path())]);
     assert_bad_input(&out, &["counts.json", "not a sweep counts file"]);
 }
+
+/// `text` with its header line replaced.
+fn with_header(text: &str, header: &str) -> String {
+    let (_, rest) = text.split_once('\n').unwrap();
+    format!("{header}\n{rest}")
+}
+
+#[test]
+fn tags_match_through_pi_paths_units_and_case_or_through_the_tags_table() {
+    let dir = tempfile::tempdir().unwrap();
+    let model = minute_model(dir.path());
+    let data = rows(18, 1500, 1.0);
+    let minutes: Vec<u64> = (0..1500).collect();
+    let text = stamped_csv("Timestamp", &minutes, &data);
+    let reference = json(&diagnose(&model, &write(dir.path(), "r.csv", &text), &[]));
+    let exported = with_header(
+        &text,
+        "Timestamp,\\\\PISRV01\\FIC-101,tic-202 [degC], PIC-303 ,TI-1,AI-2 (ppm)",
+    );
+    let report = json(&diagnose(
+        &model,
+        &write(dir.path(), "pi.csv", &exported),
+        &[],
+    ));
+    assert_eq!(report["granger"], reference["granger"]);
+    let notes = report["notes"].to_string();
+    assert!(
+        notes.contains("`\\\\\\\\PISRV01\\\\FIC-101` → FIC-101")
+            && notes.contains("`tic-202 [degC]` → TIC-202")
+            && notes.contains("`AI-2 (ppm)` → AI-2"),
+        "{notes}"
+    );
+    // Two headers that fold to one name: an error listing both.
+    let two = with_header(
+        &text,
+        "Timestamp,FIC-101 [t/h],TIC-202,PIC-303,TI-1,AI-2,fic-101 (kg/h)",
+    );
+    assert_bad_input(
+        &diagnose(&model, &write(dir.path(), "two.csv", &two), &[]),
+        &[
+            "`FIC-101 [t/h]` (column 2)",
+            "`fic-101 (kg/h)` (column 7)",
+            "[tags]",
+        ],
+    );
+    // [tags] names a column the name does not match; a wrong key is refused.
+    let tagged = write(
+        dir.path(),
+        "tagged.toml",
+        &(model_toml("[analysis]\ntime_unit = \"min\"\n")
+            + "[tags]\n\"FIC-101\" = \"Feed flow\"\n\"AI-2\" = '\\\\PISRV01\\AI-2.PV'\n"),
+    );
+    let named = with_header(
+        &text,
+        "Timestamp,Feed flow,TIC-202,PIC-303,TI-1,\\\\PISRV01\\AI-2.PV",
+    );
+    let report = json(&diagnose(&tagged, &write(dir.path(), "n.csv", &named), &[]));
+    assert_eq!(report["granger"], reference["granger"]);
+    assert_bad_input(
+        &diagnose(&tagged, &write(dir.path(), "r2.csv", &text), &[]),
+        &["no column `Feed flow`", "[tags] FIC-101"],
+    );
+    let wrong = write(
+        dir.path(),
+        "wrong.toml",
+        &(model_toml("") + "[tags]\n\"FIC-102\" = \"x\"\n"),
+    );
+    assert_bad_input(
+        &diagnose(&wrong, &write(dir.path(), "w.csv", &text), &[]),
+        &["tags.FIC-102", "not a name of the model"],
+    );
+}

@@ -7,9 +7,12 @@
 //! turn raw tables into validated settings, `signals.rs` those of the known
 //! signals (set-points, dither, loads), `[plant_noise]` and mismatch onsets.
 
+mod analysis;
 mod builtin;
 mod channels;
+mod data;
 mod excitation;
+mod mpc_table;
 mod raw;
 mod signals;
 mod spans;
@@ -77,6 +80,11 @@ pub struct DataSettings {
     /// An output whose screen removed more than this share of its cells gets
     /// no confident location (`max_screened_share`). Default 0.2.
     pub max_screened_share: f64,
+    /// The column header of a model name in data files (`[tags]` at the top of
+    /// the model file: `"FIC-101" = "\\\\PISRV01\\FIC-101.SP"`), model name first.
+    /// Without an entry a name matches its header exactly, or after trimming,
+    /// case folding, a PI path and a unit suffix (`mpm`'s reader).
+    pub tags: Vec<(String, String)>,
 }
 
 /// Default of [`DataSettings::max_screened_share`].
@@ -92,6 +100,7 @@ impl Default for DataSettings {
             flatline: Vec::new(),
             hold: Vec::new(),
             max_screened_share: MAX_SCREENED_SHARE,
+            tags: Vec::new(),
         }
     }
 }

@@ -29,6 +29,8 @@ pub(super) struct RawFile {
     pub(super) simulation: Option<Spanned<RawSimulation>>,
     pub(super) analysis: Option<Spanned<RawAnalysis>>,
     pub(super) data: Option<Spanned<RawData>>,
+    /// `[tags]`: model name → the column header a data file has for it.
+    pub(super) tags: Option<Spanned<std::collections::BTreeMap<String, String>>>,
 }
 
 #[derive(Debug, Deserialize)]

@@ -1,7 +1,6 @@
 //! Validation of the raw tables into the settings of the scenario: every error
 //! names the key.
 
-use mpc::MpcSettings;
 use plant::{Channel, Mismatch, NoiseModel, PlantError, TransferMatrix};
 use signal::Arma;
 use toml::Spanned;
@@ -9,12 +8,9 @@ use toml::Spanned;
 use crate::error::ScenarioError;
 
 use super::channels::{CurveTable, FileReader};
-use super::raw::{RawAnalysis, RawData, RawFile, RawMpc, RawNoise, RawSimulation};
+use super::raw::{RawFile, RawNoise, RawSimulation};
 use super::spans::Context;
-use super::{
-    AnalysisSettings, DataSettings, MAX_SIMULATED_SAMPLES, ModelSpec, SimulationSettings,
-    check_scenario_name,
-};
+use super::{MAX_SIMULATED_SAMPLES, ModelSpec, SimulationSettings, check_scenario_name};
 
 impl Context<'_> {
     pub(super) fn model_spec(
@@ -62,7 +58,8 @@ impl Context<'_> {
             Some(noise) => Some(self.noise(noise, matrix.outputs(), "noise")?),
         };
         let analysis = self.analysis(raw.analysis.as_ref())?;
-        let data = self.data(raw.data.as_ref(), &inputs, &outputs)?;
+        let mut data = self.data(raw.data.as_ref(), &inputs, &outputs)?;
+        data.tags = self.tags(raw.tags.as_ref(), &inputs, &outputs)?;
         if let Some(name) = &raw.name {
             check_scenario_name(name).map_err(|message| self.invalid("name", None, message))?;
         }
@@ -86,98 +83,6 @@ impl Context<'_> {
             },
             curves,
         ))
-    }
-
-    /// `[data]`: finite bad values, positive times, tags of the model.
-    pub(super) fn data(
-        &self,
-        raw: Option<&Spanned<RawData>>,
-        inputs: &[String],
-        outputs: &[String],
-    ) -> Result<DataSettings, ScenarioError> {
-        let mut settings = DataSettings::default();
-        let Some(raw) = raw else { return Ok(settings) };
-        let span = Some(raw.span());
-        let r = raw.get_ref();
-        let bad = |key: String, message: String| self.invalid(key, span.clone(), message);
-        for v in &r.bad_values {
-            if !v.is_finite() {
-                return Err(bad(
-                    "data.bad_values".to_owned(),
-                    format!("{v}: expected finite numbers"),
-                ));
-            }
-        }
-        settings.bad_values = r.bad_values.clone();
-        let time = |key: &str, v: f64, zero: bool| {
-            if v.is_finite() && (v > 0.0 || (zero && v == 0.0)) {
-                Ok(v)
-            } else {
-                Err(bad(
-                    key.to_owned(),
-                    format!(
-                        "{v}: expected a finite time {} (model time units)",
-                        if zero { "≥ 0" } else { "> 0" }
-                    ),
-                ))
-            }
-        };
-        if let Some(v) = r.spike_threshold {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(bad(
-                    "data.spike_threshold".to_owned(),
-                    format!("{v}: expected a number > 0 (robust σ), or 0 to turn the test off"),
-                ));
-            }
-            settings.spike_threshold = (v > 0.0).then_some(v);
-        }
-        if let Some(v) = r.spike_max_time {
-            settings.spike_max_time = Some(time("data.spike_max_time", v, false)?);
-        }
-        if let Some(v) = r.flatline_time {
-            settings.flatline_time = Some(time("data.flatline_time", v, true)?);
-        }
-        if let Some(v) = r.max_screened_share {
-            if !(0.0..=1.0).contains(&v) {
-                return Err(bad(
-                    "data.max_screened_share".to_owned(),
-                    format!("{v}: expected a share between 0 and 1"),
-                ));
-            }
-            settings.max_screened_share = v;
-        }
-        let tag = |table: &str, name: &str| {
-            if inputs.iter().chain(outputs).any(|t| t == name) {
-                Ok(())
-            } else {
-                Err(bad(
-                    format!("data.{table}.{name}"),
-                    format!(
-                        "`{name}` is not a tag of the model; expected one of: {}",
-                        inputs
-                            .iter()
-                            .chain(outputs)
-                            .cloned()
-                            .collect::<Vec<_>>()
-                            .join(", ")
-                    ),
-                ))
-            }
-        };
-        for (name, &v) in &r.flatline {
-            tag("flatline", name)?;
-            settings.flatline.push((
-                name.clone(),
-                time(&format!("data.flatline.{name}"), v, true)?,
-            ));
-        }
-        for (name, &v) in &r.hold {
-            tag("hold", name)?;
-            settings
-                .hold
-                .push((name.clone(), time(&format!("data.hold.{name}"), v, false)?));
-        }
-        Ok(settings)
     }
 
     pub(super) fn plant_error(&self, raw: &RawFile, err: PlantError) -> ScenarioError {
@@ -363,146 +268,6 @@ impl Context<'_> {
         Ok(changes)
     }
 
-    pub(super) fn mpc(
-        &self,
-        raw: Option<&Spanned<RawMpc>>,
-        model: &ModelSpec,
-    ) -> Result<MpcSettings, ScenarioError> {
-        let (ny, nu) = (model.matrix.outputs(), model.matrix.inputs());
-        let mut settings = MpcSettings::paper(mpc::Size {
-            outputs: ny,
-            inputs: nu,
-        });
-        let Some(raw) = raw else {
-            self.check_mpc(&settings, model, None)?;
-            return Ok(settings);
-        };
-        let span = Some(raw.span());
-        let r = raw.get_ref();
-        let count =
-            |value: Option<i64>, key: &str, default: usize| -> Result<usize, ScenarioError> {
-                match value {
-                    None => Ok(default),
-                    Some(v) if v >= 1 => Ok(v as usize),
-                    Some(v) => Err(self.invalid(
-                        format!("mpc.{key}"),
-                        span.clone(),
-                        format!("{v}: expected a whole number ≥ 1"),
-                    )),
-                }
-            };
-        settings.prediction_horizon = count(
-            r.prediction_horizon,
-            "prediction_horizon",
-            settings.prediction_horizon,
-        )?;
-        settings.control_horizon = count(
-            r.control_horizon,
-            "control_horizon",
-            settings.control_horizon,
-        )?;
-        let vector = |value: &Option<Vec<f64>>,
-                      key: &str,
-                      len: usize,
-                      per: &str|
-         -> Result<Option<Vec<f64>>, ScenarioError> {
-            match value {
-                None => Ok(None),
-                Some(v) if v.len() == len => Ok(Some(v.clone())),
-                Some(v) => Err(self.invalid(
-                    format!("mpc.{key}"),
-                    span.clone(),
-                    format!("{} entries: expected {len}, one per {per}", v.len()),
-                )),
-            }
-        };
-        if let Some(v) = vector(&r.output_weight, "output_weight", ny, "output")? {
-            settings.output_weight = v;
-        }
-        if let Some(v) = vector(&r.move_weight, "move_weight", nu, "input")? {
-            settings.move_weight = v;
-        }
-        if let Some(v) = vector(&r.setpoint, "setpoint", ny, "output")? {
-            settings.setpoint = v;
-        }
-        // A bound of ±inf (TOML `inf`, `-inf`) leaves that input unbounded.
-        settings.u_min = self.bounds(
-            vector(&r.u_min, "u_min", nu, "input")?,
-            "u_min",
-            f64::NEG_INFINITY,
-            nu,
-            &span,
-        )?;
-        settings.u_max = self.bounds(
-            vector(&r.u_max, "u_max", nu, "input")?,
-            "u_max",
-            f64::INFINITY,
-            nu,
-            &span,
-        )?;
-        settings.du_max = self.bounds(
-            vector(&r.du_max, "du_max", nu, "input")?,
-            "du_max",
-            f64::INFINITY,
-            nu,
-            &span,
-        )?;
-        self.check_mpc(&settings, model, span)?;
-        Ok(settings)
-    }
-
-    /// Per-input bounds: a finite value, or `unbounded` (`-inf` for `u_min`, `inf`
-    /// for `u_max` and `du_max`) for no bound on that input. NaN and an infinity of
-    /// the other sign are errors, not silently "no bound".
-    pub(super) fn bounds(
-        &self,
-        values: Option<Vec<f64>>,
-        key: &str,
-        unbounded: f64,
-        inputs: usize,
-        span: &Option<std::ops::Range<usize>>,
-    ) -> Result<Vec<Option<f64>>, ScenarioError> {
-        let Some(values) = values else {
-            return Ok(vec![None; inputs]);
-        };
-        values
-            .into_iter()
-            .enumerate()
-            .map(|(j, x)| {
-                if x.is_finite() {
-                    Ok(Some(x))
-                } else if x.is_infinite() && (x > 0.0) == (unbounded > 0.0) {
-                    Ok(None)
-                } else {
-                    Err(self.invalid(
-                        format!("mpc.{key}"),
-                        span.clone(),
-                        format!(
-                            "entry {} is {x}: expected a finite bound, or {unbounded} for none",
-                            j + 1
-                        ),
-                    ))
-                }
-            })
-            .collect()
-    }
-
-    pub(super) fn check_mpc(
-        &self,
-        settings: &MpcSettings,
-        model: &ModelSpec,
-        span: Option<std::ops::Range<usize>>,
-    ) -> Result<(), ScenarioError> {
-        settings
-            .validate(&model.matrix.discretize())
-            .map_err(|err| {
-                let key = err
-                    .field()
-                    .map_or_else(|| "mpc".to_owned(), |f| format!("mpc.{f}"));
-                self.invalid(key, span, err.to_string())
-            })
-    }
-
     pub(super) fn simulation(
         &self,
         raw: Option<&Spanned<RawSimulation>>,
@@ -546,114 +311,6 @@ impl Context<'_> {
                 ),
             ));
         }
-        Ok(settings)
-    }
-
-    pub(super) fn analysis(
-        &self,
-        raw: Option<&Spanned<RawAnalysis>>,
-    ) -> Result<AnalysisSettings, ScenarioError> {
-        let mut settings = AnalysisSettings::default();
-        let Some(raw) = raw else { return Ok(settings) };
-        let span = Some(raw.span());
-        let r = raw.get_ref();
-        let count = |value: i64, key: &str| {
-            usize::try_from(value).map_err(|_| {
-                self.invalid(
-                    format!("analysis.{key}"),
-                    span.clone(),
-                    format!("{value}: expected a whole number ≥ 0"),
-                )
-            })
-        };
-        let g = &mut settings.granger;
-        if let Some(v) = r.max_order {
-            g.max_order = count(v, "max_order")?;
-        }
-        if let Some(v) = r.test_order {
-            g.test_order = count(v, "test_order")?;
-        }
-        if let Some(v) = r.max_over_limit {
-            g.max_over_limit = count(v, "max_over_limit")?;
-        }
-        if let Some(v) = r.alpha {
-            g.alpha = v;
-        }
-        if let Some(v) = r.band_z {
-            g.band_z = v;
-        }
-        if let Some(v) = r.coefficient_tolerance {
-            g.coefficient_tolerance = v;
-        }
-        if let Some(v) = &r.mean {
-            g.mean = match v.as_str() {
-                "intercept" => causality::MeanHandling::Intercept,
-                "demean" => causality::MeanHandling::Demean,
-                other => {
-                    return Err(self.invalid(
-                        "analysis.mean",
-                        span.clone(),
-                        format!("`{other}`: expected \"intercept\" or \"demean\""),
-                    ));
-                }
-            };
-        }
-        if let Some(v) = &r.solver {
-            g.solver = match v.as_str() {
-                "gram" => causality::Solver::Gram,
-                "qr" => causality::Solver::Qr,
-                other => {
-                    return Err(self.invalid(
-                        "analysis.solver",
-                        span.clone(),
-                        format!("`{other}`: expected \"gram\" or \"qr\""),
-                    ));
-                }
-            };
-        }
-        if let Some(v) = r.coefficients {
-            g.coefficients = v;
-        }
-        if let Some(v) = r.settling_time {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(self.invalid(
-                    "analysis.settling_time",
-                    span.clone(),
-                    format!("{v}: expected a finite time ≥ 0 (model time units)"),
-                ));
-            }
-            settings.settling_time = Some(v);
-        }
-        if let Some(v) = &r.time_unit {
-            settings.time_unit_seconds = Some(match v.as_str() {
-                "s" => 1.0,
-                "min" => 60.0,
-                "h" => 3600.0,
-                "d" => 86400.0,
-                other => {
-                    return Err(self.invalid(
-                        "analysis.time_unit",
-                        span.clone(),
-                        format!("`{other}`: expected \"s\", \"min\", \"h\" or \"d\""),
-                    ));
-                }
-            });
-        }
-        let d = &mut settings.decussation;
-        if let Some(v) = r.mqi_threshold {
-            d.mqi_threshold = v;
-        }
-        if let Some(v) = r.caid_threshold {
-            d.caid_threshold = v;
-        }
-        settings
-            .granger
-            .validate()
-            .map_err(|err| self.invalid("analysis", span.clone(), err.to_string()))?;
-        settings
-            .decussation
-            .validate()
-            .map_err(|err| self.invalid("analysis", span, err.to_string()))?;
         Ok(settings)
     }
 }

@@ -1,0 +1,150 @@
+//! `[data]` (the screen of recorded data) and `[tags]` (the model's names as
+//! a data file's headers): validation, errors naming the key.
+
+use std::collections::BTreeMap;
+
+use toml::Spanned;
+
+use crate::error::ScenarioError;
+
+use super::DataSettings;
+use super::raw::RawData;
+use super::spans::Context;
+
+impl Context<'_> {
+    /// `[data]`: finite bad values, positive times, tags of the model.
+    pub(super) fn data(
+        &self,
+        raw: Option<&Spanned<RawData>>,
+        inputs: &[String],
+        outputs: &[String],
+    ) -> Result<DataSettings, ScenarioError> {
+        let mut settings = DataSettings::default();
+        let Some(raw) = raw else { return Ok(settings) };
+        let span = Some(raw.span());
+        let r = raw.get_ref();
+        let bad = |key: String, message: String| self.invalid(key, span.clone(), message);
+        for v in &r.bad_values {
+            if !v.is_finite() {
+                return Err(bad(
+                    "data.bad_values".to_owned(),
+                    format!("{v}: expected finite numbers"),
+                ));
+            }
+        }
+        settings.bad_values = r.bad_values.clone();
+        let time = |key: &str, v: f64, zero: bool| {
+            if v.is_finite() && (v > 0.0 || (zero && v == 0.0)) {
+                Ok(v)
+            } else {
+                Err(bad(
+                    key.to_owned(),
+                    format!(
+                        "{v}: expected a finite time {} (model time units)",
+                        if zero { "≥ 0" } else { "> 0" }
+                    ),
+                ))
+            }
+        };
+        if let Some(v) = r.spike_threshold {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(bad(
+                    "data.spike_threshold".to_owned(),
+                    format!("{v}: expected a number > 0 (robust σ), or 0 to turn the test off"),
+                ));
+            }
+            settings.spike_threshold = (v > 0.0).then_some(v);
+        }
+        if let Some(v) = r.spike_max_time {
+            settings.spike_max_time = Some(time("data.spike_max_time", v, false)?);
+        }
+        if let Some(v) = r.flatline_time {
+            settings.flatline_time = Some(time("data.flatline_time", v, true)?);
+        }
+        if let Some(v) = r.max_screened_share {
+            if !(0.0..=1.0).contains(&v) {
+                return Err(bad(
+                    "data.max_screened_share".to_owned(),
+                    format!("{v}: expected a share between 0 and 1"),
+                ));
+            }
+            settings.max_screened_share = v;
+        }
+        let tag = |table: &str, name: &str| {
+            if inputs.iter().chain(outputs).any(|t| t == name) {
+                Ok(())
+            } else {
+                Err(bad(
+                    format!("data.{table}.{name}"),
+                    format!(
+                        "`{name}` is not a tag of the model; expected one of: {}",
+                        inputs
+                            .iter()
+                            .chain(outputs)
+                            .cloned()
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ),
+                ))
+            }
+        };
+        for (name, &v) in &r.flatline {
+            tag("flatline", name)?;
+            settings.flatline.push((
+                name.clone(),
+                time(&format!("data.flatline.{name}"), v, true)?,
+            ));
+        }
+        for (name, &v) in &r.hold {
+            tag("hold", name)?;
+            settings
+                .hold
+                .push((name.clone(), time(&format!("data.hold.{name}"), v, false)?));
+        }
+        Ok(settings)
+    }
+
+    /// `[tags]`: every key a model name, every header written once.
+    pub(super) fn tags(
+        &self,
+        raw: Option<&Spanned<BTreeMap<String, String>>>,
+        inputs: &[String],
+        outputs: &[String],
+    ) -> Result<Vec<(String, String)>, ScenarioError> {
+        let Some(raw) = raw else {
+            return Ok(Vec::new());
+        };
+        let span = Some(raw.span());
+        let mut tags: Vec<(String, String)> = Vec::new();
+        for (name, header) in raw.get_ref() {
+            let key = format!("tags.{name}");
+            if !inputs.iter().chain(outputs).any(|t| t == name) {
+                return Err(self.invalid(
+                    key,
+                    span.clone(),
+                    format!(
+                        "`{name}` is not a name of the model; expected one of: {}",
+                        inputs
+                            .iter()
+                            .chain(outputs)
+                            .cloned()
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ),
+                ));
+            }
+            if header.trim().is_empty() {
+                return Err(self.invalid(key, span.clone(), "an empty header"));
+            }
+            if let Some((other, _)) = tags.iter().find(|(_, h)| h == header) {
+                return Err(self.invalid(
+                    key,
+                    span.clone(),
+                    format!("`{header}` is also the header of `{other}`: one column per name"),
+                ));
+            }
+            tags.push((name.clone(), header.clone()));
+        }
+        Ok(tags)
+    }
+}
