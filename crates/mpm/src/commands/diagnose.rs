@@ -31,17 +31,27 @@ pub struct DiagnoseArgs {
     /// Rows to drop at the start of the baseline (default: --skip).
     #[arg(long, value_name = "ROWS")]
     pub baseline_skip: Option<usize>,
-    /// First time stamp to analyse (a number or an ISO 8601 date-time).
+    /// First time stamp of the data to analyse (a number or an ISO 8601
+    /// date-time); the baseline has its own --baseline-from.
     #[arg(long, value_name = "TIME")]
     pub from: Option<String>,
-    /// Last time stamp to analyse.
+    /// Last time stamp of the data to analyse.
     #[arg(long, value_name = "TIME")]
     pub to: Option<String>,
-    /// The time column (default `t`, when present).
+    /// First time stamp of the baseline to analyse (default: all of it).
+    #[arg(long, value_name = "TIME")]
+    pub baseline_from: Option<String>,
+    /// Last time stamp of the baseline to analyse.
+    #[arg(long, value_name = "TIME")]
+    pub baseline_to: Option<String>,
+    /// The data's time column (default: the one header named `t`, `time`,
+    /// `timestamp`, `time stamp`, `date` or `datetime` in any case, else the first
+    /// non-model column of date-times). The baseline's is found on its own.
     #[arg(long, value_name = "NAME")]
     pub time_column: Option<String>,
-    /// Field delimiter: `,`, `;`, `tab` or any single character (default: `,`, or
-    /// `;`/tab when the header shows it).
+    /// The data's field delimiter: `,`, `;`, `tab` or any single character
+    /// (default: `,`, or `;`/tab when the header shows it). The baseline's is
+    /// found on its own.
     #[arg(long, value_name = "CHAR")]
     pub delimiter: Option<String>,
     /// Print the JSON report instead of text.
@@ -118,8 +128,23 @@ pub fn run(args: DiagnoseArgs) -> Result<()> {
         delimiter: args.delimiter.as_deref().map(parse_delimiter).transpose()?,
         from: args.from,
         to: args.to,
+        baseline: false,
+    };
+    // The baseline is another export, often of another month: its window, time
+    // column and delimiter are its own.
+    let baseline_options = ReadOptions {
+        time_column: None,
+        delimiter: None,
+        from: args.baseline_from.clone(),
+        to: args.baseline_to.clone(),
+        baseline: true,
     };
     let baseline_skip = args.baseline_skip.unwrap_or(args.skip);
+    if args.baseline.is_none() && (args.baseline_from.is_some() || args.baseline_to.is_some()) {
+        return Err(
+            BadInput::new("--baseline-from/--baseline-to need --baseline FILE".to_owned()).into(),
+        );
+    }
     let model_name = shown(&args.model);
     if args.baseline.as_ref().is_some_and(|b| b.as_os_str() == "-") && args.data.as_os_str() == "-"
     {
@@ -138,7 +163,7 @@ pub fn run(args: DiagnoseArgs) -> Result<()> {
     let base = args
         .baseline
         .as_deref()
-        .map(|path| prepare(path, &model, &options, baseline_skip))
+        .map(|path| prepare(path, &model, &baseline_options, baseline_skip))
         .transpose()?;
     // An output the screen made untestable in either file is not tested.
     let mut verdicts = data.screen.verdicts.clone();

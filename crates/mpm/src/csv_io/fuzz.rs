@@ -76,7 +76,7 @@ proptest! {
         from in proptest::option::of(cell()),
         to in proptest::option::of(cell()),
     ) {
-        let options = ReadOptions { time_column, delimiter: None, from, to };
+        let options = ReadOptions { time_column, delimiter: None, from, to, baseline: false };
         if let Ok(read) = parse_recorded(&text, "f", &model(), &options) {
             let rows = read.data.lines.len();
             prop_assert!(rows > 0);

@@ -25,6 +25,8 @@ pub struct ReadOptions {
     pub from: Option<String>,
     /// See `from`.
     pub to: Option<String>,
+    /// A baseline file: messages name `--baseline-from`/`--baseline-to`.
+    pub baseline: bool,
 }
 
 /// A data file as read: the rows, and what the reader noticed.
@@ -73,6 +75,11 @@ pub fn parse_recorded(
     options: &ReadOptions,
 ) -> Result<Recorded> {
     let mut notes = Vec::new();
+    let (from_flag, to_flag) = if options.baseline {
+        ("--baseline-from", "--baseline-to")
+    } else {
+        ("--from", "--to")
+    };
     let delimiter = match options.delimiter {
         Some(d) => d,
         None => {
@@ -121,7 +128,7 @@ pub fn parse_recorded(
         };
     if stamps.is_none() && (options.from.is_some() || options.to.is_some()) {
         return Err(BadInput::new(format!(
-            "{shown}: --from/--to need a time column (a header `t`, `time`, `timestamp`, `date` \
+            "{shown}: {from_flag}/{to_flag} need a time column (a header `t`, `time`, `timestamp`, `date` \
              or `datetime`, or name it with --time-column)"
         ))
         .into());
@@ -198,8 +205,8 @@ pub fn parse_recorded(
                 Some(b) => b,
                 None => {
                     let b = (
-                        bounds(&options.from, "--from", stamps)?,
-                        bounds(&options.to, "--to", stamps)?,
+                        bounds(&options.from, from_flag, stamps)?,
+                        bounds(&options.to, to_flag, stamps)?,
                     );
                     from_to = Some(b);
                     b
@@ -254,7 +261,7 @@ pub fn parse_recorded(
     }
     if data.lines.is_empty() {
         let why = if options.from.is_some() || options.to.is_some() {
-            " in the --from/--to window"
+            &format!(" in the {from_flag}/{to_flag} window")
         } else {
             " after the header"
         };

@@ -491,3 +491,79 @@ fn tags_match_through_pi_paths_units_and_case_or_through_the_tags_table() {
         &["tags.FIC-102", "not a name of the model"],
     );
 }
+
+#[test]
+fn a_baseline_from_another_month_is_read_with_its_own_window_and_format() {
+    let dir = tempfile::tempdir().unwrap();
+    let model = minute_model(dir.path());
+    let march: Vec<u64> = (0..2000).collect();
+    let data = write(
+        dir.path(),
+        "march.csv",
+        &stamped_csv("Timestamp", &march, &rows(19, 2000, 1.0)),
+    );
+    // The baseline: May, `;`-separated, its time column named `Date`.
+    let may: Vec<u64> = (0..1800).map(|k| 61 * 1440 + k).collect();
+    let baseline = write(
+        dir.path(),
+        "may.csv",
+        &stamped_csv("Date", &may, &rows(20, 1800, 1.0)).replace(',', ";"),
+    );
+    let window = [
+        "--from",
+        "2026-03-01 02:00:00",
+        "--to",
+        "2026-03-02 06:00:00",
+        "--time-column",
+        "Timestamp",
+        "--delimiter",
+        ",",
+    ];
+    let out = diagnose(
+        &model,
+        &data,
+        &[&window[..], &["--baseline", path(&baseline)]].concat(),
+    );
+    let report = json(&out);
+    assert_eq!(report["segments"]["data"]["rows"], 28 * 60 + 1);
+    assert_eq!(report["segments"]["baseline"]["rows"], 1800);
+    // The baseline's own window.
+    let out = diagnose(
+        &model,
+        &data,
+        &[
+            &window[..],
+            &[
+                "--baseline",
+                path(&baseline),
+                "--baseline-from",
+                "2026-05-01 05:00:00",
+            ],
+        ]
+        .concat(),
+    );
+    let report = json(&out);
+    assert_eq!(report["segments"]["baseline"]["rows"], 1800 - 300);
+    // Outside the baseline: its own flag is named.
+    let out = diagnose(
+        &model,
+        &data,
+        &[
+            "--baseline",
+            path(&baseline),
+            "--baseline-to",
+            "2026-04-01 00:00:00",
+        ],
+    );
+    assert_bad_input(
+        &out,
+        &[
+            "may.csv",
+            "no data rows in the --baseline-from/--baseline-to window",
+        ],
+    );
+    assert_bad_input(
+        &diagnose(&model, &data, &["--baseline-from", "2026-05-01 05:00:00"]),
+        &["need --baseline"],
+    );
+}
