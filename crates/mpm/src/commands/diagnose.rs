@@ -54,6 +54,10 @@ pub struct DiagnoseArgs {
     /// found on its own.
     #[arg(long, value_name = "CHAR")]
     pub delimiter: Option<String>,
+    /// The data's numbers have a decimal comma (`12,5`); in a `;`-separated
+    /// file it is read without this flag.
+    #[arg(long)]
+    pub decimal_comma: bool,
     /// Print the JSON report instead of text.
     #[arg(long)]
     pub json: bool,
@@ -129,6 +133,7 @@ pub fn run(args: DiagnoseArgs) -> Result<()> {
         from: args.from,
         to: args.to,
         baseline: false,
+        decimal_comma: args.decimal_comma,
     };
     // The baseline is another export, often of another month: its window, time
     // column and delimiter are its own.
@@ -138,6 +143,7 @@ pub fn run(args: DiagnoseArgs) -> Result<()> {
         from: args.baseline_from.clone(),
         to: args.baseline_to.clone(),
         baseline: true,
+        decimal_comma: false,
     };
     let baseline_skip = args.baseline_skip.unwrap_or(args.skip);
     if args.baseline.is_none() && (args.baseline_from.is_some() || args.baseline_to.is_some()) {

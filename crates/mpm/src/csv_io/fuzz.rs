@@ -75,8 +75,11 @@ proptest! {
         time_column in proptest::option::of(prop_oneof![Just("t".to_owned()), "[a-z €]{0,4}"]),
         from in proptest::option::of(cell()),
         to in proptest::option::of(cell()),
+        decimal_comma in proptest::bool::ANY,
     ) {
-        let options = ReadOptions { time_column, delimiter: None, from, to, baseline: false };
+        let options = ReadOptions {
+            time_column, delimiter: None, from, to, baseline: false, decimal_comma,
+        };
         if let Ok(read) = parse_recorded(&text, "f", &model(), &options) {
             let rows = read.data.lines.len();
             prop_assert!(rows > 0);

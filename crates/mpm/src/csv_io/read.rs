@@ -27,6 +27,9 @@ pub struct ReadOptions {
     pub to: Option<String>,
     /// A baseline file: messages name `--baseline-from`/`--baseline-to`.
     pub baseline: bool,
+    /// `--decimal-comma`: `12,5` is 12.5. Without it a decimal comma is read in
+    /// `;`-separated files only.
+    pub decimal_comma: bool,
 }
 
 /// A data file as read: the rows, and what the reader noticed.
@@ -143,6 +146,9 @@ pub fn parse_recorded(
     };
     let mut time_text: Option<Vec<String>> = stamps.as_ref().map(|_| Vec::new());
     let mut repeated = 0usize;
+    // A decimal comma cannot be a `;` file's delimiter, so it is read there.
+    let comma_decimals = options.decimal_comma || delimiter == b';';
+    let mut decimal_cells = 0usize;
     let mut text_cells = 0usize;
     let mut text_examples: Vec<String> = Vec::new();
     let mut values = vec![0.0; used.len()];
@@ -163,12 +169,20 @@ pub fn parse_recorded(
             let raw = record.get(col).unwrap_or("");
             (*value, *kind) = match quality::classify(raw, &model.data.bad_values) {
                 quality::Cell::Value(v) => (v, None),
+                quality::Cell::Missing(quality::Kind::Text)
+                    if comma_decimals && decimal_comma(raw) =>
+                {
+                    decimal_cells += 1;
+                    match quality::classify(&raw.replace(',', "."), &model.data.bad_values) {
+                        quality::Cell::Value(v) => (v, None),
+                        quality::Cell::Missing(kind) => (f64::NAN, Some(kind)),
+                    }
+                }
                 quality::Cell::Missing(quality::Kind::Text) if decimal_comma(raw) => {
                     return Err(BadInput::new(format!(
                         "{shown}: line {line}, column {} (`{}`): `{raw}` looks like a \
-                         number with a decimal comma; mpm reads a decimal point. Export \
-                         with a decimal point (and a `;` or tab delimiter), or convert \
-                         the file first",
+                         number with a decimal comma; mpm reads a decimal point unless the \
+                         file is `;`-separated or --decimal-comma is given",
                         col + 1,
                         names[col]
                     ))
@@ -278,6 +292,16 @@ pub fn parse_recorded(
                 "; …"
             } else {
                 ""
+            }
+        ));
+    }
+    if decimal_cells > 0 {
+        notes.push(format!(
+            "{shown}: {decimal_cells} cells read with a decimal comma (`12,5` = 12.5; {})",
+            if options.decimal_comma {
+                "--decimal-comma"
+            } else {
+                "the file is `;`-separated"
             }
         ));
     }

@@ -104,11 +104,12 @@ fn bad_data_files_name_line_column_and_signal() {
         assert!(text.contains(needle), "`{needle}` missing from:\n{text}");
     }
 
-    // A decimal comma is refused with a hint, naming the cell.
-    let mut lines: Vec<String> = good.lines().map(|l| l.replace(',', ";")).collect();
-    let mut cells: Vec<String> = lines[20].split(';').map(str::to_owned).collect();
-    cells[6] = "0,25".into();
-    lines[20] = cells.join(";");
+    // A decimal comma in a comma-separated file (quoted) is refused with a
+    // hint, naming the cell; a `;` file reads it (tests/it/exports.rs).
+    let mut lines: Vec<String> = good.lines().map(str::to_owned).collect();
+    let mut cells: Vec<String> = lines[20].split(',').map(str::to_owned).collect();
+    cells[6] = "\"0,25\"".into();
+    lines[20] = cells.join(",");
     let out = diagnose_text(
         dir.path(),
         &model,

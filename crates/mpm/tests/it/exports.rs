@@ -567,3 +567,35 @@ fn a_baseline_from_another_month_is_read_with_its_own_window_and_format() {
         &["need --baseline"],
     );
 }
+
+#[test]
+fn a_semicolon_file_with_decimal_commas_reads_the_same_as_the_comma_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let model = minute_model(dir.path());
+    let data = rows(21, 1500, 1.0);
+    let minutes: Vec<u64> = (0..1500).collect();
+    let text = stamped_csv("Timestamp", &minutes, &data);
+    let reference = json(&diagnose(&model, &write(dir.path(), "c.csv", &text), &[]));
+    let european = text.replace(',', ";").replace('.', ",");
+    let report = json(&diagnose(
+        &model,
+        &write(dir.path(), "e.csv", &european),
+        &[],
+    ));
+    assert_eq!(report["granger"], reference["granger"]);
+    assert_eq!(report["segments"], reference["segments"]);
+    assert!(
+        report["notes"]
+            .to_string()
+            .contains("read with a decimal comma")
+    );
+    // Tab-separated with decimal commas: --decimal-comma.
+    let tabbed = text.replace(',', "\t").replace('.', ",");
+    let file = write(dir.path(), "t.csv", &tabbed);
+    assert_bad_input(
+        &diagnose(&model, &file, &[]),
+        &["t.csv", "line 2", "--decimal-comma"],
+    );
+    let report = json(&diagnose(&model, &file, &["--decimal-comma"]));
+    assert_eq!(report["granger"], reference["granger"]);
+}
