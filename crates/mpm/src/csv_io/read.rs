@@ -157,13 +157,38 @@ pub fn parse_recorded(
     let mut from_to: Option<(Option<f64>, Option<f64>)> = None;
     // The last row kept with a stamp: its time, the stamp as written, its line.
     let mut previous: Option<(f64, String, usize)> = None;
-    for record in records {
-        let record = record.map_err(|err| {
-            let line = err
-                .position()
-                .map_or(0, |p| lines.line_at(p.byte() as usize));
-            BadInput::new(format!("{shown}: line {line}: {}", csv_error_text(&err)))
-        })?;
+    while let Some(record) = records.next() {
+        let record = match record {
+            Ok(record) => record,
+            Err(err) => {
+                let byte = err.position().map_or(0, |p| p.byte() as usize);
+                let line = lines.line_at(byte);
+                // A last line with too few or too many fields is a truncated
+                // export or a footer (`End of data`): left out, with a note.
+                if matches!(err.kind(), csv::ErrorKind::UnequalLengths { .. })
+                    && records.peek().is_none()
+                {
+                    let written: String = text
+                        .get(byte..)
+                        .unwrap_or("")
+                        .trim()
+                        .chars()
+                        .take(60)
+                        .collect();
+                    notes.push(format!(
+                        "{shown}: line {line}, the last line (`{written}`): {}; left out as a \
+                         truncated line or a footer",
+                        csv_error_text(&err)
+                    ));
+                    break;
+                }
+                return Err(BadInput::new(format!(
+                    "{shown}: line {line}: {}",
+                    csv_error_text(&err)
+                ))
+                .into());
+            }
+        };
         let line = lines.line_at(record.position().map_or(0, |p| p.byte() as usize));
         for ((value, kind), &col) in values.iter_mut().zip(kinds.iter_mut()).zip(&used) {
             let raw = record.get(col).unwrap_or("");

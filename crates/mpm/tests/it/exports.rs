@@ -599,3 +599,40 @@ fn a_semicolon_file_with_decimal_commas_reads_the_same_as_the_comma_file() {
     let report = json(&diagnose(&model, &file, &["--decimal-comma"]));
     assert_eq!(report["granger"], reference["granger"]);
 }
+
+#[test]
+fn a_truncated_last_line_or_a_footer_is_left_out_with_a_note() {
+    let dir = tempfile::tempdir().unwrap();
+    let model = minute_model(dir.path());
+    let data = rows(22, 1500, 1.0);
+    let minutes: Vec<u64> = (0..1500).collect();
+    let text = stamped_csv("Timestamp", &minutes, &data);
+    let reference = json(&diagnose(&model, &write(dir.path(), "c.csv", &text), &[]));
+    let footer = format!("{text}End of export\r\n");
+    let report = json(&diagnose(&model, &write(dir.path(), "f.csv", &footer), &[]));
+    assert_eq!(report["granger"], reference["granger"]);
+    let notes = report["notes"].to_string();
+    assert!(
+        notes.contains("line 1502, the last line (`End of export`)") && notes.contains("footer"),
+        "{notes}"
+    );
+    // Cut after the third field of the last row (no line end): left out.
+    let start = text[..text.len() - 1].rfind('\n').unwrap() + 1;
+    let kept: Vec<&str> = text[start..].split(',').take(3).collect();
+    let cut = format!("{}{}", &text[..start], kept.join(","));
+    let report = json(&diagnose(&model, &write(dir.path(), "t.csv", &cut), &[]));
+    assert_eq!(report["segments"]["data"]["rows"], 1499);
+    assert!(
+        report["notes"]
+            .to_string()
+            .contains("line 1501, the last line")
+    );
+    // The same fault before the last line is still an error naming it.
+    let mut lines: Vec<&str> = text.lines().collect();
+    lines.insert(700, "End of export");
+    let inside = write(dir.path(), "i.csv", &(lines.join("\n") + "\n"));
+    assert_bad_input(
+        &diagnose(&model, &inside, &[]),
+        &["i.csv", "line 701", "1 fields"],
+    );
+}
