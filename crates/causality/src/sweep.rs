@@ -6,7 +6,8 @@
 //! - AR: `x(t−1), x(t−2), …, x(t−P)`; AR(n) is the first `n` columns;
 //! - ARX `full`: `x(t−1), z(t−1), x(t−2), z(t−2), …`; ARX(n) is the first `2n`;
 //! - ARX `paper-1`: `z(t−s), x(t−1), …, x(t−P)`; ARX(n) is the first `n + 1`;
-//! - ARX `paper-2`: `z(t−s), z(t−s−1), x(t−1), …`; ARX(n) is the first `n + 2`.//!
+//! - ARX `paper-2`: `z(t−s), z(t−s−1), x(t−1), …`; ARX(n) is the first `n + 2`.
+//!
 //! Files, arrows one way: this file (the families and [`order_sweep`]) →
 //! `results.rs` (windows and curves), `f_test.rs` (the test of one order).
 
