@@ -114,9 +114,19 @@ mod tests {
                 label: m.label(),
             })
             .collect();
+        let stems: Vec<&str> = charts.iter().map(|c| c.stem.as_str()).collect();
+        assert_eq!(
+            stems,
+            [
+                "a-detected",
+                "a-exact",
+                "a-false-channel",
+                "a-ambiguous",
+                "a-confident-false"
+            ]
+        );
         for (chart, rate) in charts.iter().zip(RATES) {
             assert_eq!(chart.rate, rate);
-            assert_eq!(chart.stem, format!("a-{}", rate.key().replace('_', "-")));
             let by_hand = RatePoint {
                 method,
                 magnitude: 1.5,
@@ -133,6 +143,5 @@ mod tests {
                 sweep_rates("a", &methods, &[by_hand], name).unwrap()
             );
         }
-        assert!(charts.iter().any(|c| c.stem == "a-false-channel"));
     }
 }
