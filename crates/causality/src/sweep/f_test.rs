@@ -12,7 +12,7 @@ pub(crate) struct FTest {
 }
 
 /// AR(n) against ARX(n) with `m` input lags, from `explained = RSS_R − RSS_F`
-/// (a sum of squares of the ARX factor, [`NestedFactor::explained_beyond`], so
+/// (a sum of squares of the ARX factor, [`crate::least_squares::NestedFactor::explained_beyond`], so
 /// never negative) and `RSS_F`; `n` counts every parameter of the restricted model
 /// (AR lags plus intercepts): `F = (explained/m) / (RSS_F/(N_eff − n − m))`,
 /// `g = ln(1 + explained/RSS_F)`. A non-finite or non-positive `RSS_F`, or a

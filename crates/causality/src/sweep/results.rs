@@ -54,7 +54,7 @@ pub struct WindowSweep {
     pub index: Vec<f64>,
     /// `F = ((RSS_R − RSS_F)/m) / (RSS_F/(N_eff − c − n − m))`, `m` the input lags
     /// of the window, `c` the intercepts of the design (one per segment with
-    /// [`MeanHandling::Intercept`], the default; none with [`MeanHandling::Demean`]).
+    /// [`crate::MeanHandling::Intercept`], the default; none with [`crate::MeanHandling::Demean`]).
     pub f_stat: Vec<f64>,
     /// Survival of `F(m, N_eff − c − n − m)` at `f_stat`.
     pub p_value: Vec<f64>,
