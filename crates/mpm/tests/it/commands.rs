@@ -357,7 +357,7 @@ fn run_out_writes_data_baseline_and_report() {
 #[test]
 fn scenarios_lists_and_shows_the_builtins() {
     let list = stdout(&mpm(&["scenarios"]));
-    assert_eq!(list.lines().count(), 11, "{list}");
+    assert_eq!(list.lines().count(), 12, "{list}");
     for name in [
         "wood-berry-constrained",
         "wood-berry-noise-change",
@@ -365,6 +365,9 @@ fn scenarios_lists_and_shows_the_builtins() {
         "wood-berry-g21-onset",
         "wood-berry-g11-tau",
         "siso-dither",
+        "column-level-g22-slope",
+        "sopdt-3x3-g22-tau-g31-missing",
+        "random-8x8-g34-gain",
     ] {
         assert!(list.contains(name), "{name} missing from {list}");
     }
