@@ -227,22 +227,28 @@ fn quick_run_writes_the_evaluation_with_its_headline_numbers_and_plots() {
         "### `two-mismatch`",
         "### `noise-change`",
         "### `g11-tau`",
+        "### `level-slope`",
+        "### `random-8x8`",
         "How this family was chosen",
+        "How often a location is confidently wrong",
+        "Confidently false (a healthy channel in the located set",
         "![exact rate, wood-berry-g21-gain](sweep-wood-berry-g21-gain-exact.svg)",
     ] {
         assert!(doc.contains(needle), "evaluation.md lacks `{needle}`");
     }
     let csv = String::from_utf8(read(dir.join("evaluation-rates.csv"))).unwrap();
-    // (2 magnitudes × 3 scaled families + 1) cells × 8 methods, and the header.
-    assert_eq!(csv.lines().count(), 1 + 7 * 8, "{csv}");
+    // (2 magnitudes × 5 scaled families + 1) cells × 8 methods, and the header.
+    assert_eq!(csv.lines().count(), 1 + 11 * 8, "{csv}");
     assert!(csv.starts_with("method,scenario,magnitude,samples,runs,detected,detected_lo"));
     for family in [
         "wood-berry-g21-gain",
         "wood-berry-g12-gain-g21-tau",
         "wood-berry-noise-change",
         "wood-berry-g11-tau",
+        "column-level-g22-slope",
+        "random-8x8-g34-gain",
     ] {
-        for rate in ["detected", "exact", "false-channel", "ambiguous"] {
+        for rate in ["detected", "exact", "false-channel", "ambiguous", "confident-false"] {
             let svg =
                 String::from_utf8(read(dir.join(format!("sweep-{family}-{rate}.svg")))).unwrap();
             assert!(svg.contains("N = 1000 samples, 2 runs"), "{family} {rate}");
