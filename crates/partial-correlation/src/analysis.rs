@@ -5,12 +5,11 @@ use serde::Serialize;
 use statrs::function::erf::erfc;
 
 use crate::error::PartialCorrelationError;
+use crate::precision::{self, centred};
 use crate::settings::PartialCorrelationSettings;
 
-// A control whose part not explained by the earlier controls is below
-// `RANK_TOLERANCE` of its norm makes the regression rank deficient, and every
-// regressor needs `SAMPLES_PER_REGRESSOR` samples: the rules of `causality`.
-use causality::{RANK_TOLERANCE, SAMPLES_PER_REGRESSOR};
+// Every regressor needs `SAMPLES_PER_REGRESSOR` samples: the rule of `causality`.
+use causality::SAMPLES_PER_REGRESSOR;
 use signal::{Channel, Problem, one_based};
 
 /// The test of one channel `(i, j)`.
@@ -52,94 +51,36 @@ pub struct PartialCorrelationResult {
     pub verdicts: Vec<OutputVerdict>,
 }
 
-/// Mean-centred copy.
-fn centred(x: &[f64]) -> Vec<f64> {
-    let mean = x.iter().sum::<f64>() / x.len() as f64;
-    x.iter().map(|v| v - mean).collect()
-}
-
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
-}
-
-/// Removes from `v` its projection on the orthonormal `basis`, twice (classical
-/// Gram–Schmidt with re-orthogonalization keeps it orthogonal to rounding).
-fn project_out(v: &mut [f64], basis: &[Vec<f64>]) {
-    for _ in 0..2 {
-        for q in basis {
-            let c = dot(q, v);
-            v.iter_mut().zip(q).for_each(|(x, q)| *x -= c * q);
-        }
-    }
-}
-
 /// The sample partial correlation of `x` and `y` given `controls`: the Pearson
 /// correlation of the residuals of `x` and `y` after least squares on the
 /// controls and a constant. Every slice has the same length, which exceeds
-/// `controls.len() + 3`. `names` names `x`, `y` and the controls in errors.
+/// `controls.len() + 3`. Errors name `x`, `y` and `control k` (1-based).
 pub fn partial_correlation(
     x: &[f64],
     y: &[f64],
     controls: &[&[f64]],
 ) -> Result<f64, PartialCorrelationError> {
-    let names: Vec<String> = (0..controls.len())
+    signal::check_same_length(x, "x", y, "y")?;
+    signal::check_finite(x, "x")?;
+    signal::check_finite(y, "y")?;
+    let mut names: Vec<String> = (0..controls.len())
         .map(|k| format!("control {}", k + 1))
         .collect();
-    partial_correlation_named(x, "x", y, "y", controls, &names)
-}
-
-fn partial_correlation_named(
-    x: &[f64],
-    x_name: &str,
-    y: &[f64],
-    y_name: &str,
-    controls: &[&[f64]],
-    control_names: &[String],
-) -> Result<f64, PartialCorrelationError> {
-    signal::check_same_length(x, x_name, y, y_name)?;
-    signal::check_finite(x, x_name)?;
-    signal::check_finite(y, y_name)?;
-    for (c, name) in controls.iter().zip(control_names) {
-        signal::check_same_length(x, x_name, c, name)?;
+    for (c, name) in controls.iter().zip(&names) {
+        signal::check_same_length(x, "x", c, name)?;
         signal::check_finite(c, name)?;
     }
     if x.len() < controls.len() + 4 {
         return Err(PartialCorrelationError::TooFewSamples {
-            what: format!("partial correlation of {x_name} and {y_name}"),
+            what: "partial correlation of x and y".to_owned(),
             samples: x.len(),
             usable: x.len(),
             needed: controls.len() + 4,
         });
     }
-    let mut basis: Vec<Vec<f64>> = Vec::with_capacity(controls.len());
-    for (c, name) in controls.iter().zip(control_names) {
-        let mut v = centred(c);
-        let norm = dot(&v, &v).sqrt();
-        project_out(&mut v, &basis);
-        let rest = dot(&v, &v).sqrt();
-        // A zero column gives rest = norm = 0, which must fail too.
-        if rest.is_nan() || rest <= RANK_TOLERANCE * norm {
-            return Err(PartialCorrelationError::Degenerate { what: name.clone() });
-        }
-        v.iter_mut().for_each(|e| *e /= rest);
-        basis.push(v);
-    }
-    let residual = |v: &[f64], name: &str| {
-        let mut r = centred(v);
-        let norm = dot(&r, &r).sqrt();
-        project_out(&mut r, &basis);
-        let rest = dot(&r, &r).sqrt();
-        if rest > RANK_TOLERANCE * norm {
-            Ok((r, rest))
-        } else {
-            Err(PartialCorrelationError::Degenerate {
-                what: name.to_owned(),
-            })
-        }
-    };
-    let (rx, nx) = residual(x, x_name)?;
-    let (ry, ny) = residual(y, y_name)?;
-    Ok((dot(&rx, &ry) / (nx * ny)).clamp(-1.0, 1.0))
+    names.extend(["y".to_owned(), "x".to_owned()]);
+    let names: Vec<&str> = names.iter().map(String::as_str).collect();
+    precision::given(x, y, controls, &names)
 }
 
 /// The sample of a partial correlation: `n` samples, `k` controls.
@@ -236,39 +177,35 @@ pub fn diagnose(
                 needed,
             });
         }
-        let at_lag =
-            |series: &[f64], s: usize| -> Vec<f64> { series[s_max - s..length - s].to_vec() };
         let target = &whitened_ds[s_max..];
-        let lagged_inputs: Vec<Vec<f64>> = (0..n_u)
-            .map(|j| at_lag(&whitened_u[j], lags.row(i)[j]))
+        let lagged: Vec<&[f64]> = (0..n_u)
+            .map(|j| {
+                let s = lags.row(i)[j];
+                &whitened_u[j][s_max - s..length - s]
+            })
             .collect();
         let lagged_names: Vec<String> = (0..n_u)
             .map(|j| format!("whitened {}(t−{})", u_names[j], lags.row(i)[j]))
             .collect();
         let first = channels.len();
-        for j in 0..n_u {
-            let (controls, control_names): (Vec<&[f64]>, Vec<String>) =
-                if settings.condition_on_other_inputs {
-                    (0..n_u)
-                        .filter(|&l| l != j)
-                        .map(|l| (lagged_inputs[l].as_slice(), lagged_names[l].clone()))
-                        .unzip()
-                } else {
-                    (Vec::new(), Vec::new())
-                };
-            let r = partial_correlation_named(
-                target,
-                &format!("whitened {}", ds_names[i]),
-                &lagged_inputs[j],
-                &lagged_names[j],
-                &controls,
-                &control_names,
-            )?;
+        let target_name = format!("whitened {}", ds_names[i]);
+        let correlations = if settings.condition_on_other_inputs {
+            let mut names: Vec<&str> = lagged_names.iter().map(String::as_str).collect();
+            names.push(&target_name);
+            precision::each_given_the_others(target, &lagged, &names)?
+        } else {
+            lagged
+                .iter()
+                .zip(&lagged_names)
+                .map(|(input, name)| precision::given(target, input, &[], &[name, &target_name]))
+                .collect::<Result<Vec<f64>, _>>()?
+        };
+        for (j, r) in correlations.into_iter().enumerate() {
             let (z, p_value) = fisher_z(
                 r,
                 FisherSample {
                     samples: usable,
-                    controls: controls.len(),
+                    controls: controls_count,
                 },
             );
             let significant = p_value < pair_alpha;

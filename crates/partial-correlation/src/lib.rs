@@ -37,6 +37,7 @@
 
 mod analysis;
 mod error;
+mod precision;
 mod settings;
 
 pub use analysis::{
