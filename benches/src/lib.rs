@@ -6,6 +6,8 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 
+pub mod plant_size;
+
 /// The arguments of a Granger diagnosis.
 #[derive(Clone, Debug)]
 pub struct GrangerData {
