@@ -183,14 +183,20 @@ pub fn diagnose(
         ];
         families.push((ar, band));
     }
-    let results: Vec<Result<(OrderSweep, NestedFactor), CausalityError>> =
+    // Inside the map each pair keeps only what a later step reads: the test
+    // order's AR part, the coefficients when asked for, and the full ARX factor
+    // when the assistant rules will read it (a causal pair with a reference), so
+    // the memory of the whole map is not pairs × (the factors' P² and every
+    // order's coefficients).
+    let keep_factors = references.is_some();
+    let results: Vec<Result<PairSweep, CausalityError>> =
         map_pairs(n_y * n_u, settings.parallel, |pair| {
             let (i, j) = (pair / n_u, pair % n_u);
             let names = PairNames {
                 target: &ds_names[i],
                 input: &u_names[j],
             };
-            sweep_prepared(
+            let (mut sweep, full_factor) = sweep_prepared(
                 &families[i].0,
                 &x_all[i],
                 &z_all[j],
@@ -198,17 +204,31 @@ pub fn diagnose(
                 &design,
                 &names,
                 settings.solver,
-            )
+            )?;
+            let causal = sweep.full.p_value[n_t - 1] < pair_alpha;
+            let test_ar_coefficients = sweep.full.ar_coefficients[n_t - 1].clone();
+            if !settings.coefficients {
+                sweep.drop_coefficients();
+            }
+            Ok(PairSweep {
+                sweep,
+                causal,
+                test_ar_coefficients,
+                full_factor: (keep_factors && causal).then_some(full_factor),
+            })
         });
     let mut granger = Vec::with_capacity(n_y * n_u);
-    let mut full_factors: Vec<NestedFactor> = Vec::with_capacity(n_y * n_u);
+    let mut full_factors: Vec<Option<NestedFactor>> = Vec::with_capacity(n_y * n_u);
     for (pair, result) in results.into_iter().enumerate() {
         let (i, j) = (pair / n_u, pair % n_u);
-        let (sweep, full_factor) = result?;
+        let PairSweep {
+            sweep,
+            causal,
+            test_ar_coefficients,
+            full_factor,
+        } = result?;
         let band = families[i].1;
-        let causal = sweep.full.p_value[n_t - 1] < pair_alpha;
         let band_causal = sweep.full.residual_variance[n_t - 1] < band[0];
-        let test_ar_coefficients = sweep.full.ar_coefficients[n_t - 1].clone();
         granger.push(GrangerPair {
             output: i,
             input: j,
@@ -239,14 +259,17 @@ pub fn diagnose(
     if let Some(references) = &references {
         for &i in &mismatched_outputs {
             let first = assistant.len();
-            for j in (0..n_u).filter(|&j| granger[i * n_u + j].causal) {
-                assistant.push(assistant_pair(
-                    &full_factors[i * n_u + j],
-                    design.intercepts,
-                    &references[i],
-                    (i, j),
-                    settings,
-                )?);
+            // Every causal pair kept its factor (a reference exists here).
+            for (j, factor) in full_factors[i * n_u..(i + 1) * n_u].iter().enumerate() {
+                if let Some(factor) = factor {
+                    assistant.push(assistant_pair(
+                        factor,
+                        design.intercepts,
+                        &references[i],
+                        (i, j),
+                        settings,
+                    )?);
+                }
             }
             // Output i is mismatched, so it has at least one causal pair.
             let candidates = &mut assistant[first..];
@@ -274,11 +297,6 @@ pub fn diagnose(
     }
     located.granger.sort();
     located.granger_wald.sort();
-    if !settings.coefficients {
-        for pair in &mut granger {
-            pair.sweep.drop_coefficients();
-        }
-    }
 
     Ok(Diagnosis {
         outputs: n_y,
@@ -295,6 +313,19 @@ pub fn diagnose(
         located,
         settings: settings.clone(),
     })
+}
+
+/// What the parallel map keeps of one pair.
+struct PairSweep {
+    sweep: OrderSweep,
+    /// The F-test's decision at the test order.
+    causal: bool,
+    /// The test order's AR coefficients of the full ARX (kept when the sweep's
+    /// coefficients are dropped).
+    test_ar_coefficients: Vec<f64>,
+    /// The full ARX factor of the test order's family, for the assistant rules:
+    /// kept only for a causal pair with a reference.
+    full_factor: Option<NestedFactor>,
 }
 
 /// `f` of every pair `0 … count − 1`, in that order: on the current rayon pool
