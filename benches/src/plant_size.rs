@@ -16,6 +16,9 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 use scenarios::{ModelSpec, Window};
 
+/// One entry `(i, j)` of a model matrix, drawn with a uniform sampler `(low, high)`.
+type Cell<'a> = dyn FnMut(&mut dyn FnMut(f64, f64) -> f64, usize, usize) -> f64 + 'a;
+
 /// The model file (`sample_time`, `[model]`, `[noise]`) of the plant described in
 /// the module documentation.
 pub fn model_toml(outputs: usize, inputs: usize) -> String {
@@ -24,18 +27,17 @@ pub fn model_toml(outputs: usize, inputs: usize) -> String {
         let z: f64 = StandardNormal.sample(&mut rng);
         low + (high - low) * (0.5 + 0.5 * z.tanh())
     };
-    let mut matrix =
-        |cell: &mut dyn FnMut(&mut dyn FnMut(f64, f64) -> f64, usize, usize) -> f64| {
-            let rows: Vec<String> = (0..outputs)
-                .map(|i| {
-                    let row: Vec<String> = (0..inputs)
-                        .map(|j| format!("{:.3}", cell(&mut uniform, i, j)))
-                        .collect();
-                    format!("[{}]", row.join(", "))
-                })
-                .collect();
-            format!("[\n{}\n]", rows.join(",\n"))
-        };
+    let mut matrix = |cell: &mut Cell<'_>| {
+        let rows: Vec<String> = (0..outputs)
+            .map(|i| {
+                let row: Vec<String> = (0..inputs)
+                    .map(|j| format!("{:.3}", cell(&mut uniform, i, j)))
+                    .collect();
+                format!("[{}]", row.join(", "))
+            })
+            .collect();
+        format!("[\n{}\n]", rows.join(",\n"))
+    };
     let gain = matrix(&mut |u, i, j| {
         if j == i % inputs {
             u(5.0, 10.0)
