@@ -248,7 +248,13 @@ fn quick_run_writes_the_evaluation_with_its_headline_numbers_and_plots() {
         "column-level-g22-slope",
         "random-8x8-g34-gain",
     ] {
-        for rate in ["detected", "exact", "false-channel", "ambiguous", "confident-false"] {
+        for rate in [
+            "detected",
+            "exact",
+            "false-channel",
+            "ambiguous",
+            "confident-false",
+        ] {
             let svg =
                 String::from_utf8(read(dir.join(format!("sweep-{family}-{rate}.svg")))).unwrap();
             assert!(svg.contains("N = 1000 samples, 2 runs"), "{family} {rate}");

@@ -73,7 +73,7 @@ fn parse_shard(text: &str) -> Result<sweep::Shard> {
     let (k, n) = text.split_once('/').ok_or_else(bad)?;
     let k: usize = k.trim().parse().map_err(|_| bad())?;
     let n: usize = n.trim().parse().map_err(|_| bad())?;
-    Ok(sweep::Shard::new(k, n).ok_or_else(bad)?)
+    Ok(sweep::Shard::new(sweep::ShardOf { index: k, count: n }).ok_or_else(bad)?)
 }
 
 /// A family name, a built-in scenario name or a scenario file.

@@ -45,9 +45,11 @@ pub use counts::RunResult;
 pub use counts::{CellCounts, Counts, Tally};
 pub use families::{FAMILIES, Family, family};
 pub use magnitude::{at_magnitude, effective_truth, has_mismatch};
-pub use plan::{Cell, DEFAULT_MAGNITUDES, DEFAULT_RUNS, DEFAULT_SAMPLES, Plan, Shard, run_seed};
+pub use plan::{
+    Cell, DEFAULT_MAGNITUDES, DEFAULT_RUNS, DEFAULT_SAMPLES, Plan, Shard, ShardOf, run_seed,
+};
 pub use rates::{RATES, Rate, RateRow, rows};
-pub use run::{Control, simulate_run, sweep};
+pub use run::{Control, RunOf, simulate_run, sweep};
 pub use wilson::{Z_95, rate, wilson};
 
 #[cfg(test)]

@@ -158,9 +158,18 @@ pub struct Shard {
     count: usize,
 }
 
+/// The two numbers of `--shard K/N`, by name, before they are checked.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ShardOf {
+    /// The 1-based index `K`.
+    pub index: usize,
+    /// How many shards, `N`.
+    pub count: usize,
+}
+
 impl Shard {
     /// Shard `index` of `count`; `None` unless `1 ≤ index ≤ count`.
-    pub fn new(index: usize, count: usize) -> Option<Self> {
+    pub fn new(ShardOf { index, count }: ShardOf) -> Option<Self> {
         (1..=count)
             .contains(&index)
             .then_some(Self { index, count })

@@ -34,14 +34,26 @@ pub(super) fn prefix_window(scenario: &Scenario, run: &ClosedLoopData, samples: 
     }
 }
 
+/// Which run of which of a plan's scenarios: indices into [`Plan::scenarios`]
+/// and `0..runs`, by name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RunOf {
+    /// Index of the scenario in the plan.
+    pub scenario: usize,
+    /// The run (its seeds are [`run_seed`] of it).
+    pub run: usize,
+}
+
 /// Run `run` of scenario `index` at every magnitude and length of the plan: one
 /// baseline and one data simulation per magnitude at the longest length, each
 /// length diagnosed on its prefix. Results in [`Plan::cells`] order for this
 /// scenario.
 pub fn simulate_run(
     plan: &Plan,
-    index: usize,
-    run: usize,
+    RunOf {
+        scenario: index,
+        run,
+    }: RunOf,
 ) -> Result<Vec<RunResult>, ScenarioError> {
     let mut scenario = plan.scenarios[index].clone();
     let seed = run_seed(plan.seed, run);
@@ -109,7 +121,13 @@ pub fn sweep(
             if control.cancel.load(Ordering::Relaxed) {
                 return Ok(None);
             }
-            let result = simulate_run(plan, s, r)?;
+            let result = simulate_run(
+                plan,
+                RunOf {
+                    scenario: s,
+                    run: r,
+                },
+            )?;
             (control.progress)();
             Ok(Some((s, result)))
         })

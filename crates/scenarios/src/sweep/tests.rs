@@ -354,7 +354,11 @@ fn shards_cover_every_run_once() {
         for n in 1..=5 {
             let mut covered = Vec::new();
             for k in 1..=n {
-                covered.extend(Shard::new(k, n).expect("1 ≤ k ≤ n").runs(runs));
+                covered.extend(
+                    Shard::new(ShardOf { index: k, count: n })
+                        .expect("1 ≤ k ≤ n")
+                        .runs(runs),
+                );
             }
             assert_eq!(covered, (0..runs).collect::<Vec<_>>());
         }
@@ -373,7 +377,14 @@ fn check_prefixes_against_direct_runs(name: &str, magnitude: f64, samples: &[usi
     let mut scenario =
         at_magnitude(&crate::builtin(name).expect("built-in"), magnitude).expect("valid magnitude");
     let plan = Plan::new(vec![scenario.clone()], &[magnitude], samples, 2, 5).expect("valid");
-    let results = simulate_run(&plan, 0, 1).expect("runs");
+    let results = simulate_run(
+        &plan,
+        RunOf {
+            scenario: 0,
+            run: 1,
+        },
+    )
+    .expect("runs");
     assert_eq!(results.len(), samples.len());
     let mut long = at_magnitude(&plan.scenarios[0], magnitude).expect("valid");
     long.simulation.seed = run_seed(5, 1);
