@@ -69,6 +69,16 @@ fn confident_table(out: &mut String, evaluation: &Evaluation, scenario: &str) {
     );
 }
 
+/// The swept lengths, joined by `separator`.
+fn lengths(evaluation: &Evaluation, separator: &str) -> String {
+    evaluation
+        .samples
+        .iter()
+        .map(ToString::to_string)
+        .collect::<Vec<_>>()
+        .join(separator)
+}
+
 /// `method`, then `m = …` per magnitude.
 fn magnitude_header(ms: &[f64]) -> Vec<String> {
     let mut header = vec!["method".to_owned()];
@@ -104,12 +114,7 @@ fn family_section(out: &mut String, evaluation: &Evaluation, family: &sweep::Fam
         family.name,
         family.description,
         family.name,
-        evaluation
-            .samples
-            .iter()
-            .map(ToString::to_string)
-            .collect::<Vec<_>>()
-            .join(","),
+        lengths(evaluation, ","),
         evaluation.runs
     );
     plots(out, scenario, prefix);
@@ -134,12 +139,7 @@ fn family_section(out: &mut String, evaluation: &Evaluation, family: &sweep::Fam
             out,
             "Data needed: the shortest swept N at which the exact rate reaches 0.90 (`—`: none \
              of {}):\n",
-            evaluation
-                .samples
-                .iter()
-                .map(ToString::to_string)
-                .collect::<Vec<_>>()
-                .join(", ")
+            lengths(evaluation, ", ")
         );
         let rows: Vec<Vec<String>> = METHODS
             .iter()
@@ -204,12 +204,7 @@ pub fn document(evaluation: &Evaluation, quick: bool, prefix: &str) -> Result<St
             "**Quick mode** ({} runs per cell, N = {}): for the tests only; the numbers say \
              nothing.\n",
             evaluation.runs,
-            evaluation
-                .samples
-                .iter()
-                .map(ToString::to_string)
-                .collect::<Vec<_>>()
-                .join(", ")
+            lengths(evaluation, ", ")
         );
     }
     let _ = writeln!(
