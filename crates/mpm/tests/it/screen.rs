@@ -230,7 +230,14 @@ fn diagnose(dir: &Path, name: &str, text: &str, extra: &[&str]) -> Value {
 fn located(report: &Value, rule: &str) -> Vec<String> {
     report["located"][rule]
         .as_array()
-        .map(|list| list.iter().map(|c| format!("G{}{}", c[0], c[1])).collect())
+        .map(|list| {
+            list.iter()
+                .map(|c| {
+                    let index = |k: usize| c[k].as_u64().expect("1-based index") as usize - 1;
+                    plant::Channel::new(index(0), index(1)).to_string()
+                })
+                .collect()
+        })
         .unwrap_or_default()
 }
 

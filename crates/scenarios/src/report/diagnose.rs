@@ -217,7 +217,7 @@ fn sorted(channels: &[Channel]) -> Vec<Channel> {
 
 /// Every channel, row-major over (output, input), named by `signal::Channel`'s
 /// rule (unique at any size) with its tags.
-fn channel_names(model: &ModelSpec) -> Vec<ChannelName> {
+pub(super) fn channel_names(model: &ModelSpec) -> Vec<ChannelName> {
     (0..model.output_names.len())
         .flat_map(|i| {
             model

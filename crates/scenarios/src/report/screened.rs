@@ -5,7 +5,8 @@
 use causality::{OutputVerdict, Verdict};
 use signal::Channel;
 
-use super::{ChannelName, Report, diagnose};
+use super::diagnose::channel_names;
+use super::{Report, diagnose};
 use crate::error::ScenarioError;
 use crate::format::ModelSpec;
 use crate::recorded::ScreenVerdicts;
@@ -161,19 +162,7 @@ fn widen_outputs(report: &mut Report, model: &ModelSpec, keep: &[usize]) {
     report.verdicts.decussation = None;
     report.verdicts.decussation_loo = None;
     report.outputs = model.output_names.clone();
-    report.channels = (0..model.output_names.len())
-        .flat_map(|i| {
-            model
-                .input_names
-                .iter()
-                .enumerate()
-                .map(move |(j, input)| ChannelName {
-                    name: format!("G{}{}", i + 1, j + 1),
-                    output: model.output_names[i].clone(),
-                    input: input.clone(),
-                })
-        })
-        .collect();
+    report.channels = channel_names(model);
 }
 
 /// A `not tested` verdict for each of `untested` in every verdict list.
