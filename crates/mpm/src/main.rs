@@ -9,7 +9,6 @@ mod commands;
 mod corrected;
 mod csv_io;
 mod error;
-mod estimates_text;
 mod output;
 mod progress;
 mod text;

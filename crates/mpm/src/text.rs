@@ -9,6 +9,7 @@ use plant::Channel;
 use scenarios::{ModelSpec, Report, Scenario};
 
 mod analysis;
+mod estimates;
 mod header;
 mod verdicts;
 

@@ -160,7 +160,7 @@ pub(super) fn analysis_body(
     }
     other_methods(out, report)?;
     verdict_lines(out, model, report)?;
-    crate::estimates_text::write_estimates(out, report)?;
+    super::estimates::write_estimates(out, report)?;
     for note in &report.notes {
         writeln!(out, "Note: {note}")?;
     }

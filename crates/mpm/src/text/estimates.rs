@@ -1,4 +1,4 @@
-//! The estimates of the located channels in the readable reports (`text.rs`
+//! The estimates of the located channels in the readable reports (`analysis.rs`
 //! calls [`write_estimates`] once, after the verdicts).
 
 use std::io::{self, Write};
@@ -6,7 +6,7 @@ use std::io::{self, Write};
 use scenarios::{EstimateRow, Report};
 
 /// `9.65` / `-28.4` / `0.123`: three significant digits, at least one decimal.
-pub fn significant(x: f64) -> String {
+pub(super) fn significant(x: f64) -> String {
     let magnitude = if x == 0.0 {
         0
     } else {
@@ -18,7 +18,7 @@ pub fn significant(x: f64) -> String {
 
 /// `G21: gain 9.65 [8.91, 10.4] (model 6.6, × 1.46), τ 10.8 [9.8, 11.8] (model
 /// 10.9), dead time 7 (model 7)`.
-pub fn estimate_line(row: &EstimateRow) -> String {
+pub(super) fn estimate_line(row: &EstimateRow) -> String {
     let e = &row.estimate;
     format!(
         "{}: gain {} [{}, {}] (model {}, × {:.2}), τ {} [{}, {}] (model {}, × {:.2}), dead time {} (model {})",
@@ -40,7 +40,7 @@ pub fn estimate_line(row: &EstimateRow) -> String {
 
 /// The estimates block: one line per estimated channel, one per channel not
 /// estimated with its reason, and the corrected model's changes (before → after).
-pub fn write_estimates(out: &mut dyn Write, report: &Report) -> io::Result<()> {
+pub(super) fn write_estimates(out: &mut dyn Write, report: &Report) -> io::Result<()> {
     let Some(estimates) = &report.estimates else {
         return Ok(());
     };
