@@ -1,17 +1,20 @@
 //! The scenario and model TOML formats (SPEC §6): parsing with positions, and
 //! validation that names the key.
-
 //!
 //! One concern a file: `raw.rs` the serde structures (exactly the TOML keys),
 //! `spans.rs` the positions and error construction, `validate.rs` the checks that
 //! turn raw tables into validated settings, `signals.rs` those of the known
-//! signals (set-points, dither, loads), `[plant_noise]` and mismatch onsets.
+//! signals (set-points, dither, loads), `[plant_noise]` and mismatch onsets,
+//! `channels.rs` the channel kinds and `curves.rs` the step-response file,
+//! `load.rs` the `from_toml` entry points that put the checked tables together.
 
 mod analysis;
 mod builtin;
 mod channels;
+mod curves;
 mod data;
 mod excitation;
+mod load;
 mod mpc_table;
 mod raw;
 mod signals;
@@ -22,10 +25,8 @@ use causality::GrangerSettings;
 use decussation::DecussationSettings;
 use mpc::MpcSettings;
 use plant::{Channel, ChannelModel, Mismatch, NoiseModel, TransferMatrix};
-use toml::Spanned;
 
 use crate::error::ScenarioError;
-use raw::RawFile;
 
 pub use builtin::{
     BUILTINS, Builtin, PAPER_CASES, PaperOutcome, TABLES_HELP, builtin, find_builtin,
@@ -34,7 +35,6 @@ pub use channels::FileReader;
 pub use excitation::{
     Dither, DitherSignal, Excitation, Load, LoadShape, Prbs, SetpointPrbs, SetpointStep, sample_at,
 };
-use spans::Context;
 
 /// What `mpm diagnose` needs to know about a plant: the controller's model, the
 /// signal names that find the CSV columns, the noise model when one is known, and
@@ -253,73 +253,6 @@ pub struct Scenario {
 }
 
 impl Scenario {
-    /// Parses and validates a scenario file. `source_name` (a path or built-in
-    /// name) prefixes every error message.
-    pub fn from_toml(text: &str, source_name: &str) -> Result<Self, ScenarioError> {
-        Self::from_toml_reading(text, source_name, None)
-    }
-
-    /// [`Scenario::from_toml`] for a file that may name other files
-    /// (`model.step_response_file`): `read` gets the name as written and returns
-    /// the text (the caller does the IO and resolves the path).
-    pub fn from_toml_with_files(
-        text: &str,
-        source_name: &str,
-        read: FileReader<'_>,
-    ) -> Result<Self, ScenarioError> {
-        Self::from_toml_reading(text, source_name, Some(read))
-    }
-
-    fn from_toml_reading(
-        text: &str,
-        source_name: &str,
-        read: Option<FileReader<'_>>,
-    ) -> Result<Self, ScenarioError> {
-        let ctx = Context { text, source_name };
-        let raw: RawFile = ctx.parse()?;
-        let (model, curves) = ctx.model_spec(&raw, read)?;
-        let Some(noise) = model.noise.clone() else {
-            return Err(ctx.invalid(
-                "noise",
-                None,
-                "missing table [noise]: a simulation needs a noise model (ar, ma, variance)",
-            ));
-        };
-        let plant_channels = ctx.plant_channels(&raw, &model.matrix, curves.as_ref())?;
-        let mismatches = ctx.mismatches(&raw, &model.matrix)?;
-        let mismatch_onsets = ctx.mismatch_onsets(&raw)?;
-        let plant_noise = ctx.plant_noise(&raw, model.matrix.outputs())?;
-        let excitation = ctx.excitation(&raw, &model.matrix)?;
-        let mpc = ctx.mpc(raw.mpc.as_ref(), &model)?;
-        let simulation = ctx.simulation(raw.simulation.as_ref())?;
-        let scenario = Self {
-            name: model.name.clone(),
-            description: raw.description.clone().unwrap_or_default(),
-            model,
-            mismatches,
-            plant_channels,
-            mismatch_onsets,
-            noise,
-            plant_noise,
-            excitation,
-            mpc,
-            simulation,
-            paper: None,
-        };
-        scenario.check_length().map_err(|message| {
-            let key = match scenario.latest_onset() {
-                Some((index, _)) => signals::onset_key(index),
-                None => "simulation.samples".to_owned(),
-            };
-            let span = match scenario.latest_onset() {
-                Some((index, _)) => Some(raw.mismatch[index].span()),
-                None => raw.simulation.as_ref().map(Spanned::span),
-            };
-            ctx.invalid(key, span, message)
-        })?;
-        Ok(scenario)
-    }
-
     /// The fewest analysed samples the diagnosis can work with: every regression
     /// needs `N − L ≥ 10 ×` its regressors (SPEC §4), the largest model having
     /// `max(2P, P + 2)` of them, and `L` the largest lag of any model.
@@ -416,59 +349,4 @@ impl Scenario {
         channels.dedup();
         channels
     }
-}
-
-impl ModelSpec {
-    /// Parses a model file for `mpm diagnose`: `sample_time`, `[model]`, optional
-    /// `[noise]` and `[analysis]`. A whole scenario file is accepted too; its
-    /// `[[mismatch]]`, `[mpc]`, `[simulation]`, `[plant_noise]` and known-signal
-    /// tables are checked and ignored.
-    pub fn from_toml(text: &str, source_name: &str) -> Result<Self, ScenarioError> {
-        Self::from_toml_reading(text, source_name, None)
-    }
-
-    /// [`ModelSpec::from_toml`] for a file that may name other files
-    /// (`model.step_response_file`); see [`Scenario::from_toml_with_files`].
-    pub fn from_toml_with_files(
-        text: &str,
-        source_name: &str,
-        read: FileReader<'_>,
-    ) -> Result<Self, ScenarioError> {
-        Self::from_toml_reading(text, source_name, Some(read))
-    }
-
-    fn from_toml_reading(
-        text: &str,
-        source_name: &str,
-        read: Option<FileReader<'_>>,
-    ) -> Result<Self, ScenarioError> {
-        let ctx = Context { text, source_name };
-        let raw: RawFile = ctx.parse()?;
-        let (model, curves) = ctx.model_spec(&raw, read)?;
-        ctx.plant_channels(&raw, &model.matrix, curves.as_ref())?;
-        ctx.mismatches(&raw, &model.matrix)?;
-        ctx.mismatch_onsets(&raw)?;
-        ctx.plant_noise(&raw, model.matrix.outputs())?;
-        ctx.excitation(&raw, &model.matrix)?;
-        // Controller settings matter only to simulations: checked when present, and
-        // never defaulted here (a model with long dead times needs no horizon).
-        if raw.mpc.is_some() {
-            ctx.mpc(raw.mpc.as_ref(), &model)?;
-        }
-        ctx.simulation(raw.simulation.as_ref())?;
-        Ok(model)
-    }
-}
-
-/// A scenario name becomes file names under `--out`: letters, digits, `-`, `_`
-/// and `.`, not starting with `.`.
-fn check_scenario_name(name: &str) -> Result<(), String> {
-    let allowed = |c: char| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.');
-    if name.is_empty() || name.starts_with('.') || !name.chars().all(allowed) {
-        return Err(format!(
-            "`{name}`: expected letters, digits, `-`, `_` or `.` (not first), since it names \
-             the files `mpm run --out` writes"
-        ));
-    }
-    Ok(())
 }

@@ -7,10 +7,11 @@ use toml::Spanned;
 
 use crate::error::ScenarioError;
 
-use super::channels::{CurveTable, FileReader};
+use super::channels::FileReader;
+use super::curves::CurveTable;
 use super::raw::{RawFile, RawNoise, RawSimulation};
 use super::spans::Context;
-use super::{MAX_SIMULATED_SAMPLES, ModelSpec, SimulationSettings, check_scenario_name};
+use super::{MAX_SIMULATED_SAMPLES, ModelSpec, SimulationSettings};
 
 impl Context<'_> {
     pub(super) fn model_spec(
@@ -313,4 +314,17 @@ impl Context<'_> {
         }
         Ok(settings)
     }
+}
+
+/// A scenario name becomes file names under `--out`: letters, digits, `-`, `_`
+/// and `.`, not starting with `.`.
+fn check_scenario_name(name: &str) -> Result<(), String> {
+    let allowed = |c: char| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.');
+    if name.is_empty() || name.starts_with('.') || !name.chars().all(allowed) {
+        return Err(format!(
+            "`{name}`: expected letters, digits, `-`, `_` or `.` (not first), since it names \
+             the files `mpm run --out` writes"
+        ));
+    }
+    Ok(())
 }
