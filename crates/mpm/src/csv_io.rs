@@ -9,9 +9,12 @@ use scenarios::{ClosedLoopData, ModelSpec, Sample};
 
 use crate::error::BadInput;
 
+mod cells;
+mod decode;
 #[cfg(test)]
 mod fuzz;
 mod header;
+mod header_rows;
 mod lines;
 mod read;
 mod stamps;
@@ -126,6 +129,24 @@ pub fn read_source(path: &Path) -> Result<String> {
     }
     fs::read_to_string(path)
         .map_err(|err| BadInput::new(format!("{}: cannot read: {err}", path.display())).into())
+}
+
+/// The text of a data file, or of standard input for `-`: UTF-8, or UTF-16
+/// with a byte-order mark (`decode`); other bytes are an error naming the
+/// offset and the line.
+fn read_data(path: &Path) -> Result<String> {
+    use std::io::Read;
+    let name = shown(path);
+    let bytes = if path.as_os_str() == "-" {
+        let mut bytes = Vec::new();
+        std::io::stdin()
+            .read_to_end(&mut bytes)
+            .map_err(|err| BadInput::new(format!("{name}: cannot read: {err}")))?;
+        bytes
+    } else {
+        fs::read(path).map_err(|err| BadInput::new(format!("{name}: cannot read: {err}")))?
+    };
+    decode::decode(bytes, &name)
 }
 
 /// A file a model file names (`model.step_response_file`), read beside the model

@@ -58,6 +58,12 @@ pub struct DiagnoseArgs {
     /// file it is read without this flag.
     #[arg(long)]
     pub decimal_comma: bool,
+    /// Rows after the header row that are no data (a units row, a description
+    /// row), skipped. Default: such rows at the top (no number in any model
+    /// column) are found and skipped, with a note quoting them; 0 reads every
+    /// row as data. The baseline's are found on their own.
+    #[arg(long, value_name = "ROWS")]
+    pub header_rows: Option<usize>,
     /// Print the JSON report instead of text.
     #[arg(long)]
     pub json: bool,
@@ -136,6 +142,7 @@ pub fn run(args: DiagnoseArgs) -> Result<()> {
         to: args.to,
         baseline: false,
         decimal_comma: args.decimal_comma,
+        header_rows: args.header_rows,
     };
     // The baseline is another export, often of another month: its window, time
     // column and delimiter are its own.
@@ -146,6 +153,7 @@ pub fn run(args: DiagnoseArgs) -> Result<()> {
         to: args.baseline_to.clone(),
         baseline: true,
         decimal_comma: false,
+        header_rows: None,
     };
     let baseline_skip = args.baseline_skip.unwrap_or(args.skip);
     if args.baseline.is_none() && (args.baseline_from.is_some() || args.baseline_to.is_some()) {

@@ -1,11 +1,15 @@
 //! A bounded property test of the data reader: any text, any header, any
-//! `--time-column`/`--from`/`--to` is read or refused, never a panic; what is
-//! read keeps its invariants (one value per row and column, increasing file
-//! lines, increasing stamps).
+//! `--time-column`/`--from`/`--to`/`--header-rows` is read or refused, never a
+//! panic; what is read keeps its invariants (one value per row and column,
+//! increasing file lines, increasing stamps). Quoted cells with thousands
+//! separators and units rows are among the cells and rows; any bytes, with or
+//! without a byte-order mark, are decoded or refused, and any text comes back
+//! from UTF-16 as it went in.
 
 use proptest::prelude::*;
 use scenarios::ModelSpec;
 
+use super::decode::decode;
 use super::read::{ReadOptions, parse_recorded};
 
 fn model() -> ModelSpec {
@@ -32,6 +36,11 @@ fn cell() -> impl Strategy<Value = String> {
         Just("Bad Input".to_owned()),
         Just("1e19".to_owned()),
         Just("12,5".to_owned()),
+        Just("\"3,498.89\"".to_owned()),
+        Just("\"3.498,89\"".to_owned()),
+        Just("\"1 234\"".to_owned()),
+        Just("\"3,49,8.89\"".to_owned()),
+        Just("t/h".to_owned()),
         "[0-9:+\\-.TZ €é\"]{0,14}",
     ]
 }
@@ -47,14 +56,23 @@ fn file() -> impl Strategy<Value = String> {
         "[a-zA-Z €]{0,6}",
     ];
     let eol = prop_oneof![Just("\n"), Just("\r\n"), Just("\r")];
+    let units = proptest::option::of(prop_oneof![
+        Just("s,t/h,degC".to_owned()),
+        Just("Time,Feed flow,Top temperature,x".to_owned()),
+    ]);
     (
         proptest::collection::vec(name, 1..5),
+        units,
         proptest::collection::vec(proptest::collection::vec(cell(), 0..5), 0..12),
         eol,
         proptest::bool::ANY,
     )
-        .prop_map(|(header, rows, eol, last_eol)| {
+        .prop_map(|(header, units, rows, eol, last_eol)| {
             let mut text = header.join(",");
+            if let Some(units) = units {
+                text.push_str(eol);
+                text.push_str(&units);
+            }
             for row in rows {
                 text.push_str(eol);
                 text.push_str(&row.join(","));
@@ -76,9 +94,10 @@ proptest! {
         from in proptest::option::of(cell()),
         to in proptest::option::of(cell()),
         decimal_comma in proptest::bool::ANY,
+        header_rows in proptest::option::of(0usize..3),
     ) {
         let options = ReadOptions {
-            time_column, delimiter: None, from, to, baseline: false, decimal_comma,
+            time_column, delimiter: None, from, to, baseline: false, decimal_comma, header_rows,
         };
         if let Ok(read) = parse_recorded(&text, "f", &model(), &options) {
             let rows = read.data.lines.len();
@@ -91,5 +110,40 @@ proptest! {
                 prop_assert!(time.windows(2).all(|w| w[0] < w[1]), "{:?}", time);
             }
         }
+    }
+}
+
+/// A byte-order mark or none, then bytes that are mostly ASCII.
+fn bytes() -> impl Strategy<Value = Vec<u8>> {
+    let mark = prop_oneof![
+        Just(Vec::new()),
+        Just(vec![0xEF, 0xBB, 0xBF]),
+        Just(vec![0xFF, 0xFE]),
+        Just(vec![0xFE, 0xFF]),
+    ];
+    let byte = prop_oneof![4 => 0x20u8..0x7F, 1 => proptest::num::u8::ANY];
+    (mark, proptest::collection::vec(byte, 0..80)).prop_map(|(m, b)| [m, b].concat())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(2000))]
+
+    #[test]
+    fn any_bytes_are_decoded_or_refused(bytes in bytes()) {
+        if let Ok(text) = decode(bytes.clone(), "f") {
+            // What is read without a mark is the bytes themselves.
+            if !matches!(bytes.first(), Some(0xEF | 0xFF | 0xFE)) {
+                prop_assert_eq!(text.as_bytes(), &bytes[..]);
+            }
+        }
+    }
+
+    #[test]
+    fn utf16_text_comes_back_as_it_went_in(text in "\\PC{0,60}", big_endian in proptest::bool::ANY) {
+        let mut bytes = if big_endian { vec![0xFE, 0xFF] } else { vec![0xFF, 0xFE] };
+        for unit in text.encode_utf16() {
+            bytes.extend(if big_endian { unit.to_be_bytes() } else { unit.to_le_bytes() });
+        }
+        prop_assert_eq!(decode(bytes, "f").unwrap(), text);
     }
 }

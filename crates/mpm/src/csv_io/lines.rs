@@ -5,6 +5,10 @@
 //! and never advances on CR-only files (old Mac exports), so the lines are
 //! counted here from the records' byte offsets: a line ends at `\r\n`, `\n` or a
 //! lone `\r` — the terminators the csv reader itself accepts.
+//!
+//! The raw text of a record is read here too: whether a field was quoted (the
+//! csv reader does not say; a thousands separator is read in a quoted field
+//! only) and a line as written, for notes.
 
 /// Counts line ends up to increasing byte offsets.
 pub(super) struct LineCounter<'a> {
@@ -26,10 +30,7 @@ impl<'a> LineCounter<'a> {
     /// in increasing order). Line ends at the offset itself (blank lines the
     /// reader skips) are passed over first.
     pub(super) fn line_at(&mut self, offset: usize) -> usize {
-        let mut offset = offset.min(self.bytes.len());
-        while offset < self.bytes.len() && matches!(self.bytes[offset], b'\r' | b'\n') {
-            offset += 1;
-        }
+        let offset = past_line_ends(self.bytes, offset);
         let from = self.offset.min(offset);
         let span = &self.bytes[from..offset];
         self.line += span
@@ -42,9 +43,70 @@ impl<'a> LineCounter<'a> {
     }
 }
 
+/// The offset of the first byte at or after `offset` that ends no line.
+fn past_line_ends(bytes: &[u8], offset: usize) -> usize {
+    let mut offset = offset.min(bytes.len());
+    while offset < bytes.len() && matches!(bytes[offset], b'\r' | b'\n') {
+        offset += 1;
+    }
+    offset
+}
+
+/// Whether field `column` (0-based) of the record starting at byte `start` of
+/// `text` is quoted: its first byte is `"`, as the csv reader (default quoting,
+/// quotes doubled inside a quoted field) reads a quote only there.
+pub(super) fn field_is_quoted(text: &str, start: usize, column: usize, delimiter: u8) -> bool {
+    let bytes = text.as_bytes();
+    let mut at = past_line_ends(bytes, start);
+    for _ in 0..column {
+        // Past one field: a quoted one to its closing quote, then to the delimiter.
+        let mut quoted = bytes.get(at) == Some(&b'"');
+        if quoted {
+            at += 1;
+        }
+        loop {
+            match bytes.get(at) {
+                None | Some(b'\r' | b'\n') if !quoted => return false,
+                None => return false,
+                Some(b'"') if quoted => {
+                    if bytes.get(at + 1) == Some(&b'"') {
+                        at += 1;
+                    } else {
+                        quoted = false;
+                    }
+                }
+                Some(&b) if b == delimiter && !quoted => break,
+                Some(_) => {}
+            }
+            at += 1;
+        }
+        at += 1;
+    }
+    bytes.get(at) == Some(&b'"')
+}
+
+/// The line of the record starting at byte `start`, as written, up to its line
+/// end.
+pub(super) fn line_text(text: &str, start: usize) -> &str {
+    let from = past_line_ends(text.as_bytes(), start);
+    let rest = text.get(from..).unwrap_or("");
+    rest.split(['\r', '\n']).next().unwrap_or("")
+}
+
 #[cfg(test)]
 mod tests {
-    use super::LineCounter;
+    use super::{LineCounter, field_is_quoted, line_text};
+
+    #[test]
+    fn quoted_fields_are_told_from_their_raw_text() {
+        let text = "\r\n1,\"3,498.5\",\"a \"\"b\"\", c\",x\"y,\"\"\n";
+        let quoted: Vec<bool> = (0..6).map(|c| field_is_quoted(text, 0, c, b',')).collect();
+        assert_eq!(quoted, [false, true, true, false, true, false]);
+        assert!(field_is_quoted("a;\"1.234,5\"", 0, 1, b';'));
+        assert!(!field_is_quoted("a;\"1.234,5\"", 0, 1, b','));
+        assert_eq!(line_text("a,b\r\nt/h,degC\r\n1,2", 3), "t/h,degC");
+        assert_eq!(line_text("a\rend", 1), "end");
+    }
 
     /// The lines of every record of `text` as the csv reader splits it.
     fn record_lines(text: &str) -> Vec<usize> {

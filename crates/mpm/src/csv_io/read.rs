@@ -7,10 +7,12 @@ use std::path::Path;
 use anyhow::{Result, anyhow};
 use scenarios::{ModelSpec, RecordedData};
 
+use super::cells::{At, CellReader};
 use super::header::{columns, guess_delimiter};
-use super::lines::LineCounter;
+use super::header_rows;
+use super::lines::{LineCounter, field_is_quoted};
 use super::stamps::TimeColumn;
-use super::{read_source, shown};
+use super::{read_data, shown};
 use crate::error::BadInput;
 
 /// How to read a data file.
@@ -30,6 +32,9 @@ pub struct ReadOptions {
     /// `--decimal-comma`: `12,5` is 12.5. Without it a decimal comma is read in
     /// `;`-separated files only.
     pub decimal_comma: bool,
+    /// `--header-rows N`: rows after the header that are no data (units,
+    /// descriptions), skipped. `None`: detected (`header_rows`).
+    pub header_rows: Option<usize>,
 }
 
 /// A data file as read: the rows, and what the reader noticed.
@@ -50,24 +55,12 @@ pub struct Recorded {
 }
 
 /// Reads the model's input and output columns (found by name) and the time column
-/// from a CSV file (`-` for standard input). Every error names the file, and where
-/// it applies the line, column and name.
+/// from a CSV file (`-` for standard input; UTF-8 or UTF-16 with a byte-order
+/// mark, [`super::read_data`]). Every error names the file, and where it
+/// applies the line, column and name.
 pub fn read_recorded(path: &Path, model: &ModelSpec, options: &ReadOptions) -> Result<Recorded> {
-    let text = read_source(path)?;
+    let text = read_data(path)?;
     parse_recorded(&text, &shown(path), model, options)
-}
-
-/// Looks like a number written with a decimal comma: `12,5`, `-0,25`.
-fn decimal_comma(raw: &str) -> bool {
-    let body = raw.strip_prefix(['-', '+']).unwrap_or(raw);
-    let mut parts = body.split(',');
-    let (Some(a), Some(b), None) = (parts.next(), parts.next(), parts.next()) else {
-        return false;
-    };
-    !a.is_empty()
-        && !b.is_empty()
-        && a.bytes().all(|c| c.is_ascii_digit())
-        && b.bytes().all(|c| c.is_ascii_digit())
 }
 
 /// [`read_recorded`] on text already in memory; `shown` names it in messages.
@@ -106,6 +99,28 @@ pub fn parse_recorded(
     let names: Vec<&str> = header.iter().collect();
     let mut lines = LineCounter::new(text);
     let mut records = reader.records().peekable();
+    // The model's columns do not depend on the data rows; the header rows are
+    // found from them, then the columns again with the first data row (for a
+    // time column known by its content), so that its notes are given once.
+    let named = columns(
+        &names,
+        None,
+        model,
+        options.time_column.as_deref(),
+        shown,
+        &mut Vec::new(),
+    )?;
+    let model_columns: Vec<usize> = named.inputs.iter().chain(&named.outputs).copied().collect();
+    let header_rows = header_rows::skip(
+        &mut records,
+        options.header_rows,
+        &model_columns,
+        named.time,
+        text,
+        &mut lines,
+        shown,
+    )?;
+    notes.extend(header_rows.note(shown));
     let first = records.peek().and_then(|r| r.as_ref().ok()).cloned();
     let columns = columns(
         &names,
@@ -148,9 +163,7 @@ pub fn parse_recorded(
     let mut repeated = 0usize;
     // A decimal comma cannot be a `;` file's delimiter, so it is read there.
     let comma_decimals = options.decimal_comma || delimiter == b';';
-    let mut decimal_cells = 0usize;
-    let mut text_cells = 0usize;
-    let mut text_examples: Vec<String> = Vec::new();
+    let mut cells = CellReader::new(&model.data.bad_values, comma_decimals);
     let mut values = vec![0.0; used.len()];
     let mut kinds: Vec<Option<quality::Kind>> = vec![None; used.len()];
     let mut flags: Vec<Vec<Option<quality::Kind>>> = vec![Vec::new(); used.len()];
@@ -189,46 +202,17 @@ pub fn parse_recorded(
                 .into());
             }
         };
-        let line = lines.line_at(record.position().map_or(0, |p| p.byte() as usize));
+        let record_start = record.position().map_or(0, |p| p.byte() as usize);
+        let line = lines.line_at(record_start);
         for ((value, kind), &col) in values.iter_mut().zip(kinds.iter_mut()).zip(&used) {
             let raw = record.get(col).unwrap_or("");
-            (*value, *kind) = match quality::classify(raw, &model.data.bad_values) {
-                quality::Cell::Value(v) => (v, None),
-                quality::Cell::Missing(quality::Kind::Text)
-                    if comma_decimals && decimal_comma(raw) =>
-                {
-                    decimal_cells += 1;
-                    match quality::classify(&raw.replace(',', "."), &model.data.bad_values) {
-                        quality::Cell::Value(v) => (v, None),
-                        quality::Cell::Missing(kind) => (f64::NAN, Some(kind)),
-                    }
-                }
-                quality::Cell::Missing(quality::Kind::Text) if decimal_comma(raw) => {
-                    return Err(BadInput::new(format!(
-                        "{shown}: line {line}, column {} (`{}`): `{raw}` looks like a \
-                         number with a decimal comma; mpm reads a decimal point unless the \
-                         file is `;`-separated or --decimal-comma is given",
-                        col + 1,
-                        names[col]
-                    ))
-                    .into());
-                }
-                quality::Cell::Missing(kind) => {
-                    // Unknown text is shown as written: it may be a status
-                    // string mpm does not know, or a broken export.
-                    if kind == quality::Kind::Text {
-                        text_cells += 1;
-                        if text_examples.len() < 5 {
-                            text_examples.push(format!(
-                                "line {line}, column {} (`{}`): `{raw}`",
-                                col + 1,
-                                names[col]
-                            ));
-                        }
-                    }
-                    (f64::NAN, Some(kind))
-                }
+            let at = At {
+                line,
+                column: col,
+                name: names[col],
             };
+            let quoted = || field_is_quoted(text, record_start, col, delimiter);
+            (*value, *kind) = cells.read(raw, quoted, &at, shown)?;
         }
         let mut time_value = None;
         if let (Some(col), Some(stamps)) = (time_col, stamps.as_mut()) {
@@ -308,28 +292,7 @@ pub fn parse_recorded(
             "{shown}: no data rows{why}"
         ))));
     }
-    if text_cells > 0 {
-        notes.push(format!(
-            "{shown}: {text_cells} cells are text that is not a number or a known status \
-             (they are missing): {}{}",
-            text_examples.join("; "),
-            if text_cells > text_examples.len() {
-                "; …"
-            } else {
-                ""
-            }
-        ));
-    }
-    if decimal_cells > 0 {
-        notes.push(format!(
-            "{shown}: {decimal_cells} cells read with a decimal comma (`12,5` = 12.5; {})",
-            if options.decimal_comma {
-                "--decimal-comma"
-            } else {
-                "the file is `;`-separated"
-            }
-        ));
-    }
+    cells.notes(shown, options.decimal_comma, &mut notes);
     if repeated > 0 {
         notes.push(format!(
             "{shown}: {repeated} rows repeat the row before them (same stamp, same values) and were dropped"

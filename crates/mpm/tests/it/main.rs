@@ -5,6 +5,7 @@ mod bad_input;
 mod charts;
 mod commands;
 mod corrected;
+mod dialects;
 mod exports;
 mod golden;
 mod historian;
