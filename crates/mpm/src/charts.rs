@@ -4,12 +4,12 @@
 //! (`G21-y2-u1-variance.svg`), so users look at their own plant the way the paper
 //! looks at Wood-Berry. The `figures` crate draws; this module only writes.
 
-use std::path::{Path, PathBuf};
-
 use anyhow::Result;
 use figures::{Chart, CoefficientCheck, Names};
 use plant::Channel;
 use scenarios::{ModelSpec, Report};
+
+use crate::out_dir::OutDir;
 
 /// A tag as a file-name part: letters, digits, `.`, `-` and `_` kept, anything
 /// else `_`.
@@ -39,11 +39,9 @@ pub fn pair_stem(prefix: Option<&str>, model: &ModelSpec, channel: Channel) -> S
     }
 }
 
-fn write_chart(dir: &Path, stem: &str, chart: &Chart, written: &mut Vec<PathBuf>) -> Result<()> {
+fn write_chart(dir: &mut OutDir, stem: &str, chart: &Chart) -> Result<()> {
     for (ext, bytes) in [("svg", chart.svg.as_bytes()), ("png", chart.png.as_slice())] {
-        let path = dir.join(format!("{stem}.{ext}"));
-        crate::output::write_atomically(&path, bytes)?;
-        written.push(path);
+        dir.write(&format!("{stem}.{ext}"), |out| Ok(out.write_all(bytes)?))?;
     }
     Ok(())
 }
@@ -68,20 +66,19 @@ fn reference(model: &ModelSpec, report: &Report, output: usize) -> Option<Vec<f6
 }
 
 /// Writes every chart of `report` into `dir`; file names start with `prefix`
-/// when given (`mpm run` writes several scenarios into one folder). Returns the
-/// files written.
+/// when given (`mpm run` writes several scenarios into one folder). `dir` lists
+/// the files written.
 pub fn write_charts(
-    dir: &Path,
+    dir: &mut OutDir,
     prefix: Option<&str>,
     model: &ModelSpec,
     report: &Report,
-) -> Result<Vec<PathBuf>> {
+) -> Result<()> {
     let names = Names {
         inputs: &model.input_names,
         outputs: &model.output_names,
     };
     let settings = &model.analysis.granger;
-    let mut written = Vec::new();
     let references: Vec<Option<Vec<f64>>> = (0..model.output_names.len())
         .map(|i| reference(model, report, i))
         .collect();
@@ -90,7 +87,7 @@ pub fn write_charts(
         let stem = pair_stem(prefix, model, pair.channel());
         let title = format!("{}: {}", report.scenario, names.channel(pair.channel()));
         let variance = figures::variance_orders(&title, names, &[pair])?;
-        write_chart(dir, &format!("{stem}-variance"), &variance, &mut written)?;
+        write_chart(dir, &format!("{stem}-variance"), &variance)?;
         let check = match report
             .assistant
             .iter()
@@ -109,12 +106,7 @@ pub fn write_charts(
             },
         };
         let coefficients = figures::coefficients_vs_reference(&title, names, check)?;
-        write_chart(
-            dir,
-            &format!("{stem}-coefficients"),
-            &coefficients,
-            &mut written,
-        )?;
+        write_chart(dir, &format!("{stem}-coefficients"), &coefficients)?;
     }
     let wald = figures::wald_statistics(
         &format!("{}: assistant noise model, Wald rule", report.scenario),
@@ -126,8 +118,8 @@ pub fn write_charts(
         Some(p) => format!("{}-wald", file_part(p)),
         None => "wald".to_owned(),
     };
-    write_chart(dir, &stem, &wald, &mut written)?;
-    Ok(written)
+    write_chart(dir, &stem, &wald)?;
+    Ok(())
 }
 
 #[cfg(test)]

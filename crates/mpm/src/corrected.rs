@@ -8,12 +8,14 @@ use anyhow::Result;
 use scenarios::Report;
 
 use crate::error::BadInput;
-use crate::output::to_file;
+use crate::out_dir::OutDir;
 
-/// Writes `path` when the report estimated at least one channel; returns whether
-/// it did. `text` is the file the model came from, `source_name` its name.
+/// Writes the file `name` into `dir` when the report estimated at least one
+/// channel; returns whether it did. `text` is the file the model came from,
+/// `source_name` its name.
 pub fn write_corrected(
-    path: &Path,
+    dir: &mut OutDir,
+    name: &str,
     text: &str,
     source_name: &str,
     report: &Report,
@@ -23,7 +25,7 @@ pub fn write_corrected(
     };
     let corrected = scenarios::corrected_model(text, estimates, source_name)
         .map_err(|err| BadInput::new(err.to_string()))?;
-    to_file(path, |out| Ok(out.write_all(corrected.as_bytes())?))?;
+    dir.write(name, |out| Ok(out.write_all(corrected.as_bytes())?))?;
     Ok(true)
 }
 

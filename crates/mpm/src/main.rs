@@ -9,6 +9,7 @@ mod commands;
 mod corrected;
 mod csv_io;
 mod error;
+mod out_dir;
 mod output;
 mod progress;
 mod text;

@@ -45,7 +45,7 @@ pub use recorded::{
 pub use report::{
     ChannelName, EstimateOptions, EstimateRow, EstimateRule, EstimatesReport, FilesReport,
     LocatedReport, MethodRun, NotEstimated, Report, SegmentsReport, SettingsReport,
-    UntestableInput, VerdictsReport, diagnose, diagnose_screened, estimate_located,
+    UntestableInput, VerdictsReport, WrittenReport, diagnose, diagnose_screened, estimate_located,
 };
 pub use run::RunOutcome;
 // The types this crate's API takes and returns, so that one dependency suffices to

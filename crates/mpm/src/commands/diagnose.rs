@@ -5,11 +5,10 @@ use std::path::{Path, PathBuf};
 use anyhow::Result;
 use scenarios::{ModelSpec, Window};
 
-use crate::csv_io::{
-    ReadOptions, Recorded, create_dir, read_recorded, read_source, shown, write_ds,
-};
+use crate::csv_io::{ReadOptions, Recorded, read_recorded, read_source, shown, write_ds};
 use crate::error::BadInput;
-use crate::output::{to_file, to_stdout, write_json};
+use crate::out_dir::OutDir;
+use crate::output::{to_stdout, write_json};
 use crate::{charts, text};
 
 /// The flags of `mpm diagnose`.
@@ -73,6 +72,9 @@ pub struct DiagnoseArgs {
     /// `G21-y2-u1-variance.svg`, …) and of the Wald statistics here; and, when
     /// a located channel was estimated, model-corrected.toml (the model file with
     /// those channels replaced by the estimates, comments and other keys kept).
+    /// The files are listed in DIR/mpm-manifest.txt and in the report; an
+    /// earlier run's files of that list not written again are removed, no other
+    /// file.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Also write every order's coefficients of every model (AR, ARX full,
@@ -240,28 +242,18 @@ pub fn run(args: DiagnoseArgs) -> Result<()> {
         model: model_name,
         data: shown(&args.data),
         baseline: args.baseline.as_deref().map(shown),
+        written: None,
     });
     if let Some(dir) = &args.out {
-        create_dir(dir)?;
-        charts::write_charts(dir, None, &model, &report)?;
-        to_file(&dir.join("report.json"), |out| write_json(out, &report))?;
-        to_file(&dir.join("report.txt"), |out| {
-            Ok(text::diagnosis_report(out, &model, &report)?)
-        })?;
-        crate::corrected::write_corrected(
-            &dir.join("model-corrected.toml"),
+        write_out(
+            dir,
             &text,
-            &shown(&args.model),
-            &report,
+            &args.model,
+            &model,
+            &data,
+            base.as_ref(),
+            &mut report,
         )?;
-        to_file(&dir.join("ds.csv"), |out| {
-            Ok(write_ds(out, &model, &data.recorded, &data.window)?)
-        })?;
-        if let Some(b) = &base {
-            to_file(&dir.join("baseline-ds.csv"), |out| {
-                Ok(write_ds(out, &model, &b.recorded, &b.window)?)
-            })?;
-        }
     }
     to_stdout(|out| {
         if args.json {
@@ -270,4 +262,49 @@ pub fn run(args: DiagnoseArgs) -> Result<()> {
             Ok(text::diagnosis_report(out, &model, &report)?)
         }
     })
+}
+
+/// `--out DIR`: the charts, the corrected model, the `ds` series, then the
+/// reports, which list every file written ([`OutDir`]: the files an earlier run
+/// wrote there and this one does not are removed first, and listed too).
+fn write_out(
+    dir: &Path,
+    model_text: &str,
+    model_path: &Path,
+    model: &ModelSpec,
+    data: &Prepared,
+    base: Option<&Prepared>,
+    report: &mut scenarios::Report,
+) -> Result<()> {
+    let mut out = OutDir::open(dir)?;
+    charts::write_charts(&mut out, None, model, report)?;
+    crate::corrected::write_corrected(
+        &mut out,
+        "model-corrected.toml",
+        model_text,
+        &shown(model_path),
+        report,
+    )?;
+    out.write("ds.csv", |o| {
+        Ok(write_ds(o, model, &data.recorded, &data.window)?)
+    })?;
+    if let Some(b) = base {
+        out.write("baseline-ds.csv", |o| {
+            Ok(write_ds(o, model, &b.recorded, &b.window)?)
+        })?;
+    }
+    let reports = ["report.json", "report.txt"];
+    let removed = out.remove_earlier(&reports)?;
+    if let Some(files) = report.files.as_mut() {
+        files.written = Some(scenarios::WrittenReport {
+            dir: shown(out.dir()),
+            files: out.files(&reports),
+            removed,
+        });
+    }
+    out.write("report.json", |o| write_json(o, &*report))?;
+    out.write("report.txt", |o| {
+        Ok(text::diagnosis_report(o, model, report)?)
+    })?;
+    out.finish()
 }

@@ -6,9 +6,10 @@ use anyhow::Result;
 use scenarios::{PAPER_CASES, Report};
 
 use super::load_scenario;
-use crate::csv_io::{create_dir, write_run};
+use crate::csv_io::write_run;
 use crate::error::BadInput;
-use crate::output::{to_file, to_stdout, write_json};
+use crate::out_dir::OutDir;
+use crate::output::{to_stdout, write_json};
 use crate::{charts, progress, text};
 
 /// The flags of `mpm run`.
@@ -29,6 +30,8 @@ pub struct RunArgs {
     /// (SVG and PNG per pair, named `<scenario>-G21-y2-u1-variance.svg`, …) here,
     /// and `<scenario>-model-corrected.toml` when a located channel was estimated
     /// (the scenario file with its `[model]` channels replaced by the estimates).
+    /// The files are listed in DIR/mpm-manifest.txt; an earlier run's files of
+    /// that list not written again are removed, no other file.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Samples to drop before the diagnosed window (data and baseline). Default:
@@ -63,33 +66,36 @@ pub fn run(args: &RunArgs) -> Result<()> {
             Ok(scenario)
         })
         .collect::<Result<Vec<_>>>()?;
-    if let Some(dir) = &args.out {
-        create_dir(dir)?;
-    }
+    let mut out_dir = args.out.as_deref().map(OutDir::open).transpose()?;
     let progress = progress::Progress::new(scenarios.len() as u64 * 3);
     let outcomes = progress::run_all(&scenarios, &progress)?;
     progress.finish();
 
-    if let Some(dir) = &args.out {
+    if let Some(dir) = &mut out_dir {
         for ((scenario, outcome), spec) in scenarios.iter().zip(&outcomes).zip(&names) {
             let name = &scenario.name;
-            to_file(&dir.join(format!("{name}.csv")), |out| {
+            dir.write(&format!("{name}.csv"), |out| {
                 Ok(write_run(out, &scenario.model, &outcome.data)?)
             })?;
-            to_file(&dir.join(format!("{name}-baseline.csv")), |out| {
+            dir.write(&format!("{name}-baseline.csv"), |out| {
                 Ok(write_run(out, &scenario.model, &outcome.baseline)?)
             })?;
-            to_file(&dir.join(format!("{name}.json")), |out| {
+            dir.write(&format!("{name}.json"), |out| {
                 write_json(out, &outcome.report)
             })?;
             charts::write_charts(dir, Some(name), &scenario.model, &outcome.report)?;
             crate::corrected::write_corrected(
-                &dir.join(format!("{name}-model-corrected.toml")),
+                dir,
+                &format!("{name}-model-corrected.toml"),
                 &crate::corrected::scenario_text(spec)?,
                 spec,
                 &outcome.report,
             )?;
         }
+        dir.remove_earlier(&[])?;
+    }
+    if let Some(dir) = out_dir {
+        dir.finish()?;
     }
     let reports: Vec<&Report> = outcomes.iter().map(|o| &o.report).collect();
     to_stdout(|out| {

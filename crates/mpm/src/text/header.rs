@@ -12,6 +12,18 @@ pub(super) fn header(out: &mut dyn Write, report: &Report) -> io::Result<()> {
             write!(out, ", baseline {b}")?;
         }
         writeln!(out)?;
+        if let Some(w) = &files.written {
+            writeln!(out, "written to {}: {}", w.dir, w.files.join(", "))?;
+            if !w.removed.is_empty() {
+                writeln!(
+                    out,
+                    "removed from {} (an earlier run's files, listed in its {}): {}",
+                    w.dir,
+                    crate::out_dir::MANIFEST,
+                    w.removed.join(", ")
+                )?;
+            }
+        }
     }
     writeln!(
         out,

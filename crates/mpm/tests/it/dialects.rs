@@ -400,3 +400,116 @@ fn a_units_row_and_a_description_row_are_skipped_and_lines_stay_the_files() {
     assert!(!read["notes"].to_string().contains("header row"));
     assert_eq!(read["quality"][0]["first_line"], 2);
 }
+
+#[test]
+fn a_second_run_into_one_out_folder_removes_only_the_first_runs_files_it_does_not_write() {
+    let dir = tempfile::tempdir().unwrap();
+    let model = write(dir.path(), "model.toml", model_toml(""));
+    let data = write(dir.path(), "data.csv", csv(&rows(36, 1500, 1.6), ','));
+    let healthy = write(dir.path(), "healthy.csv", csv(&rows(37, 1500, 1.0), ','));
+    let out = dir.path().join("out");
+    let first = report(
+        &model,
+        &data,
+        &["--baseline", path(&healthy), "--out", path(&out)],
+    );
+    let written = &first["files"]["written"];
+    assert_eq!(written["removed"], serde_json::json!([]));
+    let names: Vec<&str> = written["files"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f.as_str().unwrap())
+        .collect();
+    // Six pairs × two charts × SVG and PNG, the Wald chart, ds, baseline ds, reports.
+    for name in [
+        "G13-TI-1-PIC-303-variance.svg",
+        "G23-AI-2-PIC-303-coefficients.png",
+        "wald.svg",
+        "ds.csv",
+        "baseline-ds.csv",
+        "report.json",
+        "report.txt",
+    ] {
+        assert!(names.contains(&name), "{name}: {names:?}");
+    }
+    let mut on_disk: Vec<String> = fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .filter(|n| n != "mpm-manifest.txt")
+        .collect();
+    on_disk.sort();
+    let mut listed: Vec<String> = names.iter().map(|n| (*n).to_owned()).collect();
+    listed.sort();
+    assert_eq!(on_disk, listed, "the report lists every file written");
+    let saved = fs::read_to_string(out.join("report.json")).unwrap();
+    assert_eq!(
+        serde_json::from_str::<Value>(&saved).unwrap()["files"]["written"]["files"],
+        written["files"]
+    );
+    // A user's own file, and one named like a chart mpm never wrote.
+    fs::write(out.join("my-notes.txt"), "mine").unwrap();
+    fs::write(out.join("G99-x-y-variance.svg"), "mine").unwrap();
+    // Second run: PIC-303 constant (its pairs untested, their charts not
+    // written), no baseline.
+    let mut stuck = rows(36, 1500, 1.6);
+    stuck.iter_mut().for_each(|r| r[3] = 3.5);
+    let data = write(dir.path(), "stuck.csv", csv(&stuck, ','));
+    let second = report(&model, &data, &["--out", path(&out)]);
+    let removed = second["files"]["written"]["removed"]
+        .as_array()
+        .unwrap()
+        .clone();
+    let removed: Vec<&str> = removed.iter().map(|f| f.as_str().unwrap()).collect();
+    assert!(removed.contains(&"baseline-ds.csv"), "{removed:?}");
+    assert!(
+        removed.contains(&"G13-TI-1-PIC-303-variance.svg"),
+        "{removed:?}"
+    );
+    // Exactly the first run's files that the second did not write.
+    let again = second["files"]["written"]["files"].as_array().unwrap();
+    let expected: Vec<&str> = names
+        .iter()
+        .copied()
+        .filter(|n| !again.iter().any(|a| a == n))
+        .collect();
+    assert_eq!(removed, expected);
+    // Two pairs × two charts × SVG and PNG.
+    let pic_charts = removed.iter().filter(|n| n.contains("PIC-303")).count();
+    assert_eq!(pic_charts, 2 * 2 * 2, "{removed:?}");
+    for name in &removed {
+        assert!(!out.join(name).exists(), "{name}");
+    }
+    assert!(!out.join("baseline-ds.csv").exists());
+    assert!(!out.join("G23-AI-2-PIC-303-coefficients.png").exists());
+    assert!(out.join("G11-TI-1-FIC-101-variance.svg").exists());
+    assert_eq!(
+        fs::read_to_string(out.join("my-notes.txt")).unwrap(),
+        "mine"
+    );
+    assert_eq!(
+        fs::read_to_string(out.join("G99-x-y-variance.svg")).unwrap(),
+        "mine"
+    );
+    // The text report says what was written and removed.
+    let text = mpm(&[
+        "diagnose",
+        "--model",
+        path(&model),
+        "--data",
+        path(&data),
+        "--out",
+        path(&out),
+    ]);
+    let shown = stdout(&text);
+    assert!(
+        shown.contains(&format!("written to {}: ", path(&out))),
+        "{shown}"
+    );
+    assert!(
+        !shown.contains("removed from"),
+        "nothing left to remove: {shown}"
+    );
+    // Without --out, the report has no `written` key.
+    assert!(report(&model, &data, &[])["files"].get("written").is_none());
+}

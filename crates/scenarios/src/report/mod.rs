@@ -20,7 +20,7 @@ pub use estimates::{
 pub use methods::MethodRun;
 pub use types::{
     ChannelName, FilesReport, LocatedReport, Report, SegmentsReport, SettingsReport,
-    UntestableInput, VerdictsReport,
+    UntestableInput, VerdictsReport, WrittenReport,
 };
 
 mod screened;

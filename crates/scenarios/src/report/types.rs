@@ -83,6 +83,21 @@ pub struct FilesReport {
     pub data: String,
     /// Baseline CSV.
     pub baseline: Option<String>,
+    /// The files written with `--out`; the key is left out without `--out`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub written: Option<WrittenReport>,
+}
+
+/// What a diagnosis wrote into its `--out` folder (and its manifest lists).
+#[derive(Debug, Clone, Default, PartialEq, Eq, Serialize)]
+pub struct WrittenReport {
+    /// The folder.
+    pub dir: String,
+    /// Every file written there, by name, in the order written.
+    pub files: Vec<String>,
+    /// The files an earlier run had written there, named by its manifest and
+    /// not written again, removed by this run.
+    pub removed: Vec<String>,
 }
 
 /// Channels located by each method, 1-based `[output, input]`, sorted; `null` for a
