@@ -195,8 +195,16 @@ pub fn parse_recorded(
                     ));
                     break;
                 }
+                // Before any data row, a short row is most often a units row.
+                let hint = if data.lines.is_empty()
+                    && matches!(err.kind(), csv::ErrorKind::UnequalLengths { .. })
+                {
+                    " (a units or description row under the header? --header-rows N skips N rows)"
+                } else {
+                    ""
+                };
                 return Err(BadInput::new(format!(
-                    "{shown}: line {line}: {}",
+                    "{shown}: line {line}: {}{hint}",
                     csv_error_text(&err)
                 ))
                 .into());

@@ -373,9 +373,14 @@ fn a_units_row_and_a_description_row_are_skipped_and_lines_stay_the_files() {
         &diagnose(&model, &file, &["--header-rows", "1"]),
         &["units.csv", "line 3"],
     );
-    // A short units row (fewer fields than the header) with --header-rows.
+    // A short units row (fewer fields than the header): an error that points
+    // to --header-rows, which skips it.
     let short = with_rows_under_header(&text, &[",t/h,degC"]);
     let file = write(dir.path(), "short.csv", &short);
+    assert_bad_input(
+        &diagnose(&model, &file, &[]),
+        &["short.csv", "line 2: 3 fields", "--header-rows N"],
+    );
     let read = report(&model, &file, &["--header-rows", "1"]);
     assert_eq!(
         without_notes(&read),
@@ -512,4 +517,33 @@ fn a_second_run_into_one_out_folder_removes_only_the_first_runs_files_it_does_no
     );
     // Without --out, the report has no `written` key.
     assert!(report(&model, &data, &[])["files"].get("written").is_none());
+}
+
+#[test]
+fn a_second_run_of_other_scenarios_into_one_folder_removes_the_first_ones_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let run = |scenario: &str| {
+        let done = mpm(&["run", scenario, "--samples", "1500", "--out", path(&out)]);
+        assert!(done.status.success(), "{}", stderr(&done));
+    };
+    run("siso-dither");
+    assert!(out.join("siso-dither.csv").is_file());
+    fs::write(out.join("siso-dither-notes.txt"), "mine").unwrap();
+    run("wood-berry-g21-gain");
+    let left: Vec<String> = fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .filter(|n| n.starts_with("siso-dither"))
+        .collect();
+    assert_eq!(left, ["siso-dither-notes.txt"]);
+    assert!(out.join("wood-berry-g21-gain.json").is_file());
+    let manifest = fs::read_to_string(out.join("mpm-manifest.txt")).unwrap();
+    assert!(
+        manifest
+            .lines()
+            .any(|l| l == "wood-berry-g21-gain-wald.svg"),
+        "{manifest}"
+    );
+    assert!(!manifest.contains("siso-dither"), "{manifest}");
 }
