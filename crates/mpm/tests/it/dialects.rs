@@ -394,6 +394,9 @@ fn a_units_row_and_a_description_row_are_skipped_and_lines_stay_the_files() {
         &diagnose(&model, &broken, &[]),
         &["broken.csv", "line 900", "7 fields"],
     );
+    // Past the first data row, a short or long row is no header row.
+    let error = stderr(&diagnose(&model, &broken, &[]));
+    assert!(!error.contains("--header-rows"), "{error}");
     // A first row with a stamp is data, whatever its cells: not skipped.
     let mut lines: Vec<String> = text.lines().map(str::to_owned).collect();
     lines[1] = "0,x,y,z,w,v".to_owned();
