@@ -6,16 +6,27 @@ ISO 8601 stamps, the plant settled at its operating point before the first row.
 Plain Python (no numpy), seeded, so the file is the same on every machine.
 
     python3 make-data.py ROWS OUT.csv [--g11 1.6] [--damage]
+        [--start 2024-01-01T00:00] [--step-minutes 1]
+        [--time-zone Europe/Berlin --local] [--time-format FORMAT]
 
 --damage adds what historians do: a dropped row, a repeated row, a 30-minute
 outage, a few empty or bad cells, a -9999 sentinel in FIC-101, the AI-2
 analyzer's daily 10-minute calibration (it reads 0.0) and AI-2 as a
 sample-and-hold analyzer that updates every 5 minutes.
+
+The stamps (the values do not depend on them): --start is the first one, in
+UTC; --step-minutes the interval. --local writes local time in --time-zone
+without an offset (as historians set to local time do: an hour repeated in
+autumn, one skipped in spring); without --local the stamps are UTC with `Z`.
+--time-format writes them with a strftime pattern (e.g. "%d.%m.%Y %H:%M"), as
+Excel serial days ("excel", the 1900 system: days since 1899-12-30) or as Unix
+seconds ("unix"). The defaults give the committed files byte for byte.
 """
 import math
 import random
 import sys
 from datetime import datetime, timedelta, timezone
+from zoneinfo import ZoneInfo
 
 GAIN = [[0.8, -0.5, 1.5], [0.3, 0.9, -1.1]]
 TAU = [[6.0, 9.0, 4.0], [8.0, 5.0, 7.0]]
@@ -24,6 +35,33 @@ U0 = [45.0, 85.0, 3.2]
 Y0 = [151.0, 7.5]
 INPUTS = ["FIC-101", "TIC-202", "PIC-303"]
 OUTPUTS = ["TI-1", "AI-2"]
+
+
+def option(name, default):
+    return sys.argv[sys.argv.index(name) + 1] if name in sys.argv else default
+
+
+def writer():
+    """The stamp of a UTC instant, as the options ask."""
+    zone = option("--time-zone", None)
+    local = "--local" in sys.argv
+    if local and zone is None:
+        sys.exit("--local needs --time-zone")
+    form = option("--time-format", None)
+
+    def stamp(instant):
+        if form == "unix":
+            return str(int(instant.timestamp()))
+        shown = instant.astimezone(ZoneInfo(zone)) if local else instant
+        if form == "excel":
+            naive = shown.replace(tzinfo=None)
+            days = (naive - datetime(1899, 12, 30)) / timedelta(days=1)
+            return repr(round(days, 10))
+        if form is not None:
+            return shown.strftime(form)
+        return shown.strftime("%Y-%m-%dT%H:%M:%S" if local else "%Y-%m-%dT%H:%M:%SZ")
+
+    return stamp
 
 
 def main():
@@ -42,7 +80,9 @@ def main():
     w = [0.0, 0.0, 0.0]
     v = [0.0, 0.0]
     offset = [sum(gain[i][j] * U0[j] for j in range(3)) for i in range(2)]
-    start = datetime(2024, 1, 1, tzinfo=timezone.utc)
+    start = datetime.fromisoformat(option("--start", "2024-01-01T00:00")).replace(tzinfo=timezone.utc)
+    step = timedelta(minutes=float(option("--step-minutes", "1")))
+    stamp_of = writer()
     lines = ["t," + ",".join(INPUTS + OUTPUTS)]
     held = None
     for k in range(rows):
@@ -51,7 +91,7 @@ def main():
         w = [0.7 * w[0] + rng.gauss(0, 1.0), 0.7 * w[1] + rng.gauss(0, 0.7),
              0.7 * w[2] + rng.gauss(0, 0.14)]
         u = [U0[j] + w[j] for j in range(3)]
-        stamp = (start + timedelta(minutes=k)).strftime("%Y-%m-%dT%H:%M:%SZ")
+        stamp = stamp_of(start + k * step)
         analyzer = y[1] + v[1]
         if damage:
             # The analyzer reports a new value every 5 minutes.

@@ -101,7 +101,7 @@ pub fn write_ds(
     for (number, range) in window.segments.ranges().iter().enumerate() {
         for row in range.clone() {
             write!(out, "{}", recorded.data.lines[row])?;
-            if let Some(times) = &recorded.time_text {
+            if let Some(times) = &recorded.data.time_text {
                 write!(out, ",{}", times[row])?;
             }
             write!(out, ",{}", number + 1)?;

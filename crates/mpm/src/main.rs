@@ -41,7 +41,8 @@ enum Command {
     /// Simulate one scenario and write the closed-loop data CSV.
     Simulate(simulate::SimulateArgs),
     /// Diagnose recorded data against the controller's model.
-    Diagnose(diagnose::DiagnoseArgs),
+    // Boxed: its flags are the most by far (clippy::large_enum_variant).
+    Diagnose(Box<diagnose::DiagnoseArgs>),
     /// Monte-Carlo rates of every method: detected, exact location, false channel and
     /// ambiguous, with Wilson 95 % intervals, per magnitude and data length.
     ///
@@ -71,7 +72,7 @@ fn dispatch(command: Command) -> Result<()> {
     match command {
         Command::Run(args) => run::run(&args),
         Command::Simulate(args) => simulate::run(&args),
-        Command::Diagnose(args) => diagnose::run(args),
+        Command::Diagnose(args) => diagnose::run(*args),
         Command::Sweep(args) => sweep::run(args),
         Command::Scenarios(args) => list::run(&args),
     }

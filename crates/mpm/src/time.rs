@@ -1,124 +1,259 @@
-//! ISO 8601 / RFC 3339 date-times as seconds since 1970-01-01T00:00:00Z.
+//! Date-times of a time column as seconds since 1970-01-01T00:00:00Z, read with
+//! jiff (its time-zone database bundled: no file of the machine is read, so
+//! every machine reads a file alike).
 //!
-//! Accepted: `YYYY-MM-DD`, then optionally `T` or a space and `HH:MM`, `:SS`,
-//! a fraction `.fff…`, and a zone `Z`, `±HH:MM` or `±HHMM`. Without a zone the
-//! stamp is read as UTC: a historian exporting local time without an offset
-//! shows a daylight-saving change as a repeated hour (an error) or a missing
-//! hour (a gap).
+//! Without a `[data] time_format` a cell is ISO 8601 / RFC 3339 when it starts
+//! `YYYY-`: the date, then optionally `T` or a space and `HH:MM`, `:SS`, a
+//! fraction `.fff…` or `,fff…` (to the nanosecond), and an offset `Z`,
+//! `±HH:MM`, `±HHMM` or `±HH`; else one of the historian forms of `forms.rs`.
+//! `time_format = "excel"`, `"unix"` or a strftime pattern reads every cell so.
+//! A stamp with an offset (or Unix seconds) is that instant; one without is
+//! local time in `[data] time_zone`, UTC without one (`zone.rs`: the repeated
+//! autumn hour by file order).
 
-/// Seconds since 1970 of a date-time, or what is wrong with it.
-pub fn parse_date_time(raw: &str) -> Result<f64, String> {
+use jiff::Timestamp;
+use jiff::civil::DateTime;
+use jiff::fmt::strtime;
+use jiff::fmt::temporal::Pieces;
+use jiff::tz::{Offset, TimeZone};
+use scenarios::TimeFormat;
+
+mod forms;
+mod zone;
+
+/// A stamp as written: an instant, or local time that a zone places.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Stamp {
+    /// Seconds since 1970 (the stamp had an offset).
+    Instant(f64),
+    /// A civil date-time without an offset.
+    Local(DateTime),
+}
+
+/// Seconds since 1970 of an instant (the fraction divided, not multiplied, so
+/// `.25` stays exact).
+fn seconds(instant: Timestamp) -> f64 {
+    instant.as_second() as f64 + f64::from(instant.subsec_nanosecond()) / 1e9
+}
+
+/// A cell that starts like an ISO date (`YYYY-…`).
+pub fn looks_like_iso(raw: &str) -> bool {
+    raw.len() >= 10 && raw.as_bytes()[4] == b'-'
+}
+
+/// An ISO 8601 / RFC 3339 stamp.
+fn parse_iso(raw: &str) -> Result<Stamp, String> {
     let bad =
         || format!("`{raw}` is not an ISO 8601 date-time (expected e.g. 2024-03-01T12:00:00Z)");
-    let b = raw.as_bytes();
-    let digits = |range: std::ops::Range<usize>| -> Result<i64, String> {
-        let part = raw.get(range).ok_or_else(bad)?;
-        if part.is_empty() || !part.bytes().all(|c| c.is_ascii_digit()) {
-            return Err(bad());
-        }
-        part.parse::<i64>().map_err(|_| bad())
-    };
-    if b.len() < 10 || b[4] != b'-' || b[7] != b'-' {
+    if !looks_like_iso(raw) {
         return Err(bad());
     }
-    let year = digits(0..4)?;
-    let month = digits(5..7)?;
-    let day = digits(8..10)?;
-    if !(1..=12).contains(&month) || day < 1 || day > days_in_month(year, month) {
-        return Err(format!("`{raw}`: no such date"));
+    let pieces = Pieces::parse(raw).map_err(|_| bad())?;
+    if pieces.time_zone_annotation().is_some() {
+        return Err(format!(
+            "`{raw}`: a time-zone annotation `[…]` is not read; set `time_zone` in the \
+             model file's [data] table"
+        ));
     }
-    let mut seconds = 0.0;
-    let mut rest = &raw[10..];
-    if let Some(time) = rest.strip_prefix(['T', 't', ' ']) {
-        let tb = time.as_bytes();
-        if tb.len() < 5 || tb[2] != b':' {
-            return Err(bad());
+    let civil = pieces.date().to_datetime(pieces.time().unwrap_or_default());
+    match pieces.offset() {
+        Some(offset) => offset
+            .to_numeric_offset()
+            .to_timestamp(civil)
+            .map(|t| Stamp::Instant(seconds(t)))
+            .map_err(|_| format!("`{raw}`: outside the dates read")),
+        None => Ok(Stamp::Local(civil)),
+    }
+}
+
+/// Seconds since 1970 of an ISO 8601 date-time (no offset = UTC), or what is
+/// wrong with it.
+pub fn parse_date_time(raw: &str) -> Result<f64, String> {
+    match parse_iso(raw)? {
+        Stamp::Instant(t) => Ok(t),
+        Stamp::Local(civil) => zone::Local::new(None).place(civil, None),
+    }
+}
+
+/// The cell is a date-time mpm reads without a `time_format` (ISO 8601 or a
+/// historian form): how a time column is found by its content.
+pub fn is_date_time(raw: &str) -> bool {
+    parse_date_time(raw).is_ok()
+        || forms::shape(raw).is_some_and(|shape| {
+            [false, true].into_iter().any(|day_first| {
+                let patterns = forms::Patterns::new(shape, day_first);
+                strtime::parse(patterns.pattern(raw), raw).is_ok()
+            })
+        })
+}
+
+/// How the date-times of one column are read: the format, the zone, and what
+/// the column itself decided (its historian form, the day order of `a/b/year`).
+#[derive(Debug, Clone)]
+pub struct DateTimes {
+    format: Option<TimeFormat>,
+    local: zone::Local,
+    /// The historian form of the column's first such stamp.
+    form: Option<forms::Patterns>,
+    /// `a/b/year` is day first; `None` until the column decides.
+    day_first: Option<bool>,
+    /// The first stamp of the column's form, for messages.
+    first: Option<String>,
+}
+
+impl DateTimes {
+    pub fn new(format: Option<TimeFormat>, zone: Option<TimeZone>) -> Self {
+        Self {
+            format,
+            local: zone::Local::new(zone),
+            form: None,
+            day_first: None,
+            first: None,
         }
-        let offset = raw.len() - time.len();
-        let hour = digits(offset..offset + 2)?;
-        let minute = digits(offset + 3..offset + 5)?;
-        let mut at = 5;
-        let mut second = 0.0;
-        if tb.get(5) == Some(&b':') {
-            let whole = digits(offset + 6..offset + 8)? as f64;
-            at = 8;
-            let mut fraction = String::new();
-            if matches!(tb.get(8), Some(b'.' | b',')) {
-                at = 9;
-                while tb.get(at).is_some_and(u8::is_ascii_digit) {
-                    fraction.push(tb[at] as char);
-                    at += 1;
-                }
-                if fraction.is_empty() {
-                    return Err(bad());
-                }
+    }
+
+    /// The cell is read as a date-time rather than a number in model time
+    /// units: always with a `time_format`, else when it is ISO-like or has a
+    /// historian form's shape.
+    pub fn is_date_time(&self, raw: &str) -> bool {
+        self.format.is_some() || looks_like_iso(raw) || forms::shape(raw).is_some()
+    }
+
+    /// The column's `a/b/year` stamps need the day order decided from the
+    /// whole column ([`DateTimes::decide_day_order`]) before they are read.
+    pub fn needs_day_order(&self, raw: &str) -> bool {
+        self.format.is_none()
+            && self.day_first.is_none()
+            && matches!(forms::shape(raw), Some(forms::Shape::Slash { .. }))
+    }
+
+    /// Decides the day order of `a/b/year` from the column's cells (file line,
+    /// text); an error when every cell reads both ways.
+    pub fn decide_day_order<S: AsRef<str>>(
+        &mut self,
+        cells: impl IntoIterator<Item = (usize, S)>,
+    ) -> Result<(), String> {
+        self.day_first = Some(forms::day_first(cells)?);
+        Ok(())
+    }
+
+    /// The next stamp of the file, in file order, as seconds since 1970.
+    pub fn parse(&mut self, raw: &str) -> Result<f64, String> {
+        match self.stamp(raw)? {
+            Stamp::Instant(t) => {
+                self.local.record(t);
+                Ok(t)
             }
-            second = whole
-                + if fraction.is_empty() {
-                    0.0
-                } else {
-                    format!("0.{fraction}").parse::<f64>().map_err(|_| bad())?
-                };
+            Stamp::Local(civil) => self.local.next(civil),
         }
-        if hour > 23 || minute > 59 || second >= 61.0 {
-            return Err(format!("`{raw}`: no such time of day"));
-        }
-        seconds = (hour * 3600 + minute * 60) as f64 + second;
-        rest = &time[at..];
     }
-    let zone = match rest {
-        "" | "Z" | "z" => 0,
-        // Byte positions below are character positions only in ASCII text.
-        _ if !rest.is_ascii() => return Err(bad()),
-        _ => {
-            let sign = match rest.as_bytes()[0] {
-                b'+' => 1,
-                b'-' => -1,
-                _ => return Err(bad()),
-            };
-            let body = &rest[1..];
-            let (h, m) = match body.len() {
-                5 if body.as_bytes()[2] == b':' => (&body[..2], &body[3..]),
-                4 => (&body[..2], &body[2..]),
-                2 => (&body[..2], "00"),
-                _ => return Err(bad()),
-            };
-            let parse = |s: &str| {
-                if s.bytes().all(|c| c.is_ascii_digit()) {
-                    s.parse::<i64>().map_err(|_| bad())
-                } else {
-                    Err(bad())
-                }
-            };
-            sign * (parse(h)? * 3600 + parse(m)? * 60)
+
+    /// A `--from`/`--to` bound: in the column's form, or ISO 8601; a bound in
+    /// the repeated autumn hour is its first pass.
+    pub fn parse_bound(&mut self, raw: &str) -> Result<f64, String> {
+        let stamp = match self.stamp(raw) {
+            Ok(stamp) => stamp,
+            Err(why) => parse_iso(raw).map_err(|_| why)?,
+        };
+        match stamp {
+            Stamp::Instant(t) => Ok(t),
+            Stamp::Local(civil) => self.local.place(civil, None),
         }
-    };
-    let days = days_from_civil(year, month, day);
-    Ok((days * 86_400 - zone) as f64 + seconds)
-}
+    }
 
-fn leap(year: i64) -> bool {
-    (year % 4 == 0 && year % 100 != 0) || year % 400 == 0
-}
+    fn stamp(&mut self, raw: &str) -> Result<Stamp, String> {
+        match &self.format {
+            Some(TimeFormat::Unix) => match raw.parse::<f64>() {
+                // jiff's range of instants, years −9999 … 9999.
+                Ok(t) if t.abs() <= 253_402_207_200.0 => Ok(Stamp::Instant(t)),
+                _ => Err(
+                    "not Unix seconds (time_format = \"unix\": seconds since 1970-01-01 UTC, \
+                     e.g. 1709294400)"
+                        .to_owned(),
+                ),
+            },
+            Some(TimeFormat::Excel) => {
+                let civil = forms::excel_seconds(raw)?;
+                Ok(Stamp::Local(utc_civil(civil)?))
+            }
+            Some(TimeFormat::Pattern(pattern)) => read_pattern(pattern, raw)
+                .map_err(|err| format!("not a date-time in time_format \"{pattern}\": {err}")),
+            // Not part of the public enum's contract: refuse what is not known.
+            Some(_) => Err("a time_format this mpm does not read".to_owned()),
+            None if looks_like_iso(raw) => parse_iso(raw),
+            None => self.historian(raw),
+        }
+    }
 
-fn days_in_month(year: i64, month: i64) -> i64 {
-    match month {
-        2 if leap(year) => 29,
-        2 => 28,
-        4 | 6 | 9 | 11 => 30,
-        _ => 31,
+    /// A historian form: the column keeps the form of its first such stamp.
+    fn historian(&mut self, raw: &str) -> Result<Stamp, String> {
+        let shape = forms::shape(raw).ok_or_else(|| self.unknown_form(raw))?;
+        if self.form.is_none() {
+            if matches!(shape, forms::Shape::Slash { .. }) && self.day_first.is_none() {
+                return Err(format!(
+                    "`{raw}` reads as month/day/year and as day/month/year; set `time_format` \
+                     in the model file's [data] table (or --time-format)"
+                ));
+            }
+            self.form = Some(forms::Patterns::new(shape, self.day_first.unwrap_or(false)));
+            self.first = Some(raw.to_owned());
+        }
+        let form = self.form.as_ref().expect("set above");
+        if !form.fits(shape) {
+            return Err(self.unknown_form(raw));
+        }
+        let pattern = form.pattern(raw);
+        read_pattern(pattern, raw).map_err(|err| {
+            format!(
+                "not a date-time in the column's form `{}` (read as \"{pattern}\"): {err}; \
+                 set `time_format` in [data] if that is not the form",
+                self.first.as_deref().unwrap_or(raw)
+            )
+        })
+    }
+
+    fn unknown_form(&self, raw: &str) -> String {
+        match (&self.form, &self.first) {
+            (Some(form), Some(first)) => format!(
+                "`{raw}` is not in the column's form (`{first}`, {}); one form per column",
+                form.date()
+            ),
+            _ => format!(
+                "`{raw}` is no date-time form mpm detects (ISO 8601 2024-03-01T12:00:00Z, \
+                 01-Mar-2026 14:03, 2026/03/01 14:03, 01.03.2026 14:03, 03/01/2026 14:03); \
+                 set `time_format` in the model file's [data] table"
+            ),
+        }
     }
 }
 
-/// Days since 1970-01-01 of a proleptic Gregorian date (H. Hinnant's algorithm).
-fn days_from_civil(year: i64, month: i64, day: i64) -> i64 {
-    let y = if month <= 2 { year - 1 } else { year };
-    let era = y.div_euclid(400);
-    let yoe = y - era * 400;
-    let mp = (month + 9) % 12;
-    let doy = (153 * mp + 2) / 5 + day - 1;
-    let doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
-    era * 146_097 + doe - 719_468
+/// The civil date-time of seconds since 1970 read as UTC.
+fn utc_civil(seconds: f64) -> Result<DateTime, String> {
+    let whole = seconds.floor();
+    let nanos = ((seconds - whole) * 1e9).round() as i32;
+    Timestamp::new(whole as i64, 0)
+        .and_then(|t| t.checked_add(jiff::SignedDuration::from_nanos(i64::from(nanos))))
+        .map(|t| Offset::UTC.to_datetime(t))
+        .map_err(|err| err.to_string())
+}
+
+/// A cell in a strftime pattern: an instant when it has an offset or Unix
+/// seconds, else local time.
+fn read_pattern(pattern: &str, raw: &str) -> Result<Stamp, String> {
+    let parsed = strtime::parse(pattern, raw).map_err(|err| err.to_string())?;
+    if parsed.offset().is_some()
+        || parsed.timestamp().is_some()
+        || parsed.iana_time_zone().is_some()
+    {
+        return parsed
+            .to_timestamp()
+            .map(|t| Stamp::Instant(seconds(t)))
+            .map_err(|err| err.to_string());
+    }
+    parsed
+        .to_datetime()
+        .map(Stamp::Local)
+        .map_err(|err| err.to_string())
 }
 
 #[cfg(test)]

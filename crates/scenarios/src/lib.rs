@@ -35,7 +35,7 @@ pub use format::{
     AnalysisSettings, BUILTINS, Builtin, DataSettings, Dither, DitherSignal, Excitation, Load,
     LoadShape, MAX_SCREENED_SHARE, MAX_SIMULATED_SAMPLES, ModelSpec, PAPER_CASES, PaperOutcome,
     Prbs, SETTLING_MULTIPLE, Scenario, SetpointPrbs, SetpointStep, SimulationSettings, TABLES_HELP,
-    builtin, find_builtin, sample_at,
+    TimeFormat, builtin, find_builtin, sample_at, time_zone,
 };
 pub use recorded::{
     GAP_FACTOR, INTERVAL_TOLERANCE, IRREGULAR_FACTOR, RecordOptions, RecordReport, RecordedData,

@@ -58,6 +58,24 @@ pub struct DiagnoseArgs {
     /// file it is read without this flag.
     #[arg(long)]
     pub decimal_comma: bool,
+    /// How the data's time column is written: `excel` (serial days), `unix`
+    /// (seconds since 1970) or a strftime pattern (`%d.%m.%Y %H:%M`); overrides
+    /// the model file's `[data] time_format` for the data file. Default: ISO
+    /// 8601 and the common historian forms, detected.
+    #[arg(long, value_name = "FORMAT")]
+    pub time_format: Option<String>,
+    /// The zone of the data's stamps without an offset (`Europe/Berlin`);
+    /// overrides `[data] time_zone` for the data file. Default: UTC.
+    #[arg(long, value_name = "ZONE")]
+    pub time_zone: Option<String>,
+    /// The baseline's time format (default: the model file's `[data]
+    /// time_format`, else detected).
+    #[arg(long, value_name = "FORMAT")]
+    pub baseline_time_format: Option<String>,
+    /// The baseline's time zone (default: the model file's `[data] time_zone`,
+    /// else UTC).
+    #[arg(long, value_name = "ZONE")]
+    pub baseline_time_zone: Option<String>,
     /// Print the JSON report instead of text.
     #[arg(long)]
     pub json: bool,
@@ -83,6 +101,21 @@ pub struct DiagnoseArgs {
         allow_negative_numbers = true
     )]
     pub bad_values: Vec<f64>,
+}
+
+fn parse_time_format(flag: &str, text: Option<&str>) -> Result<Option<scenarios::TimeFormat>> {
+    text.map(|t| {
+        scenarios::TimeFormat::parse(t)
+            .map_err(|why| BadInput::new(format!("{flag}: {why}")).into())
+    })
+    .transpose()
+}
+
+fn parse_time_zone(flag: &str, text: Option<&str>) -> Result<Option<jiff::tz::TimeZone>> {
+    text.map(|t| {
+        scenarios::time_zone(t).map_err(|why| BadInput::new(format!("{flag}: {why}")).into())
+    })
+    .transpose()
 }
 
 fn parse_delimiter(text: &str) -> Result<u8> {
@@ -136,6 +169,8 @@ pub fn run(args: DiagnoseArgs) -> Result<()> {
         to: args.to,
         baseline: false,
         decimal_comma: args.decimal_comma,
+        time_format: parse_time_format("--time-format", args.time_format.as_deref())?,
+        time_zone: parse_time_zone("--time-zone", args.time_zone.as_deref())?,
     };
     // The baseline is another export, often of another month: its window, time
     // column and delimiter are its own.
@@ -146,12 +181,25 @@ pub fn run(args: DiagnoseArgs) -> Result<()> {
         to: args.baseline_to.clone(),
         baseline: true,
         decimal_comma: false,
+        time_format: parse_time_format(
+            "--baseline-time-format",
+            args.baseline_time_format.as_deref(),
+        )?,
+        time_zone: parse_time_zone("--baseline-time-zone", args.baseline_time_zone.as_deref())?,
     };
     let baseline_skip = args.baseline_skip.unwrap_or(args.skip);
-    if args.baseline.is_none() && (args.baseline_from.is_some() || args.baseline_to.is_some()) {
-        return Err(
-            BadInput::new("--baseline-from/--baseline-to need --baseline FILE".to_owned()).into(),
-        );
+    if args.baseline.is_none()
+        && (args.baseline_from.is_some()
+            || args.baseline_to.is_some()
+            || args.baseline_time_format.is_some()
+            || args.baseline_time_zone.is_some())
+    {
+        return Err(BadInput::new(
+            "--baseline-from/--baseline-to/--baseline-time-format/--baseline-time-zone need \
+             --baseline FILE"
+                .to_owned(),
+        )
+        .into());
     }
     let model_name = shown(&args.model);
     if args.baseline.as_ref().is_some_and(|b| b.as_os_str() == "-") && args.data.as_os_str() == "-"

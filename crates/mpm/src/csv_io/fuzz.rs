@@ -79,6 +79,7 @@ proptest! {
     ) {
         let options = ReadOptions {
             time_column, delimiter: None, from, to, baseline: false, decimal_comma,
+            time_format: None, time_zone: None,
         };
         if let Ok(read) = parse_recorded(&text, "f", &model(), &options) {
             let rows = read.data.lines.len();

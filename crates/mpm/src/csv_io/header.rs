@@ -13,8 +13,8 @@
 use anyhow::Result;
 use scenarios::ModelSpec;
 
-use super::stamps::looks_like_date;
 use crate::error::BadInput;
+use crate::time::{is_date_time, looks_like_iso};
 
 /// Header names (trimmed, lower case) read as the time column.
 pub const TIME_NAMES: [&str; 9] = [
@@ -169,7 +169,9 @@ pub(super) fn columns(
     let first_cell = |c: usize| first.and_then(|r| r.get(c)).unwrap_or("");
     let ignored: Vec<String> = (0..names.len())
         .filter(|c| !used.contains(c) && Some(*c) != time)
-        .filter(|&c| is_time_name(names[c]) || looks_like_date(first_cell(c)))
+        .filter(|&c| {
+            is_time_name(names[c]) || looks_like_iso(first_cell(c)) || is_date_time(first_cell(c))
+        })
         .map(|c| format!("`{}` (column {})", names[c], c + 1))
         .collect();
     if !ignored.is_empty() {
@@ -232,9 +234,8 @@ fn found_time_column(
     let Some(first) = first else {
         return Ok(None);
     };
-    let by_content = (0..names.len()).find(|c| {
-        !used.contains(c) && crate::time::parse_date_time(first.get(*c).unwrap_or("")).is_ok()
-    });
+    let by_content =
+        (0..names.len()).find(|c| !used.contains(c) && is_date_time(first.get(*c).unwrap_or("")));
     if let Some(c) = by_content {
         notes.push(format!(
             "{shown}: column {} (`{}`) is read as the time column: it is no model tag and \

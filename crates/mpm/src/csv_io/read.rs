@@ -30,6 +30,11 @@ pub struct ReadOptions {
     /// `--decimal-comma`: `12,5` is 12.5. Without it a decimal comma is read in
     /// `;`-separated files only.
     pub decimal_comma: bool,
+    /// `--time-format` (`--baseline-time-format`): overrides the model file's
+    /// `[data] time_format` for this file.
+    pub time_format: Option<scenarios::TimeFormat>,
+    /// `--time-zone` (`--baseline-time-zone`): overrides `[data] time_zone`.
+    pub time_zone: Option<jiff::tz::TimeZone>,
 }
 
 /// A data file as read: the rows, and what the reader noticed.
@@ -38,8 +43,6 @@ pub struct Recorded {
     /// Rows for the segmentation (NaN for a missing or bad cell; the data screen
     /// adds its own NaN cells).
     pub data: RecordedData,
-    /// The time column's text of each row, when there is one.
-    pub time_text: Option<Vec<String>>,
     /// What a user should know: delimiter guessed, bad cells, repeated rows.
     pub notes: Vec<String>,
     /// `ds` CSV / report: the time column's name.
@@ -118,13 +121,37 @@ pub fn parse_recorded(
     let (input_cols, output_cols, time_col) = (columns.inputs, columns.outputs, columns.time);
     let time_name = time_col.map(|c| names[c].to_owned());
     let unit = model.analysis.time_unit_seconds;
-    let mut stamps = time_col.map(|_| TimeColumn::new(unit));
+    let mut stamps = time_col.map(|_| {
+        TimeColumn::new(
+            unit,
+            options
+                .time_format
+                .clone()
+                .or_else(|| model.data.time_format.clone()),
+            options
+                .time_zone
+                .clone()
+                .or_else(|| model.data.time_zone.clone()),
+        )
+    });
+    if let (Some(col), Some(stamps)) = (time_col, stamps.as_mut()) {
+        let first_cell = first.as_ref().and_then(|r| r.get(col)).unwrap_or("");
+        if stamps.date_times().needs_day_order(first_cell) {
+            decide_day_order(text, delimiter, col, stamps).map_err(|why| {
+                BadInput::new(format!(
+                    "{shown}: column {} (`{}`): {why}",
+                    col + 1,
+                    names[col]
+                ))
+            })?;
+        }
+    }
     let bounds =
         |raw: &Option<String>, flag: &str, stamps: &mut TimeColumn| -> Result<Option<f64>> {
             raw.as_ref()
                 .map(|text| {
                     stamps
-                        .parse(text.trim())
+                        .parse_bound(text.trim())
                         .map_err(|why| BadInput::new(format!("{flag} {text}: {why}")).into())
                 })
                 .transpose()
@@ -143,8 +170,8 @@ pub fn parse_recorded(
         inputs: vec![Vec::new(); n_u],
         outputs: vec![Vec::new(); output_cols.len()],
         lines: Vec::new(),
+        time_text: stamps.as_ref().map(|_| Vec::new()),
     };
-    let mut time_text: Option<Vec<String>> = stamps.as_ref().map(|_| Vec::new());
     let mut repeated = 0usize;
     // A decimal comma cannot be a `;` file's delimiter, so it is read there.
     let comma_decimals = options.decimal_comma || delimiter == b';';
@@ -284,7 +311,7 @@ pub fn parse_recorded(
         }
         if let Some((t, raw)) = time_value {
             data.time.as_mut().expect("a time column").push(t);
-            time_text.as_mut().expect("a time column").push(raw);
+            data.time_text.as_mut().expect("a time column").push(raw);
         }
         for (column, kind) in flags.iter_mut().zip(&kinds) {
             column.push(*kind);
@@ -341,11 +368,31 @@ pub fn parse_recorded(
     }
     Ok(Recorded {
         data,
-        time_text,
         notes,
         time_name,
         flags,
     })
+}
+
+/// `a/b/year` stamps: month or day first, decided from the whole time column
+/// (a scan that stops at the first stamp with a field above 12).
+fn decide_day_order(
+    text: &str,
+    delimiter: u8,
+    col: usize,
+    stamps: &mut TimeColumn,
+) -> Result<(), String> {
+    let mut reader = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .delimiter(delimiter)
+        .flexible(true)
+        .from_reader(text.as_bytes());
+    let mut lines = LineCounter::new(text);
+    let cells = reader.records().map_while(Result::ok).map(|record| {
+        let line = lines.line_at(record.position().map_or(0, |p| p.byte() as usize));
+        (line, record.get(col).unwrap_or("").to_owned())
+    });
+    stamps.date_times().decide_day_order(cells)
 }
 
 /// The row's values equal the last row kept, bit for bit (NaN cells alike).

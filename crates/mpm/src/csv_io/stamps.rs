@@ -1,28 +1,49 @@
-//! The time column's cells: numbers in model time units, or date-times.
+//! The time column's cells: numbers in model time units, or date-times
+//! (`crate::time`: ISO 8601, the historian forms, `[data] time_format` and
+//! `time_zone`).
+
+use scenarios::TimeFormat;
+
+use crate::time::DateTimes;
 
 /// Parses a time column: all numbers (model time units) or all date-times.
 /// Date-times are kept as seconds since 1970 until [`TimeColumn::finish`].
 pub(super) struct TimeColumn {
     unit_seconds: Option<f64>,
     kind: Option<bool>,
-}
-
-/// A cell that starts like a date (`YYYY-…`): read as a date-time, not a number.
-pub(super) fn looks_like_date(raw: &str) -> bool {
-    raw.len() >= 10 && raw.as_bytes()[4] == b'-'
+    date_times: DateTimes,
 }
 
 impl TimeColumn {
-    pub(super) fn new(unit_seconds: Option<f64>) -> Self {
+    pub(super) fn new(
+        unit_seconds: Option<f64>,
+        format: Option<TimeFormat>,
+        zone: Option<jiff::tz::TimeZone>,
+    ) -> Self {
         Self {
             unit_seconds,
             kind: None,
+            date_times: DateTimes::new(format, zone),
         }
     }
 
-    /// One stamp: a number, or seconds since 1970 for a date-time.
+    /// The date-times of the column, to decide what the column decides.
+    pub(super) fn date_times(&mut self) -> &mut DateTimes {
+        &mut self.date_times
+    }
+
+    /// One stamp in file order: a number, or seconds since 1970 for a date-time.
     pub(super) fn parse(&mut self, raw: &str) -> Result<f64, String> {
-        let date = looks_like_date(raw);
+        self.read(raw, false)
+    }
+
+    /// A `--from`/`--to` bound (in the column's form or ISO 8601).
+    pub(super) fn parse_bound(&mut self, raw: &str) -> Result<f64, String> {
+        self.read(raw, true)
+    }
+
+    fn read(&mut self, raw: &str, bound: bool) -> Result<f64, String> {
+        let date = self.date_times.is_date_time(raw);
         let value = if date {
             if self.unit_seconds.is_none() {
                 return Err("a date-time stamp needs the model's time unit: add \
@@ -30,13 +51,17 @@ impl TimeColumn {
                             [analysis] table"
                     .to_owned());
             }
-            crate::time::parse_date_time(raw)?
+            if bound {
+                self.date_times.parse_bound(raw)?
+            } else {
+                self.date_times.parse(raw)?
+            }
         } else {
             match raw.parse::<f64>() {
                 Ok(v) if v.is_finite() => v,
                 _ => {
                     return Err(
-                        "not a time: expected a number (model time units) or an ISO 8601 date-time such as 2024-03-01T12:00:00Z"
+                        "not a time: expected a number (model time units) or a date-time such as 2024-03-01T12:00:00Z (other forms: [data] time_format)"
                             .to_owned(),
                     );
                 }

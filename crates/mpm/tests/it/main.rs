@@ -11,6 +11,7 @@ mod historian;
 mod kinds;
 mod screen;
 mod sweep;
+mod time_formats;
 
 use std::path::Path;
 use std::process::{Command, Output};

@@ -101,6 +101,16 @@ impl Context<'_> {
                 .hold
                 .push((name.clone(), time(&format!("data.hold.{name}"), v, false)?));
         }
+        if let Some(text) = &r.time_format {
+            settings.time_format = Some(
+                super::TimeFormat::parse(text)
+                    .map_err(|why| bad("data.time_format".to_owned(), why))?,
+            );
+        }
+        if let Some(name) = &r.time_zone {
+            settings.time_zone =
+                Some(super::time_zone(name).map_err(|why| bad("data.time_zone".to_owned(), why))?);
+        }
         Ok(settings)
     }
 

@@ -19,6 +19,7 @@ mod mpc_table;
 mod raw;
 mod signals;
 mod spans;
+mod time;
 mod validate;
 
 use causality::GrangerSettings;
@@ -35,6 +36,7 @@ pub use channels::FileReader;
 pub use excitation::{
     Dither, DitherSignal, Excitation, Load, LoadShape, Prbs, SetpointPrbs, SetpointStep, sample_at,
 };
+pub use time::{TimeFormat, time_zone};
 
 /// What `mpm diagnose` needs to know about a plant: the controller's model, the
 /// signal names that find the CSV columns, the noise model when one is known, and
@@ -85,6 +87,12 @@ pub struct DataSettings {
     /// Without an entry a name matches its header exactly, or after trimming,
     /// case folding, a PI path and a unit suffix (`mpm`'s reader).
     pub tags: Vec<(String, String)>,
+    /// How the time column is written (`time_format`); `None`: numbers in
+    /// model time units, ISO 8601 and the common historian forms, detected.
+    pub time_format: Option<TimeFormat>,
+    /// The zone of stamps without an offset (`time_zone`); `None`: UTC. A stamp
+    /// with an offset is that instant whatever the zone.
+    pub time_zone: Option<jiff::tz::TimeZone>,
 }
 
 /// Default of [`DataSettings::max_screened_share`].
@@ -101,6 +109,8 @@ impl Default for DataSettings {
             hold: Vec::new(),
             max_screened_share: MAX_SCREENED_SHARE,
             tags: Vec::new(),
+            time_format: None,
+            time_zone: None,
         }
     }
 }

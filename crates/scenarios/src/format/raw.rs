@@ -190,4 +190,8 @@ pub(super) struct RawData {
     pub(super) flatline: std::collections::BTreeMap<String, f64>,
     #[serde(default)]
     pub(super) hold: std::collections::BTreeMap<String, f64>,
+    /// How the time column is written (`"excel"`, `"unix"`, a strftime pattern).
+    pub(super) time_format: Option<String>,
+    /// The zone of stamps without an offset (`"Europe/Berlin"`).
+    pub(super) time_zone: Option<String>,
 }

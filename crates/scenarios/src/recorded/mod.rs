@@ -42,6 +42,10 @@ pub const INTERVAL_TOLERANCE: f64 = 0.01;
 pub struct RecordedData {
     /// Time of each row in the model's time unit, when the file has a time column.
     pub time: Option<Vec<f64>>,
+    /// The time column's cell of each row as written, for messages (which quote
+    /// a stamp as the user wrote it, never as seconds); `None`: the numbers of
+    /// `time` are quoted.
+    pub time_text: Option<Vec<String>>,
     /// `u_j` per row, `[input][row]`.
     pub inputs: Vec<Vec<f64>>,
     /// `y_i` per row, `[output][row]`.
@@ -163,6 +167,7 @@ pub fn segment_record(
             .chain(&record.outputs)
             .any(|s| s.len() != rows)
         || record.time.as_ref().is_some_and(|t| t.len() != rows)
+        || record.time_text.as_ref().is_some_and(|t| t.len() != rows)
     {
         return Err(data_error(
             "recorded data: every column must have one value per row".to_owned(),
@@ -172,6 +177,7 @@ pub fn segment_record(
     let breaks = match &record.time {
         Some(time) => check_time(
             time,
+            record.time_text.as_deref(),
             &record.lines,
             sample_time,
             model.analysis.time_unit_seconds,
@@ -330,6 +336,7 @@ mod tests {
     fn record(rows: usize) -> RecordedData {
         RecordedData {
             time: Some((0..rows).map(|r| r as f64).collect()),
+            time_text: None,
             inputs: vec![(0..rows).map(|r| (r as f64 * 0.7).sin()).collect()],
             outputs: vec![(0..rows).map(|r| (r as f64 * 0.3).cos()).collect()],
             lines: (2..rows + 2).collect(),

@@ -7,23 +7,30 @@ use crate::error::ScenarioError;
 /// Checks the time stamps: increasing, at `sample_time` within 1 % (median step).
 /// Returns the breaks: row indices `r` where a gap lies between rows `r − 1` and
 /// `r`, with the samples missing there.
+/// `time_text`, the cells as written, is what the messages quote (else the
+/// numbers of `time`).
 pub(super) fn check_time(
     time: &[f64],
+    time_text: Option<&[String]>,
     lines: &[usize],
     sample_time: f64,
     time_unit_seconds: Option<f64>,
 ) -> Result<Vec<(usize, usize)>, ScenarioError> {
+    let stamp = |r: usize| match time_text {
+        Some(text) => format!("`{}`", text[r]),
+        None => format!("`{}`", time[r]),
+    };
     let mut steps = Vec::with_capacity(time.len().saturating_sub(1));
     for r in 1..time.len() {
         let step = time[r] - time[r - 1];
         if step <= 0.0 || step.is_nan() {
             return Err(data_error(format!(
-                "line {}: time stamp {} {} the one on line {} ({}); stamps must increase",
+                "line {}: time stamp {} {} {} on line {}; stamps must increase",
                 lines[r],
-                time[r],
+                stamp(r),
                 if step == 0.0 { "repeats" } else { "is before" },
+                stamp(r - 1),
                 lines[r - 1],
-                time[r - 1]
             )));
         }
         steps.push(step);
@@ -46,9 +53,11 @@ pub(super) fn check_time(
         let r = index + 1;
         if step < IRREGULAR_FACTOR * sample_time {
             return Err(data_error(format!(
-                "line {}: only {step} time units after line {} (sample_time {sample_time}); \
-                 the sampling is irregular there",
+                "line {}: time stamp {} is only {step} time units after {} on line {} \
+                 (sample_time {sample_time}); the sampling is irregular there",
                 lines[r],
+                stamp(r),
+                stamp(r - 1),
                 lines[r - 1]
             )));
         }

@@ -425,6 +425,7 @@ fn recorded_at_operating_point(
     let rows = run.len() - from;
     scenarios::RecordedData {
         time: None,
+        time_text: None,
         inputs: shift(&run.inputs, &[2.0, -1.5]),
         outputs: shift(&run.outputs, &[40.0, 55.0]),
         lines: (2..rows + 2).collect(),
