@@ -303,6 +303,95 @@ mod tests {
         }
     }
 
+    fn berlin() -> Option<TimeZone> {
+        Some(TimeZone::get("Europe/Berlin").unwrap())
+    }
+
+    #[test]
+    fn an_offset_ignores_the_zone_and_local_time_follows_it() {
+        // 2024-03-01 12:00 UTC = 13:00 in Berlin (CET, +01).
+        let mut column = DateTimes::new(None, berlin());
+        assert_eq!(column.parse("2024-03-01T12:00:00Z"), Ok(1_709_294_400.0));
+        assert_eq!(column.parse("2024-03-01 13:00:01"), Ok(1_709_294_401.0));
+        let mut column = DateTimes::new(TimeFormat::parse("%d.%m.%Y %H:%M %z").ok(), berlin());
+        assert_eq!(column.parse("01.03.2024 12:00 +0000"), Ok(1_709_294_400.0));
+        // Excel serial days are local time: 45352.5 is 12:00 in Berlin.
+        let mut column = DateTimes::new(Some(TimeFormat::Excel), berlin());
+        assert_eq!(column.parse("45352.5"), Ok(1_709_294_400.0 - 3600.0));
+        // Unix seconds are instants.
+        let mut column = DateTimes::new(Some(TimeFormat::Unix), berlin());
+        assert_eq!(column.parse("1709294400"), Ok(1_709_294_400.0));
+        assert!(column.parse("1e300").is_err());
+    }
+
+    #[test]
+    fn a_column_keeps_its_first_form() {
+        let mut column = DateTimes::new(None, None);
+        assert_eq!(column.parse("01-Mar-2024 12:00:00"), Ok(1_709_294_400.0));
+        assert_eq!(column.parse("1-mar-2024 12:01"), Ok(1_709_294_460.0));
+        // ISO stays readable beside it; another historian form does not.
+        assert_eq!(column.parse("2024-03-01T12:02:00Z"), Ok(1_709_294_520.0));
+        let err = column.parse("01.03.2024 12:03").unwrap_err();
+        assert!(
+            err.contains("`01-Mar-2024 12:00:00`") && err.contains("one form per column"),
+            "{err}"
+        );
+        // a/b/year waits for the column's decision.
+        let mut column = DateTimes::new(None, None);
+        assert!(column.needs_day_order("03/01/2024 12:00"));
+        assert!(
+            column
+                .parse("03/01/2024 12:00")
+                .unwrap_err()
+                .contains("time_format")
+        );
+        column
+            .decide_day_order([(2, "03/01/2024 12:00"), (3, "03/13/2024 12:00")])
+            .unwrap();
+        assert!(!column.needs_day_order("03/01/2024 12:00"));
+        assert_eq!(column.parse("03/01/2024 12:00"), Ok(1_709_294_400.0));
+        assert_eq!(column.parse("3/1/2024 12:01:00 PM"), Ok(1_709_294_460.0));
+        let mut column = DateTimes::new(None, None);
+        column.decide_day_order([(2, "13/01/2024 12:00")]).unwrap();
+        assert_eq!(column.parse("01/03/2024 12:00"), Ok(1_709_294_400.0));
+    }
+
+    #[test]
+    fn bounds_read_in_the_column_form_or_iso() {
+        let mut column = DateTimes::new(TimeFormat::parse("%d.%m.%Y %H:%M").ok(), berlin());
+        assert_eq!(column.parse_bound("01.03.2024 13:00"), Ok(1_709_294_400.0));
+        assert_eq!(column.parse_bound("2024-03-01 13:00"), Ok(1_709_294_400.0));
+        assert!(
+            column
+                .parse_bound("13:00")
+                .unwrap_err()
+                .contains("time_format")
+        );
+    }
+
+    #[test]
+    fn date_times_are_found_in_every_form() {
+        for cell in [
+            "2024-03-01T12:00:00Z",
+            "01-Mar-2026 14:03:00",
+            "2026/03/01 14:03",
+            "01.03.2026 14:03",
+            "03/01/2026 14:03:00",
+            "13/01/2026 14:03",
+        ] {
+            assert!(is_date_time(cell), "{cell}");
+        }
+        for cell in [
+            "12.5",
+            "45352.5",
+            "FIC-101",
+            "13/13/2026 14:03",
+            "01.13.2026 14:03",
+        ] {
+            assert!(!is_date_time(cell), "{cell}");
+        }
+    }
+
     proptest::proptest! {
         #![proptest_config(proptest::prelude::ProptestConfig::with_cases(2000))]
         /// Any text, and any text after a valid date's prefix, gives a value
@@ -315,6 +404,42 @@ mod tests {
             for text in [raw.clone(), format!("2024-03-01{tail}"), format!("2024-03-01T12:00{tail}")] {
                 if let Ok(v) = parse_date_time(&text) {
                     proptest::prop_assert!(v.is_finite(), "{text}: {v}");
+                }
+            }
+        }
+
+        /// Every format, in a zone or not, on any text and on stamps of each
+        /// form with any tail: a finite value or an error.
+        #[test]
+        fn every_format_gives_a_value_or_an_error(
+            raw in "\\PC{0,30}",
+            tail in "[0-9:+\\-./ APM€é]{0,12}",
+            berlin in proptest::bool::ANY,
+        ) {
+            let formats = [
+                None,
+                Some(TimeFormat::Excel),
+                Some(TimeFormat::Unix),
+                Some(TimeFormat::parse("%d.%m.%Y %H:%M").unwrap()),
+            ];
+            let zone = berlin.then(|| TimeZone::get("Europe/Berlin").unwrap());
+            for format in formats {
+                let mut column = DateTimes::new(format, zone.clone());
+                for text in [
+                    raw.clone(),
+                    format!("01-Mar-2026{tail}"),
+                    format!("2026/03/01 02{tail}"),
+                    format!("25.10.2026 02:30{tail}"),
+                    format!("03/13/2026{tail}"),
+                    format!("4{tail}"),
+                ] {
+                    if column.needs_day_order(&text) {
+                        let _ = column.decide_day_order([(2, text.as_str())]);
+                    }
+                    for v in [column.parse(&text), column.parse_bound(&text)].into_iter().flatten() {
+                        proptest::prop_assert!(v.is_finite(), "{text}: {v}");
+                    }
+                    let _ = is_date_time(&text);
                 }
             }
         }

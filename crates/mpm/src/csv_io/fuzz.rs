@@ -28,6 +28,15 @@ fn cell() -> impl Strategy<Value = String> {
             (m / 60) % 24,
             m % 60
         )),
+        // Berlin's repeated autumn hour, and the historian forms.
+        (0u32..240).prop_map(|m| format!("2026-10-25 {:02}:{:02}:00", m / 60, m % 60)),
+        (0u32..3000).prop_map(|m| format!(
+            "{:02}.03.2026 {:02}:{:02}",
+            1 + m / 1440,
+            (m / 60) % 24,
+            m % 60
+        )),
+        (0u32..40).prop_map(|d| format!("03/{d:02}/2026 1:0{} PM", d % 10)),
         Just(String::new()),
         Just("Bad Input".to_owned()),
         Just("1e19".to_owned()),
@@ -76,10 +85,15 @@ proptest! {
         from in proptest::option::of(cell()),
         to in proptest::option::of(cell()),
         decimal_comma in proptest::bool::ANY,
+        berlin in proptest::bool::ANY,
+        time_format in proptest::option::of(prop_oneof![
+            Just("excel"), Just("unix"), Just("%d.%m.%Y %H:%M"), Just("%Y-%m-%d %H:%M:%S"),
+        ]),
     ) {
         let options = ReadOptions {
             time_column, delimiter: None, from, to, baseline: false, decimal_comma,
-            time_format: None, time_zone: None,
+            time_format: time_format.map(|f| scenarios::TimeFormat::parse(f).unwrap()),
+            time_zone: berlin.then(|| scenarios::time_zone("Europe/Berlin").unwrap()),
         };
         if let Ok(read) = parse_recorded(&text, "f", &model(), &options) {
             let rows = read.data.lines.len();
