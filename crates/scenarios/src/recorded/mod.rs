@@ -392,6 +392,29 @@ mod tests {
         let err = segment_record(&model, &data, &RecordOptions::default()).unwrap_err();
         assert!(err.to_string().contains("line 12"), "{err}");
         assert!(err.to_string().contains("repeats"), "{err}");
+        // With the cells as written, both stamps are quoted so, never as seconds.
+        let mut data = record(30);
+        data.time_text = Some((0..30).map(|r| format!("01.03.2026 00:{r:02}")).collect());
+        data.time.as_mut().unwrap()[10] = 8.5;
+        let err = segment_record(&model, &data, &RecordOptions::default())
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains(
+                "line 12: time stamp `01.03.2026 00:10` is before `01.03.2026 00:09` on line 11"
+            ),
+            "{err}"
+        );
+        let mut data = record(30);
+        data.time_text = Some((0..30).map(|r| format!("t{r}")).collect());
+        data.time.as_mut().unwrap()[10] = 9.25;
+        let err = segment_record(&model, &data, &RecordOptions::default())
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("line 12: time stamp `t10` is only 0.25 time units after `t9` on line 11"),
+            "{err}"
+        );
         let mut data = record(30);
         data.time
             .as_mut()
