@@ -303,6 +303,15 @@ mod tests {
         }
     }
 
+    #[test]
+    fn a_zone_annotation_asks_for_time_zone() {
+        let err = parse_date_time("2024-03-01T12:00[Europe/Berlin]").unwrap_err();
+        assert!(
+            err.contains("annotation") && err.contains("time_zone"),
+            "{err}"
+        );
+    }
+
     fn berlin() -> Option<TimeZone> {
         Some(TimeZone::get("Europe/Berlin").unwrap())
     }

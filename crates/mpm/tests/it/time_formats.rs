@@ -268,3 +268,64 @@ fn an_ambiguous_day_order_asks_for_time_format_quoting_a_stamp() {
     let named = report(&plain, &file, &["--time-format", "%m/%d/%Y %H:%M:%S"]);
     assert_eq!(named["segments"]["data"]["lost"]["gap_samples"], 0);
 }
+
+#[test]
+fn the_baselines_format_and_zone_are_its_own_flags() {
+    let dir = tempfile::tempdir().unwrap();
+    let data = make_data(dir.path(), "d.csv", 1500, &[]);
+    let healthy = |name: &str, args: &[&str]| {
+        let out = dir.path().join(name);
+        let status = Command::new("python3")
+            .arg(format!("{EXAMPLE}make-data.py"))
+            .arg("1500")
+            .arg(&out)
+            .args(args)
+            .status()
+            .unwrap();
+        assert!(status.success());
+        out
+    };
+    let iso = healthy("b.csv", &[]);
+    let excel = healthy("b-excel.csv", &["--time-format", "excel"]);
+    let plain = model(dir.path(), "m.toml", 1.0, "");
+    let reference = report(&plain, &data, &["--baseline", path(&iso)]);
+    // The baseline is read: decussation, which needs it, ran.
+    assert!(
+        reference["located"]["decussation"].is_array(),
+        "{reference}"
+    );
+    // --time-format is the data file's only: the baseline keeps its own.
+    let out = mpm(&[
+        "diagnose",
+        "--model",
+        path(&plain),
+        "--data",
+        path(&data),
+        "--baseline",
+        path(&excel),
+    ]);
+    assert_bad_input(&out, &["b-excel.csv", "1/1440 of sample_time"]);
+    assert_eq!(
+        report(
+            &plain,
+            &data,
+            &[
+                "--baseline",
+                path(&excel),
+                "--baseline-time-format",
+                "excel"
+            ]
+        ),
+        reference
+    );
+    let out = mpm(&[
+        "diagnose",
+        "--model",
+        path(&plain),
+        "--data",
+        path(&data),
+        "--baseline-time-zone",
+        "Europe/Berlin",
+    ]);
+    assert_bad_input(&out, &["--baseline-time-zone", "need", "--baseline FILE"]);
+}
