@@ -31,8 +31,9 @@ pub struct DiagnoseArgs {
     /// Rows to drop at the start of the baseline (default: --skip).
     #[arg(long, value_name = "ROWS")]
     pub baseline_skip: Option<usize>,
-    /// First time stamp of the data to analyse (a number or an ISO 8601
-    /// date-time); the baseline has its own --baseline-from.
+    /// First time stamp of the data to analyse (a number, or a date-time in
+    /// the time column's form or ISO 8601, in the file's zone); the baseline
+    /// has its own --baseline-from.
     #[arg(long, value_name = "TIME")]
     pub from: Option<String>,
     /// Last time stamp of the data to analyse.
