@@ -70,6 +70,17 @@ impl Context<'_> {
             }
             settings.max_screened_share = v;
         }
+        if let Some(name) = &r.resample {
+            settings.resample = crate::recorded::Resample::from_name(name).ok_or_else(|| {
+                bad(
+                    "data.resample".to_owned(),
+                    format!("`{name}`: expected \"none\", \"linear\" or \"hold\""),
+                )
+            })?;
+        }
+        if let Some(v) = r.max_gap {
+            settings.max_gap = Some(time("data.max_gap", v, false)?);
+        }
         let tag = |table: &str, name: &str| {
             if inputs.iter().chain(outputs).any(|t| t == name) {
                 Ok(())

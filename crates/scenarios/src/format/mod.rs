@@ -85,6 +85,13 @@ pub struct DataSettings {
     /// Without an entry a name matches its header exactly, or after trimming,
     /// case folding, a PI path and a unit suffix (`mpm`'s reader).
     pub tags: Vec<(String, String)>,
+    /// How rows become samples on the model's grid (`resample = "none"`,
+    /// `"linear"`, `"hold"`). Default `none`: the rows are the samples.
+    pub resample: crate::recorded::Resample,
+    /// The longest step between rows that resampling fills (`max_gap`, model
+    /// time units); a longer one is a gap. Default
+    /// [`crate::recorded::MAX_GAP_SAMPLE_TIMES`] sample times.
+    pub max_gap: Option<f64>,
 }
 
 /// Default of [`DataSettings::max_screened_share`].
@@ -101,6 +108,8 @@ impl Default for DataSettings {
             hold: Vec::new(),
             max_screened_share: MAX_SCREENED_SHARE,
             tags: Vec::new(),
+            resample: crate::recorded::Resample::None,
+            max_gap: None,
         }
     }
 }

@@ -186,6 +186,8 @@ pub(super) struct RawData {
     pub(super) spike_max_time: Option<f64>,
     pub(super) flatline_time: Option<f64>,
     pub(super) max_screened_share: Option<f64>,
+    pub(super) resample: Option<String>,
+    pub(super) max_gap: Option<f64>,
     #[serde(default)]
     pub(super) flatline: std::collections::BTreeMap<String, f64>,
     #[serde(default)]

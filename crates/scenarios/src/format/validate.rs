@@ -61,6 +61,16 @@ impl Context<'_> {
         let analysis = self.analysis(raw.analysis.as_ref())?;
         let mut data = self.data(raw.data.as_ref(), &inputs, &outputs)?;
         data.tags = self.tags(raw.tags.as_ref(), &inputs, &outputs)?;
+        if let Some(gap) = data.max_gap.filter(|&gap| gap < matrix.sample_time()) {
+            return Err(self.invalid(
+                "data.max_gap",
+                raw.data.as_ref().map(Spanned::span),
+                format!(
+                    "{gap}: expected at least sample_time ({}): a step of one sample is no gap",
+                    matrix.sample_time()
+                ),
+            ));
+        }
         if let Some(name) = &raw.name {
             check_scenario_name(name).map_err(|message| self.invalid("name", None, message))?;
         }
