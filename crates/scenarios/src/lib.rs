@@ -38,9 +38,10 @@ pub use format::{
     builtin, find_builtin, sample_at,
 };
 pub use recorded::{
-    GAP_FACTOR, INTERVAL_TOLERANCE, IRREGULAR_FACTOR, MAX_GAP_SAMPLE_TIMES, RecordOptions,
-    RecordReport, RecordedData, Resample, ResampleReport, RowsLost, ScreenOutcome, ScreenVerdicts,
-    SegmentReport, UntestedOutput, resample_record, screen_record, screen_settings, segment_record,
+    GAP_FACTOR, INTERVAL_TOLERANCE, IRREGULAR_FACTOR, MAX_GAP_SAMPLE_TIMES, MAX_INTERPOLATED_SHARE,
+    RecordOptions, RecordReport, RecordedData, Resample, ResampleReport, RowsLost, ScreenOutcome,
+    ScreenVerdicts, SegmentReport, UntestedOutput, grid_record, interpolation_verdicts,
+    resample_record, screen_record, screen_settings, segment_record,
 };
 pub use report::{
     ChannelName, EstimateOptions, EstimateRow, EstimateRule, EstimatesReport, FilesReport,

@@ -117,9 +117,47 @@ fn prepare(path: &Path, model: &ModelSpec, options: &ReadOptions, skip: usize) -
     let flags = std::mem::take(&mut recorded.flags);
     let screen = scenarios::screen_record(model, &mut recorded.data, flags)
         .map_err(|err| BadInput::new(format!("{name}: {err}")))?;
-    let (window, record) =
+    let mut screen = screen;
+    let resampled = scenarios::grid_record(model, &recorded.data)
+        .map_err(|err| BadInput::new(format!("{name}: {err}")))?;
+    if let Some((grid, resample)) = &resampled {
+        // The grid replaces the rows: the ds CSV gives each sample's grid time
+        // (model time units) beside the line of the row at or before it.
+        recorded.time_text = grid
+            .time
+            .as_ref()
+            .map(|t| t.iter().map(|x| x.to_string()).collect());
+        recorded.time_name = Some("grid_time".to_owned());
+        let names: Vec<&str> = model
+            .input_names
+            .iter()
+            .chain(&model.output_names)
+            .map(String::as_str)
+            .collect();
+        for weak in scenarios::interpolation_verdicts(
+            resample,
+            &names,
+            model.output_names.len(),
+            model.data.max_interpolated_share,
+        ) {
+            if !screen
+                .verdicts
+                .weakened
+                .iter()
+                .any(|w| w.output == weak.output)
+            {
+                screen.verdicts.weakened.push(weak);
+            }
+        }
+    }
+    let (grid, resample) = resampled.unzip();
+    if let Some(grid) = grid {
+        recorded.data = grid;
+    }
+    let (window, mut record) =
         scenarios::segment_record(model, &recorded.data, &scenarios::RecordOptions { skip })
             .map_err(|err| BadInput::new(format!("{name}: {err}")))?;
+    record.resampled = resample;
     Ok(Prepared {
         recorded,
         screen,
@@ -181,6 +219,15 @@ pub fn run(args: DiagnoseArgs) -> Result<()> {
                 verdicts.untested.push(scenarios::UntestedOutput {
                     output: u.output,
                     reason: format!("in the baseline, {}", u.reason),
+                });
+            }
+        }
+        // So does a baseline output its screen or resampling weakened.
+        for w in &b.screen.verdicts.weakened {
+            if !verdicts.weakened.iter().any(|d| d.output == w.output) {
+                verdicts.weakened.push(scenarios::UntestedOutput {
+                    output: w.output,
+                    reason: format!("in the baseline, {}", w.reason),
                 });
             }
         }

@@ -9,6 +9,7 @@ mod exports;
 mod golden;
 mod historian;
 mod kinds;
+mod resample;
 mod screen;
 mod sweep;
 

@@ -25,7 +25,7 @@ const NOISE_VAR: [f64; 3] = [0.01, 0.0004, 0.0025];
 const ROWS: usize = 10_000;
 const DAY: usize = 1440;
 
-fn model_toml() -> String {
+pub(crate) fn model_toml() -> String {
     let m = |a: [[f64; 3]; 3]| format!("{a:?}");
     format!(
         "name = \"unit-9\"\nsample_time = 1.0\n[model]\n\
@@ -46,7 +46,7 @@ fn model_toml() -> String {
 /// Open-loop rows `[u…, y…]` in engineering units: AR(1) inputs about the
 /// operating point, the plant settled there before the first row, AR(1) noise on
 /// the outputs. `wrong` multiplies one channel's gain in the plant.
-fn rows(seed: u64, wrong: Option<(usize, usize, f64)>) -> Vec<[f64; 6]> {
+pub(crate) fn rows(seed: u64, wrong: Option<(usize, usize, f64)>) -> Vec<[f64; 6]> {
     let mut gain = GAIN;
     if let Some((i, j, factor)) = wrong {
         gain[i][j] *= factor;
@@ -204,7 +204,7 @@ fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
     p
 }
 
-fn diagnose(dir: &Path, name: &str, text: &str, extra: &[&str]) -> Value {
+pub(crate) fn diagnose(dir: &Path, name: &str, text: &str, extra: &[&str]) -> Value {
     let model = dir.join("model.toml");
     if !model.exists() {
         fs::write(&model, model_toml()).unwrap();
@@ -227,7 +227,7 @@ fn diagnose(dir: &Path, name: &str, text: &str, extra: &[&str]) -> Value {
 }
 
 /// Located channels of a rule as `G<output><input>` names.
-fn located(report: &Value, rule: &str) -> Vec<String> {
+pub(crate) fn located(report: &Value, rule: &str) -> Vec<String> {
     report["located"][rule]
         .as_array()
         .map(|list| {

@@ -78,6 +78,15 @@ impl Context<'_> {
                 )
             })?;
         }
+        if let Some(v) = r.max_interpolated_share {
+            if !(0.0..=1.0).contains(&v) {
+                return Err(bad(
+                    "data.max_interpolated_share".to_owned(),
+                    format!("{v}: expected a share between 0 and 1"),
+                ));
+            }
+            settings.max_interpolated_share = v;
+        }
         if let Some(v) = r.max_gap {
             settings.max_gap = Some(time("data.max_gap", v, false)?);
         }

@@ -92,6 +92,11 @@ pub struct DataSettings {
     /// time units); a longer one is a gap. Default
     /// [`crate::recorded::MAX_GAP_SAMPLE_TIMES`] sample times.
     pub max_gap: Option<f64>,
+    /// Above this share of interpolated or held grid samples in an output's
+    /// column or any input's, the output gets no confident location
+    /// (`max_interpolated_share`). Default
+    /// [`crate::recorded::MAX_INTERPOLATED_SHARE`].
+    pub max_interpolated_share: f64,
 }
 
 /// Default of [`DataSettings::max_screened_share`].
@@ -110,6 +115,7 @@ impl Default for DataSettings {
             tags: Vec::new(),
             resample: crate::recorded::Resample::None,
             max_gap: None,
+            max_interpolated_share: crate::recorded::MAX_INTERPOLATED_SHARE,
         }
     }
 }

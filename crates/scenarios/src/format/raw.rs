@@ -188,6 +188,7 @@ pub(super) struct RawData {
     pub(super) max_screened_share: Option<f64>,
     pub(super) resample: Option<String>,
     pub(super) max_gap: Option<f64>,
+    pub(super) max_interpolated_share: Option<f64>,
     #[serde(default)]
     pub(super) flatline: std::collections::BTreeMap<String, f64>,
     #[serde(default)]

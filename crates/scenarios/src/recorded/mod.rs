@@ -28,7 +28,10 @@ mod stamps;
 
 use stamps::check_time;
 
-pub use resample::{MAX_GAP_SAMPLE_TIMES, Resample, ResampleReport, resample_record};
+pub use resample::{
+    MAX_GAP_SAMPLE_TIMES, MAX_INTERPOLATED_SHARE, Resample, ResampleReport, grid_record,
+    interpolation_verdicts, resample_record,
+};
 pub use screen::{ScreenOutcome, ScreenVerdicts, UntestedOutput, screen_record, screen_settings};
 
 /// A step between stamps above this many sample times is a gap.
@@ -112,8 +115,9 @@ pub struct RecordReport {
     /// segment (the integrator's balance point is unknown); absent when none.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub detrended_outputs: Vec<usize>,
-    /// What `[data] resample` did (absent for `none`): the rows of the file put
-    /// on the model's grid; `rows` and every count above are then grid samples.
+    /// What `[data] resample` did (absent for `none`; set by the caller of
+    /// [`grid_record`]): the rows of the file put on the model's grid; `rows` and
+    /// every count above are then grid samples.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub resampled: Option<ResampleReport>,
 }
@@ -159,18 +163,6 @@ pub fn segment_record(
     options: &RecordOptions,
 ) -> Result<(Window, RecordReport), ScenarioError> {
     let sample_time = model.matrix.sample_time();
-    let (gridded, resampled) = match model.data.resample {
-        Resample::None => (None, None),
-        method => {
-            let max_gap = model
-                .data
-                .max_gap
-                .unwrap_or(MAX_GAP_SAMPLE_TIMES * sample_time);
-            let (on_grid, report) = resample_record(record, sample_time, method, max_gap)?;
-            (Some(on_grid), Some(report))
-        }
-    };
-    let record = gridded.as_ref().unwrap_or(record);
     let rows = record.lines.len();
     let n_u = model.matrix.inputs();
     let n_y = model.matrix.outputs();
@@ -205,7 +197,6 @@ pub fn segment_record(
     };
     let mut report = RecordReport {
         rows,
-        resampled,
         ..RecordReport::default()
     };
     // Saturating: stamps near 1e19 make gaps of that many samples.

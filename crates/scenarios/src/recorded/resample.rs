@@ -12,8 +12,10 @@
 
 use serde::Serialize;
 
+use super::screen::UntestedOutput;
 use super::{RecordedData, data_error};
 use crate::error::ScenarioError;
+use crate::format::ModelSpec;
 
 /// How recorded rows become samples on the model's grid.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
@@ -44,6 +46,16 @@ impl Resample {
 /// this is filled; a longer one is a gap.
 pub const MAX_GAP_SAMPLE_TIMES: f64 = 5.0;
 
+/// Default of `[data] max_interpolated_share`: above this share of grid samples
+/// made (not on a stamp) in an output's column or in any input's, the output gets
+/// no confident location. Measured (`crates/mpm/tests/it/resample.rs`): the
+/// interpolation error of an input, `u_grid − u_true`, reaches `ds` through the
+/// model as `−G (u_grid − u_true)`, a function of the input's own history, which
+/// the Granger tests read as causality: 10 % missing rows filled linearly, ±20 s
+/// jitter on one-minute rows or compressed stamps located healthy channels in
+/// 10 of 10 seeds.
+pub const MAX_INTERPOLATED_SHARE: f64 = 0.01;
+
 /// A grid time within this fraction of a sample time of a row's stamp is that
 /// row's sample (copied, not interpolated).
 const ON_STAMP: f64 = 1e-6;
@@ -66,6 +78,65 @@ pub struct ResampleReport {
     pub interpolated_per_column: Vec<usize>,
     /// Steps longer than `max_gap` (each breaks a segment).
     pub gaps: usize,
+}
+
+/// `record` put on the grid when `[data] resample` asks for it (`None` for
+/// `none`): the default `max_gap` applied.
+pub fn grid_record(
+    model: &ModelSpec,
+    record: &RecordedData,
+) -> Result<Option<(RecordedData, ResampleReport)>, ScenarioError> {
+    let sample_time = model.matrix.sample_time();
+    match model.data.resample {
+        Resample::None => Ok(None),
+        method => {
+            let max_gap = model
+                .data
+                .max_gap
+                .unwrap_or(MAX_GAP_SAMPLE_TIMES * sample_time);
+            resample_record(record, sample_time, method, max_gap).map(Some)
+        }
+    }
+}
+
+/// The outputs resampling leaves with no confident location: every output when
+/// an input's column has more than `max_share` of its grid samples made, else
+/// each output whose own column has. `names`: the model's inputs, then outputs.
+pub fn interpolation_verdicts(
+    report: &ResampleReport,
+    names: &[&str],
+    outputs: usize,
+    max_share: f64,
+) -> Vec<UntestedOutput> {
+    let n_u = names.len().saturating_sub(outputs);
+    let share = |c: usize| report.interpolated_per_column[c] as f64 / report.samples.max(1) as f64;
+    let over = |c: usize| share(c) > max_share;
+    let why = |c: usize, whom: &str| {
+        format!(
+            "{:.1} % of {}'s grid samples are interpolated or held (more than [data] \
+             max_interpolated_share = {} %){whom}: an interpolation error reaches ds as a \
+             function of the input's history, which the tests read as causality; no verdict \
+             on it is `located`",
+            100.0 * share(c),
+            names[c],
+            100.0 * max_share
+        )
+    };
+    if let Some(c) = (0..n_u.min(report.interpolated_per_column.len())).find(|&c| over(c)) {
+        return (0..outputs)
+            .map(|output| UntestedOutput {
+                output,
+                reason: why(c, ", an input of every output"),
+            })
+            .collect();
+    }
+    (0..outputs)
+        .filter(|&i| n_u + i < report.interpolated_per_column.len() && over(n_u + i))
+        .map(|output| UntestedOutput {
+            output,
+            reason: why(n_u + output, ""),
+        })
+        .collect()
 }
 
 /// The longest record the grid may hold (as for simulations).
@@ -145,8 +216,15 @@ pub fn resample_record(
         (from, to.max(from), next)
     };
     // Count first: the grid of a sparse record can be much longer than it.
-    let samples: f64 = (0..rows).map(|r| { let (from, to, _) = span(r); to - from }).sum();
-    let gaps = (1..rows).filter(|&r| time[r] - time[r - 1] > max_gap).count();
+    let samples: f64 = (0..rows)
+        .map(|r| {
+            let (from, to, _) = span(r);
+            to - from
+        })
+        .sum();
+    let gaps = (1..rows)
+        .filter(|&r| time[r] - time[r - 1] > max_gap)
+        .count();
     if samples > MAX_GRID_SAMPLES as f64 {
         return Err(data_error(format!(
             "resample: {rows} rows make {samples} grid samples at sample_time {sample_time}, \
@@ -224,7 +302,8 @@ mod tests {
         // u = 2 t at every stamp: on the grid the line gives exactly 2 g.
         let time = [0.2, 0.9, 2.1, 3.0];
         let u: Vec<f64> = time.iter().map(|t| 2.0 * t).collect();
-        let (grid, report) = resample_record(&record(&time, &u), 1.0, Resample::Linear, 5.0).unwrap();
+        let (grid, report) =
+            resample_record(&record(&time, &u), 1.0, Resample::Linear, 5.0).unwrap();
         assert_eq!(grid.time.as_deref(), Some(&[1.0, 2.0, 3.0][..]));
         for (got, want) in grid.inputs[0].iter().zip([2.0, 4.0, 6.0]) {
             assert!((got - want).abs() < 1e-12, "{got} {want}");
@@ -253,7 +332,8 @@ mod tests {
         // Rows at 0, 1, 3, 4 (the row of 2 missing), then a 6-unit hole to 10.
         let time = [0.0, 1.0, 3.0, 4.0, 10.0, 11.0];
         let u = [0.0, 1.0, 5.0, 6.0, 7.0, 8.0];
-        let (grid, report) = resample_record(&record(&time, &u), 1.0, Resample::Linear, 5.0).unwrap();
+        let (grid, report) =
+            resample_record(&record(&time, &u), 1.0, Resample::Linear, 5.0).unwrap();
         assert_eq!(
             grid.time.as_deref(),
             Some(&[0.0, 1.0, 2.0, 3.0, 4.0, 10.0, 11.0][..])
@@ -262,7 +342,8 @@ mod tests {
         assert_eq!(report.gaps, 1);
         assert_eq!(report.interpolated, 1);
         // A max_gap of 6 fills the hole too.
-        let (grid, report) = resample_record(&record(&time, &u), 1.0, Resample::Linear, 6.0).unwrap();
+        let (grid, report) =
+            resample_record(&record(&time, &u), 1.0, Resample::Linear, 6.0).unwrap();
         assert_eq!(grid.lines.len(), 12);
         assert_eq!(report.gaps, 0);
         assert_eq!(report.interpolated, 6);
@@ -273,7 +354,8 @@ mod tests {
     fn a_missing_cell_stays_missing_and_is_not_counted() {
         let time = [0.0, 1.5, 3.0];
         let u = [0.0, f64::NAN, 3.0];
-        let (grid, report) = resample_record(&record(&time, &u), 1.0, Resample::Linear, 5.0).unwrap();
+        let (grid, report) =
+            resample_record(&record(&time, &u), 1.0, Resample::Linear, 5.0).unwrap();
         // g = 1 lies between 0 and the NaN row, g = 2 after it: both missing.
         assert_eq!(grid.inputs[0][0], 0.0);
         assert!(grid.inputs[0][1].is_nan() && grid.inputs[0][2].is_nan());
@@ -322,5 +404,28 @@ mod tests {
         assert!(resample_record(&no_time, 1.0, Resample::Hold, 5.0).is_err());
         assert!(resample_record(&record(&[0.0, 1.0, 2.0], &u), 1.0, Resample::Hold, 0.5).is_err());
         assert!(resample_record(&record(&[0.0, 1.0, 2.0], &u), 1.0, Resample::None, 5.0).is_err());
+    }
+
+    #[test]
+    fn an_interpolated_input_weakens_every_output_and_an_output_only_itself() {
+        let report = |per_column: Vec<usize>| ResampleReport {
+            method: Resample::Linear,
+            max_gap: 5.0,
+            rows: 900,
+            samples: 1000,
+            interpolated: 0,
+            interpolated_per_column: per_column,
+            gaps: 0,
+        };
+        let names = ["u1", "u2", "y1", "y2"];
+        // 1 % exactly is allowed; 1.1 % of u2 weakens both outputs.
+        assert!(interpolation_verdicts(&report(vec![10, 10, 10, 10]), &names, 2, 0.01).is_empty());
+        let weak = interpolation_verdicts(&report(vec![0, 11, 0, 0]), &names, 2, 0.01);
+        assert_eq!(weak.iter().map(|w| w.output).collect::<Vec<_>>(), [0, 1]);
+        assert!(weak[0].reason.contains("1.1 % of u2"), "{}", weak[0].reason);
+        // Only y2's own column: only y2.
+        let weak = interpolation_verdicts(&report(vec![0, 0, 5, 50]), &names, 2, 0.01);
+        assert_eq!(weak.iter().map(|w| w.output).collect::<Vec<_>>(), [1]);
+        assert!(weak[0].reason.contains("5.0 % of y2"), "{}", weak[0].reason);
     }
 }

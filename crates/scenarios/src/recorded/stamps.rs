@@ -47,7 +47,8 @@ pub(super) fn check_time(
         if step < IRREGULAR_FACTOR * sample_time {
             return Err(data_error(format!(
                 "line {}: only {step} time units after line {} (sample_time {sample_time}); \
-                 the sampling is irregular there",
+                 the sampling is irregular there (compressed or jittered stamps: set [data] \
+                 resample = \"linear\" to put the rows on the model's grid)",
                 lines[r],
                 lines[r - 1]
             )));

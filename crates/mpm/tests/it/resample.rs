@@ -1,0 +1,176 @@
+//! Issue 22: exports whose stamps are not the controller's grid — compressed
+//! (irregular) stamps, ±20 s jitter, missing rows — read with `[data] resample =
+//! "linear"`. Measured here: filling 10 % of the samples (or every one, for
+//! jitter) puts `−G (u_grid − u_true)` into `ds`, and the Granger tests then
+//! locate healthy channels in every seed. So a file whose interpolated share is
+//! above `[data] max_interpolated_share` (1 %) gets no confident location —
+//! `ambiguous`, with a note — while a few missing rows (0.5 %) are filled and
+//! the wrong channel is located as on the complete file. Without `resample` the
+//! same files are refused with a message naming the key.
+
+use std::path::Path;
+
+use serde_json::Value;
+
+use crate::screen::{diagnose, located, model_toml, rows};
+use crate::{mpm, path, stderr};
+
+/// How an export moves the stamps of one-minute rows.
+#[derive(Debug, Clone, Copy)]
+enum Export {
+    /// Rows kept 1, 2 or 3 minutes apart (exception-based storage).
+    Compressed,
+    /// Each stamp off by up to ±20 s (a third of the interval).
+    Jitter,
+    /// Rows dropped at random with this probability.
+    MissingRows(f64),
+}
+
+/// Exports that fill more than 1 % of the samples.
+const HEAVY: [Export; 3] = [Export::Compressed, Export::Jitter, Export::MissingRows(0.1)];
+
+/// A seeded splitmix64 stream of uniforms in [0, 1).
+struct Uniform(u64);
+
+impl Uniform {
+    fn next(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// The CSV of `rows` (one a minute) as `export` writes it, stamps in minutes.
+fn csv(rows: &[[f64; 6]], export: Export, seed: u64) -> String {
+    let mut rng = Uniform(seed);
+    let mut text = String::from("t,FIC-101,TIC-202,PIC-303,TI-101,AI-201,PI-301\n");
+    let mut next_kept = 0usize;
+    for (k, row) in rows.iter().enumerate() {
+        let stamp = match export {
+            Export::Compressed => {
+                if k != next_kept {
+                    continue;
+                }
+                next_kept += 1 + (rng.next() * 3.0) as usize;
+                k as f64
+            }
+            Export::Jitter => k as f64 + (rng.next() - 0.5) * 2.0 / 3.0,
+            Export::MissingRows(share) => {
+                if k > 0 && rng.next() < share {
+                    continue;
+                }
+                k as f64
+            }
+        };
+        text.push_str(&format!("{stamp:.4}"));
+        for v in row {
+            text.push_str(&format!(",{v:.6}"));
+        }
+        text.push('\n');
+    }
+    text
+}
+
+fn setup(dir: &Path) {
+    let model = format!("{}[data]\nresample = \"linear\"\n", model_toml());
+    std::fs::write(dir.join("model.toml"), model).unwrap();
+}
+
+/// The reports of `export` over 10 seeds, both cores busy.
+fn reports(dir: &Path, export: Export, wrong: Option<(usize, usize, f64)>) -> Vec<Value> {
+    let run = |seed: u64| -> Value {
+        let data = rows(500 + seed, wrong);
+        let name = format!("{export:?}-{seed}-{}.csv", wrong.is_some());
+        diagnose(dir, &name, &csv(&data, export, seed), &[])
+    };
+    let reports: Vec<Value> = std::thread::scope(|s| {
+        let odd = s.spawn(|| (1..10).step_by(2).map(run).collect::<Vec<_>>());
+        let even: Vec<Value> = (0..10).step_by(2).map(run).collect();
+        let odd = odd.join().unwrap();
+        even.into_iter()
+            .zip(odd)
+            .flat_map(|(a, b)| [a, b])
+            .collect()
+    });
+    for report in &reports {
+        let resampled = &report["segments"]["data"]["resampled"];
+        assert_eq!(resampled["method"], "linear", "{resampled}");
+        assert!(
+            resampled["interpolated"].as_u64().unwrap() > 0,
+            "{resampled}"
+        );
+    }
+    reports
+}
+
+/// The Wald rule's verdict on `output` (1-based).
+fn wald_verdict(report: &Value, output: u64) -> String {
+    report["verdicts"]["granger_wald"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|v| v["output"] == output)
+        .and_then(|v| v["verdict"].as_str())
+        .unwrap_or_default()
+        .to_owned()
+}
+
+#[test]
+fn heavily_filled_exports_give_no_confident_location() {
+    let dir = tempfile::tempdir().unwrap();
+    setup(dir.path());
+    let mut failures = Vec::new();
+    for export in HEAVY {
+        for wrong in [Some((1, 2, 2.0)), None] {
+            for report in reports(dir.path(), export, wrong) {
+                let found = located(&report, "granger_wald");
+                if !found.is_empty() {
+                    failures.push(format!("{export:?}, wrong {wrong:?}: located {found:?}"));
+                }
+                let notes = report["notes"].to_string();
+                if !notes.contains("max_interpolated_share") {
+                    failures.push(format!("{export:?}: no note on the interpolated share"));
+                }
+                if wrong.is_some() && wald_verdict(&report, 2) != "ambiguous" {
+                    failures.push(format!(
+                        "{export:?}: G23 is {:?}, not ambiguous",
+                        wald_verdict(&report, 2)
+                    ));
+                }
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
+#[test]
+fn a_few_missing_rows_are_filled_and_the_wrong_channel_is_located() {
+    let dir = tempfile::tempdir().unwrap();
+    setup(dir.path());
+    let export = Export::MissingRows(0.005);
+    let wrong: Vec<Vec<String>> = reports(dir.path(), export, Some((1, 2, 2.0)))
+        .iter()
+        .map(|r| located(r, "granger_wald"))
+        .collect();
+    let exact = wrong.iter().filter(|l| l.as_slice() == ["G23"]).count();
+    assert!(exact >= 9, "G23 exactly in {exact} of 10: {wrong:?}");
+    let healthy: Vec<Vec<String>> = reports(dir.path(), export, None)
+        .iter()
+        .map(|r| located(r, "granger_wald"))
+        .collect();
+    assert!(healthy.iter().all(Vec::is_empty), "{healthy:?}");
+}
+
+#[test]
+fn without_resample_jittered_stamps_are_refused_and_the_message_names_the_key() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("model.toml"), model_toml()).unwrap();
+    let data = dir.path().join("jitter.csv");
+    std::fs::write(&data, csv(&rows(1, None), Export::Jitter, 1)).unwrap();
+    let model = dir.path().join("model.toml");
+    let out = mpm(&["diagnose", "--model", path(&model), "--data", path(&data)]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(stderr(&out).contains("resample"), "{}", stderr(&out));
+}
