@@ -173,7 +173,7 @@ pub fn resample_record(
         )));
     }
     for r in 1..rows {
-        if !(time[r] > time[r - 1]) {
+        if time[r].partial_cmp(&time[r - 1]) != Some(std::cmp::Ordering::Greater) {
             return Err(data_error(format!(
                 "line {}: time stamp {} is not after the one on line {} ({}); resampling needs \
                  increasing stamps",
@@ -194,7 +194,9 @@ pub fn resample_record(
     // Grid indices as f64, exact below 2^52: stamps of date-times in minutes
     // since 1970 are ~3e7.
     const LARGEST_INDEX: f64 = 4_503_599_627_370_496.0; // 2^52
-    if let Some(r) = (0..rows).find(|&r| !((time[r] / sample_time).abs() < LARGEST_INDEX)) {
+    if let Some(r) = (0..rows).find(|&r| {
+        (time[r] / sample_time).abs().partial_cmp(&LARGEST_INDEX) != Some(std::cmp::Ordering::Less)
+    }) {
         return Err(data_error(format!(
             "line {}: time stamp {} is too large to put on a grid of sample_time {sample_time}",
             record.lines[r], time[r]
@@ -288,6 +290,11 @@ pub fn resample_record(
 mod tests {
     use super::*;
 
+    /// Bit-equal: the values are copied or exact.
+    fn same(a: f64, b: f64) -> bool {
+        a.to_bits() == b.to_bits()
+    }
+
     fn record(time: &[f64], u: &[f64]) -> RecordedData {
         RecordedData {
             time: Some(time.to_vec()),
@@ -308,7 +315,7 @@ mod tests {
         for (got, want) in grid.inputs[0].iter().zip([2.0, 4.0, 6.0]) {
             assert!((got - want).abs() < 1e-12, "{got} {want}");
         }
-        assert_eq!(grid.outputs[0][1], -grid.inputs[0][1]);
+        assert!(same(grid.outputs[0][1], -grid.inputs[0][1]));
         // g = 1 and 2 lie after the row of line 3 (t = 0.9); g = 3 is line 5's.
         assert_eq!(grid.lines, [3, 3, 5]);
         assert_eq!(report.samples, 3);
@@ -357,14 +364,14 @@ mod tests {
         let (grid, report) =
             resample_record(&record(&time, &u), 1.0, Resample::Linear, 5.0).unwrap();
         // g = 1 lies between 0 and the NaN row, g = 2 after it: both missing.
-        assert_eq!(grid.inputs[0][0], 0.0);
+        assert!(same(grid.inputs[0][0], 0.0));
         assert!(grid.inputs[0][1].is_nan() && grid.inputs[0][2].is_nan());
-        assert_eq!(grid.inputs[0][3], 3.0);
+        assert!(same(grid.inputs[0][3], 3.0));
         assert_eq!(report.interpolated, 2);
         assert_eq!(report.interpolated_per_column, [0, 0]);
         // Held, g = 1 is the row at 0 (finite), g = 2 the NaN row's.
         let (grid, report) = resample_record(&record(&time, &u), 1.0, Resample::Hold, 5.0).unwrap();
-        assert_eq!(grid.inputs[0][1], 0.0);
+        assert!(same(grid.inputs[0][1], 0.0));
         assert!(grid.inputs[0][2].is_nan());
         assert_eq!(report.interpolated_per_column, [1, 1]);
     }
