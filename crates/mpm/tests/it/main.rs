@@ -10,6 +10,7 @@ mod exports;
 mod golden;
 mod historian;
 mod kinds;
+mod resample;
 mod screen;
 mod sweep;
 mod time_formats;

@@ -93,6 +93,18 @@ pub struct DataSettings {
     /// The zone of stamps without an offset (`time_zone`); `None`: UTC. A stamp
     /// with an offset is that instant whatever the zone.
     pub time_zone: Option<jiff::tz::TimeZone>,
+    /// How rows become samples on the model's grid (`resample = "none"`,
+    /// `"linear"`, `"hold"`). Default `none`: the rows are the samples.
+    pub resample: crate::recorded::Resample,
+    /// The longest step between rows that resampling fills (`max_gap`, model
+    /// time units); a longer one is a gap. Default
+    /// [`crate::recorded::MAX_GAP_SAMPLE_TIMES`] sample times.
+    pub max_gap: Option<f64>,
+    /// Above this share of interpolated or held grid samples in an output's
+    /// column or any input's, the output gets no confident location
+    /// (`max_interpolated_share`). Default
+    /// [`crate::recorded::MAX_INTERPOLATED_SHARE`].
+    pub max_interpolated_share: f64,
 }
 
 /// Default of [`DataSettings::max_screened_share`].
@@ -111,6 +123,9 @@ impl Default for DataSettings {
             tags: Vec::new(),
             time_format: None,
             time_zone: None,
+            resample: crate::recorded::Resample::None,
+            max_gap: None,
+            max_interpolated_share: crate::recorded::MAX_INTERPOLATED_SHARE,
         }
     }
 }

@@ -22,11 +22,16 @@ use crate::error::ScenarioError;
 use crate::format::ModelSpec;
 use crate::window::Window;
 
+mod resample;
 mod screen;
 mod stamps;
 
 use stamps::check_time;
 
+pub use resample::{
+    MAX_GAP_SAMPLE_TIMES, MAX_INTERPOLATED_SHARE, Resample, ResampleReport, grid_record,
+    interpolation_verdicts, resample_record,
+};
 pub use screen::{ScreenOutcome, ScreenVerdicts, UntestedOutput, screen_record, screen_settings};
 
 /// A step between stamps above this many sample times is a gap.
@@ -114,6 +119,11 @@ pub struct RecordReport {
     /// segment (the integrator's balance point is unknown); absent when none.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub detrended_outputs: Vec<usize>,
+    /// What `[data] resample` did (absent for `none`; set by the caller of
+    /// [`grid_record`]): the rows of the file put on the model's grid; `rows` and
+    /// every count above are then grid samples.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub resampled: Option<ResampleReport>,
 }
 
 /// Subtracts the least-squares line `a + b k` from `series`.
@@ -156,6 +166,7 @@ pub fn segment_record(
     record: &RecordedData,
     options: &RecordOptions,
 ) -> Result<(Window, RecordReport), ScenarioError> {
+    let sample_time = model.matrix.sample_time();
     let rows = record.lines.len();
     let n_u = model.matrix.inputs();
     let n_y = model.matrix.outputs();
@@ -173,7 +184,6 @@ pub fn segment_record(
             "recorded data: every column must have one value per row".to_owned(),
         ));
     }
-    let sample_time = model.matrix.sample_time();
     let breaks = match &record.time {
         Some(time) => check_time(
             time,

@@ -54,7 +54,9 @@ pub(super) fn check_time(
         if step < IRREGULAR_FACTOR * sample_time {
             return Err(data_error(format!(
                 "line {}: time stamp {} is only {step} time units after {} on line {} \
-                 (sample_time {sample_time}); the sampling is irregular there",
+                 (sample_time {sample_time}); the sampling is irregular there (compressed or \
+                 jittered stamps: set [data] resample = \"linear\" to put the rows on the \
+                 model's grid)",
                 lines[r],
                 stamp(r),
                 stamp(r - 1),
