@@ -19,18 +19,7 @@ fn write(dir: &Path, name: &str, bytes: impl AsRef<[u8]>) -> PathBuf {
 }
 
 fn diagnose(model: &Path, data: &Path, extra: &[&str]) -> std::process::Output {
-    mpm(&[
-        &[
-            "diagnose",
-            "--model",
-            path(model),
-            "--data",
-            path(data),
-            "--json",
-        ],
-        extra,
-    ]
-    .concat())
+    crate::diagnose_files(model, data, extra)
 }
 
 /// The JSON report of a successful run, with the data file's name replaced by

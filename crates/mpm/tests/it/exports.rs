@@ -61,18 +61,7 @@ fn minute_model(dir: &Path) -> PathBuf {
 }
 
 fn diagnose(model: &Path, data: &Path, extra: &[&str]) -> std::process::Output {
-    mpm(&[
-        &[
-            "diagnose",
-            "--model",
-            path(model),
-            "--data",
-            path(data),
-            "--json",
-        ],
-        extra,
-    ]
-    .concat())
+    crate::diagnose_files(model, data, extra)
 }
 
 fn json(out: &std::process::Output) -> Value {

@@ -120,20 +120,7 @@ fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
 }
 
 fn diagnose_json(model: &Path, data: &Path, extra: &[&str]) -> Value {
-    let out = mpm(&[
-        &[
-            "diagnose",
-            "--model",
-            path(model),
-            "--data",
-            path(data),
-            "--json",
-        ],
-        extra,
-    ]
-    .concat());
-    assert!(out.status.success(), "{}", stderr(&out));
-    serde_json::from_str(&stdout(&out)).unwrap()
+    crate::diagnose_report(model, data, extra)
 }
 
 fn located(report: &Value) -> (Value, Value) {

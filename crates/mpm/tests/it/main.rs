@@ -41,6 +41,29 @@ pub fn path(p: &Path) -> &str {
     p.to_str().expect("temporary paths are UTF-8")
 }
 
+/// `mpm diagnose --model MODEL --data DATA --json EXTRA…`.
+pub fn diagnose_files(model: &Path, data: &Path, extra: &[&str]) -> Output {
+    mpm(&[
+        &[
+            "diagnose",
+            "--model",
+            path(model),
+            "--data",
+            path(data),
+            "--json",
+        ],
+        extra,
+    ]
+    .concat())
+}
+
+/// The JSON report of [`diagnose_files`], which must succeed.
+pub fn diagnose_report(model: &Path, data: &Path, extra: &[&str]) -> serde_json::Value {
+    let out = diagnose_files(model, data, extra);
+    assert!(out.status.success(), "{}", stderr(&out));
+    serde_json::from_str(&stdout(&out)).expect("the report is JSON")
+}
+
 /// Asserts exit code 2, one message naming every `needles`, and no panic.
 pub fn assert_bad_input(output: &Output, needles: &[&str]) {
     let err = stderr(output);

@@ -9,7 +9,7 @@ use std::process::Command;
 
 use serde_json::Value;
 
-use crate::{assert_bad_input, mpm, path, stderr, stdout};
+use crate::{assert_bad_input, mpm, path};
 
 const EXAMPLE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/historian/");
 
@@ -68,20 +68,7 @@ fn model(dir: &Path, name: &str, scale: f64, data: &str) -> PathBuf {
 }
 
 fn report(model: &Path, data: &Path, extra: &[&str]) -> Value {
-    let out = mpm(&[
-        &[
-            "diagnose",
-            "--model",
-            path(model),
-            "--data",
-            path(data),
-            "--json",
-        ],
-        extra,
-    ]
-    .concat());
-    assert!(out.status.success(), "{}", stderr(&out));
-    let mut v: Value = serde_json::from_str(&stdout(&out)).unwrap();
+    let mut v = crate::diagnose_report(model, data, extra);
     v["notes"] = Value::Null;
     v["files"] = Value::Null;
     v

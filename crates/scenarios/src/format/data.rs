@@ -61,14 +61,18 @@ impl Context<'_> {
         if let Some(v) = r.flatline_time {
             settings.flatline_time = Some(time("data.flatline_time", v, true)?);
         }
-        if let Some(v) = r.max_screened_share {
-            if !(0.0..=1.0).contains(&v) {
-                return Err(bad(
-                    "data.max_screened_share".to_owned(),
+        let share = |key: &str, v: f64| {
+            if (0.0..=1.0).contains(&v) {
+                Ok(v)
+            } else {
+                Err(bad(
+                    key.to_owned(),
                     format!("{v}: expected a share between 0 and 1"),
-                ));
+                ))
             }
-            settings.max_screened_share = v;
+        };
+        if let Some(v) = r.max_screened_share {
+            settings.max_screened_share = share("data.max_screened_share", v)?;
         }
         if let Some(name) = &r.resample {
             settings.resample = crate::recorded::Resample::from_name(name).ok_or_else(|| {
@@ -79,13 +83,7 @@ impl Context<'_> {
             })?;
         }
         if let Some(v) = r.max_interpolated_share {
-            if !(0.0..=1.0).contains(&v) {
-                return Err(bad(
-                    "data.max_interpolated_share".to_owned(),
-                    format!("{v}: expected a share between 0 and 1"),
-                ));
-            }
-            settings.max_interpolated_share = v;
+            settings.max_interpolated_share = share("data.max_interpolated_share", v)?;
         }
         if let Some(v) = r.max_gap {
             settings.max_gap = Some(time("data.max_gap", v, false)?);
@@ -176,5 +174,49 @@ impl Context<'_> {
             tags.push((name.clone(), header.clone()));
         }
         Ok(tags)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::format::ModelSpec;
+    use crate::recorded::Resample;
+
+    fn model(data: &str) -> Result<ModelSpec, String> {
+        ModelSpec::from_toml(
+            &format!(
+                "sample_time = 2.0\n[model]\ninputs = [\"u1\"]\noutputs = [\"y1\"]\n\
+                 gain = [[2.0]]\ntau = [[3.0]]\ndelay = [[1.0]]\n[data]\n{data}\n"
+            ),
+            "m.toml",
+        )
+        .map_err(|e| e.to_string())
+    }
+
+    #[test]
+    fn the_resampling_keys_are_read_and_bad_values_name_their_key() {
+        let ok =
+            model("resample = \"hold\"\nmax_gap = 6.0\nmax_interpolated_share = 0.05").unwrap();
+        assert_eq!(ok.data.resample, Resample::Hold);
+        assert_eq!(ok.data.max_gap, Some(6.0));
+        assert!((ok.data.max_interpolated_share - 0.05).abs() < 1e-15);
+        let defaults = model("").unwrap();
+        assert_eq!(defaults.data.resample, Resample::None);
+        assert_eq!(defaults.data.max_gap, None);
+        for (data, key) in [
+            ("resample = \"spline\"", "data.resample"),
+            ("max_gap = 1.5", "data.max_gap"),
+            ("max_gap = -1.0", "data.max_gap"),
+            (
+                "max_interpolated_share = 1.5",
+                "data.max_interpolated_share",
+            ),
+            ("max_screened_share = -0.1", "data.max_screened_share"),
+        ] {
+            let err = model(data).unwrap_err();
+            assert!(err.contains(key), "{data}: {err}");
+        }
+        // A gap of exactly one sample time is allowed.
+        assert!(model("max_gap = 2.0").is_ok());
     }
 }
