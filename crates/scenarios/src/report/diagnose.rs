@@ -232,3 +232,52 @@ pub(super) fn channel_names(model: &ModelSpec) -> Vec<ChannelName> {
         })
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::channel_names;
+    use crate::format::ModelSpec;
+
+    #[test]
+    fn channel_names_of_a_12_by_12_model_are_unique_and_comma_separated_past_9() {
+        let n = 12;
+        let matrix = |v: f64| {
+            let row = format!("[{}]", vec![v.to_string(); n].join(", "));
+            format!("[{}]", vec![row; n].join(", "))
+        };
+        let names = |p: &str| {
+            (1..=n)
+                .map(|k| format!("\"{p}{k}\""))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        let model = ModelSpec::from_toml(
+            &format!(
+                "sample_time = 1.0\n[model]\ninputs = [{}]\noutputs = [{}]\ngain = {}\n\
+                 tau = {}\ndelay = {}\n",
+                names("u"),
+                names("y"),
+                matrix(1.0),
+                matrix(3.0),
+                matrix(1.0)
+            ),
+            "m",
+        )
+        .unwrap();
+        let channels = channel_names(&model);
+        assert_eq!(channels.len(), n * n);
+        let mut seen: Vec<&str> = channels.iter().map(|c| c.name.as_str()).collect();
+        seen.sort_unstable();
+        seen.dedup();
+        assert_eq!(seen.len(), n * n, "two channels share a name");
+        // (1, 11) and (11, 1): the names the old `G{}{}` made equal (G111).
+        let of = |o: usize, i: usize| &channels[(o - 1) * n + (i - 1)];
+        assert_eq!(of(1, 11).name, "G1,11");
+        assert_eq!(of(11, 1).name, "G11,1");
+        assert_eq!(of(3, 4).name, "G34");
+        assert_eq!(
+            (of(11, 1).output.as_str(), of(11, 1).input.as_str()),
+            ("y11", "u1")
+        );
+    }
+}
