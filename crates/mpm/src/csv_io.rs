@@ -104,8 +104,13 @@ pub fn write_ds(
     for (number, range) in window.segments.ranges().iter().enumerate() {
         for row in range.clone() {
             write!(out, "{}", recorded.data.lines[row])?;
-            if let Some(times) = &recorded.data.time_text {
-                write!(out, ",{}", times[row])?;
+            // The stamp as written; a resampled record's grid time as a number.
+            match (&recorded.data.time_text, &recorded.data.time) {
+                (Some(texts), _) => write!(out, ",{}", texts[row])?,
+                (None, Some(times)) if recorded.time_name.is_some() => {
+                    write!(out, ",{}", times[row])?
+                }
+                _ => {}
             }
             write!(out, ",{}", number + 1)?;
             for series in &window.disturbance {

@@ -174,3 +174,29 @@ fn without_resample_jittered_stamps_are_refused_and_the_message_names_the_key() 
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
     assert!(stderr(&out).contains("resample"), "{}", stderr(&out));
 }
+
+#[test]
+fn the_ds_csv_of_a_resampled_file_gives_each_sample_its_grid_time() {
+    let dir = tempfile::tempdir().unwrap();
+    setup(dir.path());
+    let out = dir.path().join("out");
+    let _ = diagnose(
+        dir.path(),
+        "few.csv",
+        &csv(&rows(7, None), Export::MissingRows(0.005), 7),
+        &["--out", path(&out)],
+    );
+    let ds = std::fs::read_to_string(out.join("ds.csv")).unwrap();
+    let mut lines = ds.lines();
+    assert!(
+        lines.next().unwrap().starts_with("line,grid_time,segment,"),
+        "{ds:.200}"
+    );
+    let times: Vec<f64> = lines
+        .map(|l| l.split(',').nth(1).unwrap().parse().unwrap())
+        .collect();
+    assert!(times.len() > 9000, "{}", times.len());
+    // One-minute grid: whole minutes, one apart.
+    assert!(times.iter().all(|t| t.fract().abs() < 1e-9));
+    assert!(times.windows(2).all(|w| ((w[1] - w[0]) - 1.0).abs() < 1e-9));
+}

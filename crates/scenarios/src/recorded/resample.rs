@@ -144,8 +144,8 @@ const MAX_GRID_SAMPLES: usize = crate::format::MAX_SIMULATED_SAMPLES;
 
 /// `record` on the grid of `sample_time` (grid times `g · sample_time`, the
 /// first at or after the first stamp). `record.time` must be present and
-/// increasing. A grid sample's line is the line of the row at or before it; its
-/// `time_text` the grid time as a number in the model's time unit.
+/// increasing. A grid sample's line is the line of the row at or before it; it has
+/// no `time_text` (its stamp is the grid time, quoted as a number).
 pub fn resample_record(
     record: &RecordedData,
     sample_time: f64,
@@ -235,10 +235,11 @@ pub fn resample_record(
         )));
     }
     let capacity = samples as usize;
+    let mut grid_time = Vec::with_capacity(capacity);
     let mut out = RecordedData {
-        time: Some(Vec::with_capacity(capacity)),
-        // Filled below: each grid time as a number, model time units.
-        time_text: Some(Vec::with_capacity(capacity)),
+        time: None,
+        // Grid times are quoted as the numbers of `time` (model time units).
+        time_text: None,
         inputs: vec![Vec::with_capacity(capacity); record.inputs.len()],
         outputs: vec![Vec::with_capacity(capacity); record.outputs.len()],
         lines: Vec::with_capacity(capacity),
@@ -260,11 +261,7 @@ pub fn resample_record(
         while g < to {
             let t = g * sample_time;
             let on_a = (t - t_a).abs() <= tolerance;
-            out.time.as_mut().expect("set above").push(t);
-            out.time_text
-                .as_mut()
-                .expect("set above")
-                .push(t.to_string());
+            grid_time.push(t);
             out.lines.push(record.lines[r]);
             if !on_a {
                 report.interpolated += 1;
@@ -289,6 +286,7 @@ pub fn resample_record(
             g += 1.0;
         }
     }
+    out.time = Some(grid_time);
     report.samples = out.lines.len();
     Ok((out, report))
 }
