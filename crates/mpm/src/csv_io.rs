@@ -9,17 +9,16 @@ use scenarios::{ClosedLoopData, ModelSpec, Sample};
 
 use crate::error::BadInput;
 
-mod cells;
-mod decode;
-#[cfg(test)]
-mod fuzz;
-mod header;
-mod header_rows;
-mod lines;
-mod read;
-mod stamps;
+pub use ingest::{ReadOptions, Recorded};
 
-pub use read::{ReadOptions, Recorded, read_recorded};
+/// Reads the model's columns and the time column from a data file (`-` for
+/// standard input; UTF-8 or UTF-16 with a byte-order mark, [`ingest::decode`]),
+/// through [`ingest::parse_recorded`]. Every error names the file, and where it
+/// applies the line, column and name.
+pub fn read_recorded(path: &Path, model: &ModelSpec, options: &ReadOptions) -> Result<Recorded> {
+    let text = read_data(path)?;
+    Ok(ingest::parse_recorded(&text, &shown(path), model, options)?)
+}
 
 /// The header of a simulated run's CSV: `t`, `r_<output>`, `<input>`, `<output>`,
 /// `v_<output>`, `ds_<output>`, `dither_<input>`, `load_<output>` (the dither and
@@ -151,7 +150,7 @@ fn read_data(path: &Path) -> Result<String> {
     } else {
         fs::read(path).map_err(|err| BadInput::new(format!("{name}: cannot read: {err}")))?
     };
-    decode::decode(bytes, &name)
+    Ok(ingest::decode(bytes, &name)?)
 }
 
 /// A file a model file names (`model.step_response_file`), read beside the model

@@ -24,7 +24,7 @@ impl std::error::Error for BadInput {}
 /// library's input errors), 1 otherwise.
 pub fn exit_code(err: &anyhow::Error) -> i32 {
     for cause in err.chain() {
-        if cause.is::<BadInput>() {
+        if cause.is::<BadInput>() || cause.is::<ingest::IngestError>() {
             return 2;
         }
         if let Some(scenario) = cause.downcast_ref::<scenarios::ScenarioError>() {

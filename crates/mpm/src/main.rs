@@ -13,7 +13,6 @@ mod out_dir;
 mod output;
 mod progress;
 mod text;
-mod time;
 
 use std::process::ExitCode;
 

@@ -3,9 +3,11 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Result;
-use scenarios::{ModelSpec, Window};
+use scenarios::ModelSpec;
 
-use crate::csv_io::{ReadOptions, Recorded, read_recorded, read_source, shown, write_ds};
+use ingest::Prepared;
+
+use crate::csv_io::{ReadOptions, read_recorded, read_source, shown, write_ds};
 use crate::error::BadInput;
 use crate::out_dir::OutDir;
 use crate::output::{to_stdout, write_json};
@@ -138,70 +140,10 @@ fn parse_delimiter(text: &str) -> Result<u8> {
     }
 }
 
-/// A file read, screened, split into segments, with its ds.
-struct Prepared {
-    recorded: Recorded,
-    screen: scenarios::ScreenOutcome,
-    window: Window,
-    record: scenarios::RecordReport,
-}
-
+/// A data file read and made ready for the methods ([`ingest::prepare`]).
 fn prepare(path: &Path, model: &ModelSpec, options: &ReadOptions, skip: usize) -> Result<Prepared> {
-    let name = shown(path);
-    let mut recorded = read_recorded(path, model, options)?;
-    let rows = recorded.data.lines.len();
-    if skip >= rows {
-        return Err(BadInput::new(format!(
-            "{name}: --skip {skip} drops every row (the file has {rows} data rows)"
-        ))
-        .into());
-    }
-    let flags = std::mem::take(&mut recorded.flags);
-    let screen = scenarios::screen_record(model, &mut recorded.data, flags)
-        .map_err(|err| BadInput::new(format!("{name}: {err}")))?;
-    let mut screen = screen;
-    let resampled = scenarios::grid_record(model, &recorded.data)
-        .map_err(|err| BadInput::new(format!("{name}: {err}")))?;
-    if let Some((_, resample)) = &resampled {
-        // The grid replaces the rows: the ds CSV gives each sample's grid time
-        // (model time units) beside the line of the row at or before it.
-        recorded.time_name = Some("grid_time".to_owned());
-        let names: Vec<&str> = model
-            .input_names
-            .iter()
-            .chain(&model.output_names)
-            .map(String::as_str)
-            .collect();
-        for weak in scenarios::interpolation_verdicts(
-            resample,
-            &names,
-            model.output_names.len(),
-            model.data.max_interpolated_share,
-        ) {
-            if !screen
-                .verdicts
-                .weakened
-                .iter()
-                .any(|w| w.output == weak.output)
-            {
-                screen.verdicts.weakened.push(weak);
-            }
-        }
-    }
-    let (grid, resample) = resampled.unzip();
-    if let Some(grid) = grid {
-        recorded.data = grid;
-    }
-    let (window, mut record) =
-        scenarios::segment_record(model, &recorded.data, &scenarios::RecordOptions { skip })
-            .map_err(|err| BadInput::new(format!("{name}: {err}")))?;
-    record.resampled = resample;
-    Ok(Prepared {
-        recorded,
-        screen,
-        window,
-        record,
-    })
+    let recorded = read_recorded(path, model, options)?;
+    Ok(ingest::prepare(recorded, &shown(path), model, skip)?)
 }
 
 pub fn run(args: DiagnoseArgs) -> Result<()> {
@@ -266,70 +208,11 @@ pub fn run(args: DiagnoseArgs) -> Result<()> {
         .as_deref()
         .map(|path| prepare(path, &model, &baseline_options, baseline_skip))
         .transpose()?;
-    // An output the screen made untestable in either file is not tested.
-    let mut verdicts = data.screen.verdicts.clone();
-    if let Some(b) = &base {
-        for u in &b.screen.verdicts.untested {
-            if !verdicts.untested.iter().any(|d| d.output == u.output) {
-                verdicts.untested.push(scenarios::UntestedOutput {
-                    output: u.output,
-                    reason: format!("in the baseline, {}", u.reason),
-                });
-            }
-        }
-        // So does a baseline output its screen or resampling weakened.
-        for w in &b.screen.verdicts.weakened {
-            if !verdicts.weakened.iter().any(|d| d.output == w.output) {
-                verdicts.weakened.push(scenarios::UntestedOutput {
-                    output: w.output,
-                    reason: format!("in the baseline, {}", w.reason),
-                });
-            }
-        }
-    }
-    let mut report = scenarios::diagnose_screened(
-        &model,
-        &data.window,
-        base.as_ref().map(|b| &b.window),
-        &verdicts,
-    )
-    .map_err(|err| {
-        let files = match &args.baseline {
-            Some(b) => format!("{} with baseline {}", shown(&args.data), shown(b)),
-            None => shown(&args.data),
-        };
-        BadInput::new(format!("{files}: {err}"))
-    })?;
-    let mut notes = data.recorded.notes.clone();
-    let data_name = shown(&args.data);
-    notes.extend(
-        data.screen
-            .summary
-            .iter()
-            .map(|line| format!("{data_name}: screen: {line}")),
-    );
-    if let Some(b) = &base {
-        notes.extend(b.recorded.notes.iter().cloned());
-        let base_name = args.baseline.as_deref().map(shown).unwrap_or_default();
-        notes.extend(
-            b.screen
-                .summary
-                .iter()
-                .map(|line| format!("{base_name}: screen: {line}")),
-        );
-    }
-    notes.append(&mut report.notes);
-    report.notes = notes;
+    let mut report = ingest::diagnose(&model, &data, base.as_ref())?;
     report.settings.skip = Some(args.skip);
     report.settings.baseline_skip = args.baseline.as_ref().map(|_| baseline_skip);
     report.settings.from = options.from.clone();
     report.settings.to = options.to.clone();
-    report.settings.settling_samples = Some(data.record.settling_samples);
-    report.segments = Some(scenarios::SegmentsReport {
-        data: data.record.clone(),
-        baseline: base.as_ref().map(|b| b.record.clone()),
-    });
-    report.quality = Some(data.screen.screen.rows.clone());
     report.files = Some(scenarios::FilesReport {
         model: model_name,
         data: shown(&args.data),

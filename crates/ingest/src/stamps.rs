@@ -42,15 +42,50 @@ impl TimeColumn {
         self.read(raw, true)
     }
 
+    /// One stamp of a table in memory in order ([`DateTimes::parse_nanos`]):
+    /// seconds since 1970 and the stamp's text.
+    pub(super) fn parse_nanos(&mut self, nanos: i64, zoned: bool) -> Result<(f64, String), String> {
+        self.need_unit()?;
+        let read = self.date_times.parse_nanos(nanos, zoned)?;
+        self.kind_is(true)?;
+        Ok(read)
+    }
+
+    /// One stamp of a table in memory that is a number (model time units).
+    pub(super) fn number(&mut self, value: f64) -> Result<f64, String> {
+        if !value.is_finite() {
+            return Err("not a time: expected a finite number (model time units)".to_owned());
+        }
+        self.kind_is(false)?;
+        Ok(value)
+    }
+
+    fn need_unit(&self) -> Result<(), String> {
+        if self.unit_seconds.is_none() {
+            return Err("a date-time stamp needs the model's time unit: add \
+                        `time_unit = \"min\"` (or \"s\", \"h\", \"d\") to the model file's \
+                        [analysis] table"
+                .to_owned());
+        }
+        Ok(())
+    }
+
+    /// The column is all date-times (`date`) or all numbers.
+    fn kind_is(&mut self, date: bool) -> Result<(), String> {
+        match self.kind {
+            None => self.kind = Some(date),
+            Some(k) if k != date => {
+                return Err("the time column mixes numbers and date-times".to_owned());
+            }
+            Some(_) => {}
+        }
+        Ok(())
+    }
+
     fn read(&mut self, raw: &str, bound: bool) -> Result<f64, String> {
         let date = self.date_times.is_date_time(raw);
         let value = if date {
-            if self.unit_seconds.is_none() {
-                return Err("a date-time stamp needs the model's time unit: add \
-                            `time_unit = \"min\"` (or \"s\", \"h\", \"d\") to the model file's \
-                            [analysis] table"
-                    .to_owned());
-            }
+            self.need_unit()?;
             if bound {
                 self.date_times.parse_bound(raw)?
             } else {
@@ -67,13 +102,7 @@ impl TimeColumn {
                 }
             }
         };
-        match self.kind {
-            None => self.kind = Some(date),
-            Some(k) if k != date => {
-                return Err("the time column mixes numbers and date-times".to_owned());
-            }
-            Some(_) => {}
-        }
+        self.kind_is(date)?;
         Ok(value)
     }
 

@@ -14,12 +14,12 @@
 
 use std::iter::Peekable;
 
-use anyhow::Result;
+use crate::Result;
 use csv::StringRecord;
 
-use super::cells::{decimal_comma, grouped};
-use super::lines::{LineCounter, line_text};
-use crate::error::BadInput;
+use crate::IngestError;
+use crate::cells::{decimal_comma, grouped};
+use crate::lines::{LineCounter, line_text};
 
 /// The most header rows detected; a file with more needs `--header-rows`.
 pub(super) const MAX_DETECTED: usize = 10;
@@ -92,7 +92,7 @@ where
                     }
                     Some(Err(err)) => {
                         let at = err.position().map_or(0, |p| p.byte() as usize);
-                        return Err(BadInput::new(format!(
+                        return Err(IngestError::new(format!(
                             "{shown}: line {}: {err}",
                             lines.line_at(at)
                         ))
@@ -150,7 +150,7 @@ impl HeaderRows {
 #[cfg(test)]
 mod tests {
     use super::{MAX_DETECTED, looks_like_header, skip};
-    use crate::csv_io::lines::LineCounter;
+    use crate::lines::LineCounter;
     use csv::StringRecord;
 
     fn row(cells: &[&str]) -> StringRecord {

@@ -14,9 +14,9 @@
 //!   is the decimal-comma error. Unquoted, `3,498.89` is two fields of a
 //!   comma-separated file, so a grouped number must be quoted to be one.
 
-use anyhow::Result;
+use crate::Result;
 
-use crate::error::BadInput;
+use crate::IngestError;
 
 /// Separators written between groups of three digits besides `,` and `.`: a
 /// space, a no-break space, a narrow no-break space.
@@ -160,7 +160,7 @@ impl<'a> CellReader<'a> {
                 self.decimal_cells += 1;
                 return Ok(value(&raw.replace(',', "."), self.bad_values));
             }
-            return Err(BadInput::new(format!(
+            return Err(IngestError::new(format!(
                 "{shown}: {at}: `{raw}` looks like a number with a decimal comma (or, with \
                  three digits after the comma, a thousands separator); mpm reads a decimal \
                  point unless the file is `;`-separated or --decimal-comma is given, and a \

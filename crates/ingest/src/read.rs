@@ -2,18 +2,16 @@
 //! cell through the data screen's classification, and what a user should know
 //! about the file as notes.
 
-use std::path::Path;
-
-use anyhow::{Result, anyhow};
+use crate::Result;
 use scenarios::{ModelSpec, RecordedData};
 
-use super::cells::{At, CellReader};
-use super::header::{columns, guess_delimiter};
-use super::header_rows;
-use super::lines::{LineCounter, field_is_quoted};
-use super::stamps::TimeColumn;
-use super::{read_data, shown};
-use crate::error::BadInput;
+use crate::IngestError;
+use crate::cells::{At, CellReader};
+use crate::header::{columns, guess_delimiter};
+use crate::header_rows;
+use crate::lines::{LineCounter, field_is_quoted};
+use crate::rows::Rows;
+use crate::stamps::TimeColumn;
 
 /// How to read a data file.
 #[derive(Debug, Clone, Default)]
@@ -58,15 +56,9 @@ pub struct Recorded {
 }
 
 /// Reads the model's input and output columns (found by name) and the time column
-/// from a CSV file (`-` for standard input; UTF-8 or UTF-16 with a byte-order
-/// mark, [`super::read_data`]). Every error names the file, and where it
-/// applies the line, column and name.
-pub fn read_recorded(path: &Path, model: &ModelSpec, options: &ReadOptions) -> Result<Recorded> {
-    let text = read_data(path)?;
-    parse_recorded(&text, &shown(path), model, options)
-}
-
-/// [`read_recorded`] on text already in memory; `shown` names it in messages.
+/// from a CSV file's text (UTF-8; [`crate::decode`] makes it from a file's
+/// bytes); `shown` names the file in messages. Every error names the file, and
+/// where it applies the line, column and name.
 pub fn parse_recorded(
     text: &str,
     shown: &str,
@@ -97,7 +89,7 @@ pub fn parse_recorded(
         .from_reader(text.as_bytes());
     let header = reader
         .headers()
-        .map_err(|err| BadInput::new(format!("{shown}: cannot read the header row: {err}")))?
+        .map_err(|err| IngestError::new(format!("{shown}: cannot read the header row: {err}")))?
         .clone();
     let names: Vec<&str> = header.iter().collect();
     let mut lines = LineCounter::new(text);
@@ -153,7 +145,7 @@ pub fn parse_recorded(
         let first_cell = first.as_ref().and_then(|r| r.get(col)).unwrap_or("");
         if stamps.date_times().needs_day_order(first_cell) {
             decide_day_order(text, delimiter, col, stamps).map_err(|why| {
-                BadInput::new(format!(
+                IngestError::new(format!(
                     "{shown}: column {} (`{}`): {why}",
                     col + 1,
                     names[col]
@@ -167,36 +159,25 @@ pub fn parse_recorded(
                 .map(|text| {
                     stamps
                         .parse_bound(text.trim())
-                        .map_err(|why| BadInput::new(format!("{flag} {text}: {why}")).into())
+                        .map_err(|why| IngestError::new(format!("{flag} {text}: {why}")).into())
                 })
                 .transpose()
         };
     if stamps.is_none() && (options.from.is_some() || options.to.is_some()) {
-        return Err(BadInput::new(format!(
+        return Err(IngestError::new(format!(
             "{shown}: {from_flag}/{to_flag} need a time column (a header `t`, `time`, `timestamp`, `date` \
              or `datetime`, or name it with --time-column)"
         ))
         .into());
     }
     let used: Vec<usize> = input_cols.iter().chain(&output_cols).copied().collect();
-    let n_u = input_cols.len();
-    let mut data = RecordedData {
-        time: stamps.as_ref().map(|_| Vec::new()),
-        inputs: vec![Vec::new(); n_u],
-        outputs: vec![Vec::new(); output_cols.len()],
-        lines: Vec::new(),
-        time_text: stamps.as_ref().map(|_| Vec::new()),
-    };
-    let mut repeated = 0usize;
+    let mut rows = Rows::new(shown, input_cols.len(), output_cols.len(), stamps.is_some());
     // A decimal comma cannot be a `;` file's delimiter, so it is read there.
     let comma_decimals = options.decimal_comma || delimiter == b';';
     let mut cells = CellReader::new(&model.data.bad_values, comma_decimals);
     let mut values = vec![0.0; used.len()];
     let mut kinds: Vec<Option<quality::Kind>> = vec![None; used.len()];
-    let mut flags: Vec<Vec<Option<quality::Kind>>> = vec![Vec::new(); used.len()];
-    let mut from_to: Option<(Option<f64>, Option<f64>)> = None;
-    // The last row kept with a stamp: its time, the stamp as written, its line.
-    let mut previous: Option<(f64, String, usize)> = None;
+    let mut bounded = false;
     while let Some(record) = records.next() {
         let record = match record {
             Ok(record) => record,
@@ -223,18 +204,17 @@ pub fn parse_recorded(
                     break;
                 }
                 // Before any data row, a short row is most often a units row.
-                let hint = if data.lines.is_empty()
+                let hint = if rows.data.lines.is_empty()
                     && matches!(err.kind(), csv::ErrorKind::UnequalLengths { .. })
                 {
                     " (a units or description row under the header? --header-rows N skips N rows)"
                 } else {
                     ""
                 };
-                return Err(BadInput::new(format!(
+                return Err(IngestError::new(format!(
                     "{shown}: line {line}: {}{hint}",
                     csv_error_text(&err)
-                ))
-                .into());
+                )));
             }
         };
         let record_start = record.position().map_or(0, |p| p.byte() as usize);
@@ -249,90 +229,40 @@ pub fn parse_recorded(
             let quoted = || field_is_quoted(text, record_start, col, delimiter);
             (*value, *kind) = cells.read(raw, quoted, &at, shown)?;
         }
-        let mut time_value = None;
+        let mut stamp = None;
         if let (Some(col), Some(stamps)) = (time_col, stamps.as_mut()) {
             let raw = record.get(col).unwrap_or("");
             let t = stamps.parse(raw).map_err(|why| {
-                BadInput::new(format!(
+                IngestError::new(format!(
                     "{shown}: line {line}, column {} (`{}`): `{raw}`: {why}",
                     col + 1,
                     names[col]
                 ))
             })?;
-            let (from, to) = match from_to {
-                Some(b) => b,
-                None => {
-                    let b = (
-                        bounds(&options.from, from_flag, stamps)?,
-                        bounds(&options.to, to_flag, stamps)?,
-                    );
-                    from_to = Some(b);
-                    b
-                }
-            };
-            if from.is_some_and(|f| t < f) || to.is_some_and(|x| t > x) {
-                continue;
+            // The bounds are read in the column's form, known from its first stamp.
+            if !bounded {
+                rows.window = (
+                    bounds(&options.from, from_flag, stamps)?,
+                    bounds(&options.to, to_flag, stamps)?,
+                );
+                bounded = true;
             }
-            if let Some((before, before_raw, before_line)) = &previous {
-                if t.total_cmp(before).is_eq() {
-                    // A row repeated by the logger: same stamp, same values.
-                    // Dropped, so the samples keep their places.
-                    if same_values(&values, &data) {
-                        repeated += 1;
-                        continue;
-                    }
-                    return Err(BadInput::new(format!(
-                        "{shown}: lines {before_line} and {line} have the same time stamp \
-                         (`{before_raw}`, `{raw}`) but different values; one row per stamp \
-                         is needed (remove one of them)"
-                    ))
-                    .into());
-                }
-                if t < *before {
-                    return Err(BadInput::new(format!(
-                        "{shown}: line {line}: time stamp `{raw}` is before `{before_raw}` on \
-                         line {before_line}; stamps must increase (export oldest first; local \
-                         time across a daylight-saving change needs its UTC offset in the \
-                         stamps)"
-                    ))
-                    .into());
-                }
-            }
-            previous = Some((t, raw.to_owned(), line));
-            time_value = Some((t, raw.to_owned()));
+            stamp = Some((t, raw));
         }
-        if let Some((t, raw)) = time_value {
-            data.time.as_mut().expect("a time column").push(t);
-            data.time_text.as_mut().expect("a time column").push(raw);
-        }
-        for (column, kind) in flags.iter_mut().zip(&kinds) {
-            column.push(*kind);
-        }
-        for (k, v) in values.iter().enumerate() {
-            if k < n_u {
-                data.inputs[k].push(*v);
-            } else {
-                data.outputs[k - n_u].push(*v);
-            }
-        }
-        data.lines.push(line);
+        rows.push(line, stamp, &values, &kinds)?;
     }
-    if data.lines.is_empty() {
+    if rows.data.lines.is_empty() {
         let why = if options.from.is_some() || options.to.is_some() {
             &format!(" in the {from_flag}/{to_flag} window")
         } else {
             " after the header"
         };
-        return Err(anyhow!(BadInput::new(format!(
-            "{shown}: no data rows{why}"
-        ))));
+        return Err(IngestError::new(format!("{shown}: no data rows{why}")));
     }
     cells.notes(shown, options.decimal_comma, &mut notes);
-    if repeated > 0 {
-        notes.push(format!(
-            "{shown}: {repeated} rows repeat the row before them (same stamp, same values) and were dropped"
-        ));
-    }
+    notes.extend(rows.note());
+    let flags = std::mem::take(&mut rows.flags);
+    let mut data = rows.data;
     // Date-times become model time units relative to the first stamp.
     if let (Some(stamps), Some(time)) = (&stamps, data.time.as_mut()) {
         stamps.finish(time);
@@ -364,16 +294,6 @@ fn decide_day_order(
         (line, record.get(col).unwrap_or("").to_owned())
     });
     stamps.date_times().decide_day_order(cells)
-}
-
-/// The row's values equal the last row kept, bit for bit (NaN cells alike).
-fn same_values(values: &[f64], data: &RecordedData) -> bool {
-    let mut last = data.inputs.iter().chain(&data.outputs).map(|s| s.last());
-    values.iter().all(|v| {
-        last.next()
-            .flatten()
-            .is_some_and(|l| l.to_bits() == v.to_bits())
-    })
 }
 
 fn csv_error_text(err: &csv::Error) -> String {

@@ -10,10 +10,10 @@
 //! and whose first cell is a date-time (with a note). A column that looks like
 //! time and is not read is named in a note, never ignored silently.
 
-use anyhow::Result;
+use crate::Result;
 use scenarios::ModelSpec;
 
-use crate::error::BadInput;
+use crate::IngestError;
 use crate::time::{is_date_time, looks_like_iso};
 
 /// Header names (trimmed, lower case) read as the time column.
@@ -89,7 +89,7 @@ pub(super) fn columns(
 ) -> Result<Columns> {
     for (index, name) in names.iter().enumerate() {
         if let Some(first) = names[..index].iter().position(|n| n == name) {
-            return Err(BadInput::new(format!(
+            return Err(IngestError::new(format!(
                 "{shown}: line 1: column `{name}` appears twice (columns {} and {}); \
                  every column needs its own name",
                 first + 1,
@@ -104,10 +104,10 @@ pub(super) fn columns(
         } else {
             ""
         };
-        anyhow::Error::from(BadInput::new(format!(
+        IngestError::new(format!(
             "{shown}: no column `{name}` ({role}); the header has: {}{one_column}",
             names.join(", ")
-        )))
+        ))
     };
     let mut folded = Vec::new();
     let mut find = |name: &str, role: String| -> Result<usize> {
@@ -128,7 +128,7 @@ pub(super) fn columns(
                 Some((_, header)) => missing(header, format!("[tags] {name}, {role}")),
                 None => missing(name, role),
             }),
-            several => Err(BadInput::new(format!(
+            several => Err(IngestError::new(format!(
                 "{shown}: line 1: {} all match `{wanted}` ({role}); name its column in the \
                  model file's [tags] table",
                 several
@@ -198,7 +198,7 @@ fn named_time_column(
     names: &[&str],
     name: &str,
     shown: &str,
-    missing: &dyn Fn(&str, String) -> anyhow::Error,
+    missing: &dyn Fn(&str, String) -> IngestError,
 ) -> Result<usize> {
     if let Some(c) = names.iter().position(|h| *h == name) {
         return Ok(c);
@@ -248,12 +248,12 @@ fn found_time_column(
     Ok(by_content)
 }
 
-fn two_time_columns(names: &[&str], columns: &[usize], shown: &str) -> anyhow::Error {
+fn two_time_columns(names: &[&str], columns: &[usize], shown: &str) -> IngestError {
     let list: Vec<String> = columns
         .iter()
         .map(|&c| format!("`{}` (column {})", names[c], c + 1))
         .collect();
-    BadInput::new(format!(
+    IngestError::new(format!(
         "{shown}: line 1: {} all look like the time column; name the one to read with \
          --time-column (mpm reads one column of whole stamps: a date and a time of day in \
          two columns must be joined in the export)",

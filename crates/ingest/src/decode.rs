@@ -10,11 +10,11 @@
 //! A file with a NUL byte and no byte-order mark is UTF-16 without its mark,
 //! and is refused too.
 
-use anyhow::Result;
+use crate::Result;
 use encoding_rs::{DecoderResult, Encoding, UTF_16BE, UTF_16LE};
 
-use super::lines::LineCounter;
-use crate::error::BadInput;
+use crate::IngestError;
+use crate::lines::LineCounter;
 
 /// The advice of every refusal.
 const EXPORT_UTF8: &str = "export the file as UTF-8 (or UTF-16 with a byte-order mark)";
@@ -25,7 +25,7 @@ fn line_of(text: &str) -> usize {
 }
 
 /// `bytes` as text (see the module doc); `shown` names the file in errors.
-pub(super) fn decode(bytes: Vec<u8>, shown: &str) -> Result<String> {
+pub fn decode(bytes: Vec<u8>, shown: &str) -> Result<String> {
     let utf16: Option<(&'static Encoding, usize)> = match bytes.as_slice() {
         [0xFF, 0xFE, ..] => Some((UTF_16LE, 2)),
         [0xFE, 0xFF, ..] => Some((UTF_16BE, 2)),
@@ -46,7 +46,7 @@ pub(super) fn decode(bytes: Vec<u8>, shown: &str) -> Result<String> {
             if bom == 0
                 && let Some(nul) = text.find('\0')
             {
-                return Err(BadInput::new(format!(
+                return Err(IngestError::new(format!(
                     "{shown}: byte {nul} (line {}) is a NUL byte: UTF-16 text without a \
                      byte-order mark? {EXPORT_UTF8}",
                     line_of(&text[..nul])
@@ -59,7 +59,7 @@ pub(super) fn decode(bytes: Vec<u8>, shown: &str) -> Result<String> {
             let bytes = err.as_bytes();
             let valid = err.utf8_error().valid_up_to();
             let prefix = std::str::from_utf8(&bytes[..valid]).unwrap_or("");
-            Err(BadInput::new(format!(
+            Err(IngestError::new(format!(
                 "{shown}: byte {} (line {}) is 0x{:02X}, which is not UTF-8 text; {EXPORT_UTF8}",
                 valid + bom,
                 line_of(prefix),
@@ -80,14 +80,14 @@ fn decode_utf16(
     let mut decoder = encoding.new_decoder_without_bom_handling();
     let capacity = decoder
         .max_utf8_buffer_length_without_replacement(bytes.len())
-        .ok_or_else(|| BadInput::new(format!("{shown}: too large to decode")))?;
+        .ok_or_else(|| IngestError::new(format!("{shown}: too large to decode")))?;
     let mut text = String::with_capacity(capacity);
     let (result, read) = decoder.decode_to_string_without_replacement(bytes, &mut text, true);
     match result {
         DecoderResult::InputEmpty => Ok(text),
         DecoderResult::Malformed(length, after) => {
             let offset = bom + read - usize::from(after) - usize::from(length);
-            Err(BadInput::new(format!(
+            Err(IngestError::new(format!(
                 "{shown}: byte {offset} (line {}) is not {} text (an unpaired surrogate or a \
                  last odd byte); {EXPORT_UTF8}",
                 line_of(&text),
@@ -96,7 +96,7 @@ fn decode_utf16(
             .into())
         }
         // The buffer holds the whole text: the worst case was asked for.
-        DecoderResult::OutputFull => Err(BadInput::new(format!(
+        DecoderResult::OutputFull => Err(IngestError::new(format!(
             "{shown}: cannot decode the {} text",
             encoding.name()
         ))
@@ -106,7 +106,7 @@ fn decode_utf16(
 
 #[cfg(test)]
 mod tests {
-    use super::decode;
+    use crate::decode;
 
     fn utf16(text: &str, big_endian: bool) -> Vec<u8> {
         let mut bytes = if big_endian {

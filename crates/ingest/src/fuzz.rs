@@ -9,8 +9,8 @@
 use proptest::prelude::*;
 use scenarios::ModelSpec;
 
-use super::decode::decode;
-use super::read::{ReadOptions, parse_recorded};
+use crate::decode::decode;
+use crate::read::{ReadOptions, parse_recorded};
 
 fn model() -> ModelSpec {
     ModelSpec::from_toml(

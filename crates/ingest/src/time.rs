@@ -148,6 +148,23 @@ impl DateTimes {
         }
     }
 
+    /// The next stamp of a table in memory, given as nanoseconds since
+    /// 1970-01-01T00:00:00: an instant when `zoned` (a pandas time stamp with a
+    /// zone), else a wall-clock time (the digits of a stamp without a zone),
+    /// placed in the zone like a file's local stamp. Seconds since 1970, and
+    /// the stamp as ISO 8601 text for messages and reports.
+    pub fn parse_nanos(&mut self, nanos: i64, zoned: bool) -> Result<(f64, String), String> {
+        let stamp = Timestamp::from_nanosecond(i128::from(nanos)).map_err(|err| err.to_string())?;
+        if zoned {
+            let t = seconds(stamp);
+            self.local.record(t);
+            Ok((t, stamp.to_string()))
+        } else {
+            let civil = Offset::UTC.to_datetime(stamp);
+            Ok((self.local.next(civil)?, civil.to_string()))
+        }
+    }
+
     /// A `--from`/`--to` bound: in the column's form, or ISO 8601; a bound in
     /// the repeated autumn hour is its first pass.
     pub fn parse_bound(&mut self, raw: &str) -> Result<f64, String> {

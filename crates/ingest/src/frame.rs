@@ -1,0 +1,254 @@
+//! A table already in memory — a pandas DataFrame, a dict of NumPy arrays —
+//! read like a data file: the model's columns found by tag ([`crate::header`]),
+//! the time column by name, by the table's index, or as the one column of
+//! date-times; every cell classified (NaN and `[data] bad_values` are
+//! missing); the stamps through the same window, repeat and order checks as a
+//! file's ([`crate::rows`]). The columns are borrowed: nothing is copied but
+//! the values kept.
+
+use scenarios::ModelSpec;
+
+use crate::header::{TIME_NAMES, columns};
+use crate::rows::Rows;
+use crate::stamps::TimeColumn;
+use crate::{IngestError, ReadOptions, Recorded, Result};
+
+/// One column of a table in memory.
+#[derive(Debug, Clone, Copy)]
+pub enum FrameColumn<'a> {
+    /// Numbers: values of a tag, or times in model time units.
+    Numbers(&'a [f64]),
+    /// Date-times as nanoseconds since 1970-01-01T00:00:00 (NumPy's
+    /// `datetime64[ns]`): instants when `zoned` (a column with a time zone,
+    /// given in UTC), else wall-clock times, read in `[data] time_zone` like a
+    /// file's stamps without an offset. `i64::MIN` (NaT) is no time.
+    Nanos {
+        /// The nanoseconds.
+        values: &'a [i64],
+        /// The values are instants (UTC).
+        zoned: bool,
+    },
+}
+
+impl FrameColumn<'_> {
+    fn len(&self) -> usize {
+        match self {
+            Self::Numbers(v) => v.len(),
+            Self::Nanos { values, .. } => values.len(),
+        }
+    }
+}
+
+/// A table in memory: named columns of equal length, and an index (a pandas
+/// `DatetimeIndex`, or a numeric index named like a time column).
+#[derive(Debug, Clone, Default)]
+pub struct Frame<'a> {
+    /// The columns' names, in table order.
+    pub names: Vec<String>,
+    /// The columns, as `names`.
+    pub columns: Vec<FrameColumn<'a>>,
+    /// The index: its name (empty when it has none) and its values.
+    pub index: Option<(String, FrameColumn<'a>)>,
+}
+
+/// Reads the model's columns and the time from `frame` ([`crate::frame`]);
+/// `shown` names the table in messages, which give 1-based row numbers where a
+/// file's give lines. Of `options`, `time_column`, `from`, `to`, `baseline`,
+/// `time_zone` apply.
+pub fn read_frame(
+    frame: &Frame<'_>,
+    shown: &str,
+    model: &ModelSpec,
+    options: &ReadOptions,
+) -> Result<Recorded> {
+    if frame.names.len() != frame.columns.len() {
+        return Err(IngestError::new(format!(
+            "{shown}: {} column names for {} columns",
+            frame.names.len(),
+            frame.columns.len()
+        )));
+    }
+    let rows_n = frame
+        .columns
+        .first()
+        .or(frame.index.as_ref().map(|(_, c)| c))
+        .map_or(0, FrameColumn::len);
+    let lengths = frame
+        .columns
+        .iter()
+        .zip(&frame.names)
+        .map(|(c, n)| (c.len(), n.as_str()));
+    let index = frame.index.as_ref().map(|(n, c)| (c.len(), n.as_str()));
+    if let Some((len, name)) = lengths.chain(index).find(|(len, _)| *len != rows_n) {
+        return Err(IngestError::new(format!(
+            "{shown}: column `{name}` has {len} rows, the first has {rows_n}"
+        )));
+    }
+    let mut notes = Vec::new();
+    let names: Vec<&str> = frame.names.iter().map(String::as_str).collect();
+    let found = columns(
+        &names,
+        None,
+        model,
+        options.time_column.as_deref(),
+        shown,
+        &mut notes,
+    )?;
+    let used: Vec<usize> = found.inputs.iter().chain(&found.outputs).copied().collect();
+    let mut values_of = Vec::with_capacity(used.len());
+    for &c in &used {
+        match frame.columns[c] {
+            FrameColumn::Numbers(values) => values_of.push(values),
+            FrameColumn::Nanos { .. } => {
+                return Err(IngestError::new(format!(
+                    "{shown}: column `{}` holds date-times, not a tag's values",
+                    names[c]
+                )));
+            }
+        }
+    }
+    let (time, time_name) = time_of(frame, &found.time, &used, shown, &mut notes)?;
+    let (from_flag, to_flag) = if options.baseline {
+        ("--baseline-from", "--baseline-to")
+    } else {
+        ("--from", "--to")
+    };
+    let mut stamps = time.map(|_| {
+        TimeColumn::new(
+            model.analysis.time_unit_seconds,
+            None,
+            options
+                .time_zone
+                .clone()
+                .or_else(|| model.data.time_zone.clone()),
+        )
+    });
+    if stamps.is_none() && (options.from.is_some() || options.to.is_some()) {
+        return Err(IngestError::new(format!(
+            "{shown}: {from_flag}/{to_flag} need a time: a DatetimeIndex, or a column named \
+             `t`, `time`, `timestamp`, `date` or `datetime`"
+        )));
+    }
+    let mut rows = Rows::new(
+        shown,
+        found.inputs.len(),
+        found.outputs.len(),
+        time.is_some(),
+    );
+    let bad_values = &model.data.bad_values;
+    let mut values = vec![0.0; used.len()];
+    let mut kinds: Vec<Option<quality::Kind>> = vec![None; used.len()];
+    for row in 0..rows_n {
+        let line = row + 1;
+        for ((value, kind), column) in values.iter_mut().zip(kinds.iter_mut()).zip(&values_of) {
+            (*value, *kind) = match quality::classify_number(column[row], bad_values) {
+                quality::Cell::Value(v) => (v, None),
+                quality::Cell::Missing(k) => (f64::NAN, Some(k)),
+            };
+        }
+        let text: String;
+        let mut stamp = None;
+        if let (Some(time), Some(stamps)) = (time, stamps.as_mut()) {
+            let at = |why: String| {
+                IngestError::new(format!(
+                    "{shown}: row {line}, `{}`: {why}",
+                    time_name.as_str()
+                ))
+            };
+            let t;
+            (t, text) = match time {
+                FrameColumn::Numbers(v) => {
+                    let t = stamps.number(v[row]).map_err(at)?;
+                    (t, t.to_string())
+                }
+                FrameColumn::Nanos { values, .. } if values[row] == i64::MIN => {
+                    return Err(at("NaT: no time".to_owned()));
+                }
+                FrameColumn::Nanos { values, zoned } => {
+                    stamps.parse_nanos(values[row], zoned).map_err(at)?
+                }
+            };
+            if row == 0 {
+                let bound = |raw: &Option<String>, flag: &str, stamps: &mut TimeColumn| {
+                    raw.as_ref()
+                        .map(|text| {
+                            stamps
+                                .parse_bound(text.trim())
+                                .map_err(|why| IngestError::new(format!("{flag} {text}: {why}")))
+                        })
+                        .transpose()
+                };
+                rows.window = (
+                    bound(&options.from, from_flag, stamps)?,
+                    bound(&options.to, to_flag, stamps)?,
+                );
+            }
+            stamp = Some((t, text.as_str()));
+        }
+        rows.push(line, stamp, &values, &kinds)?;
+    }
+    if rows.data.lines.is_empty() {
+        let why = if options.from.is_some() || options.to.is_some() {
+            format!(" in the {from_flag}/{to_flag} window")
+        } else {
+            String::new()
+        };
+        return Err(IngestError::new(format!("{shown}: no data rows{why}")));
+    }
+    notes.extend(rows.note());
+    let flags = std::mem::take(&mut rows.flags);
+    let mut data = rows.data;
+    if let (Some(stamps), Some(time)) = (&stamps, data.time.as_mut()) {
+        stamps.finish(time);
+    }
+    Ok(Recorded {
+        data,
+        notes,
+        time_name: time.map(|_| time_name),
+        flags,
+    })
+}
+
+/// The table's time: the column found by name (or `time_column`), else the
+/// index when it holds date-times or is named like a time column, else the one
+/// column of date-times that is no tag (noted). Its name for reports.
+fn time_of<'a>(
+    frame: &Frame<'a>,
+    named: &Option<usize>,
+    used: &[usize],
+    shown: &str,
+    notes: &mut Vec<String>,
+) -> Result<(Option<FrameColumn<'a>>, String)> {
+    if let Some(c) = *named {
+        return Ok((Some(frame.columns[c]), frame.names[c].clone()));
+    }
+    if let Some((name, index)) = &frame.index {
+        let time_name = TIME_NAMES.contains(&name.trim().to_lowercase().as_str());
+        if matches!(index, FrameColumn::Nanos { .. }) || time_name {
+            let name = if name.is_empty() { "index" } else { name };
+            return Ok((Some(*index), name.to_owned()));
+        }
+    }
+    let dates: Vec<usize> = (0..frame.columns.len())
+        .filter(|c| !used.contains(c) && matches!(frame.columns[*c], FrameColumn::Nanos { .. }))
+        .collect();
+    match dates.as_slice() {
+        [] => Ok((None, String::new())),
+        [c] => {
+            notes.push(format!(
+                "{shown}: column `{}` is read as the time: it is no model tag and holds \
+                 date-times",
+                frame.names[*c]
+            ));
+            Ok((Some(frame.columns[*c]), frame.names[*c].clone()))
+        }
+        several => Err(IngestError::new(format!(
+            "{shown}: {} all hold date-times; name the time column (time_column=…)",
+            several
+                .iter()
+                .map(|&c| format!("`{}`", frame.names[c]))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ))),
+    }
+}
