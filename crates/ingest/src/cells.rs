@@ -165,8 +165,7 @@ impl<'a> CellReader<'a> {
                  three digits after the comma, a thousands separator); mpm reads a decimal \
                  point unless the file is `;`-separated or --decimal-comma is given, and a \
                  thousands separator only beside a decimal point (`\"3,498.0\"`)"
-            ))
-            .into());
+            )));
         }
         // Unknown text is shown as written: it may be a status string mpm does
         // not know, or a broken export.

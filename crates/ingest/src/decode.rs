@@ -50,8 +50,7 @@ pub fn decode(bytes: Vec<u8>, shown: &str) -> Result<String> {
                     "{shown}: byte {nul} (line {}) is a NUL byte: UTF-16 text without a \
                      byte-order mark? {EXPORT_UTF8}",
                     line_of(&text[..nul])
-                ))
-                .into());
+                )));
             }
             Ok(text)
         }
@@ -64,8 +63,7 @@ pub fn decode(bytes: Vec<u8>, shown: &str) -> Result<String> {
                 valid + bom,
                 line_of(prefix),
                 bytes[valid]
-            ))
-            .into())
+            )))
         }
     }
 }
@@ -92,15 +90,13 @@ fn decode_utf16(
                  last odd byte); {EXPORT_UTF8}",
                 line_of(&text),
                 encoding.name()
-            ))
-            .into())
+            )))
         }
         // The buffer holds the whole text: the worst case was asked for.
         DecoderResult::OutputFull => Err(IngestError::new(format!(
             "{shown}: cannot decode the {} text",
             encoding.name()
-        ))
-        .into()),
+        ))),
     }
 }
 

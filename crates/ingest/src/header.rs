@@ -94,8 +94,7 @@ pub(super) fn columns(
                  every column needs its own name",
                 first + 1,
                 index + 1
-            ))
-            .into());
+            )));
         }
     }
     let missing = |name: &str, role: String| {
@@ -136,8 +135,7 @@ pub(super) fn columns(
                     .map(|&c| format!("`{}` (column {})", names[c], c + 1))
                     .collect::<Vec<_>>()
                     .join(", ")
-            ))
-            .into()),
+            ))),
         }
     };
     let inputs = model
@@ -259,7 +257,6 @@ fn two_time_columns(names: &[&str], columns: &[usize], shown: &str) -> IngestErr
          two columns must be joined in the export)",
         list.join(", ")
     ))
-    .into()
 }
 
 #[cfg(test)]

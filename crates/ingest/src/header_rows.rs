@@ -95,8 +95,7 @@ where
                         return Err(IngestError::new(format!(
                             "{shown}: line {}: {err}",
                             lines.line_at(at)
-                        ))
-                        .into());
+                        )));
                     }
                 }
             }

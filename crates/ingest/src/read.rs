@@ -159,7 +159,7 @@ pub fn parse_recorded(
                 .map(|text| {
                     stamps
                         .parse_bound(text.trim())
-                        .map_err(|why| IngestError::new(format!("{flag} {text}: {why}")).into())
+                        .map_err(|why| IngestError::new(format!("{flag} {text}: {why}")))
                 })
                 .transpose()
         };
@@ -167,8 +167,7 @@ pub fn parse_recorded(
         return Err(IngestError::new(format!(
             "{shown}: {from_flag}/{to_flag} need a time column (a header `t`, `time`, `timestamp`, `date` \
              or `datetime`, or name it with --time-column)"
-        ))
-        .into());
+        )));
     }
     let used: Vec<usize> = input_cols.iter().chain(&output_cols).copied().collect();
     let mut rows = Rows::new(shown, input_cols.len(), output_cols.len(), stamps.is_some());
