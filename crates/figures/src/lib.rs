@@ -50,6 +50,8 @@ mod layout;
 mod names;
 mod rates;
 mod render;
+#[cfg(feature = "report")]
+mod report;
 #[cfg(feature = "sweep")]
 mod sweep;
 mod trajectory;
@@ -64,6 +66,8 @@ pub use indices::{DecussationThresholds, decussation_indices};
 pub use names::Names;
 pub use rates::{RateMethod, RateName, RatePoint, sweep_rates};
 pub use render::{Chart, register_font};
+#[cfg(feature = "report")]
+pub use report::{pair_stem, report_charts};
 #[cfg(feature = "sweep")]
 pub use sweep::{SweepChart, sweep_charts, sweep_stem};
 pub use trajectory::{RunSeries, TrajectoryView, trajectories};

@@ -28,6 +28,9 @@ pub enum FrameColumn<'a> {
         /// The values are instants (UTC).
         zoned: bool,
     },
+    /// Cells as text (a column of Python objects: numbers mixed with status
+    /// strings such as `Bad Input`), classified like a file's cells.
+    Text(&'a [String]),
 }
 
 impl FrameColumn<'_> {
@@ -35,8 +38,15 @@ impl FrameColumn<'_> {
         match self {
             Self::Numbers(v) => v.len(),
             Self::Nanos { values, .. } => values.len(),
+            Self::Text(cells) => cells.len(),
         }
     }
+}
+
+/// A tag's column: its values.
+enum Cells<'a> {
+    Numbers(&'a [f64]),
+    Text(&'a [String]),
 }
 
 /// A table in memory: named columns of equal length, and an index (a pandas
@@ -98,7 +108,8 @@ pub fn read_frame(
     let mut values_of = Vec::with_capacity(used.len());
     for &c in &used {
         match frame.columns[c] {
-            FrameColumn::Numbers(values) => values_of.push(values),
+            FrameColumn::Numbers(values) => values_of.push(Cells::Numbers(values)),
+            FrameColumn::Text(cells) => values_of.push(Cells::Text(cells)),
             FrameColumn::Nanos { .. } => {
                 return Err(IngestError::new(format!(
                     "{shown}: column `{}` holds date-times, not a tag's values",
@@ -141,7 +152,11 @@ pub fn read_frame(
     for row in 0..rows_n {
         let line = row + 1;
         for ((value, kind), column) in values.iter_mut().zip(kinds.iter_mut()).zip(&values_of) {
-            (*value, *kind) = match quality::classify_number(column[row], bad_values) {
+            let cell = match column {
+                Cells::Numbers(v) => quality::classify_number(v[row], bad_values),
+                Cells::Text(cells) => quality::classify(&cells[row], bad_values),
+            };
+            (*value, *kind) = match cell {
                 quality::Cell::Value(v) => (v, None),
                 quality::Cell::Missing(k) => (f64::NAN, Some(k)),
             };
@@ -166,6 +181,10 @@ pub fn read_frame(
                 }
                 FrameColumn::Nanos { values, zoned } => {
                     stamps.parse_nanos(values[row], zoned).map_err(at)?
+                }
+                FrameColumn::Text(cells) => {
+                    let raw = cells[row].trim();
+                    (stamps.parse(raw).map_err(at)?, raw.to_owned())
                 }
             };
             if row == 0 {

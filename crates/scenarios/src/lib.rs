@@ -32,7 +32,7 @@ mod window;
 pub use corrected::corrected_model;
 pub use error::{Location, ScenarioError};
 pub use format::{
-    AnalysisSettings, BUILTINS, Builtin, DataSettings, Dither, DitherSignal, Excitation, Load,
+    AnalysisSettings, BUILTINS, Builtin, DATA_KEYS, DataSettings, Dither, DitherSignal, Excitation, Load,
     LoadShape, MAX_SCREENED_SHARE, MAX_SIMULATED_SAMPLES, ModelSpec, PAPER_CASES, PaperOutcome,
     Prbs, SETTLING_MULTIPLE, Scenario, SetpointPrbs, SetpointStep, SimulationSettings, TABLES_HELP,
     TimeFormat, builtin, find_builtin, sample_at, time_zone,
@@ -47,6 +47,7 @@ pub use report::{
     ChannelName, EstimateOptions, EstimateRow, EstimateRule, EstimatesReport, FilesReport,
     LocatedReport, MethodRun, NotEstimated, Report, SegmentsReport, SettingsReport,
     UntestableInput, VerdictsReport, WrittenReport, diagnose, diagnose_screened, estimate_located,
+    report_json,
 };
 pub use run::RunOutcome;
 // The types this crate's API takes and returns, so that one dependency suffices to

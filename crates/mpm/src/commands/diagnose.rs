@@ -232,7 +232,7 @@ pub fn run(args: DiagnoseArgs) -> Result<()> {
     }
     to_stdout(|out| {
         if args.json {
-            write_json(out, &report)
+            write_json(out, &scenarios::report_json(&report))
         } else {
             Ok(text::diagnosis_report(out, &model, &report)?)
         }
@@ -277,7 +277,7 @@ fn write_out(
             removed,
         });
     }
-    out.write("report.json", |o| write_json(o, &*report))?;
+    out.write("report.json", |o| write_json(o, &scenarios::report_json(report)))?;
     out.write("report.txt", |o| {
         Ok(text::diagnosis_report(o, model, report)?)
     })?;

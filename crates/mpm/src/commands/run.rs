@@ -81,7 +81,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
                 Ok(write_run(out, &scenario.model, &outcome.baseline)?)
             })?;
             dir.write(&format!("{name}.json"), |out| {
-                write_json(out, &outcome.report)
+                write_json(out, &scenarios::report_json(&outcome.report))
             })?;
             charts::write_charts(dir, Some(name), &scenario.model, &outcome.report)?;
             crate::corrected::write_corrected(
@@ -101,8 +101,11 @@ pub fn run(args: &RunArgs) -> Result<()> {
     to_stdout(|out| {
         if args.json {
             return match reports.as_slice() {
-                [one] => write_json(out, one),
-                all => write_json(out, &all),
+                [one] => write_json(out, &scenarios::report_json(one)),
+                all => write_json(
+                    out,
+                    &all.iter().map(|r| scenarios::report_json(r)).collect::<Vec<_>>(),
+                ),
             };
         }
         for (scenario, report) in scenarios.iter().zip(&reports) {

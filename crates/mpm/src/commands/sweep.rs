@@ -41,7 +41,7 @@ pub struct SweepArgs {
     #[arg(long, default_value_t = scenarios::sweep::DEFAULT_RUNS)]
     pub runs: usize,
     /// First seed.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = scenarios::sweep::DEFAULT_SEED)]
     pub seed: u64,
     /// Worker threads (default: one per core). The rates do not depend on it.
     #[arg(long)]

@@ -8,6 +8,23 @@ use toml::Spanned;
 use crate::error::ScenarioError;
 
 use super::DataSettings;
+
+/// The keys of `[data]`, as a model file writes them (the Python front routes a
+/// keyword setting to `[data]` when it is one of them, else to `[analysis]`).
+pub const DATA_KEYS: &[&str] = &[
+    "bad_values",
+    "spike_threshold",
+    "spike_max_time",
+    "flatline_time",
+    "max_screened_share",
+    "resample",
+    "max_gap",
+    "max_interpolated_share",
+    "flatline",
+    "hold",
+    "time_format",
+    "time_zone",
+];
 use super::raw::RawData;
 use super::spans::Context;
 
@@ -218,5 +235,31 @@ mod tests {
         }
         // A gap of exactly one sample time is allowed.
         assert!(model("max_gap = 2.0").is_ok());
+    }
+}
+
+#[cfg(test)]
+mod keys {
+    use super::DATA_KEYS;
+    use crate::ModelSpec;
+
+    /// DATA_KEYS are exactly the keys the `[data]` table accepts: the reader's
+    /// refusal of an unknown key lists the ones it expects.
+    #[test]
+    fn data_keys_are_the_tables_keys() {
+        let text = "sample_time = 1.0\n[model]\ninputs = [\"u\"]\noutputs = [\"y\"]\n\
+                    gain = [[1.0]]\ntau = [[2.0]]\ndelay = [[1.0]]\n[data]\nnot_a_key = 1\n";
+        let err = ModelSpec::from_toml(text, "m").unwrap_err().to_string();
+        let expected = err.split("expected one of ").nth(1).expect(&err);
+        let mut listed: Vec<&str> = expected
+            .split(',')
+            .map(|k| k.trim().trim_matches(|c: char| c == '`' || !c.is_ascii_graphic()))
+            .map(|k| k.trim_matches('`'))
+            .filter(|k| !k.is_empty())
+            .collect();
+        listed.sort_unstable();
+        let mut keys = DATA_KEYS.to_vec();
+        keys.sort_unstable();
+        assert_eq!(listed, keys, "{err}");
     }
 }

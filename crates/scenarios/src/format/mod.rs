@@ -33,6 +33,7 @@ pub use builtin::{
     BUILTINS, Builtin, PAPER_CASES, PaperOutcome, TABLES_HELP, builtin, find_builtin,
 };
 pub use channels::FileReader;
+pub use data::DATA_KEYS;
 pub use excitation::{
     Dither, DitherSignal, Excitation, Load, LoadShape, Prbs, SetpointPrbs, SetpointStep, sample_at,
 };

@@ -77,6 +77,13 @@ pub struct SegmentReport {
     pub first_time: Option<f64>,
     /// Time of the last row.
     pub last_time: Option<f64>,
+    /// The first row's stamp as the data write it (a file's cell, a table's
+    /// time in ISO 8601); absent without stamps or on a resampled grid.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub first_stamp: Option<String>,
+    /// The last row's stamp.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub last_stamp: Option<String>,
     /// Rows of the segment.
     pub rows: usize,
     /// Rows analysed (after the settling time and `--skip`); 0 when dropped.
@@ -259,6 +266,8 @@ pub fn segment_record(
             last_line: record.lines[range.end - 1],
             first_time: record.time.as_ref().map(|t| t[range.start]),
             last_time: record.time.as_ref().map(|t| t[range.end - 1]),
+            first_stamp: record.time_text.as_ref().map(|t| t[range.start].clone()),
+            last_stamp: record.time_text.as_ref().map(|t| t[range.end - 1].clone()),
             rows: range.len(),
             rows_used: range.end - first_kept,
         };

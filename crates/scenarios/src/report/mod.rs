@@ -10,10 +10,12 @@ mod contributions;
 mod diagnose;
 mod estimates;
 mod inputs;
+mod json;
 mod methods;
 mod types;
 
 pub use diagnose::diagnose;
+pub use json::report_json;
 pub use estimates::{
     EstimateOptions, EstimateRow, EstimateRule, EstimatesReport, NotEstimated, estimate_located,
 };

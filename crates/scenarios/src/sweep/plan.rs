@@ -15,6 +15,9 @@ pub const DEFAULT_SAMPLES: [usize; 3] = [1000, 2000, 5000];
 /// Default runs per cell.
 pub const DEFAULT_RUNS: usize = 100;
 
+/// The first seed of a sweep (`mpm sweep --seed`).
+pub const DEFAULT_SEED: u64 = 1;
+
 /// The data seed of run `run`: `seed + 2 run` (its baseline takes the next one).
 pub fn run_seed(seed: u64, run: usize) -> u64 {
     seed.wrapping_add(2 * run as u64)
