@@ -215,7 +215,10 @@ class Diagnosis:
         for pair in self._report.get("granger", []):
             orders = pair.get("orders", [])
             k = orders.index(order) if order in orders else len(orders) - 1
-            at = (lambda key: pair[key][k] if pair.get(key) else None)
+
+            def at(key: str, pair: Dict[str, Any] = pair, k: int = k) -> Any:
+                return pair[key][k] if pair.get(key) else None
+
             rows.append({
                 "channel": pair.get("channel"),
                 "output": pair.get("output_tag"),

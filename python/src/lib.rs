@@ -88,12 +88,11 @@ fn load_model(text: &str, name: &str, path: Option<&Path>) -> Result<ModelSpec, 
     let read = |file: &str| -> Result<String, String> {
         let named = Path::new(file);
         let full = match path {
-            Some(p) if !named.is_absolute() => {
-                p.parent().unwrap_or(Path::new("")).join(named)
-            }
+            Some(p) if !named.is_absolute() => p.parent().unwrap_or(Path::new("")).join(named),
             _ => named.to_path_buf(),
         };
-        std::fs::read_to_string(&full).map_err(|err| format!("{}: cannot read: {err}", full.display()))
+        std::fs::read_to_string(&full)
+            .map_err(|err| format!("{}: cannot read: {err}", full.display()))
     };
     ModelSpec::from_toml_with_files(text, name, &read).map_err(model_error)
 }
@@ -113,7 +112,9 @@ fn with_settings(text: &str, settings: &[(String, String, String)]) -> Result<St
             .entry(section.clone())
             .or_insert_with(|| toml::Value::Table(toml::Table::new()));
         let toml::Value::Table(section_table) = entry else {
-            return Err(Failure::Model(format!("`{section}` in the model is not a table")));
+            return Err(Failure::Model(format!(
+                "`{section}` in the model is not a table"
+            )));
         };
         section_table.insert(key.clone(), value);
     }
@@ -135,7 +136,11 @@ fn model_of(
         return Ok((text.to_owned(), model));
     }
     let merged = with_settings(text, settings)?;
-    let model = load_model(&merged, &format!("{name} with the keyword settings"), path.as_deref())?;
+    let model = load_model(
+        &merged,
+        &format!("{name} with the keyword settings"),
+        path.as_deref(),
+    )?;
     Ok((merged, model))
 }
 
@@ -248,14 +253,18 @@ fn prepare(
 ) -> Result<Prepared, Failure> {
     let (recorded, name) = match input {
         Input::File(path) => {
-            let bytes =
-                std::fs::read(path).map_err(|err| Failure::Data(format!("{path}: cannot read: {err}")))?;
+            let bytes = std::fs::read(path)
+                .map_err(|err| Failure::Data(format!("{path}: cannot read: {err}")))?;
             let text = ingest::decode(bytes, path).map_err(data_error)?;
-            (ingest::parse_recorded(&text, path, model, options).map_err(data_error)?, path)
+            (
+                ingest::parse_recorded(&text, path, model, options).map_err(data_error)?,
+                path,
+            )
         }
-        Input::Frame(name, frame) => {
-            (ingest::read_frame(frame, name, model, options).map_err(data_error)?, name)
-        }
+        Input::Frame(name, frame) => (
+            ingest::read_frame(frame, name, model, options).map_err(data_error)?,
+            name,
+        ),
     };
     ingest::prepare(recorded, name, model, skip).map_err(data_error)
 }
@@ -335,7 +344,10 @@ impl NativeDiagnosis {
         compute(py, || {
             let charts = figures::report_charts(None, &self.model, &self.report)
                 .map_err(|err| Failure::Internal(err.to_string()))?;
-            Ok(charts.into_iter().map(|(stem, chart)| (stem, chart.svg)).collect())
+            Ok(charts
+                .into_iter()
+                .map(|(stem, chart)| (stem, chart.svg))
+                .collect())
         })
     }
 
@@ -348,7 +360,11 @@ impl NativeDiagnosis {
     /// or `None` when no channel was estimated.
     fn corrected_model(&self, py: Python<'_>) -> PyResult<Option<String>> {
         compute(py, || {
-            let Some(estimates) = self.report.estimates.as_ref().filter(|e| !e.rows.is_empty())
+            let Some(estimates) = self
+                .report
+                .estimates
+                .as_ref()
+                .filter(|e| !e.rows.is_empty())
             else {
                 return Ok(None);
             };
@@ -424,7 +440,8 @@ fn scenario(
             .map_err(|err| Failure::Model(format!("{spec}: cannot read: {err}")))?;
         let read = |file: &str| -> Result<String, String> {
             let full = Path::new(spec).parent().unwrap_or(Path::new("")).join(file);
-            std::fs::read_to_string(&full).map_err(|err| format!("{}: cannot read: {err}", full.display()))
+            std::fs::read_to_string(&full)
+                .map_err(|err| format!("{}: cannot read: {err}", full.display()))
         };
         scenarios::Scenario::from_toml_with_files(&text, spec, &read).map_err(model_error)?
     } else {
@@ -455,7 +472,9 @@ fn run_columns(model: &ModelSpec, run: &scenarios::ClosedLoopData) -> Vec<(Strin
         "t".to_owned(),
         (0..run.len()).map(|k| k as f64 * run.sample_time).collect(),
     )];
-    let groups: [(&str, &Vec<Vec<f64>>, &[String]); 7] = [
+    // (column prefix, the series, their tags)
+    type Group<'a> = (&'a str, &'a Vec<Vec<f64>>, &'a [String]);
+    let groups: [Group<'_>; 7] = [
         ("r_", &run.setpoints, &model.output_names),
         ("", &run.inputs, &model.input_names),
         ("", &run.outputs, &model.output_names),
@@ -472,6 +491,9 @@ fn run_columns(model: &ModelSpec, run: &scenarios::ClosedLoopData) -> Vec<(Strin
     columns
 }
 
+/// Named NumPy columns.
+type Columns<'py> = Vec<(String, Bound<'py, PyArray1<f64>>)>;
+
 /// Simulates a scenario's closed loop: `(columns, samples to skip)`.
 #[pyfunction]
 #[pyo3(signature = (scenario, seed=None, samples=None, baseline=false))]
@@ -481,7 +503,7 @@ fn simulate<'py>(
     seed: Option<u64>,
     samples: Option<usize>,
     baseline: bool,
-) -> PyResult<(Vec<(String, Bound<'py, PyArray1<f64>>)>, usize)> {
+) -> PyResult<(Columns<'py>, usize)> {
     let (columns, skip) = compute(py, || {
         let s = self::scenario(&scenario, seed, samples)?;
         let run = if baseline {
@@ -514,7 +536,10 @@ fn run(
         let model_text = if scenario.ends_with(".toml") || Path::new(&scenario).is_file() {
             std::fs::read_to_string(&scenario).map_err(model_error)?
         } else {
-            scenarios::find_builtin(&scenario).map_err(model_error)?.text.to_owned()
+            scenarios::find_builtin(&scenario)
+                .map_err(model_error)?
+                .text
+                .to_owned()
         };
         Ok(NativeDiagnosis {
             model: s.model,
@@ -584,7 +609,8 @@ fn sweep(
             },
         )
         .map_err(model_error)?;
-        serde_json::to_string(&sw::rows(&tally.cells)).map_err(|err| Failure::Internal(err.to_string()))
+        serde_json::to_string(&sw::rows(&tally.cells))
+            .map_err(|err| Failure::Internal(err.to_string()))
     })
 }
 
@@ -601,12 +627,17 @@ fn granger_test<'py>(
     samples_per_regressor: Option<usize>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let contiguous = |err: numpy::AsSliceError| DataError::new_err(err.to_string());
-    let (x, z) = (target.as_slice().map_err(contiguous)?, cause.as_slice().map_err(contiguous)?);
+    let (x, z) = (
+        target.as_slice().map_err(contiguous)?,
+        cause.as_slice().map_err(contiguous)?,
+    );
     let mut settings = causality::GrangerTestSettings::default();
     if let Some(n) = samples_per_regressor {
         settings.samples_per_regressor = n;
     }
-    let test = compute(py, || causality::granger_test(x, z, order, &settings).map_err(data_error))?;
+    let test = compute(py, || {
+        causality::granger_test(x, z, order, &settings).map_err(data_error)
+    })?;
     let out = PyDict::new(py);
     out.set_item("order", test.order)?;
     out.set_item("f_stat", test.f_stat)?;

@@ -61,7 +61,7 @@ pub struct Frame<'a> {
     pub index: Option<(String, FrameColumn<'a>)>,
 }
 
-/// Reads the model's columns and the time from `frame` ([`crate::frame`]);
+/// Reads the model's columns and the time from `frame` (see [`Frame`]);
 /// `shown` names the table in messages, which give 1-based row numbers where a
 /// file's give lines. Of `options`, `time_column`, `from`, `to`, `baseline`,
 /// `time_zone` apply.
@@ -269,5 +269,227 @@ fn time_of<'a>(
                 .collect::<Vec<_>>()
                 .join(", ")
         ))),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn model() -> ModelSpec {
+        ModelSpec::from_toml(
+            "sample_time = 1.0\n[model]\ninputs = [\"u\"]\noutputs = [\"y\"]\n\
+             gain = [[1.0]]\ntau = [[2.0]]\ndelay = [[1.0]]\n\
+             [analysis]\ntime_unit = \"min\"\n[data]\nbad_values = [-9999.0]\n",
+            "m",
+        )
+        .unwrap()
+    }
+
+    const MINUTE: i64 = 60_000_000_000;
+    /// 2026-03-01T00:00:00 in nanoseconds since 1970.
+    const MARCH_1: i64 = 1_772_323_200 * 1_000_000_000;
+
+    fn frame<'a>(u: &'a [f64], y: &'a [f64], index: Option<FrameColumn<'a>>) -> Frame<'a> {
+        Frame {
+            names: vec!["U".to_owned(), "y".to_owned()],
+            columns: vec![FrameColumn::Numbers(u), FrameColumn::Numbers(y)],
+            index: index.map(|c| ("Timestamp".to_owned(), c)),
+        }
+    }
+
+    #[test]
+    fn a_datetime_index_is_the_time_in_model_units_and_iso_text() {
+        let stamps = [MARCH_1, MARCH_1 + MINUTE, MARCH_1 + 3 * MINUTE];
+        let index = FrameColumn::Nanos {
+            values: &stamps,
+            zoned: true,
+        };
+        let (u, y) = ([1.0, 2.0, 3.0], [0.5, -9999.0, f64::NAN]);
+        let read = read_frame(
+            &frame(&u, &y, Some(index)),
+            "df",
+            &model(),
+            &ReadOptions::default(),
+        )
+        .unwrap();
+        assert_eq!(read.data.time, Some(vec![0.0, 1.0, 3.0]));
+        assert_eq!(read.time_name.as_deref(), Some("Timestamp"));
+        let texts = read.data.time_text.unwrap();
+        assert_eq!(texts[2], "2026-03-01T00:03:00Z");
+        assert_eq!(read.data.lines, vec![1, 2, 3]);
+        // `U` matched `u` after folding, with a note.
+        assert!(
+            read.notes.iter().any(|n| n.contains("`U` → u")),
+            "{:?}",
+            read.notes
+        );
+        assert_eq!(
+            read.flags[1],
+            vec![
+                None,
+                Some(quality::Kind::BadValue),
+                Some(quality::Kind::Nan)
+            ]
+        );
+        assert!(read.data.outputs[0][1].is_nan());
+    }
+
+    #[test]
+    fn wall_clock_stamps_are_read_in_the_zone() {
+        // 2026-03-29 01:59 and 03:00 Berlin are one minute apart (spring change).
+        let before = MARCH_1 + (28 * 24 * 60 + 60 + 59) * MINUTE;
+        let after = MARCH_1 + (28 * 24 * 60 + 3 * 60) * MINUTE;
+        let stamps = [before, after];
+        let index = FrameColumn::Nanos {
+            values: &stamps,
+            zoned: false,
+        };
+        let options = ReadOptions {
+            time_zone: Some(jiff::tz::TimeZone::get("Europe/Berlin").unwrap()),
+            ..ReadOptions::default()
+        };
+        let (u, y) = ([1.0, 2.0], [0.5, 0.6]);
+        let read = read_frame(&frame(&u, &y, Some(index)), "df", &model(), &options).unwrap();
+        assert_eq!(read.data.time, Some(vec![0.0, 1.0]));
+        assert_eq!(read.data.time_text.unwrap()[1], "2026-03-29T03:00:00");
+        // Without the zone the same digits are an hour apart.
+        let index = FrameColumn::Nanos {
+            values: &stamps,
+            zoned: false,
+        };
+        let read = read_frame(
+            &frame(&u, &y, Some(index)),
+            "df",
+            &model(),
+            &ReadOptions::default(),
+        )
+        .unwrap();
+        assert_eq!(read.data.time, Some(vec![0.0, 61.0]));
+    }
+
+    #[test]
+    fn the_stamp_checks_are_the_files() {
+        let (u, y) = ([1.0, 1.0, 2.0], [0.5, 0.5, 0.6]);
+        // A repeated row is dropped with a note; a decreasing stamp is an error.
+        let repeated = [0.0, 0.0, 1.0];
+        let read = read_frame(
+            &frame(&u, &y, Some(FrameColumn::Numbers(&repeated))),
+            "df",
+            &model(),
+            &ReadOptions::default(),
+        )
+        .unwrap();
+        assert_eq!(read.data.lines, vec![1, 3]);
+        assert!(read.notes.iter().any(|n| n.contains("1 rows repeat")));
+        let back = [0.0, 2.0, 1.0];
+        let err = read_frame(
+            &frame(&u, &y, Some(FrameColumn::Numbers(&back))),
+            "df",
+            &model(),
+            &ReadOptions::default(),
+        )
+        .unwrap_err();
+        assert!(
+            err.message()
+                .contains("line 3: time stamp `1` is before `2`"),
+            "{err}"
+        );
+        // The window.
+        let times = [0.0, 1.0, 2.0];
+        let options = ReadOptions {
+            from: Some("1".to_owned()),
+            ..ReadOptions::default()
+        };
+        let read = read_frame(
+            &frame(&u, &y, Some(FrameColumn::Numbers(&times))),
+            "df",
+            &model(),
+            &options,
+        )
+        .unwrap();
+        assert_eq!(read.data.lines, vec![2, 3]);
+    }
+
+    #[test]
+    fn bad_tables_are_errors_naming_the_column() {
+        let (u, y, short) = ([1.0, 2.0], [0.5, 0.6], [0.0]);
+        let mut f = frame(&u, &y, None);
+        f.columns.push(FrameColumn::Numbers(&short));
+        f.names.push("t".to_owned());
+        let err = read_frame(&f, "df", &model(), &ReadOptions::default()).unwrap_err();
+        assert!(
+            err.message()
+                .contains("column `t` has 1 rows, the first has 2"),
+            "{err}"
+        );
+        let nat = [MARCH_1, i64::MIN];
+        let index = FrameColumn::Nanos {
+            values: &nat,
+            zoned: true,
+        };
+        let err = read_frame(
+            &frame(&u, &y, Some(index)),
+            "df",
+            &model(),
+            &ReadOptions::default(),
+        )
+        .unwrap_err();
+        assert!(err.message().contains("row 2, `Timestamp`: NaT"), "{err}");
+        let stamps = [MARCH_1, MARCH_1 + MINUTE];
+        let dates = Frame {
+            names: vec!["u".to_owned(), "y".to_owned()],
+            columns: vec![
+                FrameColumn::Nanos {
+                    values: &stamps,
+                    zoned: true,
+                },
+                FrameColumn::Numbers(&y),
+            ],
+            index: None,
+        };
+        let err = read_frame(&dates, "df", &model(), &ReadOptions::default()).unwrap_err();
+        assert!(err.message().contains("`u` holds date-times"), "{err}");
+        let no_y = Frame {
+            names: vec!["u".to_owned()],
+            columns: vec![FrameColumn::Numbers(&u)],
+            index: None,
+        };
+        let err = read_frame(&no_y, "df", &model(), &ReadOptions::default()).unwrap_err();
+        assert!(err.message().contains("no column `y`"), "{err}");
+    }
+
+    #[test]
+    fn text_cells_and_a_date_column_found_by_content() {
+        let cells = ["1.5".to_owned(), "Bad Input".to_owned(), String::new()];
+        let stamps = [MARCH_1, MARCH_1 + MINUTE, MARCH_1 + 2 * MINUTE];
+        let f = Frame {
+            names: vec!["when".to_owned(), "u".to_owned(), "y".to_owned()],
+            columns: vec![
+                FrameColumn::Nanos {
+                    values: &stamps,
+                    zoned: true,
+                },
+                FrameColumn::Numbers(&[1.0, 2.0, 3.0]),
+                FrameColumn::Text(&cells),
+            ],
+            index: None,
+        };
+        let read = read_frame(&f, "df", &model(), &ReadOptions::default()).unwrap();
+        assert_eq!(read.time_name.as_deref(), Some("when"));
+        assert!(
+            read.notes
+                .iter()
+                .any(|n| n.contains("`when` is read as the time"))
+        );
+        assert_eq!(read.data.outputs[0][0], 1.5);
+        assert_eq!(
+            read.flags[1],
+            vec![
+                None,
+                Some(quality::Kind::Status),
+                Some(quality::Kind::Empty)
+            ]
+        );
     }
 }

@@ -51,3 +51,7 @@ impl IngestError {
 
 /// The result of this crate's functions.
 pub type Result<T, E = IngestError> = std::result::Result<T, E>;
+
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

@@ -277,7 +277,9 @@ fn write_out(
             removed,
         });
     }
-    out.write("report.json", |o| write_json(o, &scenarios::report_json(report)))?;
+    out.write("report.json", |o| {
+        write_json(o, &scenarios::report_json(report))
+    })?;
     out.write("report.txt", |o| {
         Ok(text::diagnosis_report(o, model, report)?)
     })?;

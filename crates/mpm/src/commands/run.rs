@@ -104,7 +104,9 @@ pub fn run(args: &RunArgs) -> Result<()> {
                 [one] => write_json(out, &scenarios::report_json(one)),
                 all => write_json(
                     out,
-                    &all.iter().map(|r| scenarios::report_json(r)).collect::<Vec<_>>(),
+                    &all.iter()
+                        .map(|r| scenarios::report_json(r))
+                        .collect::<Vec<_>>(),
                 ),
             };
         }

@@ -67,10 +67,24 @@ fn model(dir: &Path, name: &str, scale: f64, data: &str) -> PathBuf {
     p
 }
 
+/// The report without what names the file: its notes, its files, and the
+/// segments' stamps as the file writes them (the same instants in other forms).
 fn report(model: &Path, data: &Path, extra: &[&str]) -> Value {
     let mut v = crate::diagnose_report(model, data, extra);
     v["notes"] = Value::Null;
     v["files"] = Value::Null;
+    for set in ["data", "baseline"] {
+        for status in ["used", "dropped"] {
+            if let Some(segments) = v["segments"][set][status].as_array_mut() {
+                for segment in segments {
+                    if let Some(segment) = segment.as_object_mut() {
+                        segment.remove("first_stamp");
+                        segment.remove("last_stamp");
+                    }
+                }
+            }
+        }
+    }
     v
 }
 

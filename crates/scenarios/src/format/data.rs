@@ -253,7 +253,10 @@ mod keys {
         let expected = err.split("expected one of ").nth(1).expect(&err);
         let mut listed: Vec<&str> = expected
             .split(',')
-            .map(|k| k.trim().trim_matches(|c: char| c == '`' || !c.is_ascii_graphic()))
+            .map(|k| {
+                k.trim()
+                    .trim_matches(|c: char| c == '`' || !c.is_ascii_graphic())
+            })
             .map(|k| k.trim_matches('`'))
             .filter(|k| !k.is_empty())
             .collect();

@@ -67,7 +67,9 @@ fn add_tags(
     tag: &dyn Fn(&[String], usize) -> Option<String>,
 ) {
     match value {
-        Value::Array(items) => items.iter_mut().for_each(|v| add_tags(v, report, name, tag)),
+        Value::Array(items) => items
+            .iter_mut()
+            .for_each(|v| add_tags(v, report, name, tag)),
         Value::Object(object) => {
             let index = |key: &str| object.get(key).and_then(Value::as_u64).map(|v| v as usize);
             let (output, input) = (index("output"), index("input"));

@@ -15,10 +15,10 @@ mod methods;
 mod types;
 
 pub use diagnose::diagnose;
-pub use json::report_json;
 pub use estimates::{
     EstimateOptions, EstimateRow, EstimateRule, EstimatesReport, NotEstimated, estimate_located,
 };
+pub use json::report_json;
 pub use methods::MethodRun;
 pub use types::{
     ChannelName, FilesReport, LocatedReport, Report, SegmentsReport, SettingsReport,

@@ -46,7 +46,8 @@ pub use counts::{CellCounts, Counts, Tally};
 pub use families::{FAMILIES, Family, family};
 pub use magnitude::{at_magnitude, effective_truth, has_mismatch};
 pub use plan::{
-    Cell, DEFAULT_MAGNITUDES, DEFAULT_RUNS, DEFAULT_SAMPLES, DEFAULT_SEED, Plan, Shard, ShardOf, run_seed,
+    Cell, DEFAULT_MAGNITUDES, DEFAULT_RUNS, DEFAULT_SAMPLES, DEFAULT_SEED, Plan, Shard, ShardOf,
+    run_seed,
 };
 pub use rates::{RATES, Rate, RateRow, rows};
 pub use run::{Control, RunOf, simulate_run, sweep};
