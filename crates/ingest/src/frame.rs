@@ -482,7 +482,7 @@ mod tests {
                 .iter()
                 .any(|n| n.contains("`when` is read as the time"))
         );
-        assert_eq!(read.data.outputs[0][0], 1.5);
+        assert_eq!(read.data.outputs[0][0].to_bits(), 1.5f64.to_bits());
         assert_eq!(
             read.flags[1],
             vec![
