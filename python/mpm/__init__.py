@@ -89,7 +89,11 @@ def _column(values: Any) -> Tuple[str, Any]:
         dtype = values.dtype
         if pd.api.types.is_datetime64_any_dtype(dtype):
             return _nanos(values)
+        if dtype == np.float64:
+            # The column's own buffer (a view, read-only under copy-on-write).
+            return "f8", np.ascontiguousarray(values.to_numpy())
         if pd.api.types.is_bool_dtype(dtype) or pd.api.types.is_numeric_dtype(dtype):
+            # Integers, booleans, nullable dtypes: the one conversion to float64.
             array = values.to_numpy(dtype=np.float64, na_value=np.nan)
             return "f8", np.ascontiguousarray(array)
         return "text", ["" if v is None else str(v) for v in values]

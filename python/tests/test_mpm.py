@@ -237,3 +237,15 @@ def test_granger_test_equals_two_least_squares_fits() -> None:
 def test_help_shows_the_docstrings() -> None:
     assert "DatetimeIndex" in (mpm.diagnose.__doc__ or "")
     assert "burn-in" in (mpm.simulate.__doc__ or "")
+
+
+def test_float_columns_are_handed_over_without_a_copy(runs: Dict[str, Any]) -> None:
+    frame = runs["data"]
+    _, _, columns, _ = mpm._source(frame, "data")
+    names = list(frame.columns)
+    kind, values = columns[names.index("y2")]
+    assert kind == "f8"
+    assert np.shares_memory(values, frame["y2"].to_numpy())
+    # Integers are converted once.
+    kind, values = mpm._column(pd.Series([1, 2, 3]))
+    assert kind == "f8" and values.dtype == np.float64

@@ -214,9 +214,7 @@ pub fn read_frame(
         };
         return Err(IngestError::new(format!("{shown}: no data rows{why}")));
     }
-    notes.extend(rows.note());
-    let flags = std::mem::take(&mut rows.flags);
-    let mut data = rows.data;
+    let (mut data, flags) = rows.finish(model.data.duplicates, &mut notes)?;
     if let (Some(stamps), Some(time)) = (&stamps, data.time.as_mut()) {
         stamps.finish(time);
     }
@@ -381,19 +379,22 @@ mod tests {
         )
         .unwrap();
         assert_eq!(read.data.lines, vec![1, 3]);
-        assert!(read.notes.iter().any(|n| n.contains("1 rows repeat")));
+        assert!(read.notes.iter().any(|n| n.contains("1 rows repeat a row")));
+        // Rows out of order are sorted, with a note.
         let back = [0.0, 2.0, 1.0];
-        let err = read_frame(
+        let read = read_frame(
             &frame(&u, &y, Some(FrameColumn::Numbers(&back))),
             "df",
             &model(),
             &ReadOptions::default(),
         )
-        .unwrap_err();
+        .unwrap();
+        assert_eq!(read.data.lines, vec![1, 3, 2]);
+        assert_eq!(read.data.time, Some(vec![0.0, 1.0, 2.0]));
         assert!(
-            err.message()
-                .contains("line 3: time stamp `1` is before `2`"),
-            "{err}"
+            read.notes
+                .iter()
+                .any(|n| n.contains("line 3, `1`, is before `2` on line 2"))
         );
         // The window.
         let times = [0.0, 1.0, 2.0];

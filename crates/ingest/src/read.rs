@@ -259,9 +259,7 @@ pub fn parse_recorded(
         return Err(IngestError::new(format!("{shown}: no data rows{why}")));
     }
     cells.notes(shown, options.decimal_comma, &mut notes);
-    notes.extend(rows.note());
-    let flags = std::mem::take(&mut rows.flags);
-    let mut data = rows.data;
+    let (mut data, flags) = rows.finish(model.data.duplicates, &mut notes)?;
     // Date-times become model time units relative to the first stamp.
     if let (Some(stamps), Some(time)) = (&stamps, data.time.as_mut()) {
         stamps.finish(time);

@@ -32,8 +32,8 @@ mod window;
 pub use corrected::corrected_model;
 pub use error::{Location, ScenarioError};
 pub use format::{
-    AnalysisSettings, BUILTINS, Builtin, DATA_KEYS, DataSettings, Dither, DitherSignal, Excitation,
-    Load, LoadShape, MAX_SCREENED_SHARE, MAX_SIMULATED_SAMPLES, ModelSpec, PAPER_CASES,
+    AnalysisSettings, BUILTINS, Builtin, DATA_KEYS, DataSettings, Dither, DitherSignal, Duplicates,
+    Excitation, Load, LoadShape, MAX_SCREENED_SHARE, MAX_SIMULATED_SAMPLES, ModelSpec, PAPER_CASES,
     PaperOutcome, Prbs, SETTLING_MULTIPLE, Scenario, SetpointPrbs, SetpointStep,
     SimulationSettings, TABLES_HELP, TimeFormat, builtin, find_builtin, sample_at, time_zone,
 };

@@ -218,7 +218,7 @@ fn a_repeated_row_is_dropped_and_a_repeated_stamp_with_other_values_names_both_l
     assert!(
         report["notes"]
             .to_string()
-            .contains("1 rows repeat the row before")
+            .contains("1 rows repeat a row of the same stamp")
     );
     assert_eq!(report["granger"], clean["granger"]);
     // The same stamp with another value: both lines named.
@@ -230,18 +230,39 @@ fn a_repeated_row_is_dropped_and_a_repeated_stamp_with_other_values_names_both_l
         &diagnose(&model, &conflict, &[]),
         &["x.csv", "lines 701 and 702", "same time stamp", &stamp(699)],
     );
-    // A stamp before the one above it is quoted as written.
+    // A stamp before the one above it: the rows are sorted, with a note
+    // quoting both stamps as written; the report is the clean file's.
     let mut lines: Vec<&str> = text.lines().collect();
     lines.swap(300, 301);
     let swapped = write(dir.path(), "s.csv", &(lines.join("\n") + "\n"));
-    assert_bad_input(
-        &diagnose(&model, &swapped, &[]),
-        &[
-            "s.csv",
-            "line 302",
-            &format!("`{}` is before `{}` on line 301", stamp(299), stamp(300)),
-        ],
+    let sorted = json(&diagnose(&model, &swapped, &[]));
+    let note = format!(
+        "1 rows have a stamp before the row above them (first: line 302, `{}`, is before `{}` \
+         on line 301); the rows were sorted by time",
+        stamp(299),
+        stamp(300)
     );
+    assert!(
+        sorted["notes"].to_string().contains(&note),
+        "{}",
+        sorted["notes"]
+    );
+    assert_eq!(sorted["granger"], clean["granger"]);
+    // Newest first: read oldest first.
+    let (header, rows) = text.split_once('\n').unwrap();
+    let reversed: Vec<&str> = rows.lines().rev().collect();
+    let newest = write(
+        dir.path(),
+        "n.csv",
+        &format!("{header}\n{}\n", reversed.join("\n")),
+    );
+    let read = json(&diagnose(&model, &newest, &[]));
+    assert!(
+        read["notes"]
+            .to_string()
+            .contains("the rows are newest first")
+    );
+    assert_eq!(read["granger"], clean["granger"]);
 }
 
 /// Everything with a line number in it, for one file: the JSON report's

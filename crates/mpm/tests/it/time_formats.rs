@@ -122,8 +122,8 @@ fn local_time_across_both_dst_changes_of_2026_reads_like_utc() {
         report(&plain, &local, &["--time-zone", "Europe/Berlin"]),
         reference
     );
-    // Read as UTC, the step back in autumn is an error quoting both stamps as
-    // written, with their lines.
+    // Read as UTC, the repeated autumn hour gives stamps twice with other
+    // values: an error quoting both lines and saying to set the zone.
     let out = mpm(&["diagnose", "--model", path(&plain), "--data", path(&local)]);
     let line = text
         .lines()
@@ -141,8 +141,10 @@ fn local_time_across_both_dst_changes_of_2026_reads_like_utc() {
         &[
             "local.csv",
             &format!(
-                "line {second}: time stamp `2026-10-25T02:00:00` is before `2026-10-25T02:30:00`"
+                "lines {} and {second} have the same time stamp (`2026-10-25T02:00:00`",
+                line + 1
             ),
+            "set time_zone",
         ],
     );
 }

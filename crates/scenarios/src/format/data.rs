@@ -24,6 +24,7 @@ pub const DATA_KEYS: &[&str] = &[
     "hold",
     "time_format",
     "time_zone",
+    "duplicates",
 ];
 use super::raw::RawData;
 use super::spans::Context;
@@ -96,6 +97,14 @@ impl Context<'_> {
                 bad(
                     "data.resample".to_owned(),
                     format!("`{name}`: expected \"none\", \"linear\" or \"hold\""),
+                )
+            })?;
+        }
+        if let Some(name) = &r.duplicates {
+            settings.duplicates = super::Duplicates::from_name(name).ok_or_else(|| {
+                bad(
+                    "data.duplicates".to_owned(),
+                    format!("`{name}`: expected \"refuse\", \"first\" or \"last\""),
                 )
             })?;
         }

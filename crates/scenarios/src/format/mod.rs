@@ -106,6 +106,35 @@ pub struct DataSettings {
     /// (`max_interpolated_share`). Default
     /// [`crate::recorded::MAX_INTERPOLATED_SHARE`].
     pub max_interpolated_share: f64,
+    /// Rows with one stamp and different values (an overlapping re-export):
+    /// refused (default), or the first or the last in the file kept
+    /// (`duplicates = "first"`, `"last"`).
+    pub duplicates: Duplicates,
+}
+
+/// What a data file's rows with one stamp and different values become.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Duplicates {
+    /// An error naming both lines (the default: which one is right is the
+    /// user's call).
+    #[default]
+    Refuse,
+    /// The first in the file is kept, the others dropped with a note.
+    First,
+    /// The last in the file is kept (a re-export that corrects the earlier one).
+    Last,
+}
+
+impl Duplicates {
+    /// The setting a `[data] duplicates` value names.
+    pub fn from_name(name: &str) -> Option<Self> {
+        match name {
+            "refuse" => Some(Self::Refuse),
+            "first" => Some(Self::First),
+            "last" => Some(Self::Last),
+            _ => None,
+        }
+    }
 }
 
 /// Default of [`DataSettings::max_screened_share`].
@@ -127,6 +156,7 @@ impl Default for DataSettings {
             resample: crate::recorded::Resample::None,
             max_gap: None,
             max_interpolated_share: crate::recorded::MAX_INTERPOLATED_SHARE,
+            duplicates: Duplicates::Refuse,
         }
     }
 }

@@ -197,4 +197,6 @@ pub(super) struct RawData {
     pub(super) time_format: Option<String>,
     /// The zone of stamps without an offset (`"Europe/Berlin"`).
     pub(super) time_zone: Option<String>,
+    /// Rows with one stamp and different values: `"refuse"`, `"first"`, `"last"`.
+    pub(super) duplicates: Option<String>,
 }
