@@ -230,6 +230,26 @@ fn a_repeated_row_is_dropped_and_a_repeated_stamp_with_other_values_names_both_l
         &diagnose(&model, &conflict, &[]),
         &["x.csv", "lines 701 and 702", "same time stamp", &stamp(699)],
     );
+    // An overlapping re-export: `[data] duplicates` keeps the first or the last.
+    for (which, kept) in [
+        ("first", "1 rows share a stamp"),
+        ("last", "the last in the file"),
+    ] {
+        let keeping = write(
+            dir.path(),
+            &format!("m-{which}.toml"),
+            &model_toml(&format!(
+                "[analysis]\ntime_unit = \"min\"\n[data]\nduplicates = \"{which}\"\n"
+            )),
+        );
+        let report = json(&diagnose(&keeping, &conflict, &[]));
+        assert!(
+            report["notes"].to_string().contains(kept),
+            "{}",
+            report["notes"]
+        );
+        assert_eq!(report["segments"]["data"]["rows"], 1500);
+    }
     // A stamp before the one above it: the rows are sorted, with a note
     // quoting both stamps as written; the report is the clean file's.
     let mut lines: Vec<&str> = text.lines().collect();
