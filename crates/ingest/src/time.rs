@@ -220,7 +220,7 @@ impl DateTimes {
             return Err(self.unknown_form(raw));
         }
         let pattern = form.pattern(raw);
-        read_pattern(pattern, raw).map_err(|err| {
+        read_pattern(pattern, &forms::with_english_month(raw)).map_err(|err| {
             format!(
                 "not a date-time in the column's form `{}` (read as \"{pattern}\"): {err}; \
                  set `time_format` in [data] if that is not the form",

@@ -82,7 +82,58 @@ pub(super) fn shape(raw: &str) -> Option<Shape> {
     let (a, b, c) = fields('-')?;
     digits(a, 1..=2)?;
     digits(c, 4..=4)?;
-    (b.len() == 3 && b.bytes().all(|c| c.is_ascii_alphabetic())).then_some(Shape::MonthName)
+    english_month(b).map(|_| Shape::MonthName)
+}
+
+/// Month abbreviations of the exports mpm meets, lower case without a final
+/// `.`, and the English one jiff's `%b` reads: English, German (`Mär`, `Mrz`,
+/// `Mai`, `Okt`, `Dez`, Austrian `Jän`), French (`janv.`, `févr.`, `mars`,
+/// `avr.`, `juin`, `juil.`, `août`, `sept.`, `déc.`, with or without accents),
+/// Spanish (`ene`, `abr`, `ago`, `dic`), Italian (`gen`, `mag`, `giu`, `lug`,
+/// `set`, `ott`), Dutch (`mrt`, `mei`) and Portuguese (`fev`, `out`, `dez`).
+/// No abbreviation means two months in two languages, so no column is
+/// ambiguous.
+#[rustfmt::skip]
+const MONTHS: [(&str, &str); 47] = [
+    ("jan", "Jan"), ("feb", "Feb"), ("mar", "Mar"), ("apr", "Apr"), ("may", "May"),
+    ("jun", "Jun"), ("jul", "Jul"), ("aug", "Aug"), ("sep", "Sep"), ("sept", "Sep"),
+    ("oct", "Oct"), ("nov", "Nov"), ("dec", "Dec"),
+    ("jän", "Jan"), ("jaen", "Jan"), ("mär", "Mar"), ("mrz", "Mar"), ("mai", "May"),
+    ("okt", "Oct"), ("dez", "Dec"),
+    ("janv", "Jan"), ("févr", "Feb"), ("fevr", "Feb"), ("fév", "Feb"), ("mars", "Mar"),
+    ("avr", "Apr"), ("juin", "Jun"), ("juil", "Jul"), ("août", "Aug"), ("aout", "Aug"),
+    ("déc", "Dec"),
+    ("ene", "Jan"), ("abr", "Apr"), ("ago", "Aug"), ("dic", "Dec"),
+    ("gen", "Jan"), ("mag", "May"), ("giu", "Jun"), ("lug", "Jul"), ("set", "Sep"),
+    ("ott", "Oct"),
+    ("mrt", "Mar"), ("mei", "May"),
+    ("fev", "Feb"), ("out", "Oct"),
+    ("juni", "Jun"), ("juli", "Jul"),
+];
+
+/// The English abbreviation of a month name of [`MONTHS`] (any case, a final
+/// `.` dropped).
+pub(super) fn english_month(name: &str) -> Option<&'static str> {
+    let key = name.strip_suffix('.').unwrap_or(name).to_lowercase();
+    MONTHS
+        .iter()
+        .find(|(n, _)| *n == key)
+        .map(|(_, english)| *english)
+}
+
+/// `01-Mär-2026 14:03` as `01-Mar-2026 14:03`, for jiff's English `%b`; other
+/// cells as they are.
+pub(super) fn with_english_month(raw: &str) -> std::borrow::Cow<'_, str> {
+    let date = raw.split(' ').next().unwrap_or("");
+    let mut parts = date.splitn(3, '-');
+    if let (Some(day), Some(month), Some(_)) = (parts.next(), parts.next(), parts.next())
+        && let Some(english) = english_month(month)
+        && english != month
+    {
+        let start = day.len() + 1;
+        return format!("{}{english}{}", &raw[..start], &raw[start + month.len()..]).into();
+    }
+    raw.into()
 }
 
 /// The time parts read after a date, in the order of [`time_part`].
@@ -185,6 +236,16 @@ mod tests {
     #[test]
     fn shapes_of_the_common_exports() {
         assert_eq!(shape("01-Mar-2026 14:03:00"), Some(Shape::MonthName));
+        // Month names of other languages; a word that is no month is no form.
+        assert_eq!(shape("01-Mär-2026 14:03:00"), Some(Shape::MonthName));
+        assert_eq!(shape("01-févr.-2026 14:03"), Some(Shape::MonthName));
+        assert_eq!(shape("01-Foo-2026 14:03"), None);
+        assert_eq!(with_english_month("01-Okt-2026 14:03"), "01-Oct-2026 14:03");
+        assert_eq!(with_english_month("05-déc.-2026"), "05-Dec-2026");
+        assert_eq!(with_english_month("05-Dec-2026 01:02"), "05-Dec-2026 01:02");
+        for (name, english) in MONTHS {
+            assert_eq!(english_month(&name.to_uppercase()), Some(english), "{name}");
+        }
         assert_eq!(shape("2026/03/01 14:03"), Some(Shape::YearSlash));
         assert_eq!(shape("1.3.2026 14:03"), Some(Shape::Dots));
         assert_eq!(
@@ -198,7 +259,6 @@ mod tests {
             "2026-03-01 14:03",
             "12.5",
             "1e3",
-            "01-Mär-2026 14:03",
             "03/01/26",
             "03/01/2026/1",
             "0€/01/2026",

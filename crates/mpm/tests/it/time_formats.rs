@@ -219,6 +219,24 @@ fn every_historian_form_reads_to_the_report_of_iso_stamps() {
             "{form}"
         );
     }
+    // German and French month names read as the English ones.
+    let english = make_data(
+        dir.path(),
+        "months.csv",
+        1500,
+        &[&start[..], &["--time-format", "%d-%b-%Y %H:%M:%S"]].concat(),
+    );
+    let text = fs::read_to_string(&english).unwrap();
+    assert!(text.contains("-Mar-2026 "));
+    for (k, month) in ["Mär", "mars", "MRZ"].into_iter().enumerate() {
+        let local = dir.path().join(format!("months-{k}.csv"));
+        fs::write(
+            &local,
+            text.replace("-Mar-2026 ", &format!("-{month}-2026 ")),
+        )
+        .unwrap();
+        assert_eq!(report(&plain, &local, &[]), reference, "{month}");
+    }
     let excel = make_data(
         dir.path(),
         "excel.csv",
