@@ -190,9 +190,9 @@ impl<'a> Rows<'a> {
                     (Some(_), Duplicates::First) => start,
                     (Some(_), Duplicates::Last) => end - 1,
                 };
-                for r in start..end {
+                for (r, keep_row) in mask.iter_mut().enumerate().take(end).skip(start) {
                     if r != kept {
-                        mask[r] = false;
+                        *keep_row = false;
                         if self.same_values(kept, r) {
                             repeated += 1;
                         } else {
