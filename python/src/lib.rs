@@ -656,6 +656,15 @@ fn data_keys() -> Vec<&'static str> {
     scenarios::DATA_KEYS.to_vec()
 }
 
+/// Panics inside the guard every call runs in ([`compute`]): the test that no
+/// panic crosses into Python (it is `mpm.InternalError`).
+#[pyfunction]
+fn _panic_inside_the_guard(py: Python<'_>) -> PyResult<()> {
+    compute(py, || -> Result<(), Failure> {
+        panic!("the guard's own check")
+    })
+}
+
 /// A model given as a dict (its JSON) as TOML text.
 #[pyfunction]
 fn toml_of_json(json: &str) -> PyResult<String> {
@@ -682,6 +691,7 @@ fn _mpm(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(granger_test, m)?)?;
     m.add_function(wrap_pyfunction!(data_keys, m)?)?;
     m.add_function(wrap_pyfunction!(toml_of_json, m)?)?;
+    m.add_function(wrap_pyfunction!(_panic_inside_the_guard, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -249,3 +249,15 @@ def test_float_columns_are_handed_over_without_a_copy(runs: Dict[str, Any]) -> N
     # Integers are converted once.
     kind, values = mpm._column(pd.Series([1, 2, 3]))
     assert kind == "f8" and values.dtype == np.float64
+
+
+def test_a_panic_in_rust_is_an_internal_error() -> None:
+    with pytest.raises(mpm.InternalError, match="the guard's own check"):
+        mpm._mpm._panic_inside_the_guard()
+    assert issubclass(mpm.InternalError, RuntimeError)
+
+
+def test_notes_name_the_data(runs: Dict[str, Any]) -> None:
+    data = pd.concat([runs["data"].iloc[:1000], runs["data"].iloc[999:1000], runs["data"].iloc[1000:]])
+    d = mpm.diagnose(runs["model"], data.reset_index(drop=True), skip=500)
+    assert any("data: 1 rows repeat a row" in n for n in d.notes), d.notes
