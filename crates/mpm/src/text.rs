@@ -55,11 +55,6 @@ fn table(out: &mut dyn Write, rows: &[Vec<String>]) -> io::Result<()> {
 }
 
 /// A method's located channels, or why there are none.
-fn located(list: &Option<Vec<Channel>>) -> String {
-    list.as_deref()
-        .map_or_else(|| "not computed".to_owned(), channels)
-}
-
 fn yes(flag: bool) -> String {
     if flag { "yes" } else { "no" }.to_owned()
 }
@@ -139,20 +134,35 @@ pub fn summary_table(
         rows.push(vec![
             scenario.name.clone(),
             channels(&scenario.truth()),
-            located_with_verdict(&report.located.granger, &report.verdicts.granger),
-            located_with_verdict(&report.located.granger_wald, &report.verdicts.granger_wald),
+            located_with_verdict(
+                &report.located.granger,
+                &report.verdicts.granger,
+                &report.outputs,
+            ),
+            located_with_verdict(
+                &report.located.granger_wald,
+                &report.verdicts.granger_wald,
+                &report.outputs,
+            ),
             located_with_verdict(
                 &report.located.granger_joint,
                 &report.verdicts.granger_joint,
+                &report.outputs,
             ),
             located_with_verdict(
                 &report.located.partial_correlation,
                 &report.verdicts.partial_correlation,
+                &report.outputs,
             ),
-            located_with_verdict(&report.located.decussation, &report.verdicts.decussation),
+            located_with_verdict(
+                &report.located.decussation,
+                &report.verdicts.decussation,
+                &report.outputs,
+            ),
             located_with_verdict(
                 &report.located.decussation_loo,
                 &report.verdicts.decussation_loo,
+                &report.outputs,
             ),
             paper.map_or("-".to_owned(), |p| p.granger.to_owned()),
             paper.map_or("-".to_owned(), |p| p.decussation.to_owned()),
@@ -160,7 +170,7 @@ pub fn summary_table(
     }
     writeln!(
         out,
-        "Summary: located channels by method ([ambiguous]: some output's verdict is ambiguous)"
+        "Summary: located channels by method (G21|G22?: an ambiguous verdict, one of these or none — collect more data)"
     )?;
     table(out, &rows)
 }

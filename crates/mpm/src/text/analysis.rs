@@ -138,9 +138,21 @@ pub(super) fn analysis_body(
     writeln!(
         out,
         "Located: Granger + paper rule: {}; Granger + Wald rule: {}; decussation: {}",
-        located(&report.located.granger),
-        located(&report.located.granger_wald),
-        located(&report.located.decussation)
+        located_with_verdict(
+            &report.located.granger,
+            &report.verdicts.granger,
+            &report.outputs
+        ),
+        located_with_verdict(
+            &report.located.granger_wald,
+            &report.verdicts.granger_wald,
+            &report.outputs
+        ),
+        located_with_verdict(
+            &report.located.decussation,
+            &report.verdicts.decussation,
+            &report.outputs
+        )
     )?;
     for (rule, outputs) in [
         ("paper rule", &report.not_located.granger),

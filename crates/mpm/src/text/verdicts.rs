@@ -113,19 +113,54 @@ pub(super) fn verdict_lines(
     Ok(())
 }
 
-/// A located set with `[ambiguous]` when some output's verdict is ambiguous.
+/// A located set as a reader must take it: the channels of outputs whose
+/// verdict is `located`, and for an `ambiguous` output its candidates as
+/// `G21|G22?` (one of these, or none: collect more data; `y2?` without
+/// candidates), by output; `none`
+/// when neither, `not computed` when the method did not run.
 pub(super) fn located_with_verdict(
     list: &Option<Vec<Channel>>,
     verdicts: &Option<Vec<causality::OutputVerdict>>,
+    outputs: &[String],
 ) -> String {
-    let ambiguous = verdicts
+    let Some(list) = list else {
+        return "not computed".to_owned();
+    };
+    let ambiguous: Vec<&causality::OutputVerdict> = verdicts
         .iter()
         .flatten()
-        .any(|v| v.verdict == causality::Verdict::Ambiguous);
-    let base = located(list);
-    if ambiguous {
-        format!("{base} [ambiguous]")
+        .filter(|v| v.verdict == causality::Verdict::Ambiguous)
+        .collect();
+    let mut parts: Vec<(usize, String)> = list
+        .iter()
+        .filter(|c| !ambiguous.iter().any(|v| v.output == c.output))
+        .map(|c| (c.output, c.to_string()))
+        .collect();
+    for v in ambiguous {
+        let names: Vec<String> = v
+            .inputs
+            .iter()
+            .map(|&j| Channel::new(v.output, j).to_string())
+            .collect();
+        let shown = if names.is_empty() {
+            // No candidate input (an MQI rule): the output.
+            format!(
+                "{}?",
+                outputs.get(v.output).map_or("output", String::as_str)
+            )
+        } else {
+            format!("{}?", names.join("|"))
+        };
+        parts.push((v.output, shown));
+    }
+    parts.sort_by_key(|(output, _)| *output);
+    if parts.is_empty() {
+        "none".to_owned()
     } else {
-        base
+        parts
+            .into_iter()
+            .map(|(_, s)| s)
+            .collect::<Vec<_>>()
+            .join(", ")
     }
 }

@@ -50,8 +50,9 @@ fn run_without_arguments_prints_the_paper_table() {
         [
             "not computed",
             "G21",
-            "none [ambiguous]",
-            "none [ambiguous]"
+            // The MQI rules' ambiguous output, never a bare channel name.
+            "y2?",
+            "y2?"
         ]
     );
     assert_eq!(cells("wood-berry-g12-gain-g21-tau")[5], "G12, G21");
