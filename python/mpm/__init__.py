@@ -213,7 +213,8 @@ class Diagnosis:
     @property
     def granger(self) -> pd.DataFrame:
         """One row per (output, input) pair at the test order: the Granger
-        index, F statistic, p-value, causal (F test) and the band rule."""
+        index, F statistic, p-value and its degrees of freedom, causal (F
+        test) and the band rule."""
         order = self._report.get("settings", {}).get("test_order")
         rows = []
         for pair in self._report.get("granger", []):
@@ -233,12 +234,14 @@ class Diagnosis:
                 "index": at("index"),
                 "f_stat": at("f_stat"),
                 "p_value": at("p_value"),
+                "df_num": at("df_num"),
+                "df_denom": at("df_denom"),
                 "causal": pair.get("causal"),
                 "band_causal": pair.get("band_causal"),
             })
         return pd.DataFrame(rows, columns=["channel", "output", "input", "order", "var_ar",
-                                           "var_arx", "index", "f_stat", "p_value", "causal",
-                                           "band_causal"])
+                                           "var_arx", "index", "f_stat", "p_value", "df_num",
+                                           "df_denom", "causal", "band_causal"])
 
     @property
     def quality(self) -> pd.DataFrame:

@@ -187,6 +187,8 @@ pub(crate) fn sweep_prepared(
             index: Vec::with_capacity(max_order),
             f_stat: Vec::with_capacity(max_order),
             p_value: Vec::with_capacity(max_order),
+            df_num: Vec::with_capacity(max_order),
+            df_denom: Vec::with_capacity(max_order),
             ar_coefficients: Vec::with_capacity(max_order),
             input_coefficients: Vec::with_capacity(max_order),
         };
@@ -213,6 +215,8 @@ pub(crate) fn sweep_prepared(
             sweep.index.push(test.index);
             sweep.f_stat.push(test.f_stat);
             sweep.p_value.push(test.p_value);
+            sweep.df_num.push(m);
+            sweep.df_denom.push(n_eff - (n + c) - m);
             let beta = factor.coefficients(c + n + m).split_off(c);
             let (ar_part, input_part) = match window {
                 LagWindow::Full => (

@@ -58,6 +58,10 @@ pub struct WindowSweep {
     pub f_stat: Vec<f64>,
     /// Survival of `F(m, N_eff − c − n − m)` at `f_stat`.
     pub p_value: Vec<f64>,
+    /// The F test's numerator degrees of freedom `m` (the window's input lags).
+    pub df_num: Vec<usize>,
+    /// Its denominator degrees of freedom `N_eff − c − n − m`.
+    pub df_denom: Vec<usize>,
     /// `α̂_1 … α̂_n` of ARX(n).
     pub ar_coefficients: Vec<Vec<f64>>,
     /// Input coefficients of ARX(n), in the order of their lags.

@@ -174,3 +174,38 @@ fn parallel_and_sequential_diagnoses_serialize_to_the_same_bytes() {
     assert!(a.len() > 100_000, "{} bytes", a.len());
     assert!(a == b, "the parallel and sequential reports differ");
 }
+
+/// Every reported F test carries its degrees of freedom: the p-value is the F
+/// survival at them (statrs, independent of the crate's own distribution code),
+/// `df_num` is the window's input lags, and `df_num + df_denom` is `N_eff`
+/// less the restricted model's parameters (one intercept and `n` own lags).
+#[test]
+fn every_pair_reports_the_degrees_of_freedom_of_its_f_tests() {
+    use statrs::distribution::{ContinuousCDF, FisherSnedecor};
+    let report = diagnosis_json(&NoiseReference::Configured(vec![vec![0.8], vec![0.9]]));
+    let n_eff = report["effective_samples"].as_u64().unwrap();
+    for pair in report["granger"].as_array().unwrap() {
+        for window in ["", "_paper1", "_paper2"] {
+            let num = pair[format!("df_num{window}")].as_array().unwrap();
+            let denom = pair[format!("df_denom{window}")].as_array().unwrap();
+            let f = pair[format!("f_stat{window}")].as_array().unwrap();
+            let p = pair[format!("p_value{window}")].as_array().unwrap();
+            assert_eq!(num.len(), 20);
+            for (k, order) in (1..=20u64).enumerate() {
+                let (m, d) = (num[k].as_u64().unwrap(), denom[k].as_u64().unwrap());
+                assert_eq!(m + d, n_eff - 1 - order, "{window} order {order}");
+                if window.is_empty() {
+                    // The full window's input lags are the AR order's.
+                    assert_eq!(m, order);
+                }
+                let law = FisherSnedecor::new(m as f64, d as f64).unwrap();
+                let expected = law.sf(f[k].as_f64().unwrap());
+                let got = p[k].as_f64().unwrap();
+                assert!(
+                    (got - expected).abs() <= 1e-9 * expected.max(1e-300) + 1e-300,
+                    "{window} order {order}: {got} vs {expected}"
+                );
+            }
+        }
+    }
+}
