@@ -10,6 +10,7 @@ mod exports;
 mod golden;
 mod historian;
 mod kinds;
+mod names;
 mod resample;
 mod screen;
 mod sweep;
