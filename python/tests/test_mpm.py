@@ -261,3 +261,26 @@ def test_notes_name_the_data(runs: Dict[str, Any]) -> None:
     data = pd.concat([runs["data"].iloc[:1000], runs["data"].iloc[999:1000], runs["data"].iloc[1000:]])
     d = mpm.diagnose(runs["model"], data.reset_index(drop=True), skip=500)
     assert any("data: 1 rows repeat a row" in n for n in d.notes), d.notes
+
+
+def test_the_gil_is_released_while_rust_computes() -> None:
+    import threading
+    count = 0
+    running = True
+
+    def spin() -> None:
+        nonlocal count
+        while running:
+            count += 1
+
+    thread = threading.Thread(target=spin)
+    thread.start()
+    try:
+        before = count
+        mpm._mpm.run(SCENARIO, None, 3000)
+        during = count - before
+    finally:
+        running = False
+        thread.join()
+    # With the GIL held the whole native call, the other thread could not count.
+    assert during > 10_000, during
