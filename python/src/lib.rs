@@ -447,22 +447,7 @@ fn scenario(
     } else {
         scenarios::builtin(spec).map_err(model_error)?
     };
-    if let Some(seed) = seed {
-        scenario.simulation.seed = seed;
-    }
-    if let Some(samples) = samples {
-        let most = scenarios::MAX_SIMULATED_SAMPLES - scenario.simulation.burn_in;
-        if samples == 0 || samples > most {
-            return Err(Failure::Model(format!(
-                "samples {samples}: expected 1 to {most} (with {} burn-in samples)",
-                scenario.simulation.burn_in
-            )));
-        }
-        scenario.simulation.samples = samples;
-        scenario
-            .check_length()
-            .map_err(|message| Failure::Model(format!("samples {samples}: {message}")))?;
-    }
+    scenario.set_run(seed, samples).map_err(Failure::Model)?;
     Ok(scenario)
 }
 

@@ -188,18 +188,9 @@ pub fn read_frame(
                 }
             };
             if row == 0 {
-                let bound = |raw: &Option<String>, flag: &str, stamps: &mut TimeColumn| {
-                    raw.as_ref()
-                        .map(|text| {
-                            stamps
-                                .parse_bound(text.trim())
-                                .map_err(|why| IngestError::new(format!("{flag} {text}: {why}")))
-                        })
-                        .transpose()
-                };
                 rows.window = (
-                    bound(&options.from, from_flag, stamps)?,
-                    bound(&options.to, to_flag, stamps)?,
+                    stamps.window_bound(&options.from, from_flag)?,
+                    stamps.window_bound(&options.to, to_flag)?,
                 );
             }
             stamp = Some((t, text.as_str()));

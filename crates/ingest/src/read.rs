@@ -153,16 +153,6 @@ pub fn parse_recorded(
             })?;
         }
     }
-    let bounds =
-        |raw: &Option<String>, flag: &str, stamps: &mut TimeColumn| -> Result<Option<f64>> {
-            raw.as_ref()
-                .map(|text| {
-                    stamps
-                        .parse_bound(text.trim())
-                        .map_err(|why| IngestError::new(format!("{flag} {text}: {why}")))
-                })
-                .transpose()
-        };
     if stamps.is_none() && (options.from.is_some() || options.to.is_some()) {
         return Err(IngestError::new(format!(
             "{shown}: {from_flag}/{to_flag} need a time column (a header `t`, `time`, `timestamp`, `date` \
@@ -241,8 +231,8 @@ pub fn parse_recorded(
             // The bounds are read in the column's form, known from its first stamp.
             if !bounded {
                 rows.window = (
-                    bounds(&options.from, from_flag, stamps)?,
-                    bounds(&options.to, to_flag, stamps)?,
+                    stamps.window_bound(&options.from, from_flag)?,
+                    stamps.window_bound(&options.to, to_flag)?,
                 );
                 bounded = true;
             }

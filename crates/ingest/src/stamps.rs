@@ -42,6 +42,21 @@ impl TimeColumn {
         self.read(raw, true)
     }
 
+    /// A `--from`/`--to` (`--baseline-from`, …) as typed, named `flag` in its
+    /// error; `None` when not given.
+    pub(super) fn window_bound(
+        &mut self,
+        raw: &Option<String>,
+        flag: &str,
+    ) -> Result<Option<f64>, crate::IngestError> {
+        raw.as_ref()
+            .map(|text| {
+                self.parse_bound(text.trim())
+                    .map_err(|why| crate::IngestError::new(format!("{flag} {text}: {why}")))
+            })
+            .transpose()
+    }
+
     /// One stamp of a table in memory in order ([`DateTimes::parse_nanos`]):
     /// seconds since 1970 and the stamp's text.
     pub(super) fn parse_nanos(&mut self, nanos: i64, zoned: bool) -> Result<(f64, String), String> {

@@ -26,22 +26,9 @@ pub fn load_scenario(spec: &str, seed: Option<u64>, samples: Option<usize>) -> R
     } else {
         scenarios::builtin(spec)?
     };
-    if let Some(seed) = seed {
-        scenario.simulation.seed = seed;
-    }
-    if let Some(samples) = samples {
-        let most = scenarios::MAX_SIMULATED_SAMPLES - scenario.simulation.burn_in;
-        if samples == 0 || samples > most {
-            return Err(BadInput::new(format!(
-                "--samples {samples}: expected 1 to {most} (with {} burn-in samples)",
-                scenario.simulation.burn_in
-            ))
-            .into());
-        }
-        scenario.simulation.samples = samples;
-        scenario
-            .check_length()
-            .map_err(|message| BadInput::new(format!("--samples {samples}: {message}")))?;
-    }
+    // Messages say `--samples`, the flag.
+    scenario
+        .set_run(seed, samples)
+        .map_err(|message| BadInput::new(format!("--{message}")))?;
     Ok(scenario)
 }

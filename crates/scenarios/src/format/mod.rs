@@ -325,6 +325,29 @@ impl Scenario {
         largest_lag + causality::SAMPLES_PER_REGRESSOR * regressors
     }
 
+    /// A run's seed and length as a user sets them (`--seed`, `--samples`, the
+    /// Python front's keywords): the length between 1 and
+    /// [`MAX_SIMULATED_SAMPLES`] less the burn-in, and long enough for the
+    /// diagnosis ([`Scenario::check_length`]); the message names `samples`.
+    pub fn set_run(&mut self, seed: Option<u64>, samples: Option<usize>) -> Result<(), String> {
+        if let Some(seed) = seed {
+            self.simulation.seed = seed;
+        }
+        if let Some(samples) = samples {
+            let most = MAX_SIMULATED_SAMPLES - self.simulation.burn_in;
+            if samples == 0 || samples > most {
+                return Err(format!(
+                    "samples {samples}: expected 1 to {most} (with {} burn-in samples)",
+                    self.simulation.burn_in
+                ));
+            }
+            self.simulation.samples = samples;
+            self.check_length()
+                .map_err(|message| format!("samples {samples}: {message}"))?;
+        }
+        Ok(())
+    }
+
     /// `Ok` when the analysis window is long enough for the diagnosis; otherwise a
     /// message saying how many samples are needed.
     pub fn check_length(&self) -> Result<(), String> {
