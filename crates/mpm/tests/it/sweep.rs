@@ -302,3 +302,41 @@ fn ctrl_c_writes_what_is_finished_marked_partial() {
     let runs = row(&rows, "granger_wald", 1.5)["runs"].as_u64().unwrap();
     assert!(runs < 100_000, "{runs}");
 }
+
+/// `--out` of a sweep keeps a manifest like `diagnose --out`: a second sweep
+/// of another family into the folder removes the first one's plots, and
+/// leaves a file of the user's alone.
+#[test]
+fn a_sweep_folder_used_again_keeps_only_this_sweeps_files() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("my-notes.txt"), "mine").unwrap();
+    let first = sweep_into(dir.path(), &["--threads", "1"]);
+    assert!(first.status.success(), "{}", stderr(&first));
+    let old_plot = dir.path().join("wood-berry-g21-gain-exact.svg");
+    assert!(old_plot.is_file());
+    let manifest = read(dir.path(), "mpm-manifest.txt");
+    assert!(manifest.contains("rates.json") && manifest.contains("wood-berry-g21-gain-exact.svg"));
+    let second = mpm(&[
+        "sweep",
+        "--scenario",
+        "noise-change",
+        "--magnitudes",
+        "1.0",
+        "--samples",
+        "2000",
+        "--runs",
+        "2",
+        "--threads",
+        "1",
+        "--out",
+        path(dir.path()),
+    ]);
+    assert!(second.status.success(), "{}", stderr(&second));
+    assert!(!old_plot.exists(), "the first sweep's plot is still there");
+    assert!(
+        dir.path()
+            .join("wood-berry-noise-change-exact.svg")
+            .is_file()
+    );
+    assert_eq!(read(dir.path(), "my-notes.txt"), "mine");
+}

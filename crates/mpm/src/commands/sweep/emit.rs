@@ -1,4 +1,5 @@
-//! What a sweep writes: `rates.json`, `rates.csv`, `counts.json`, the plots, and
+//! What a sweep writes: `rates.json`, `rates.csv`, `counts.json`, the plots
+//! (all listed in the folder's `mpm-manifest.txt`, like `diagnose --out`), and
 //! the markdown table it prints.
 
 use std::io::{self, Write};
@@ -8,7 +9,8 @@ use anyhow::Result;
 use scenarios::sweep::{self, RateRow, Tally};
 
 use super::counts::CountsFile;
-use crate::output::{to_file, to_stdout, write_atomically, write_json};
+use crate::out_dir::OutDir;
+use crate::output::{to_stdout, write_json};
 
 /// Writes the files and prints the table (or the JSON rows).
 pub(super) fn emit_results(
@@ -20,13 +22,20 @@ pub(super) fn emit_results(
 ) -> Result<()> {
     let rows = sweep::rows(&file.cells);
     if let Some(dir) = out {
-        to_file(&dir.join("rates.json"), |out| write_json(out, &rows))?;
-        to_file(&dir.join("rates.csv"), |out| write_rates_csv(out, &rows))?;
-        to_file(&dir.join("counts.json"), |out| write_json(out, file))?;
+        // Listed in the folder's manifest: an earlier sweep's plots of another
+        // scenario are removed, no other file (`OutDir`).
+        let mut dir = OutDir::open(dir)?;
+        dir.write("rates.json", |out| write_json(out, &rows))?;
+        dir.write("rates.csv", |out| write_rates_csv(out, &rows))?;
+        dir.write("counts.json", |out| write_json(out, file))?;
         for (stem, chart) in plots(&file.scenarios, &rows)? {
-            write_atomically(&dir.join(format!("{stem}.svg")), chart.svg.as_bytes())?;
-            write_atomically(&dir.join(format!("{stem}.png")), &chart.png)?;
+            dir.write(&format!("{stem}.svg"), |out| {
+                Ok(out.write_all(chart.svg.as_bytes())?)
+            })?;
+            dir.write(&format!("{stem}.png"), |out| Ok(out.write_all(&chart.png)?))?;
         }
+        dir.remove_earlier(&[])?;
+        dir.finish()?;
     }
     to_stdout(|out| {
         if json {
