@@ -207,7 +207,11 @@ fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
 pub(crate) fn diagnose(dir: &Path, name: &str, text: &str, extra: &[&str]) -> Value {
     let model = dir.join("model.toml");
     if !model.exists() {
-        fs::write(&model, model_toml()).unwrap();
+        // Written beside and renamed into place: the other thread of `run_all`
+        // may read it at any moment, and must never see it half written.
+        let partial = dir.join(format!("model-{name}.toml.tmp"));
+        fs::write(&partial, model_toml()).unwrap();
+        fs::rename(&partial, &model).unwrap();
     }
     let data = write(dir, name, text);
     let out = mpm(&[
