@@ -39,6 +39,30 @@ pub fn estimate(
     noise: &[f64],
     settings: &EstimateSettings,
 ) -> Result<Outcome, EstimateError> {
+    estimate_by(problem, model, channel, noise, settings, Path::Prewhitened)
+}
+
+/// How the whitened unit response `H⁻¹ G(1, τ, θ) u` is computed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Path {
+    /// `G` run on `v = H⁻¹ u`, filtered once per estimate (the filters commute,
+    /// [`crate::response::Whitening::filter_input`]): two first-order passes per
+    /// evaluation instead of a pass and the `n`-tap filter.
+    Prewhitened,
+    /// `H⁻¹` applied to `G u` at every evaluation, as the objective reads: the
+    /// straightforward path the differential test compares against.
+    #[cfg(test)]
+    Direct,
+}
+
+fn estimate_by(
+    problem: &Problem<'_>,
+    model: &TransferMatrix,
+    channel: Channel,
+    noise: &[f64],
+    settings: &EstimateSettings,
+    path: Path,
+) -> Result<Outcome, EstimateError> {
     settings.validate()?;
     check_sizes(problem, model, channel)?;
     if let Some(index) = noise.iter().position(|a| !a.is_finite()) {
@@ -88,6 +112,8 @@ pub fn estimate(
 
     let fixed = Fixed {
         input,
+        filtered_input: whitening.filter_input(input),
+        path,
         segments,
         whitening,
         target,
@@ -146,6 +172,9 @@ fn dead_time_grid(model: f64, ts: f64, span: usize) -> Vec<f64> {
 /// What every grid point shares.
 struct Fixed<'a> {
     input: &'a [f64],
+    /// `v = H⁻¹ u` over each whole segment.
+    filtered_input: Vec<f64>,
+    path: Path,
     segments: &'a Segments,
     whitening: Whitening,
     /// `H⁻¹(ds + Ĝ u)` on the residual rows.
@@ -157,21 +186,50 @@ struct Fixed<'a> {
 
 impl Fixed<'_> {
     /// `H⁻¹ G(1, τ, θ) u` on the residual rows: the response is linear in `K`.
-    fn unit_response(&self, time_constant: f64, dead_time: f64, scratch: &mut [f64]) -> Vec<f64> {
+    fn unit_response(&self, time_constant: f64, dead_time: f64, scratch: &mut Scratch) -> Vec<f64> {
         let unit = Fopdt {
             gain: 1.0,
             time_constant,
             dead_time,
-        };
-        respond(
-            &unit.discretize(self.sample_time),
-            self.input,
-            self.segments,
-            scratch,
-        );
+        }
+        .discretize(self.sample_time);
+        respond(&unit, self.input, self.segments, &mut scratch.response);
         let mut whitened = vec![0.0; self.whitening.rows()];
-        self.whitening.apply(scratch, &mut whitened);
+        match self.path {
+            Path::Prewhitened => {
+                respond(
+                    &unit,
+                    &self.filtered_input,
+                    self.segments,
+                    &mut scratch.whitened,
+                );
+                self.whitening.rows_of_whitened(
+                    &scratch.whitened,
+                    &scratch.response,
+                    &mut whitened,
+                );
+            }
+            #[cfg(test)]
+            Path::Direct => self.whitening.apply(&scratch.response, &mut whitened),
+        }
         whitened
+    }
+}
+
+/// A response's buffers, one sample per sample of the data.
+struct Scratch {
+    /// `G u`.
+    response: Vec<f64>,
+    /// `G H⁻¹ u`.
+    whitened: Vec<f64>,
+}
+
+impl Scratch {
+    fn new(samples: usize) -> Self {
+        Self {
+            response: vec![0.0; samples],
+            whitened: vec![0.0; samples],
+        }
     }
 }
 
@@ -183,7 +241,7 @@ struct DeadTimeProblem<'a> {
     parameters: Vector2<f64>,
     /// `H⁻¹ G(1, τ, θ) u` at the current `τ`.
     unit: Vec<f64>,
-    scratch: Vec<f64>,
+    scratch: Scratch,
 }
 
 impl DeadTimeProblem<'_> {
@@ -251,7 +309,7 @@ impl LeastSquaresProblem<f64, Dyn, U2> for DeadTimeProblem<'_> {
             dead_time: self.dead_time,
             parameters: self.parameters,
             unit: Vec::new(),
-            scratch: vec![0.0; self.scratch.len()],
+            scratch: Scratch::new(self.fixed.input.len()),
         };
         let d_tau = this.time_constant_derivative();
         let k = self.parameters[0];
@@ -285,7 +343,7 @@ fn fit_at(
         dead_time,
         parameters: Vector2::zeros(),
         unit: Vec::new(),
-        scratch: vec![0.0; fixed.input.len()],
+        scratch: Scratch::new(fixed.input.len()),
     };
     problem.set_params(&Vector2::new(start.gain, start.time_constant));
     let (mut problem, report) = LevenbergMarquardt::new()
@@ -400,6 +458,9 @@ fn conclude(
         residual_rows: rows,
     })
 }
+
+#[cfg(test)]
+mod differential;
 
 #[cfg(test)]
 mod tests {

@@ -58,6 +58,9 @@ mod fit;
 mod response;
 mod result;
 mod settings;
+#[cfg(test)]
+#[path = "../tests/it/support.rs"]
+mod support;
 
 pub use error::EstimateError;
 pub use fit::estimate;

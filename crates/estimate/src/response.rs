@@ -61,6 +61,57 @@ impl Whitening {
         self.rows
     }
 
+    /// `1 − Σ_k α_k`, what the filter makes of a constant.
+    fn static_gain(&self) -> f64 {
+        1.0 - self.coefficients.iter().sum::<f64>()
+    }
+
+    /// `v(t) = u(t) − Σ_k α_k u(t−k)` on every sample of each segment (samples
+    /// outside the segments are zero), with `u` before a segment's start taken as
+    /// its first sample, the past [`respond`] assumes. Both filters are linear
+    /// and time-invariant and that constant past makes each segment a
+    /// bi-infinite signal, so `H⁻¹(G u) = G(H⁻¹ u)`: `respond(G, v)` is the
+    /// whitened response on every row without filtering it again (see
+    /// [`Whitening::rows_of_whitened`]). `v`'s own past is the constant
+    /// `(1 − Σα) u(0) = v(0)`, again what [`respond`] assumes.
+    pub(crate) fn filter_input(&self, input: &[f64]) -> Vec<f64> {
+        let mut filtered = vec![0.0; input.len()];
+        for range in &self.ranges {
+            let part = &input[range.clone()];
+            let Some(&first) = part.first() else { continue };
+            for (t, v) in filtered[range.clone()].iter_mut().enumerate() {
+                let lagged: f64 = self
+                    .coefficients
+                    .iter()
+                    .enumerate()
+                    .map(|(k, a)| a * t.checked_sub(k + 1).map_or(first, |s| part[s]))
+                    .sum();
+                *v = part[t] - lagged;
+            }
+        }
+        filtered
+    }
+
+    /// What [`Whitening::apply`] makes of a response `y = G u`, from
+    /// `whitened = G v` (`v` from [`Whitening::filter_input`]) and `y` itself
+    /// for its segment means: `(y − m) − Σ α_k (y₋ₖ − m) = G v − (1 − Σα) m`
+    /// on the rows, one pass over each instead of the filter's `n` taps.
+    pub(crate) fn rows_of_whitened(&self, whitened: &[f64], response: &[f64], out: &mut [f64]) {
+        let static_gain = self.static_gain();
+        let mut row = 0;
+        for range in &self.ranges {
+            if range.len() <= self.warm_up {
+                continue;
+            }
+            let mean = response[range.clone()].iter().sum::<f64>() / range.len() as f64;
+            let level = static_gain * mean;
+            for &w in &whitened[range.start + self.warm_up..range.end] {
+                out[row] = w - level;
+                row += 1;
+            }
+        }
+    }
+
     /// `e(t) = s̃(t) − Σ_k α_k s̃(t−k)` on the residual rows, `s̃` the series
     /// demeaned over its segment (the per-segment level is not a model of the
     /// channel), written into `out` (length [`Whitening::rows`]).
