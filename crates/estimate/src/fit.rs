@@ -4,15 +4,17 @@
 //! parts of the objective, `fit_at` solves one dead time, `conclude` checks the
 //! optimum and computes the intervals.
 
+use std::cell::RefCell;
+
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
 use nalgebra::storage::Owned;
 use nalgebra::{DVector, Dyn, OMatrix, U2, Vector2};
-use plant::{Fopdt, TransferMatrix};
+use plant::{DiscreteChannel, Fopdt, TransferMatrix};
 use signal::{Channel, Problem, Segments};
 use statrs::distribution::{ContinuousCDF, StudentsT};
 
 use crate::error::EstimateError;
-use crate::response::{Whitening, respond};
+use crate::response::{Whitening, respond, respond_each};
 use crate::result::{ChannelEstimate, DeadTimeProfile, IllPosed, Interval, Outcome};
 use crate::settings::EstimateSettings;
 
@@ -185,50 +187,84 @@ struct Fixed<'a> {
 }
 
 impl Fixed<'_> {
-    /// `H⁻¹ G(1, τ, θ) u` on the residual rows: the response is linear in `K`.
-    fn unit_response(&self, time_constant: f64, dead_time: f64, scratch: &mut Scratch) -> Vec<f64> {
-        let unit = Fopdt {
+    /// `G(1, τ, θ)`, the plant's ZOH of a unit-gain FOPDT.
+    fn unit_channel(&self, time_constant: f64, dead_time: f64) -> DiscreteChannel {
+        Fopdt {
             gain: 1.0,
             time_constant,
             dead_time,
         }
-        .discretize(self.sample_time);
-        respond(&unit, self.input, self.segments, &mut scratch.response);
+        .discretize(self.sample_time)
+    }
+
+    /// `H⁻¹ G(1, τ, θ) u` on the residual rows: the response is linear in `K`.
+    fn unit_response(&self, time_constant: f64, dead_time: f64, scratch: &mut Scratch) -> Vec<f64> {
+        let unit = self.unit_channel(time_constant, dead_time);
         let mut whitened = vec![0.0; self.whitening.rows()];
+        let [response, filtered, ..] = &mut scratch.buffers;
         match self.path {
             Path::Prewhitened => {
-                respond(
-                    &unit,
-                    &self.filtered_input,
+                respond_each(
+                    [(&unit, self.input), (&unit, &self.filtered_input)],
                     self.segments,
-                    &mut scratch.whitened,
+                    [response, filtered],
                 );
-                self.whitening.rows_of_whitened(
-                    &scratch.whitened,
-                    &scratch.response,
-                    &mut whitened,
-                );
+                self.whitening
+                    .rows_of_whitened(filtered, response, &mut whitened);
             }
             #[cfg(test)]
-            Path::Direct => self.whitening.apply(&scratch.response, &mut whitened),
+            Path::Direct => {
+                respond(&unit, self.input, self.segments, response);
+                self.whitening.apply(response, &mut whitened);
+            }
         }
         whitened
     }
+
+    /// [`Fixed::unit_response`] at two time constants, in one pass over the
+    /// data (the central difference of the Jacobian).
+    fn unit_responses(
+        &self,
+        time_constants: [f64; 2],
+        dead_time: f64,
+        scratch: &mut Scratch,
+    ) -> [Vec<f64>; 2] {
+        match self.path {
+            Path::Prewhitened => {
+                let [a, b] = time_constants.map(|tau| self.unit_channel(tau, dead_time));
+                let [response_a, filtered_a, response_b, filtered_b] = &mut scratch.buffers;
+                respond_each(
+                    [
+                        (&a, self.input),
+                        (&a, &self.filtered_input),
+                        (&b, self.input),
+                        (&b, &self.filtered_input),
+                    ],
+                    self.segments,
+                    [response_a, filtered_a, response_b, filtered_b],
+                );
+                [(filtered_a, response_a), (filtered_b, response_b)].map(|(f, r)| {
+                    let mut whitened = vec![0.0; self.whitening.rows()];
+                    self.whitening.rows_of_whitened(f, r, &mut whitened);
+                    whitened
+                })
+            }
+            #[cfg(test)]
+            Path::Direct => time_constants.map(|tau| self.unit_response(tau, dead_time, scratch)),
+        }
+    }
 }
 
-/// A response's buffers, one sample per sample of the data.
+/// Four responses' buffers, one sample per sample of the data: `G u` and
+/// `G H⁻¹ u` at two time constants.
 struct Scratch {
-    /// `G u`.
-    response: Vec<f64>,
-    /// `G H⁻¹ u`.
-    whitened: Vec<f64>,
+    buffers: [Vec<f64>; 4],
 }
 
 impl Scratch {
     fn new(samples: usize) -> Self {
         Self {
-            response: vec![0.0; samples],
-            whitened: vec![0.0; samples],
+            buffers: std::array::from_fn(|_| vec![0.0; samples]),
         }
     }
 }
@@ -241,21 +277,22 @@ struct DeadTimeProblem<'a> {
     parameters: Vector2<f64>,
     /// `H⁻¹ G(1, τ, θ) u` at the current `τ`.
     unit: Vec<f64>,
-    scratch: Scratch,
+    /// Borrowed by `set_params` and by `jacobian`, which Levenberg–Marquardt
+    /// calls through `&self`.
+    scratch: RefCell<Scratch>,
 }
 
 impl DeadTimeProblem<'_> {
     /// The Jacobian's τ column by a central difference of the unit response
     /// (relative step 1e-5: truncation and rounding errors both near 1e-10).
-    fn time_constant_derivative(&mut self) -> Vec<f64> {
+    fn time_constant_derivative(&self) -> Vec<f64> {
         let tau = self.parameters[1];
         let h = 1e-5 * tau;
-        let up = self
-            .fixed
-            .unit_response(tau + h, self.dead_time, &mut self.scratch);
-        let down = self
-            .fixed
-            .unit_response(tau - h, self.dead_time, &mut self.scratch);
+        let [up, down] = self.fixed.unit_responses(
+            [tau + h, tau - h],
+            self.dead_time,
+            &mut self.scratch.borrow_mut(),
+        );
         up.iter()
             .zip(&down)
             .map(|(u, d)| (u - d) / (2.0 * h))
@@ -281,9 +318,9 @@ impl LeastSquaresProblem<f64, Dyn, U2> for DeadTimeProblem<'_> {
     fn set_params(&mut self, parameters: &Vector2<f64>) {
         let (low, high) = self.fixed.bounds;
         self.parameters = Vector2::new(parameters[0], parameters[1].clamp(low, high));
-        self.unit = self
-            .fixed
-            .unit_response(self.parameters[1], self.dead_time, &mut self.scratch);
+        self.unit =
+            self.fixed
+                .unit_response(self.parameters[1], self.dead_time, self.scratch.get_mut());
     }
 
     fn params(&self) -> Vector2<f64> {
@@ -304,14 +341,7 @@ impl LeastSquaresProblem<f64, Dyn, U2> for DeadTimeProblem<'_> {
     }
 
     fn jacobian(&self) -> Option<OMatrix<f64, Dyn, U2>> {
-        let mut this = DeadTimeProblem {
-            fixed: self.fixed,
-            dead_time: self.dead_time,
-            parameters: self.parameters,
-            unit: Vec::new(),
-            scratch: Scratch::new(self.fixed.input.len()),
-        };
-        let d_tau = this.time_constant_derivative();
+        let d_tau = self.time_constant_derivative();
         let k = self.parameters[0];
         let rows = self.unit.len();
         let jacobian = OMatrix::<f64, Dyn, U2>::from_fn(rows, |r, c| {
@@ -343,10 +373,10 @@ fn fit_at(
         dead_time,
         parameters: Vector2::zeros(),
         unit: Vec::new(),
-        scratch: Scratch::new(fixed.input.len()),
+        scratch: RefCell::new(Scratch::new(fixed.input.len())),
     };
     problem.set_params(&Vector2::new(start.gain, start.time_constant));
-    let (mut problem, report) = LevenbergMarquardt::new()
+    let (problem, report) = LevenbergMarquardt::new()
         .with_patience(settings.max_evaluations)
         .minimize(problem);
     let converged = if report.termination.was_successful() {

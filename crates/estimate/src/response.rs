@@ -2,7 +2,7 @@
 //! each segment (through the plant crate's own discretization and recurrence),
 //! and the noise model's whitening `H_i⁻¹(q)` of a demeaned series.
 
-use plant::DiscreteChannel;
+use plant::{DiscreteChannel, FirstOrder};
 use signal::Segments;
 
 /// `channel`'s contribution to its output over each segment of `input`, written
@@ -16,18 +16,104 @@ pub(crate) fn respond(
     segments: &Segments,
     out: &mut [f64],
 ) {
-    let mut internal = vec![0.0; channel.internal_len()];
+    respond_each([(channel, input)], segments, [out]);
+}
+
+/// [`respond`] of `N` channel–input pairs in one pass over the samples. Each
+/// recurrence is a chain of dependent multiply-adds whose latency, not the
+/// arithmetic, sets its speed; `N` independent chains advanced side by side
+/// overlap in the processor, so the pass costs little more than one. First-order
+/// sections of one delay (the estimator's unit channels at one dead time) run
+/// without the dynamics' dispatch and the lag closure; the numbers are those of
+/// `N` calls of [`respond`] either way, bit for bit (tested).
+pub(crate) fn respond_each<const N: usize>(
+    jobs: [(&DiscreteChannel, &[f64]); N],
+    segments: &Segments,
+    out: [&mut [f64]; N],
+) {
+    let delay = jobs[0].0.delay;
+    let sections = jobs.map(|(c, _)| c.first_order().filter(|_| c.delay == delay));
+    if sections.iter().all(Option::is_some) {
+        let sections = sections.map(|s| *s.expect("checked: every job is first order"));
+        respond_first_order(jobs, sections, delay, segments, out);
+    } else {
+        respond_any(jobs, segments, out);
+    }
+}
+
+/// [`respond_each`] of any channels, through [`DiscreteChannel::advance`].
+fn respond_any<const N: usize>(
+    jobs: [(&DiscreteChannel, &[f64]); N],
+    segments: &Segments,
+    out: [&mut [f64]; N],
+) {
+    let mut internal: [Vec<f64>; N] = std::array::from_fn(|j| vec![0.0; jobs[j].0.internal_len()]);
     for range in segments.ranges() {
-        let u = &input[range.clone()];
-        let Some(&first) = u.first() else { continue };
-        let mut x = channel.steady_state(first, &mut internal);
-        let y = &mut out[range.clone()];
-        y[0] = x;
-        for k in 0..u.len() - 1 {
-            channel.advance(&mut x, &mut internal, |lag| {
-                if lag <= k { u[k - lag] } else { first }
-            });
-            y[k + 1] = x;
+        if range.is_empty() {
+            continue;
+        }
+        let inputs: [&[f64]; N] = std::array::from_fn(|j| &jobs[j].1[range.clone()]);
+        let first: [f64; N] = std::array::from_fn(|j| inputs[j][0]);
+        let mut x: [f64; N] =
+            std::array::from_fn(|j| jobs[j].0.steady_state(first[j], &mut internal[j]));
+        for j in 0..N {
+            out[j][range.start] = x[j];
+        }
+        for k in 0..range.len() - 1 {
+            for j in 0..N {
+                let (u, first) = (inputs[j], first[j]);
+                jobs[j].0.advance(&mut x[j], &mut internal[j], |lag| {
+                    if lag <= k { u[k - lag] } else { first }
+                });
+                out[j][range.start + k + 1] = x[j];
+            }
+        }
+    }
+}
+
+/// [`respond_each`] of first-order sections behind one delay `d`:
+/// `x(k+1) = a x(k) + b1 u(k−d) + b2 u(k−d−1)` ([`plant::FirstOrder::next`]),
+/// the first `d + 1` steps reading the segment's first input for the samples
+/// before it, the rest straight from the slice.
+fn respond_first_order<const N: usize>(
+    jobs: [(&DiscreteChannel, &[f64]); N],
+    sections: [FirstOrder; N],
+    delay: usize,
+    segments: &Segments,
+    mut out: [&mut [f64]; N],
+) {
+    for range in segments.ranges() {
+        let len = range.len();
+        if len == 0 {
+            continue;
+        }
+        let inputs: [&[f64]; N] = std::array::from_fn(|j| &jobs[j].1[range.clone()]);
+        let first: [f64; N] = std::array::from_fn(|j| inputs[j][0]);
+        let mut x: [f64; N] = std::array::from_fn(|j| jobs[j].0.steady_state(first[j], &mut []));
+        let outs = out.each_mut().map(|o| &mut o[range.clone()]);
+        for j in 0..N {
+            outs[j][0] = x[j];
+        }
+        // Steps k = 0 … min(d, len − 2): u(k − d − 1) lies before the segment.
+        let head = (delay + 1).min(len - 1);
+        for k in 0..head {
+            for j in 0..N {
+                let u = inputs[j];
+                let past = |lag: usize| if lag <= k { u[k - lag] } else { first[j] };
+                x[j] = sections[j].next(x[j], past(delay), past(delay + 1));
+                outs[j][k + 1] = x[j];
+            }
+        }
+        // Steps k = d + 1 … len − 2: both lags inside; i = k − d − 1.
+        let body = (len - 1).saturating_sub(delay + 1);
+        let older: [&[f64]; N] = std::array::from_fn(|j| &inputs[j][..body]);
+        let delayed: [&[f64]; N] = std::array::from_fn(|j| &inputs[j][1..=body]);
+        let written: [&mut [f64]; N] = outs.map(|o| &mut o[len - body..]);
+        for i in 0..body {
+            for j in 0..N {
+                x[j] = sections[j].next(x[j], delayed[j][i], older[j][i]);
+                written[j][i] = x[j];
+            }
         }
     }
 }
@@ -103,7 +189,7 @@ impl Whitening {
             if range.len() <= self.warm_up {
                 continue;
             }
-            let mean = response[range.clone()].iter().sum::<f64>() / range.len() as f64;
+            let mean = sum(&response[range.clone()]) / range.len() as f64;
             let level = static_gain * mean;
             for &w in &whitened[range.start + self.warm_up..range.end] {
                 out[row] = w - level;
@@ -137,6 +223,20 @@ impl Whitening {
     }
 }
 
+/// `Σ x`, in four running sums: one serial sum is a chain of dependent adds
+/// as long as the series, four independent ones run side by side.
+fn sum(x: &[f64]) -> f64 {
+    let mut lanes = [0.0; 4];
+    let chunks = x.chunks_exact(4);
+    let tail: f64 = chunks.remainder().iter().sum();
+    for chunk in chunks {
+        for (lane, v) in lanes.iter_mut().zip(chunk) {
+            *lane += v;
+        }
+    }
+    (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]) + tail
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -158,6 +258,44 @@ mod tests {
         let expected = [0.0, 0.0, 0.0, 0.0, 1.0, 1.5];
         for (o, e) in out.iter().zip(expected) {
             approx::assert_abs_diff_eq!(*o, e, epsilon = 1e-12);
+        }
+    }
+
+    #[test]
+    fn the_first_order_pass_gives_the_bits_of_the_general_recurrence() {
+        // Fractional and whole dead times, segments shorter than the delay, one
+        // sample long and long: the fast pass against `advance` through its
+        // closure, to the last bit.
+        let input: Vec<f64> = (0..400)
+            .map(|t| ((t * 7919) % 23) as f64 * 0.37 - 4.0)
+            .collect();
+        let other: Vec<f64> = input.iter().map(|v| v.sin()).collect();
+        let segments = Segments::new(vec![0..1, 3..6, 8..15, 20..400], 400).unwrap();
+        for dead_time in [0.0, 0.4, 3.0, 5.75, 12.0] {
+            let channel = |gain, time_constant| {
+                Fopdt {
+                    gain,
+                    time_constant,
+                    dead_time,
+                }
+                .discretize(1.0)
+            };
+            let (a, b, c) = (channel(1.0, 7.0), channel(-2.5, 0.3), channel(1.0, 70.0));
+            let jobs = [(&a, &input[..]), (&b, &other[..]), (&c, &input[..])];
+            let mut fast = [
+                vec![f64::NAN; 400],
+                vec![f64::NAN; 400],
+                vec![f64::NAN; 400],
+            ];
+            let mut general = fast.clone();
+            let [f0, f1, f2] = &mut fast;
+            respond_each(jobs, &segments, [f0, f1, f2]);
+            let [g0, g1, g2] = &mut general;
+            respond_any(jobs, &segments, [g0, g1, g2]);
+            for (f, g) in fast.iter().zip(&general) {
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(f), bits(g), "dead time {dead_time}");
+            }
         }
     }
 

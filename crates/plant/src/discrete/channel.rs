@@ -14,6 +14,16 @@ pub struct FirstOrder {
     pub b2: f64,
 }
 
+impl FirstOrder {
+    /// `x(k+1) = a x(k) + b1 u(k−d) + b2 u(k−d−1)`, the one recurrence of the
+    /// section ([`DiscreteChannel::advance`] calls it; so does a caller that runs
+    /// many sections side by side without the dynamics' dispatch).
+    #[inline]
+    pub fn next(&self, x: f64, delayed: f64, older: f64) -> f64 {
+        self.a * x + self.b1 * delayed + self.b2 * older
+    }
+}
+
 /// A second-order section: `x(k+1) = Φ x(k) + Γ_new u(k−d) + Γ_old u(k−d−1)`, the
 /// channel's output is `C x`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -194,7 +204,7 @@ impl DiscreteChannel {
             Dynamics::FirstOrder(f) => {
                 let delayed = past(self.delay);
                 let older = past(self.delay + 1);
-                *output = f.a * *output + f.b1 * delayed + f.b2 * older;
+                *output = f.next(*output, delayed, older);
             }
             Dynamics::SecondOrder(s) => {
                 let delayed = past(self.delay);
