@@ -1,8 +1,11 @@
 //! The estimate of one located channel (issue 24's target: ≤ 50 ms at N = 5 000):
 //! `estimate::estimate` of G21 on a `wood-berry-g21-gain` window (5 000 analysed
 //! samples, the configured noise model's AR(20) form, the default 21-point
-//! dead-time grid), and `scenarios::estimate_located` on its whole report. The
-//! simulation and the diagnosis are setup, not timed.
+//! dead-time grid), and `scenarios::estimate_located` on its whole report; and
+//! `estimate_located` on the report of the 30 × 50 plant-size data
+//! (`benches::plant_size`, with its baseline: issue 24's "all located channels
+//! of a 30 × 50 controller's report ≤ 1 s"). The simulation and the diagnoses
+//! are setup, not timed.
 
 use std::hint::black_box;
 
@@ -41,7 +44,33 @@ fn one_channel(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, one_channel);
+fn plant_size_report(c: &mut Criterion) {
+    let (model, window, baseline) = benches::plant_size::diagnosis_input(30, 50, 5_000);
+    let report = diagnose(&model, &window, Some(&baseline)).expect("a report");
+    let options = EstimateOptions::default();
+    let estimates =
+        estimate_located(&model, &window, &report, &options).expect("the Wald rule ran");
+    // What is timed: printed once so the benchmark's log says how many channels.
+    eprintln!(
+        "30 × 50: {} estimated ({}), {} not estimated",
+        estimates.rows.len(),
+        estimates
+            .rows
+            .iter()
+            .map(|r| r.name.as_str())
+            .collect::<Vec<_>>()
+            .join(", "),
+        estimates.not_estimated.len()
+    );
+    let mut group = c.benchmark_group("estimate");
+    group.sample_size(10);
+    group.bench_function("estimate_located_30x50_report", |b| {
+        b.iter(|| black_box(estimate_located(&model, &window, &report, &options)))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, one_channel, plant_size_report);
 
 /// `criterion_main!` with the font registered first (see `pipeline.rs`).
 fn main() {
