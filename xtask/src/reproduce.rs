@@ -245,6 +245,19 @@ pub fn reproduce(options: &Options) -> Result<Vec<PathBuf>> {
         "figures/"
     };
     let document = crate::evaluation::document(&evaluation, options.quick, prefix)?;
+    let accuracy = crate::estimates::evaluate(options.quick)?;
+    let chart = crate::estimates::chart(&accuracy)?;
+    for (extension, bytes) in [("svg", chart.svg.as_bytes()), ("png", &chart.png[..])] {
+        let path = options
+            .out
+            .join(format!("{}.{extension}", crate::estimates::CHART));
+        write(&path, bytes)?;
+        written.push(path);
+    }
+    let document = crate::estimates::replace_or_append(
+        &document,
+        &crate::estimates::block(&accuracy, options.quick, prefix),
+    )?;
     write(&options.evaluation, document.as_bytes())?;
     let csv = options.evaluation.with_file_name("evaluation-rates.csv");
     write(&csv, crate::evaluation::rates_csv(&evaluation).as_bytes())?;

@@ -45,6 +45,7 @@
 
 mod coefficients;
 mod error;
+mod estimates;
 mod indices;
 mod layout;
 mod names;
@@ -60,6 +61,7 @@ pub use coefficients::{
     CoefficientCheck, ConvergencePanel, coefficient_convergence, coefficients_vs_reference,
 };
 pub use error::FigureError;
+pub use estimates::{EstimatePoint, estimate_accuracy};
 pub use indices::{DecussationThresholds, decussation_indices};
 pub use names::Names;
 pub use rates::{RateMethod, RateName, RatePoint, sweep_rates};

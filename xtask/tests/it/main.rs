@@ -180,7 +180,7 @@ fn quick_run_writes_every_figure_as_svg_and_png_with_titles_and_axes() {
         assert!(png.len() > 10_000, "{stem}.png: only {} bytes", png.len());
     }
     // Nothing else but the tables, the evaluation and its plots (every family ×
-    // every rate, SVG and PNG).
+    // every rate, SVG and PNG) and the chart of the channel estimates.
     let mut written: Vec<String> = std::fs::read_dir(dir)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
@@ -188,7 +188,7 @@ fn quick_run_writes_every_figure_as_svg_and_png_with_titles_and_axes() {
     written.sort();
     assert_eq!(
         written.len(),
-        2 * FIGURES.len() + 1 + 2 + 2 * FAMILIES.len() * RATES.len(),
+        2 * FIGURES.len() + 1 + 2 + 2 * FAMILIES.len() * RATES.len() + 2,
         "{written:?}"
     );
 
@@ -233,6 +233,11 @@ fn quick_run_writes_the_evaluation_with_its_headline_numbers_and_plots() {
         "How often a location is confidently wrong",
         "Confidently false (a healthy channel in the located set",
         "![exact rate, wood-berry-g21-gain](sweep-wood-berry-g21-gain-exact.svg)",
+        "<!-- estimate-accuracy: begin -->",
+        "## Channel estimates over seeds (issue 24)",
+        "| G21 gain × 1.5 | G21 | 1.5, 1 |",
+        "| healthy plant | — |",
+        "![Estimates against the plant](estimate-accuracy.svg)",
     ] {
         assert!(doc.contains(needle), "evaluation.md lacks `{needle}`");
     }
@@ -277,12 +282,59 @@ fn the_same_seed_gives_byte_identical_svgs() {
         read(first.join("tables.md")),
         read(second.path().join("tables.md"))
     );
-    for name in ["evaluation.md", "sweep-wood-berry-g21-gain-exact.svg"] {
+    for name in [
+        "evaluation.md",
+        "sweep-wood-berry-g21-gain-exact.svg",
+        "estimate-accuracy.svg",
+    ] {
         assert!(
             read(first.join(name)) == read(second.path().join(name)),
             "{name} differs between two runs"
         );
     }
+}
+
+/// `estimate-accuracy` rewrites only its block: the text around it stays, a
+/// second run leaves the file as the first wrote it, and the chart is there.
+#[test]
+fn estimate_accuracy_replaces_only_its_block() {
+    let dir = tempfile::tempdir().unwrap();
+    let doc = dir.path().join("evaluation.md");
+    std::fs::write(
+        &doc,
+        "# Before\n\n<!-- estimate-accuracy: begin -->\nold\n<!-- estimate-accuracy: end -->\n\nAfter.\n",
+    )
+    .unwrap();
+    let run = || {
+        let output = Command::new(env!("CARGO_BIN_EXE_xtask"))
+            .args(["estimate-accuracy", "--quick", "--doc"])
+            .arg(&doc)
+            .arg("--out")
+            .arg(dir.path())
+            .output()
+            .expect("the xtask binary starts");
+        assert!(
+            output.status.success(),
+            "{}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+        String::from_utf8(read(doc.clone())).unwrap()
+    };
+    let first = run();
+    assert!(
+        first.starts_with("# Before\n\n<!-- estimate-accuracy: begin -->\n## Channel estimates"),
+        "{first}"
+    );
+    assert!(
+        first.ends_with("<!-- estimate-accuracy: end -->\n\nAfter.\n"),
+        "{first}"
+    );
+    assert!(!first.contains("\nold\n"), "{first}");
+    assert!(first.contains("**Quick mode**"), "{first}");
+    assert_eq!(run(), first);
+    let svg = String::from_utf8(read(dir.path().join("estimate-accuracy.svg"))).unwrap();
+    assert!(svg.contains("Channel estimates against the plant"), "{svg}");
+    assert!(read(dir.path().join("estimate-accuracy.png")).starts_with(&[0x89, b'P', b'N', b'G']));
 }
 
 #[test]
