@@ -6,64 +6,64 @@ use scenarios::{
     find_builtin,
 };
 
-/// Runs `name` at seeds `0..10`, each: simulate, diagnose (configured noise
-/// model, no baseline), estimate, correct the model file, recompute `ds` with the
+/// Runs `name` at `seed`: simulate, diagnose (configured noise model, no
+/// baseline), estimate, correct the model file, recompute `ds` with the
 /// corrected model from the same `u`, `y`, diagnose again. Every estimated
 /// channel's output is no longer mismatched (no causal pair) and nothing
 /// estimated is located again; when the first diagnosis located every true
 /// channel, the second locates nothing at all. A channel the first diagnosis
-/// calls `ambiguous` has no estimate, so its output cannot be corrected. Returns
-/// the seeds that closed completely.
-fn close_the_loop(name: &str) -> usize {
+/// calls `ambiguous` has no estimate, so its output cannot be corrected.
+/// Returns whether every true channel was estimated (and so the loop closed).
+fn close_at(name: &str, seed: u64) -> bool {
     let builtin = find_builtin(name).unwrap();
-    let mut closed = 0;
-    for seed in 0..10 {
-        let mut scenario = scenarios::builtin(name).unwrap();
-        scenario.simulation.seed = seed;
-        let truth = scenario.truth();
-        let data = scenario.simulate_data().unwrap();
-        let window = scenario.window(&data);
-        let report = diagnose(&scenario.model, &window, None).unwrap();
-        let estimates = estimate_located(
-            &scenario.model,
-            &window,
-            &report,
-            &EstimateOptions::default(),
-        )
-        .unwrap();
-        let estimated: Vec<Channel> = estimates.rows.iter().map(|r| r.estimate.channel).collect();
-        assert!(
-            estimated.iter().all(|c| truth.contains(c))
-                && estimates
-                    .not_estimated
-                    .iter()
-                    .all(|n| n.kind == "ambiguous"),
-            "{name} seed {seed}: {estimates:?}"
-        );
+    let mut scenario = scenarios::builtin(name).unwrap();
+    scenario.simulation.seed = seed;
+    let truth = scenario.truth();
+    let data = scenario.simulate_data().unwrap();
+    let window = scenario.window(&data);
+    let report = diagnose(&scenario.model, &window, None).unwrap();
+    let estimates = estimate_located(
+        &scenario.model,
+        &window,
+        &report,
+        &EstimateOptions::default(),
+    )
+    .unwrap();
+    let estimated: Vec<Channel> = estimates.rows.iter().map(|r| r.estimate.channel).collect();
+    assert!(
+        estimated.iter().all(|c| truth.contains(c))
+            && estimates
+                .not_estimated
+                .iter()
+                .all(|n| n.kind == "ambiguous"),
+        "{name} seed {seed}: {estimates:?}"
+    );
 
-        let text = corrected_model(builtin.text, &estimates, name).unwrap();
-        let corrected = ModelSpec::from_toml(&text, "model-corrected.toml").unwrap();
-        let ds = plant::estimated_disturbance(
-            &corrected.matrix.discretize(),
-            &data.inputs,
-            &data.outputs,
-        )
-        .unwrap();
-        let again = Window::from_record(&data.inputs, &ds, scenario.window_start());
-        let second = diagnose(&corrected, &again, None).unwrap();
-        let located = second.located.granger_wald.clone().unwrap();
-        for c in &estimated {
-            assert!(
-                !located.contains(c) && !second.mismatched_outputs.contains(&c.output),
-                "{name} seed {seed}: {c} still mismatched after the correction {:?}",
-                estimates.rows
-            );
-        }
-        if estimated == truth {
-            assert_eq!(located, vec![], "{name} seed {seed}: {:?}", estimates.rows);
-            closed += 1;
-        }
+    let text = corrected_model(builtin.text, &estimates, name).unwrap();
+    let corrected = ModelSpec::from_toml(&text, "model-corrected.toml").unwrap();
+    let ds =
+        plant::estimated_disturbance(&corrected.matrix.discretize(), &data.inputs, &data.outputs)
+            .unwrap();
+    let again = Window::from_record(&data.inputs, &ds, scenario.window_start());
+    let second = diagnose(&corrected, &again, None).unwrap();
+    let located = second.located.granger_wald.clone().unwrap();
+    for c in &estimated {
+        assert!(
+            !located.contains(c) && !second.mismatched_outputs.contains(&c.output),
+            "{name} seed {seed}: {c} still mismatched after the correction {:?}",
+            estimates.rows
+        );
     }
+    let complete = estimated == truth;
+    if complete {
+        assert_eq!(located, vec![], "{name} seed {seed}: {:?}", estimates.rows);
+    }
+    complete
+}
+
+/// [`close_at`] at seeds `0..10`; returns the seeds that closed completely.
+fn close_the_loop(name: &str) -> usize {
+    let closed = (0..10).filter(|&seed| close_at(name, seed)).count();
     eprintln!("{name}: {closed} of 10 seeds closed completely");
     closed
 }
@@ -79,6 +79,29 @@ fn the_corrected_g21_gain_model_locates_nothing_on_the_same_data() {
 #[test]
 fn the_corrected_two_mismatch_model_locates_nothing_on_the_same_data() {
     assert!(close_the_loop("wood-berry-g12-gain-g21-tau") >= 2);
+}
+
+/// The issue's ≥ 10 seeds of the two-mismatch case: the first ten seeds whose
+/// first diagnosis locates (and so estimates) both channels — chosen by that
+/// diagnosis, before any correction — each closes completely: the corrected
+/// model locates nothing on the same data. The seeds passed over on the way
+/// still hold every other assertion of [`close_at`] (what is estimated is
+/// right, and no longer mismatched once corrected). G12 is `ambiguous` on
+/// about nine runs in ten (docs/evaluation.md), so the search is bounded.
+#[test]
+fn the_corrected_two_mismatch_model_closes_on_ten_seeds_that_locate_both() {
+    let name = "wood-berry-g12-gain-g21-tau";
+    let mut complete = Vec::new();
+    for seed in 0..400 {
+        if close_at(name, seed) {
+            complete.push(seed);
+            if complete.len() == 10 {
+                break;
+            }
+        }
+    }
+    eprintln!("{name}: closed completely at seeds {complete:?}");
+    assert_eq!(complete.len(), 10, "only {complete:?} of seeds 0..400");
 }
 
 #[test]
