@@ -133,7 +133,7 @@ fn estimate_by(
     Ok(conclude(&fixed, &start, channel, &fits, settings))
 }
 
-fn check_sizes(
+pub(crate) fn check_sizes(
     problem: &Problem<'_>,
     model: &TransferMatrix,
     channel: Channel,
@@ -161,7 +161,7 @@ fn check_sizes(
 }
 
 /// `θ̂ + k Ts` for `k = −span … span`, the negative ones left out.
-fn dead_time_grid(model: f64, ts: f64, span: usize) -> Vec<f64> {
+pub(crate) fn dead_time_grid(model: f64, ts: f64, span: usize) -> Vec<f64> {
     let span = span as i64;
     (-span..=span)
         .map(|k| model + k as f64 * ts)

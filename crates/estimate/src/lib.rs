@@ -55,6 +55,7 @@
 
 mod error;
 mod fit;
+mod joint;
 mod response;
 mod result;
 mod settings;
@@ -64,6 +65,7 @@ mod support;
 
 pub use error::EstimateError;
 pub use fit::estimate;
+pub use joint::{MAX_SWEEPS, estimate_joint};
 pub use result::{ChannelEstimate, DeadTimeProfile, IllPosed, Interval, Outcome};
 pub use settings::EstimateSettings;
 

@@ -3,5 +3,6 @@
 
 mod closed_loop;
 mod ill_posed;
+mod joint;
 mod open_loop;
 mod support;

@@ -1,8 +1,10 @@
 //! The estimates of the located channels (`docs/method.md`, "Estimating a
 //! located channel"): for every channel a location rule calls `located`, the
 //! `estimate` crate's FOPDT fit on the diagnosed window, whitened by the noise
-//! reference the assistant model used for that pair; for the channels a rule
-//! only suspects (`ambiguous`) and the fits that are ill-posed, the reason.
+//! reference the assistant model used for that pair — the located channels of
+//! one output fitted together (`estimate::estimate_joint`) when there are
+//! several; for the channels a rule only suspects (`ambiguous`) and the fits
+//! that are ill-posed, the reason.
 
 use causality::{OutputVerdict, Verdict};
 use estimate::{ChannelEstimate, EstimateSettings, Outcome};
@@ -21,14 +23,20 @@ pub enum EstimateRule {
     Wald,
     /// The paper's `over_limit` rule.
     Paper,
+    /// The joint Granger rule (one ARX per output on every input's block): the
+    /// one rule that locates several channels of one output, which are then
+    /// fitted together. It runs only with 10 samples per regressor.
+    Joint,
 }
 
 impl EstimateRule {
-    /// The report's key of the rule's verdicts: `granger_wald` or `granger`.
+    /// The report's key of the rule's verdicts: `granger_wald`, `granger` or
+    /// `granger_joint`.
     pub fn name(self) -> &'static str {
         match self {
             Self::Wald => "granger_wald",
             Self::Paper => "granger",
+            Self::Joint => "granger_joint",
         }
     }
 }
@@ -55,6 +63,23 @@ pub struct EstimateRow {
     pub gain_ratio: f64,
     /// `τ / τ̂`.
     pub time_constant_ratio: f64,
+    /// The other located channels of the output fitted together with this one
+    /// (`estimate::estimate_joint`); empty (and not serialized) for a
+    /// one-channel fit.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub jointly_with: Vec<String>,
+}
+
+impl EstimateRow {
+    fn new(estimate: ChannelEstimate, jointly_with: Vec<String>) -> Self {
+        Self {
+            name: estimate.channel.to_string(),
+            gain_ratio: estimate.gain.value / estimate.model.gain,
+            time_constant_ratio: estimate.time_constant.value / estimate.model.time_constant,
+            estimate,
+            jointly_with,
+        }
+    }
 }
 
 /// A channel the rule points at that has no estimate, and why.
@@ -94,6 +119,7 @@ pub fn estimate_located(
     let verdicts = match options.rule {
         EstimateRule::Wald => report.verdicts.granger_wald.as_ref()?,
         EstimateRule::Paper => report.verdicts.granger.as_ref()?,
+        EstimateRule::Joint => report.verdicts.granger_joint.as_ref()?,
     };
     let mut rows = Vec::new();
     let mut not_estimated = Vec::new();
@@ -101,6 +127,7 @@ pub fn estimate_located(
         .segments(window.segments.clone())
         .build();
     for verdict in verdicts {
+        let mut located = Vec::new();
         for &input in &verdict.inputs {
             let channel = Channel::new(verdict.output, input);
             let refuse = |kind: &str, reason: String| NotEstimated {
@@ -116,13 +143,10 @@ pub fn estimate_located(
                 ));
                 continue;
             }
-            let problem = match &problem {
-                Ok(p) => p,
-                Err(err) => {
-                    not_estimated.push(refuse("error", err.to_string()));
-                    continue;
-                }
-            };
+            if let Err(err) = &problem {
+                not_estimated.push(refuse("error", err.to_string()));
+                continue;
+            }
             let Some(noise) = report
                 .assistant
                 .iter()
@@ -135,18 +159,63 @@ pub fn estimate_located(
                 ));
                 continue;
             };
-            match estimate::estimate(problem, &model.matrix, channel, noise, &options.settings) {
-                Ok(Outcome::Estimated(estimate)) => rows.push(EstimateRow {
-                    name: channel.to_string(),
-                    gain_ratio: estimate.gain.value / estimate.model.gain,
-                    time_constant_ratio: estimate.time_constant.value
-                        / estimate.model.time_constant,
-                    estimate,
-                }),
+            located.push((channel, noise));
+        }
+        let Ok(problem) = &problem else { continue };
+        // Several located channels of one output share its ds: fitted together
+        // (docs/method.md), when their pairs read the same noise reference —
+        // the output's, from `[noise]` or the baseline's ds_i.
+        let joint = located.len() > 1 && located.iter().all(|(_, n)| *n == located[0].1);
+        let fits: Vec<(Channel, Result<Outcome, String>)> = if joint {
+            let inputs: Vec<usize> = located.iter().map(|(c, _)| c.input).collect();
+            match estimate::estimate_joint(
+                problem,
+                &model.matrix,
+                verdict.output,
+                &inputs,
+                located[0].1,
+                &options.settings,
+            ) {
+                Ok(outcomes) => outcomes.into_iter().map(|(c, o)| (c, Ok(o))).collect(),
+                Err(err) => located
+                    .iter()
+                    .map(|(c, _)| (*c, Err(err.to_string())))
+                    .collect(),
+            }
+        } else {
+            located
+                .iter()
+                .map(|&(c, noise)| {
+                    let outcome =
+                        estimate::estimate(problem, &model.matrix, c, noise, &options.settings);
+                    (c, outcome.map_err(|err| err.to_string()))
+                })
+                .collect()
+        };
+        for (channel, fit) in fits {
+            let refuse = |kind: &str, reason: String| NotEstimated {
+                channel,
+                name: channel.to_string(),
+                kind: kind.to_owned(),
+                reason,
+            };
+            match fit {
+                Ok(Outcome::Estimated(estimate)) => {
+                    let others = if joint {
+                        located
+                            .iter()
+                            .filter(|(c, _)| *c != channel)
+                            .map(|(c, _)| c.to_string())
+                            .collect()
+                    } else {
+                        Vec::new()
+                    };
+                    rows.push(EstimateRow::new(estimate, others));
+                }
                 Ok(Outcome::IllPosed(reason)) => {
                     not_estimated.push(refuse(reason.kind(), reason.describe()));
                 }
-                Err(err) => not_estimated.push(refuse("error", err.to_string())),
+                Err(err) => not_estimated.push(refuse("error", err)),
             }
         }
     }
@@ -161,6 +230,7 @@ fn not_located_reason(model: &ModelSpec, verdict: &OutputVerdict, rule: Estimate
     let rule = match rule {
         EstimateRule::Wald => "Wald rule",
         EstimateRule::Paper => "paper rule",
+        EstimateRule::Joint => "joint rule",
     };
     let output = model
         .output_names

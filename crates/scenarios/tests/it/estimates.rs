@@ -2,8 +2,8 @@
 //! corrected model, diagnose the same data against it — nothing is located.
 
 use scenarios::{
-    Channel, EstimateOptions, ModelSpec, Window, corrected_model, diagnose, estimate_located,
-    find_builtin,
+    Channel, EstimateOptions, EstimateRule, ModelSpec, Window, corrected_model, diagnose,
+    estimate_located, find_builtin,
 };
 
 /// Runs `name` at `seed`: simulate, diagnose (configured noise model, no
@@ -176,4 +176,102 @@ fn an_ambiguous_channel_is_listed_with_its_reason_not_estimated() {
         .expect("G12 listed");
     assert_eq!(listed.kind, "ambiguous");
     assert!(listed.reason.contains("ambiguous"), "{}", listed.reason);
+}
+
+/// One output, two inputs, both channels wrong (G11 gain × 1.5, G12 τ × 2),
+/// both inputs dithered: the MPC's moves correlate the inputs.
+const TWO_ON_ONE_OUTPUT: &str = r#"
+name = "two-on-one-output"
+description = "1 x 2, G11 gain and G12 time constant wrong, dithered inputs"
+sample_time = 1.0
+
+[model]
+inputs  = ["u1", "u2"]
+outputs = ["y1"]
+gain  = [[2.0, -1.5]]
+tau   = [[8.0, 5.0]]
+delay = [[3.0, 1.0]]
+
+[[mismatch]]
+output = 1
+input = 1
+gain = 1.5
+
+[[mismatch]]
+output = 1
+input = 2
+tau = 2.0
+
+[noise]
+ar = [[0.8]]
+ma = [[]]
+variance = [1.0]
+
+[mpc]
+prediction_horizon = 60
+control_horizon = 5
+output_weight = [1.0]
+move_weight = [1.0, 1.0]
+setpoint = [0.0]
+
+[[dither]]
+input = 1
+signal = "prbs"
+amplitude = 1.0
+hold = 7
+
+[[dither]]
+input = 2
+signal = "prbs"
+amplitude = 1.0
+hold = 11
+
+[simulation]
+samples = 5000
+burn_in = 500
+seed = 1
+"#;
+
+/// The Wald rule calls y1 `ambiguous` (no single pairwise model is complete
+/// with two wrong channels), so by default nothing is estimated; the joint
+/// Granger rule locates both, they are fitted together, each row names the
+/// other, and the corrected model locates nothing on the same data.
+#[test]
+fn two_located_channels_of_one_output_are_fitted_jointly_and_corrected() {
+    let scenario = scenarios::Scenario::from_toml(TWO_ON_ONE_OUTPUT, "two-on-one-output").unwrap();
+    let data = scenario.simulate_data().unwrap();
+    let window = scenario.window(&data);
+    let report = diagnose(&scenario.model, &window, None).unwrap();
+    let by_wald = estimate_located(
+        &scenario.model,
+        &window,
+        &report,
+        &EstimateOptions::default(),
+    )
+    .unwrap();
+    assert!(by_wald.rows.is_empty(), "{by_wald:?}");
+    assert!(by_wald.not_estimated.iter().all(|n| n.kind == "ambiguous"));
+    let joint_rule = EstimateOptions {
+        rule: EstimateRule::Joint,
+        ..EstimateOptions::default()
+    };
+    let estimates = estimate_located(&scenario.model, &window, &report, &joint_rule).unwrap();
+    let names: Vec<&str> = estimates.rows.iter().map(|r| r.name.as_str()).collect();
+    assert_eq!(names, ["G11", "G12"], "{estimates:?}");
+    assert_eq!(estimates.rows[0].jointly_with, ["G12"]);
+    assert_eq!(estimates.rows[1].jointly_with, ["G11"]);
+    let g11 = &estimates.rows[0].estimate;
+    let g12 = &estimates.rows[1].estimate;
+    assert!(g11.gain.contains(3.0), "{:?}", g11.gain);
+    assert!(g12.time_constant.contains(10.0), "{:?}", g12.time_constant);
+
+    let text = corrected_model(TWO_ON_ONE_OUTPUT, &estimates, "two-on-one-output").unwrap();
+    let corrected = ModelSpec::from_toml(&text, "model-corrected.toml").unwrap();
+    let ds =
+        plant::estimated_disturbance(&corrected.matrix.discretize(), &data.inputs, &data.outputs)
+            .unwrap();
+    let again = Window::from_record(&data.inputs, &ds, scenario.window_start());
+    let second = diagnose(&corrected, &again, None).unwrap();
+    assert_eq!(second.located.granger_wald.clone().unwrap(), vec![]);
+    assert_eq!(second.located.granger_joint.clone().unwrap(), vec![]);
 }
