@@ -197,68 +197,69 @@ impl Fixed<'_> {
         .discretize(self.sample_time)
     }
 
-    /// `H⁻¹ G(1, τ, θ) u` on the residual rows: the response is linear in `K`.
-    fn unit_response(&self, time_constant: f64, dead_time: f64, scratch: &mut Scratch) -> Vec<f64> {
-        let unit = self.unit_channel(time_constant, dead_time);
-        let mut whitened = vec![0.0; self.whitening.rows()];
-        let [response, filtered, ..] = &mut scratch.buffers;
-        match self.path {
-            Path::Prewhitened => {
-                respond_each(
-                    [(&unit, self.input), (&unit, &self.filtered_input)],
-                    self.segments,
-                    [response, filtered],
-                );
-                self.whitening
-                    .rows_of_whitened(filtered, response, &mut whitened);
-            }
-            #[cfg(test)]
-            Path::Direct => {
-                respond(&unit, self.input, self.segments, response);
-                self.whitening.apply(response, &mut whitened);
-            }
-        }
-        whitened
-    }
-
-    /// [`Fixed::unit_response`] at two time constants, in one pass over the
-    /// data (the central difference of the Jacobian).
-    fn unit_responses(
+    /// `H⁻¹ G(1, τ, θ) u` on the residual rows by the direct path: `H⁻¹`
+    /// applied to `G u`.
+    #[cfg(test)]
+    fn unit_response_direct(
         &self,
-        time_constants: [f64; 2],
+        time_constant: f64,
         dead_time: f64,
         scratch: &mut Scratch,
-    ) -> [Vec<f64>; 2] {
-        match self.path {
-            Path::Prewhitened => {
-                let [a, b] = time_constants.map(|tau| self.unit_channel(tau, dead_time));
-                let [response_a, filtered_a, response_b, filtered_b] = &mut scratch.buffers;
-                respond_each(
-                    [
-                        (&a, self.input),
-                        (&a, &self.filtered_input),
-                        (&b, self.input),
-                        (&b, &self.filtered_input),
-                    ],
-                    self.segments,
-                    [response_a, filtered_a, response_b, filtered_b],
-                );
-                [(filtered_a, response_a), (filtered_b, response_b)].map(|(f, r)| {
-                    let mut whitened = vec![0.0; self.whitening.rows()];
-                    self.whitening.rows_of_whitened(f, r, &mut whitened);
-                    whitened
-                })
-            }
-            #[cfg(test)]
-            Path::Direct => time_constants.map(|tau| self.unit_response(tau, dead_time, scratch)),
-        }
+    ) -> Vec<f64> {
+        let unit = self.unit_channel(time_constant, dead_time);
+        let mut whitened = vec![0.0; self.whitening.rows()];
+        let [response, ..] = &mut scratch.buffers;
+        respond(&unit, self.input, self.segments, response);
+        self.whitening.apply(response, &mut whitened);
+        whitened
     }
 }
 
-/// Four responses' buffers, one sample per sample of the data: `G u` and
-/// `G H⁻¹ u` at two time constants.
+impl Fixed<'_> {
+    /// `H⁻¹ G(1, τ, θ) u` on the residual rows at three time constants (the
+    /// point and its central difference), in one pass over the data: `G` run on
+    /// `u` (for the segment means) and on `v = H⁻¹ u`
+    /// ([`Whitening::rows_of_whitened`]). The response is linear in `K`.
+    fn unit_responses3(
+        &self,
+        time_constants: [f64; 3],
+        dead_time: f64,
+        scratch: &mut Scratch,
+    ) -> [Vec<f64>; 3] {
+        let [a, b, c] = time_constants.map(|tau| self.unit_channel(tau, dead_time));
+        let [ra, fa, rb, fb, rc, fc] = &mut scratch.buffers;
+        respond_each(
+            [
+                (&a, self.input),
+                (&a, &self.filtered_input),
+                (&b, self.input),
+                (&b, &self.filtered_input),
+                (&c, self.input),
+                (&c, &self.filtered_input),
+            ],
+            self.segments,
+            [ra, fa, rb, fb, rc, fc],
+        );
+        [(fa, ra), (fb, rb), (fc, rc)].map(|(f, r)| {
+            let mut whitened = vec![0.0; self.whitening.rows()];
+            self.whitening.rows_of_whitened(f, r, &mut whitened);
+            whitened
+        })
+    }
+}
+
+/// `(up − down) / 2h`, the central difference in `τ`.
+fn central_difference(up: &[f64], down: &[f64], h: f64) -> Vec<f64> {
+    up.iter()
+        .zip(down)
+        .map(|(u, d)| (u - d) / (2.0 * h))
+        .collect()
+}
+
+/// Six responses' buffers, one sample per sample of the data: `G u` and
+/// `G H⁻¹ u` at up to three time constants.
 struct Scratch {
-    buffers: [Vec<f64>; 4],
+    buffers: [Vec<f64>; 6],
 }
 
 impl Scratch {
@@ -280,25 +281,70 @@ struct DeadTimeProblem<'a> {
     /// Borrowed by `set_params` and by `jacobian`, which Levenberg–Marquardt
     /// calls through `&self`.
     scratch: RefCell<Scratch>,
+    /// `∂/∂τ` of `unit`, by a central difference (relative step 1e-5:
+    /// truncation and rounding errors both near 1e-10).
+    derivative: Vec<f64>,
+    /// On the prewhitened path: the problem as Levenberg–Marquardt sees it,
+    /// three residuals instead of `N_r` (see [`Compressed`]).
+    compressed: Option<Compressed>,
+}
+
+/// The residuals and Jacobian of one point in an orthonormal basis `B = [Q, q]`
+/// of `N_r` space whose `Q` spans the Jacobian's columns (`J = Q R`) and `q`
+/// the rest of the residual: `r̃ = [Qᵀe; ‖e − QQᵀe‖]`, `J̃ = [R; 0]`. Every
+/// quantity Levenberg–Marquardt reads is one of `‖e‖ = ‖r̃‖`, `JᵀJ = J̃ᵀJ̃`,
+/// `Jᵀe = J̃ᵀr̃`, `‖J_i‖`, `‖J p‖`, so its iterates are those of the full
+/// problem (in exact arithmetic; the differential test bounds the rounding),
+/// and its pivoted QR runs on 3 rows instead of `N_r`. `R` comes from the 2 × 2
+/// Cholesky of `JᵀJ`, all six inner products in one pass over the rows.
+#[derive(Clone, Copy, Debug)]
+struct Compressed {
+    residuals: [f64; 3],
+    jacobian: [[f64; 2]; 3],
+}
+
+impl Compressed {
+    /// `e = t − K g`, `J = [−g, −K d]`.
+    fn new(target: &[f64], gain: f64, unit: &[f64], derivative: &[f64]) -> Self {
+        let mut sums = [0.0; 6];
+        for ((t, g), d) in target.iter().zip(unit).zip(derivative) {
+            let e = t - gain * g;
+            sums[0] += g * g;
+            sums[1] += g * d;
+            sums[2] += d * d;
+            sums[3] += g * e;
+            sums[4] += d * e;
+            sums[5] += e * e;
+        }
+        let [gg, gd, dd, ge, de, ee] = sums;
+        // JᵀJ = [[gg, K gd], [K gd, K² dd]], Jᵀe = [−ge, −K de].
+        let (a11, a12, a22) = (gg, gain * gd, gain * gain * dd);
+        let (b1, b2) = (-ge, -gain * de);
+        let (r11, r12, r22, q1, q2);
+        if a11 > 0.0 {
+            r11 = a11.sqrt();
+            r12 = a12 / r11;
+            r22 = (a22 - r12 * r12).max(0.0).sqrt();
+            q1 = b1 / r11;
+            q2 = if r22 > 0.0 {
+                (b2 - r12 * q1) / r22
+            } else {
+                0.0
+            };
+        } else {
+            (r11, r12, q1) = (0.0, 0.0, 0.0);
+            r22 = a22.max(0.0).sqrt();
+            q2 = if r22 > 0.0 { b2 / r22 } else { 0.0 };
+        }
+        let rest = (ee - q1 * q1 - q2 * q2).max(0.0).sqrt();
+        Self {
+            residuals: [q1, q2, rest],
+            jacobian: [[r11, r12], [0.0, r22], [0.0, 0.0]],
+        }
+    }
 }
 
 impl DeadTimeProblem<'_> {
-    /// The Jacobian's τ column by a central difference of the unit response
-    /// (relative step 1e-5: truncation and rounding errors both near 1e-10).
-    fn time_constant_derivative(&self) -> Vec<f64> {
-        let tau = self.parameters[1];
-        let h = 1e-5 * tau;
-        let [up, down] = self.fixed.unit_responses(
-            [tau + h, tau - h],
-            self.dead_time,
-            &mut self.scratch.borrow_mut(),
-        );
-        up.iter()
-            .zip(&down)
-            .map(|(u, d)| (u - d) / (2.0 * h))
-            .collect()
-    }
-
     fn objective(&self) -> f64 {
         let k = self.parameters[0];
         self.fixed
@@ -318,9 +364,35 @@ impl LeastSquaresProblem<f64, Dyn, U2> for DeadTimeProblem<'_> {
     fn set_params(&mut self, parameters: &Vector2<f64>) {
         let (low, high) = self.fixed.bounds;
         self.parameters = Vector2::new(parameters[0], parameters[1].clamp(low, high));
-        self.unit =
-            self.fixed
-                .unit_response(self.parameters[1], self.dead_time, self.scratch.get_mut());
+        let tau = self.parameters[1];
+        match self.fixed.path {
+            Path::Prewhitened => {
+                // The residuals and the Jacobian of this point in one pass.
+                let h = 1e-5 * tau;
+                let [unit, up, down] = self.fixed.unit_responses3(
+                    [tau, tau + h, tau - h],
+                    self.dead_time,
+                    self.scratch.get_mut(),
+                );
+                self.derivative = central_difference(&up, &down, h);
+                self.compressed = Some(Compressed::new(
+                    &self.fixed.target,
+                    self.parameters[0],
+                    &unit,
+                    &self.derivative,
+                ));
+                self.unit = unit;
+            }
+            #[cfg(test)]
+            Path::Direct => {
+                let scratch = self.scratch.get_mut();
+                let h = 1e-5 * tau;
+                let [unit, up, down] = [tau, tau + h, tau - h]
+                    .map(|t| self.fixed.unit_response_direct(t, self.dead_time, scratch));
+                self.derivative = central_difference(&up, &down, h);
+                self.unit = unit;
+            }
+        }
     }
 
     fn params(&self) -> Vector2<f64> {
@@ -328,6 +400,10 @@ impl LeastSquaresProblem<f64, Dyn, U2> for DeadTimeProblem<'_> {
     }
 
     fn residuals(&self) -> Option<DVector<f64>> {
+        if let Some(c) = &self.compressed {
+            let e = DVector::from_row_slice(&c.residuals);
+            return e.iter().all(|v| v.is_finite()).then_some(e);
+        }
         let k = self.parameters[0];
         let e = DVector::from_iterator(
             self.unit.len(),
@@ -341,7 +417,11 @@ impl LeastSquaresProblem<f64, Dyn, U2> for DeadTimeProblem<'_> {
     }
 
     fn jacobian(&self) -> Option<OMatrix<f64, Dyn, U2>> {
-        let d_tau = self.time_constant_derivative();
+        if let Some(c) = &self.compressed {
+            let j = OMatrix::<f64, Dyn, U2>::from_fn(3, |r, col| c.jacobian[r][col]);
+            return j.iter().all(|v| v.is_finite()).then_some(j);
+        }
+        let d_tau = &self.derivative;
         let k = self.parameters[0];
         let rows = self.unit.len();
         let jacobian = OMatrix::<f64, Dyn, U2>::from_fn(rows, |r, c| {
@@ -374,6 +454,8 @@ fn fit_at(
         parameters: Vector2::zeros(),
         unit: Vec::new(),
         scratch: RefCell::new(Scratch::new(fixed.input.len())),
+        derivative: Vec::new(),
+        compressed: None,
     };
     problem.set_params(&Vector2::new(start.gain, start.time_constant));
     let (problem, report) = LevenbergMarquardt::new()
@@ -384,13 +466,13 @@ fn fit_at(
     } else {
         Err(format!("{:?}", report.termination))
     };
-    let d_tau = problem.time_constant_derivative();
+    let d_tau = &problem.derivative;
     let k = problem.parameters[0];
     let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
     let information = [
         dot(&problem.unit, &problem.unit),
-        k * dot(&problem.unit, &d_tau),
-        k * k * dot(&d_tau, &d_tau),
+        k * dot(&problem.unit, d_tau),
+        k * k * dot(d_tau, d_tau),
     ];
     GridFit {
         dead_time,
