@@ -578,6 +578,60 @@ mod differential;
 mod tests {
     use super::*;
 
+    /// The compressed problem keeps what Levenberg–Marquardt reads, against
+    /// the explicit `N_r`-row products: `‖r̃‖ = ‖e‖`, `J̃ᵀJ̃ = JᵀJ`,
+    /// `J̃ᵀr̃ = Jᵀe`, on strongly correlated columns (as `K` and `τ` are in
+    /// closed loop) and on a zero first column.
+    #[test]
+    fn the_compressed_problem_keeps_the_normal_equations() {
+        let rows = 500;
+        let wave = |f: f64| (0..rows).map(move |t| (f * t as f64).sin());
+        let target: Vec<f64> = wave(0.37)
+            .zip(wave(0.011))
+            .map(|(a, b)| a + 3.0 * b)
+            .collect();
+        let unit: Vec<f64> = wave(0.011).collect();
+        let derivative: Vec<f64> = wave(0.0113)
+            .zip(wave(0.9))
+            .map(|(a, b)| a + 0.01 * b)
+            .collect();
+        for (gain, unit) in [(2.5, unit.clone()), (-0.7, vec![0.0; rows])] {
+            let c = Compressed::new(&target, gain, &unit, &derivative);
+            let e: Vec<f64> = target
+                .iter()
+                .zip(&unit)
+                .map(|(t, g)| t - gain * g)
+                .collect();
+            let columns = [
+                unit.iter().map(|g| -g).collect::<Vec<_>>(),
+                derivative.iter().map(|d| -gain * d).collect::<Vec<_>>(),
+            ];
+            let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+            let norm2: f64 = c.residuals.iter().map(|r| r * r).sum();
+            approx::assert_relative_eq!(norm2, dot(&e, &e), max_relative = 1e-12);
+            for i in 0..2 {
+                let compressed_je: f64 = (0..3).map(|r| c.jacobian[r][i] * c.residuals[r]).sum();
+                approx::assert_abs_diff_eq!(
+                    compressed_je,
+                    dot(&columns[i], &e),
+                    epsilon = 1e-9 * dot(&e, &e).sqrt() * dot(&columns[i], &columns[i]).sqrt()
+                );
+                for k in 0..2 {
+                    let compressed_jj: f64 =
+                        (0..3).map(|r| c.jacobian[r][i] * c.jacobian[r][k]).sum();
+                    let full = dot(&columns[i], &columns[k]);
+                    let scale =
+                        (dot(&columns[i], &columns[i]) * dot(&columns[k], &columns[k])).sqrt();
+                    approx::assert_abs_diff_eq!(
+                        compressed_jj,
+                        full,
+                        epsilon = 1e-12 * scale.max(1.0)
+                    );
+                }
+            }
+        }
+    }
+
     #[test]
     fn the_grid_keeps_the_fraction_and_stops_at_zero() {
         let grid = dead_time_grid(2.5, 1.0, 3);
