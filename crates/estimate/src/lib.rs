@@ -17,7 +17,9 @@
 //! `J` the Jacobian of the whitened residuals at the optimum; the dead time gets
 //! the objective one sample either side. An ill-posed fit (constant input, an
 //! interval wider than half its value, a flat objective, `τ` on its bound, `θ` on
-//! the grid's edge) is an [`IllPosed`] reason, never numbers.
+//! the grid's edge) is an [`IllPosed`] reason, never numbers. Several wrong
+//! channels of one output are fitted together by [`estimate_joint`] (one
+//! objective over every `(K_j, τ_j)`, the dead times by coordinate search).
 //!
 //! ```
 //! use estimate::{EstimateSettings, Outcome, estimate};
