@@ -4,15 +4,17 @@
 //! parts of the objective, `fit_at` solves one dead time, `conclude` checks the
 //! optimum and computes the intervals.
 
+use std::cell::RefCell;
+
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
 use nalgebra::storage::Owned;
 use nalgebra::{DVector, Dyn, OMatrix, U2, Vector2};
-use plant::{Fopdt, TransferMatrix};
+use plant::{DiscreteChannel, Fopdt, TransferMatrix};
 use signal::{Channel, Problem, Segments};
 use statrs::distribution::{ContinuousCDF, StudentsT};
 
 use crate::error::EstimateError;
-use crate::response::{Whitening, respond};
+use crate::response::{Whitening, respond, respond_each};
 use crate::result::{ChannelEstimate, DeadTimeProfile, IllPosed, Interval, Outcome};
 use crate::settings::EstimateSettings;
 
@@ -38,6 +40,30 @@ pub fn estimate(
     channel: Channel,
     noise: &[f64],
     settings: &EstimateSettings,
+) -> Result<Outcome, EstimateError> {
+    estimate_by(problem, model, channel, noise, settings, Path::Prewhitened)
+}
+
+/// How the whitened unit response `H⁻¹ G(1, τ, θ) u` is computed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Path {
+    /// `G` run on `v = H⁻¹ u`, filtered once per estimate (the filters commute,
+    /// [`crate::response::Whitening::filter_input`]): two first-order passes per
+    /// evaluation instead of a pass and the `n`-tap filter.
+    Prewhitened,
+    /// `H⁻¹` applied to `G u` at every evaluation, as the objective reads: the
+    /// straightforward path the differential test compares against.
+    #[cfg(test)]
+    Direct,
+}
+
+fn estimate_by(
+    problem: &Problem<'_>,
+    model: &TransferMatrix,
+    channel: Channel,
+    noise: &[f64],
+    settings: &EstimateSettings,
+    path: Path,
 ) -> Result<Outcome, EstimateError> {
     settings.validate()?;
     check_sizes(problem, model, channel)?;
@@ -88,6 +114,8 @@ pub fn estimate(
 
     let fixed = Fixed {
         input,
+        filtered_input: whitening.filter_input(input),
+        path,
         segments,
         whitening,
         target,
@@ -105,7 +133,7 @@ pub fn estimate(
     Ok(conclude(&fixed, &start, channel, &fits, settings))
 }
 
-fn check_sizes(
+pub(crate) fn check_sizes(
     problem: &Problem<'_>,
     model: &TransferMatrix,
     channel: Channel,
@@ -133,7 +161,7 @@ fn check_sizes(
 }
 
 /// `θ̂ + k Ts` for `k = −span … span`, the negative ones left out.
-fn dead_time_grid(model: f64, ts: f64, span: usize) -> Vec<f64> {
+pub(crate) fn dead_time_grid(model: f64, ts: f64, span: usize) -> Vec<f64> {
     let span = span as i64;
     (-span..=span)
         .map(|k| model + k as f64 * ts)
@@ -146,6 +174,9 @@ fn dead_time_grid(model: f64, ts: f64, span: usize) -> Vec<f64> {
 /// What every grid point shares.
 struct Fixed<'a> {
     input: &'a [f64],
+    /// `v = H⁻¹ u` over each whole segment.
+    filtered_input: Vec<f64>,
+    path: Path,
     segments: &'a Segments,
     whitening: Whitening,
     /// `H⁻¹(ds + Ĝ u)` on the residual rows.
@@ -156,22 +187,86 @@ struct Fixed<'a> {
 }
 
 impl Fixed<'_> {
-    /// `H⁻¹ G(1, τ, θ) u` on the residual rows: the response is linear in `K`.
-    fn unit_response(&self, time_constant: f64, dead_time: f64, scratch: &mut [f64]) -> Vec<f64> {
-        let unit = Fopdt {
+    /// `G(1, τ, θ)`, the plant's ZOH of a unit-gain FOPDT.
+    fn unit_channel(&self, time_constant: f64, dead_time: f64) -> DiscreteChannel {
+        Fopdt {
             gain: 1.0,
             time_constant,
             dead_time,
-        };
-        respond(
-            &unit.discretize(self.sample_time),
-            self.input,
-            self.segments,
-            scratch,
-        );
+        }
+        .discretize(self.sample_time)
+    }
+
+    /// `H⁻¹ G(1, τ, θ) u` on the residual rows by the direct path: `H⁻¹`
+    /// applied to `G u`.
+    #[cfg(test)]
+    fn unit_response_direct(
+        &self,
+        time_constant: f64,
+        dead_time: f64,
+        scratch: &mut Scratch,
+    ) -> Vec<f64> {
+        let unit = self.unit_channel(time_constant, dead_time);
         let mut whitened = vec![0.0; self.whitening.rows()];
-        self.whitening.apply(scratch, &mut whitened);
+        let [response, ..] = &mut scratch.buffers;
+        respond(&unit, self.input, self.segments, response);
+        self.whitening.apply(response, &mut whitened);
         whitened
+    }
+}
+
+impl Fixed<'_> {
+    /// `H⁻¹ G(1, τ, θ) u` on the residual rows at three time constants (the
+    /// point and its central difference), in one pass over the data: `G` run on
+    /// `u` (for the segment means) and on `v = H⁻¹ u`
+    /// ([`Whitening::rows_of_whitened`]). The response is linear in `K`.
+    fn unit_responses3(
+        &self,
+        time_constants: [f64; 3],
+        dead_time: f64,
+        scratch: &mut Scratch,
+    ) -> [Vec<f64>; 3] {
+        let [a, b, c] = time_constants.map(|tau| self.unit_channel(tau, dead_time));
+        let [ra, fa, rb, fb, rc, fc] = &mut scratch.buffers;
+        respond_each(
+            [
+                (&a, self.input),
+                (&a, &self.filtered_input),
+                (&b, self.input),
+                (&b, &self.filtered_input),
+                (&c, self.input),
+                (&c, &self.filtered_input),
+            ],
+            self.segments,
+            [ra, fa, rb, fb, rc, fc],
+        );
+        [(fa, ra), (fb, rb), (fc, rc)].map(|(f, r)| {
+            let mut whitened = vec![0.0; self.whitening.rows()];
+            self.whitening.rows_of_whitened(f, r, &mut whitened);
+            whitened
+        })
+    }
+}
+
+/// `(up − down) / 2h`, the central difference in `τ`.
+fn central_difference(up: &[f64], down: &[f64], h: f64) -> Vec<f64> {
+    up.iter()
+        .zip(down)
+        .map(|(u, d)| (u - d) / (2.0 * h))
+        .collect()
+}
+
+/// Six responses' buffers, one sample per sample of the data: `G u` and
+/// `G H⁻¹ u` at up to three time constants.
+struct Scratch {
+    buffers: [Vec<f64>; 6],
+}
+
+impl Scratch {
+    fn new(samples: usize) -> Self {
+        Self {
+            buffers: std::array::from_fn(|_| vec![0.0; samples]),
+        }
     }
 }
 
@@ -183,27 +278,73 @@ struct DeadTimeProblem<'a> {
     parameters: Vector2<f64>,
     /// `H⁻¹ G(1, τ, θ) u` at the current `τ`.
     unit: Vec<f64>,
-    scratch: Vec<f64>,
+    /// Borrowed by `set_params` and by `jacobian`, which Levenberg–Marquardt
+    /// calls through `&self`.
+    scratch: RefCell<Scratch>,
+    /// `∂/∂τ` of `unit`, by a central difference (relative step 1e-5:
+    /// truncation and rounding errors both near 1e-10).
+    derivative: Vec<f64>,
+    /// On the prewhitened path: the problem as Levenberg–Marquardt sees it,
+    /// three residuals instead of `N_r` (see [`Compressed`]).
+    compressed: Option<Compressed>,
+}
+
+/// The residuals and Jacobian of one point in an orthonormal basis `B = [Q, q]`
+/// of `N_r` space whose `Q` spans the Jacobian's columns (`J = Q R`) and `q`
+/// the rest of the residual: `r̃ = [Qᵀe; ‖e − QQᵀe‖]`, `J̃ = [R; 0]`. Every
+/// quantity Levenberg–Marquardt reads is one of `‖e‖ = ‖r̃‖`, `JᵀJ = J̃ᵀJ̃`,
+/// `Jᵀe = J̃ᵀr̃`, `‖J_i‖`, `‖J p‖`, so its iterates are those of the full
+/// problem (in exact arithmetic; the differential test bounds the rounding),
+/// and its pivoted QR runs on 3 rows instead of `N_r`. `R` comes from the 2 × 2
+/// Cholesky of `JᵀJ`, all six inner products in one pass over the rows.
+#[derive(Clone, Copy, Debug)]
+struct Compressed {
+    residuals: [f64; 3],
+    jacobian: [[f64; 2]; 3],
+}
+
+impl Compressed {
+    /// `e = t − K g`, `J = [−g, −K d]`.
+    fn new(target: &[f64], gain: f64, unit: &[f64], derivative: &[f64]) -> Self {
+        let mut sums = [0.0; 6];
+        for ((t, g), d) in target.iter().zip(unit).zip(derivative) {
+            let e = t - gain * g;
+            sums[0] += g * g;
+            sums[1] += g * d;
+            sums[2] += d * d;
+            sums[3] += g * e;
+            sums[4] += d * e;
+            sums[5] += e * e;
+        }
+        let [gg, gd, dd, ge, de, ee] = sums;
+        // JᵀJ = [[gg, K gd], [K gd, K² dd]], Jᵀe = [−ge, −K de].
+        let (a11, a12, a22) = (gg, gain * gd, gain * gain * dd);
+        let (b1, b2) = (-ge, -gain * de);
+        let (r11, r12, r22, q1, q2);
+        if a11 > 0.0 {
+            r11 = a11.sqrt();
+            r12 = a12 / r11;
+            r22 = (a22 - r12 * r12).max(0.0).sqrt();
+            q1 = b1 / r11;
+            q2 = if r22 > 0.0 {
+                (b2 - r12 * q1) / r22
+            } else {
+                0.0
+            };
+        } else {
+            (r11, r12, q1) = (0.0, 0.0, 0.0);
+            r22 = a22.max(0.0).sqrt();
+            q2 = if r22 > 0.0 { b2 / r22 } else { 0.0 };
+        }
+        let rest = (ee - q1 * q1 - q2 * q2).max(0.0).sqrt();
+        Self {
+            residuals: [q1, q2, rest],
+            jacobian: [[r11, r12], [0.0, r22], [0.0, 0.0]],
+        }
+    }
 }
 
 impl DeadTimeProblem<'_> {
-    /// The Jacobian's τ column by a central difference of the unit response
-    /// (relative step 1e-5: truncation and rounding errors both near 1e-10).
-    fn time_constant_derivative(&mut self) -> Vec<f64> {
-        let tau = self.parameters[1];
-        let h = 1e-5 * tau;
-        let up = self
-            .fixed
-            .unit_response(tau + h, self.dead_time, &mut self.scratch);
-        let down = self
-            .fixed
-            .unit_response(tau - h, self.dead_time, &mut self.scratch);
-        up.iter()
-            .zip(&down)
-            .map(|(u, d)| (u - d) / (2.0 * h))
-            .collect()
-    }
-
     fn objective(&self) -> f64 {
         let k = self.parameters[0];
         self.fixed
@@ -223,9 +364,35 @@ impl LeastSquaresProblem<f64, Dyn, U2> for DeadTimeProblem<'_> {
     fn set_params(&mut self, parameters: &Vector2<f64>) {
         let (low, high) = self.fixed.bounds;
         self.parameters = Vector2::new(parameters[0], parameters[1].clamp(low, high));
-        self.unit = self
-            .fixed
-            .unit_response(self.parameters[1], self.dead_time, &mut self.scratch);
+        let tau = self.parameters[1];
+        match self.fixed.path {
+            Path::Prewhitened => {
+                // The residuals and the Jacobian of this point in one pass.
+                let h = 1e-5 * tau;
+                let [unit, up, down] = self.fixed.unit_responses3(
+                    [tau, tau + h, tau - h],
+                    self.dead_time,
+                    self.scratch.get_mut(),
+                );
+                self.derivative = central_difference(&up, &down, h);
+                self.compressed = Some(Compressed::new(
+                    &self.fixed.target,
+                    self.parameters[0],
+                    &unit,
+                    &self.derivative,
+                ));
+                self.unit = unit;
+            }
+            #[cfg(test)]
+            Path::Direct => {
+                let scratch = self.scratch.get_mut();
+                let h = 1e-5 * tau;
+                let [unit, up, down] = [tau, tau + h, tau - h]
+                    .map(|t| self.fixed.unit_response_direct(t, self.dead_time, scratch));
+                self.derivative = central_difference(&up, &down, h);
+                self.unit = unit;
+            }
+        }
     }
 
     fn params(&self) -> Vector2<f64> {
@@ -233,6 +400,10 @@ impl LeastSquaresProblem<f64, Dyn, U2> for DeadTimeProblem<'_> {
     }
 
     fn residuals(&self) -> Option<DVector<f64>> {
+        if let Some(c) = &self.compressed {
+            let e = DVector::from_row_slice(&c.residuals);
+            return e.iter().all(|v| v.is_finite()).then_some(e);
+        }
         let k = self.parameters[0];
         let e = DVector::from_iterator(
             self.unit.len(),
@@ -246,14 +417,11 @@ impl LeastSquaresProblem<f64, Dyn, U2> for DeadTimeProblem<'_> {
     }
 
     fn jacobian(&self) -> Option<OMatrix<f64, Dyn, U2>> {
-        let mut this = DeadTimeProblem {
-            fixed: self.fixed,
-            dead_time: self.dead_time,
-            parameters: self.parameters,
-            unit: Vec::new(),
-            scratch: vec![0.0; self.scratch.len()],
-        };
-        let d_tau = this.time_constant_derivative();
+        if let Some(c) = &self.compressed {
+            let j = OMatrix::<f64, Dyn, U2>::from_fn(3, |r, col| c.jacobian[r][col]);
+            return j.iter().all(|v| v.is_finite()).then_some(j);
+        }
+        let d_tau = &self.derivative;
         let k = self.parameters[0];
         let rows = self.unit.len();
         let jacobian = OMatrix::<f64, Dyn, U2>::from_fn(rows, |r, c| {
@@ -285,10 +453,12 @@ fn fit_at(
         dead_time,
         parameters: Vector2::zeros(),
         unit: Vec::new(),
-        scratch: vec![0.0; fixed.input.len()],
+        scratch: RefCell::new(Scratch::new(fixed.input.len())),
+        derivative: Vec::new(),
+        compressed: None,
     };
     problem.set_params(&Vector2::new(start.gain, start.time_constant));
-    let (mut problem, report) = LevenbergMarquardt::new()
+    let (problem, report) = LevenbergMarquardt::new()
         .with_patience(settings.max_evaluations)
         .minimize(problem);
     let converged = if report.termination.was_successful() {
@@ -296,13 +466,13 @@ fn fit_at(
     } else {
         Err(format!("{:?}", report.termination))
     };
-    let d_tau = problem.time_constant_derivative();
+    let d_tau = &problem.derivative;
     let k = problem.parameters[0];
     let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
     let information = [
         dot(&problem.unit, &problem.unit),
-        k * dot(&problem.unit, &d_tau),
-        k * k * dot(&d_tau, &d_tau),
+        k * dot(&problem.unit, d_tau),
+        k * k * dot(d_tau, d_tau),
     ];
     GridFit {
         dead_time,
@@ -402,8 +572,65 @@ fn conclude(
 }
 
 #[cfg(test)]
+mod differential;
+
+#[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The compressed problem keeps what Levenberg–Marquardt reads, against
+    /// the explicit `N_r`-row products: `‖r̃‖ = ‖e‖`, `J̃ᵀJ̃ = JᵀJ`,
+    /// `J̃ᵀr̃ = Jᵀe`, on strongly correlated columns (as `K` and `τ` are in
+    /// closed loop) and on a zero first column.
+    #[test]
+    fn the_compressed_problem_keeps_the_normal_equations() {
+        let rows = 500;
+        let wave = |f: f64| (0..rows).map(move |t| (f * t as f64).sin());
+        let target: Vec<f64> = wave(0.37)
+            .zip(wave(0.011))
+            .map(|(a, b)| a + 3.0 * b)
+            .collect();
+        let unit: Vec<f64> = wave(0.011).collect();
+        let derivative: Vec<f64> = wave(0.0113)
+            .zip(wave(0.9))
+            .map(|(a, b)| a + 0.01 * b)
+            .collect();
+        for (gain, unit) in [(2.5, unit.clone()), (-0.7, vec![0.0; rows])] {
+            let c = Compressed::new(&target, gain, &unit, &derivative);
+            let e: Vec<f64> = target
+                .iter()
+                .zip(&unit)
+                .map(|(t, g)| t - gain * g)
+                .collect();
+            let columns = [
+                unit.iter().map(|g| -g).collect::<Vec<_>>(),
+                derivative.iter().map(|d| -gain * d).collect::<Vec<_>>(),
+            ];
+            let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+            let norm2: f64 = c.residuals.iter().map(|r| r * r).sum();
+            approx::assert_relative_eq!(norm2, dot(&e, &e), max_relative = 1e-12);
+            for i in 0..2 {
+                let compressed_je: f64 = (0..3).map(|r| c.jacobian[r][i] * c.residuals[r]).sum();
+                approx::assert_abs_diff_eq!(
+                    compressed_je,
+                    dot(&columns[i], &e),
+                    epsilon = 1e-9 * dot(&e, &e).sqrt() * dot(&columns[i], &columns[i]).sqrt()
+                );
+                for k in 0..2 {
+                    let compressed_jj: f64 =
+                        (0..3).map(|r| c.jacobian[r][i] * c.jacobian[r][k]).sum();
+                    let full = dot(&columns[i], &columns[k]);
+                    let scale =
+                        (dot(&columns[i], &columns[i]) * dot(&columns[k], &columns[k])).sqrt();
+                    approx::assert_abs_diff_eq!(
+                        compressed_jj,
+                        full,
+                        epsilon = 1e-12 * scale.max(1.0)
+                    );
+                }
+            }
+        }
+    }
 
     #[test]
     fn the_grid_keeps_the_fraction_and_stops_at_zero() {

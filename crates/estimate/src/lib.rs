@@ -17,7 +17,9 @@
 //! `J` the Jacobian of the whitened residuals at the optimum; the dead time gets
 //! the objective one sample either side. An ill-posed fit (constant input, an
 //! interval wider than half its value, a flat objective, `τ` on its bound, `θ` on
-//! the grid's edge) is an [`IllPosed`] reason, never numbers.
+//! the grid's edge) is an [`IllPosed`] reason, never numbers. Several wrong
+//! channels of one output are fitted together by [`estimate_joint`] (one
+//! objective over every `(K_j, τ_j)`, the dead times by coordinate search).
 //!
 //! ```
 //! use estimate::{EstimateSettings, Outcome, estimate};
@@ -55,12 +57,17 @@
 
 mod error;
 mod fit;
+mod joint;
 mod response;
 mod result;
 mod settings;
+#[cfg(test)]
+#[path = "../tests/it/support.rs"]
+mod support;
 
 pub use error::EstimateError;
 pub use fit::estimate;
+pub use joint::{MAX_SWEEPS, estimate_joint};
 pub use result::{ChannelEstimate, DeadTimeProfile, IllPosed, Interval, Outcome};
 pub use settings::EstimateSettings;
 
