@@ -19,8 +19,9 @@ import mpm
 # %% The plant's closed loop. Here simulated: the Wood-Berry column under MPC
 # with the G21 gain 1.5 x the model's; on a real unit, your historian export.
 SCENARIO = "wood-berry-g21-gain"
-data, burn_in = mpm.simulate(SCENARIO, samples=4000)
-healthy, _ = mpm.simulate(SCENARIO, samples=4000, baseline=True)
+data = mpm.simulate(SCENARIO, samples=4000)
+healthy = mpm.simulate(SCENARIO, samples=4000, baseline=True)
+burn_in = data.attrs["skip"]  # rows before the loop settled
 
 # %% Make it look like a historian's: one-minute stamps, tag columns only, a
 # -9999 sentinel, a status string, and a 45-minute outage (rows missing).

@@ -10,9 +10,10 @@ decussation method. The computation is mpm's Rust library, the same as the
 ``mpm`` command line: ``Diagnosis.to_dict()`` is ``mpm diagnose --json``.
 
 >>> import mpm
->>> data, skip = mpm.simulate("wood-berry-g21-gain", samples=2000)
->>> base, _ = mpm.simulate("wood-berry-g21-gain", samples=2000, baseline=True)
->>> d = mpm.diagnose(mpm.scenario_toml("wood-berry-g21-gain"), data, base, skip=skip)
+>>> data = mpm.simulate("wood-berry-g21-gain", samples=2000)
+>>> base = mpm.simulate("wood-berry-g21-gain", samples=2000, baseline=True)
+>>> model = mpm.scenario_toml("wood-berry-g21-gain")
+>>> d = mpm.diagnose(model, data, base, skip=data.attrs["skip"])
 >>> d.located["granger_wald"]
 ['G21 (u1 -> y2)']
 """
@@ -403,15 +404,17 @@ def simulate(
     seed: Optional[int] = None,
     samples: Optional[int] = None,
     baseline: bool = False,
-) -> Tuple[pd.DataFrame, int]:
-    """Simulates a scenario's closed loop (a built-in name or a scenario file):
-    the columns of ``mpm simulate`` (``t``, ``r_<y>``, inputs, outputs,
-    ``v_<y>``, ``ds_<y>``, ``dither_<u>``, ``load_<y>``) and the rows to skip
-    (the burn-in) when diagnosing it. ``baseline=True``: the healthy plant
-    with seed + 1."""
+) -> pd.DataFrame:
+    """Simulates a scenario's closed loop (a built-in name or a scenario file)
+    as a DataFrame with the columns of ``mpm simulate`` (``t``, ``r_<y>``,
+    inputs, outputs, ``v_<y>``, ``ds_<y>``, ``dither_<u>``, ``load_<y>``).
+    ``frame.attrs["skip"]`` is the rows to skip (the burn-in, or the
+    mismatch's onset) when diagnosing it: ``diagnose(..., skip=...)``.
+    ``baseline=True``: the healthy plant with seed + 1."""
     columns, skip = _mpm.simulate(scenario, seed, samples, baseline)
     frame = pd.DataFrame({name: values for name, values in columns})
-    return frame, int(skip)
+    frame.attrs["skip"] = int(skip)
+    return frame
 
 
 def run(scenario: str, seed: Optional[int] = None, samples: Optional[int] = None) -> Diagnosis:

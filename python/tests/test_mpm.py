@@ -42,8 +42,9 @@ def cli_json(*args: str) -> Dict[str, Any]:
 
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory: pytest.TempPathFactory) -> Dict[str, Any]:
-    data, skip = mpm.simulate(SCENARIO, samples=3000)
-    base, base_skip = mpm.simulate(SCENARIO, samples=3000, baseline=True)
+    data = mpm.simulate(SCENARIO, samples=3000)
+    base = mpm.simulate(SCENARIO, samples=3000, baseline=True)
+    skip, base_skip = data.attrs["skip"], base.attrs["skip"]
     folder = tmp_path_factory.mktemp("runs")
     model = folder / "model.toml"
     model.write_text(mpm.scenario_toml(SCENARIO), encoding="utf-8")
