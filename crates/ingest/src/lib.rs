@@ -20,12 +20,14 @@ mod read;
 mod rows;
 mod stamps;
 mod time;
+mod xlsx;
 
 pub use decode::decode;
 pub use frame::{Frame, FrameColumn, read_frame};
 pub use prepare::{Prepared, diagnose, prepare};
 pub use read::{ReadOptions, Recorded, parse_recorded};
 pub use time::parse_date_time;
+pub use xlsx::{data_text, is_workbook, workbook_text};
 
 /// A data set mpm cannot read, or cannot analyse: the message names the file
 /// (or table), and where it applies the line, column and what was expected.

@@ -21,6 +21,8 @@ use scenarios::TimeFormat;
 mod forms;
 mod zone;
 
+pub(crate) use forms::excel_millis;
+
 /// A stamp as written: an instant, or local time that a zone places.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Stamp {

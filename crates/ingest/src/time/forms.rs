@@ -40,14 +40,21 @@ pub(super) fn excel_seconds(raw: &str) -> Result<f64, String> {
     let serial: f64 = raw
         .parse()
         .map_err(|_| "not an Excel serial date (time_format = \"excel\": days since 1899-12-30, e.g. 45352.5)".to_owned())?;
+    Ok(excel_millis(serial)? / 1000.0)
+}
+
+/// Excel serial days (the 1900 system) as milliseconds since 1970 of local
+/// time, rounded to the millisecond Excel keeps: the one rule for serial days,
+/// in a `time_format = "excel"` column and in a workbook's date cells. From 61
+/// (1900-03-01) to 2 958 465 (9999-12-31).
+pub(crate) fn excel_millis(serial: f64) -> Result<f64, String> {
     if !(61.0..2_958_466.0).contains(&serial) {
         return Err(format!(
             "{serial} is outside the Excel serial dates read (61 = 1900-03-01 to 2958465 = \
              9999-12-31)"
         ));
     }
-    let millis = ((serial - EXCEL_UNIX_DAYS) * 86_400_000.0).round();
-    Ok(millis / 1000.0)
+    Ok(((serial - EXCEL_UNIX_DAYS) * 86_400_000.0).round())
 }
 
 fn digits(part: &str, widths: std::ops::RangeInclusive<usize>) -> Option<u32> {
