@@ -255,7 +255,7 @@ fn prepare(
         Input::File(path) => {
             let bytes = std::fs::read(path)
                 .map_err(|err| Failure::Data(format!("{path}: cannot read: {err}")))?;
-            let text = ingest::decode(bytes, path).map_err(data_error)?;
+            let text = ingest::data_text(bytes, path, None).map_err(data_error)?;
             (
                 ingest::parse_recorded(&text, path, model, options).map_err(data_error)?,
                 path,

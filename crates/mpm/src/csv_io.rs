@@ -12,12 +12,20 @@ use crate::error::BadInput;
 pub use ingest::{ReadOptions, Recorded};
 
 /// Reads the model's columns and the time column from a data file (`-` for
-/// standard input; UTF-8 or UTF-16 with a byte-order mark, [`ingest::decode`]),
-/// through [`ingest::parse_recorded`]. Every error names the file, and where it
-/// applies the line, column and name.
-pub fn read_recorded(path: &Path, model: &ModelSpec, options: &ReadOptions) -> Result<Recorded> {
-    let text = read_data(path)?;
-    Ok(ingest::parse_recorded(&text, &shown(path), model, options)?)
+/// standard input; UTF-8 or UTF-16 with a byte-order mark, [`ingest::decode`];
+/// a workbook by its name, `.xlsx`, `.xlsm`, `.xlsb`, `.xls` or `.ods`, its first
+/// worksheet or `sheet`, [`ingest::workbook_text`]), through
+/// [`ingest::parse_recorded`]. Every error names the file, and where it applies
+/// the line (a workbook's row), column and name.
+pub fn read_recorded(
+    path: &Path,
+    model: &ModelSpec,
+    options: &ReadOptions,
+    sheet: Option<&str>,
+) -> Result<Recorded> {
+    let name = shown(path);
+    let text = ingest::data_text(read_bytes(path)?, &name, sheet)?;
+    Ok(ingest::parse_recorded(&text, &name, model, options)?)
 }
 
 /// The header of a simulated run's CSV: `t`, `r_<output>`, `<input>`, `<output>`,
@@ -135,10 +143,8 @@ pub fn read_source(path: &Path) -> Result<String> {
         .map_err(|err| BadInput::new(format!("{}: cannot read: {err}", path.display())).into())
 }
 
-/// The text of a data file, or of standard input for `-`: UTF-8, or UTF-16
-/// with a byte-order mark (`decode`); other bytes are an error naming the
-/// offset and the line.
-fn read_data(path: &Path) -> Result<String> {
+/// The bytes of a data file, or of standard input for `-`.
+fn read_bytes(path: &Path) -> Result<Vec<u8>> {
     use std::io::Read;
     let name = shown(path);
     let bytes = if path.as_os_str() == "-" {
@@ -150,7 +156,7 @@ fn read_data(path: &Path) -> Result<String> {
     } else {
         fs::read(path).map_err(|err| BadInput::new(format!("{name}: cannot read: {err}")))?
     };
-    Ok(ingest::decode(bytes, &name)?)
+    Ok(bytes)
 }
 
 /// A file a model file names (`model.step_response_file`), read beside the model

@@ -84,6 +84,13 @@ pub struct DiagnoseArgs {
     /// else UTC).
     #[arg(long, value_name = "ZONE")]
     pub baseline_time_zone: Option<String>,
+    /// The worksheet of a workbook data file (`.xlsx`, `.xlsm`, `.xlsb`,
+    /// `.xls`, `.ods`) to read, by its name (default: the first worksheet).
+    #[arg(long, value_name = "NAME")]
+    pub sheet: Option<String>,
+    /// The worksheet of a workbook baseline file (default: the first).
+    #[arg(long, value_name = "NAME")]
+    pub baseline_sheet: Option<String>,
     /// Print the JSON report instead of text.
     #[arg(long)]
     pub json: bool,
@@ -141,8 +148,14 @@ fn parse_delimiter(text: &str) -> Result<u8> {
 }
 
 /// A data file read and made ready for the methods ([`ingest::prepare`]).
-fn prepare(path: &Path, model: &ModelSpec, options: &ReadOptions, skip: usize) -> Result<Prepared> {
-    let recorded = read_recorded(path, model, options)?;
+fn prepare(
+    path: &Path,
+    model: &ModelSpec,
+    options: &ReadOptions,
+    skip: usize,
+    sheet: Option<&str>,
+) -> Result<Prepared> {
+    let recorded = read_recorded(path, model, options, sheet)?;
     Ok(ingest::prepare(recorded, &shown(path), model, skip)?)
 }
 
@@ -179,11 +192,12 @@ pub fn run(args: DiagnoseArgs) -> Result<()> {
         && (args.baseline_from.is_some()
             || args.baseline_to.is_some()
             || args.baseline_time_format.is_some()
-            || args.baseline_time_zone.is_some())
+            || args.baseline_time_zone.is_some()
+            || args.baseline_sheet.is_some())
     {
         return Err(BadInput::new(
-            "--baseline-from/--baseline-to/--baseline-time-format/--baseline-time-zone need \
-             --baseline FILE"
+            "--baseline-from/--baseline-to/--baseline-time-format/--baseline-time-zone/\
+             --baseline-sheet need --baseline FILE"
                 .to_owned(),
         )
         .into());
@@ -202,11 +216,20 @@ pub fn run(args: DiagnoseArgs) -> Result<()> {
     })?;
     model.analysis.granger.coefficients |= args.coefficients;
     model.data.bad_values.extend(&args.bad_values);
-    let data = prepare(&args.data, &model, &options, args.skip)?;
+    let data = prepare(
+        &args.data,
+        &model,
+        &options,
+        args.skip,
+        args.sheet.as_deref(),
+    )?;
     let base = args
         .baseline
         .as_deref()
-        .map(|path| prepare(path, &model, &baseline_options, baseline_skip))
+        .map(|path| {
+            let sheet = args.baseline_sheet.as_deref();
+            prepare(path, &model, &baseline_options, baseline_skip, sheet)
+        })
         .transpose()?;
     let mut report = ingest::diagnose(&model, &data, base.as_ref())?;
     report.settings.skip = Some(args.skip);

@@ -15,6 +15,7 @@ mod resample;
 mod screen;
 mod sweep;
 mod time_formats;
+mod workbooks;
 
 use std::path::Path;
 use std::process::{Command, Output};
