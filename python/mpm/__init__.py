@@ -143,8 +143,10 @@ def _reading(
     delimiter: Optional[str],
     decimal_comma: bool,
     header_rows: Optional[int],
+    sheet: Optional[str] = None,
 ) -> Dict[str, Any]:
     return {
+        "sheet": sheet,
         "skip": int(skip),
         "from_": None if from_ is None else str(from_),
         "to": None if to is None else str(to),
@@ -341,6 +343,8 @@ def diagnose(
     delimiter: Optional[str] = None,
     decimal_comma: bool = False,
     header_rows: Optional[int] = None,
+    sheet: Optional[str] = None,
+    baseline_sheet: Optional[str] = None,
     bad_values: Sequence[float] = (),
     coefficients: bool = False,
     **settings: Any,
@@ -359,7 +363,8 @@ def diagnose(
     ``skip``: rows to drop at the start once ds is computed (``mpm simulate``
     data: the burn-in :func:`simulate` returns); ``from_``/``to`` the window
     (numbers or date-times); ``time_zone`` the zone of stamps without one;
-    the ``baseline_*`` options are the baseline's own. ``bad_values``:
+    the ``baseline_*`` options are the baseline's own; ``sheet`` the worksheet
+    of a workbook file (``.xlsx``, ``.ods``, ...; default the first). ``bad_values``:
     sentinels that mean "no value". Any other keyword is a key of the model's
     ``[analysis]`` table (``test_order=20``, ``alpha=0.01``, ``solver="qr"``)
     or of its ``[data]`` table (``resample="linear"``, ``spike_threshold=6``).
@@ -375,10 +380,10 @@ def diagnose(
         for key, value in settings.items()
     ]
     reading = _reading(skip, from_, to, time_column, time_zone, time_format, delimiter,
-                       decimal_comma, header_rows)
+                       decimal_comma, header_rows, sheet)
     baseline_reading = _reading(skip if baseline_skip is None else baseline_skip,
                                 baseline_from, baseline_to, None, baseline_time_zone,
-                                baseline_time_format, None, False, None)
+                                baseline_time_format, None, False, None, baseline_sheet)
     if baseline is None and any(v is not None for v in (baseline_from, baseline_to,
                                                         baseline_time_zone,
                                                         baseline_time_format)):

@@ -249,13 +249,14 @@ fn prepare(
     input: &Input<'_>,
     model: &ModelSpec,
     options: &ReadOptions,
-    skip: usize,
+    reading: &Reading,
 ) -> Result<Prepared, Failure> {
     let (recorded, name) = match input {
         Input::File(path) => {
             let bytes = std::fs::read(path)
                 .map_err(|err| Failure::Data(format!("{path}: cannot read: {err}")))?;
-            let text = ingest::data_text(bytes, path, None).map_err(data_error)?;
+            let text =
+                ingest::data_text(bytes, path, reading.sheet.as_deref()).map_err(data_error)?;
             (
                 ingest::parse_recorded(&text, path, model, options).map_err(data_error)?,
                 path,
@@ -266,7 +267,7 @@ fn prepare(
             name,
         ),
     };
-    ingest::prepare(recorded, name, model, skip).map_err(data_error)
+    ingest::prepare(recorded, name, model, reading.skip).map_err(data_error)
 }
 
 /// The options of one data set's reading (a dict with every key).
@@ -282,6 +283,8 @@ struct Reading {
     from_: Option<String>,
     to: Option<String>,
     skip: usize,
+    /// A workbook's worksheet (default: the first).
+    sheet: Option<String>,
 }
 
 impl Reading {
@@ -402,12 +405,12 @@ fn diagnose(
         model.analysis.granger.coefficients |= coefficients;
         model.data.bad_values.extend(&bad_values);
         let options = reading.options(false)?;
-        let prepared = prepare(&data_input, &model, &options, reading.skip)?;
+        let prepared = prepare(&data_input, &model, &options, &reading)?;
         let base = baseline_input
             .as_ref()
             .map(|input| {
                 let options = baseline_reading.options(true)?;
-                prepare(input, &model, &options, baseline_reading.skip)
+                prepare(input, &model, &options, &baseline_reading)
             })
             .transpose()?;
         let mut report = ingest::diagnose(&model, &prepared, base.as_ref()).map_err(data_error)?;

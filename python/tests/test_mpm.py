@@ -54,18 +54,20 @@ def runs(tmp_path_factory: pytest.TempPathFactory) -> Dict[str, Any]:
             "model": model, "folder": folder}
 
 
-def same(a: Any, b: Any, where: str = "") -> None:
-    """Key for key, number for number (NaN equals NaN)."""
+def same(a: Any, b: Any, where: str = "", rel: float = 0.0) -> None:
+    """Key for key, number for number (NaN equals NaN; floats within `rel`)."""
     if isinstance(a, dict):
         assert isinstance(b, dict) and list(a) == list(b), f"{where}: {list(a)} != {list(b)}"
         for key in a:
-            same(a[key], b[key], f"{where}.{key}")
+            same(a[key], b[key], f"{where}.{key}", rel)
     elif isinstance(a, list):
         assert isinstance(b, list) and len(a) == len(b), where
         for k, (x, y) in enumerate(zip(a, b)):
-            same(x, y, f"{where}[{k}]")
+            same(x, y, f"{where}[{k}]", rel)
     elif isinstance(a, float) and isinstance(b, float) and math.isnan(a):
         assert math.isnan(b), where
+    elif isinstance(a, float) and isinstance(b, float) and rel > 0.0:
+        assert a == pytest.approx(b, rel=rel, abs=1e-300), f"{where}: {a!r} != {b!r}"
     else:
         assert a == b, f"{where}: {a!r} != {b!r}"
 
@@ -285,3 +287,23 @@ def test_the_gil_is_released_while_rust_computes() -> None:
         thread.join()
     # With the GIL held the whole native call, the other thread could not count.
     assert during > 10_000, during
+
+
+def test_a_workbook_sheet_reads_like_its_csv(runs: Dict[str, Any]) -> None:
+    folder = runs["folder"]
+    workbook = folder / "export.xlsx"
+    with pd.ExcelWriter(workbook) as writer:
+        pd.DataFrame({"note": ["not this sheet"]}).to_excel(writer, sheet_name="cover")
+        runs["data"].to_excel(writer, sheet_name="plant", index=False)
+    from_csv = mpm.diagnose(runs["model"], str(folder / "data.csv"), skip=500).to_dict()
+    from_sheet = mpm.diagnose(runs["model"], workbook, skip=500, sheet="plant").to_dict()
+    for report in (from_csv, from_sheet):
+        report.pop("files")
+        for segment in report["segments"]["data"]["used"]:
+            segment.pop("first_stamp")
+            segment.pop("last_stamp")
+    # openpyxl writes some floats an ulp off their shortest text (the CSV's):
+    # the numbers agree to 1e-9, not bit for bit.
+    same(from_sheet, from_csv, rel=1e-9)
+    with pytest.raises(mpm.DataError, match="cover"):
+        mpm.diagnose(runs["model"], workbook, sheet="nope")
