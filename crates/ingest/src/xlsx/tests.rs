@@ -231,13 +231,20 @@ fn model() -> ModelSpec {
 
 #[test]
 fn an_error_names_the_sheet_row_as_its_line() {
-    // Two blank rows above the header, a blank row inside the data, then a
-    // stamp that goes back: rows 8 and 9 as Excel numbers them.
+    // Two blank rows above the header, a blank row inside the data, then the
+    // stamp of row 5 again with another value: rows 5 and 9 as Excel numbers
+    // them (rows out of order are sorted; one stamp with two values is refused).
     let bytes = book(|sheet| {
         for (column, name) in (0u16..).zip(["Time", "u", "y"]) {
             sheet.write_string(2, column, name).unwrap();
         }
-        for (row, minute) in [(3u32, 0u8), (4, 1), (6, 2), (7, 3), (8, 1)] {
+        for (row, minute, y) in [
+            (3u32, 0u8, 0.0),
+            (4, 1, 1.0),
+            (6, 2, 2.0),
+            (7, 3, 3.0),
+            (8, 1, 9.0),
+        ] {
             let stamp = ExcelDateTime::from_ymd(2024, 1, 1)
                 .unwrap()
                 .and_hms(0, minute, 0)
@@ -246,14 +253,13 @@ fn an_error_names_the_sheet_row_as_its_line() {
                 .write_datetime_with_format(row, 0, &stamp, &date_format())
                 .unwrap();
             sheet.write_number(row, 1, 1.0).unwrap();
-            sheet.write_number(row, 2, f64::from(minute)).unwrap();
+            sheet.write_number(row, 2, y).unwrap();
         }
     });
     let text = workbook_text(&bytes, "rows.xlsx", None).unwrap();
     let err = parse_recorded(&text, "rows.xlsx", &model(), &ReadOptions::default()).unwrap_err();
     let message = err.message();
-    assert!(message.contains("line 9"), "{message}");
-    assert!(message.contains("line 8"), "{message}");
+    assert!(message.contains("lines 5 and 9"), "{message}");
     assert!(message.contains("2024-01-01T00:01:00"), "{message}");
 }
 
