@@ -18,7 +18,7 @@ VIRTUAL_ENV="$venv" PATH="$venv/bin:$PATH" \
     maturin develop --quiet --manifest-path python/Cargo.toml
 echo "-- pytest python/tests"
 cargo build --quiet -p mpm
-MPM_BIN="$PWD/target/debug/mpm" "$venv/bin/python" -m pytest -q -p no:cacheprovider --doctest-modules python/mpm python/tests
+MPM_BIN="${CARGO_TARGET_DIR:-$PWD/target}/debug/mpm" "$venv/bin/python" -m pytest -q -p no:cacheprovider --doctest-modules python/mpm python/tests
 echo "-- python examples/python/notebook.py"
 "$venv/bin/python" examples/python/notebook.py >/dev/null
 echo "-- mypy --strict"
