@@ -269,7 +269,10 @@ class Diagnosis:
     @property
     def estimates(self) -> pd.DataFrame:
         """One row per estimated channel: gain, time constant and dead time
-        with their 95 % intervals beside the model's values."""
+        with their 95 % intervals beside the model's values, the channels it
+        was fitted jointly with, and whether the split-half bias correction
+        was applied (``bias_correction``: ``split-half``, ``not-applied`` or
+        ``off``)."""
         block = self._report.get("estimates") or {}
         rows = []
         for e in block.get("rows", []):
@@ -287,6 +290,8 @@ class Diagnosis:
                 "model_time_constant": model.get("time_constant"),
                 "dead_time": e.get("dead_time"),
                 "model_dead_time": model.get("dead_time"),
+                "jointly_with": ", ".join(e.get("jointly_with", [])),
+                "bias_correction": (e.get("bias_correction") or {}).get("kind"),
             })
         return pd.DataFrame(rows)
 

@@ -81,6 +81,14 @@ def test_simulated_g21_is_located_by_the_wald_rule(runs: Dict[str, Any]) -> None
     assert list(wald["inputs"]) == [["u1"]]
     assert d.estimates["channel"].tolist() == ["G21"]
     assert d.estimates["gain_ratio"].iloc[0] == pytest.approx(1.5, rel=0.1)
+    assert d.estimates["bias_correction"].tolist() == ["split-half"]
+    assert d.estimates["jointly_with"].tolist() == [""]
+    off = mpm.diagnose(
+        runs["model"], runs["data"], runs["base"], skip=runs["skip"], bias_correction=False
+    )
+    assert off.estimates["bias_correction"].tolist() == ["off"]
+    whole = d.to_dict()["estimates"]["rows"][0]["bias_correction"]["whole"]
+    assert off.estimates["gain"].iloc[0] == pytest.approx(whole["gain"], rel=1e-12)
 
 
 def test_to_dict_is_the_cli_json_for_the_same_files(runs: Dict[str, Any]) -> None:
@@ -303,7 +311,10 @@ def test_a_workbook_sheet_reads_like_its_csv(runs: Dict[str, Any]) -> None:
             segment.pop("first_stamp")
             segment.pop("last_stamp")
     # openpyxl writes some floats an ulp off their shortest text (the CSV's):
-    # the numbers agree to 1e-9, not bit for bit.
+    # the numbers agree to 1e-9, not bit for bit. The estimates are
+    # Levenberg-Marquardt optima, whose stopping rule fixes them to about the
+    # square root of the input's perturbation: 1e-6 (docs/method.md).
+    same(from_sheet.pop("estimates"), from_csv.pop("estimates"), rel=1e-6)
     same(from_sheet, from_csv, rel=1e-9)
     with pytest.raises(mpm.DataError, match="cover"):
         mpm.diagnose(runs["model"], workbook, sheet="nope")

@@ -13,7 +13,7 @@ use std::fmt::Write;
 use anyhow::{Result, anyhow};
 use figures::{Chart, EstimatePoint};
 use plant::Mismatch;
-use scenarios::{Channel, EstimateOptions, EstimateRow, NotEstimated, Scenario};
+use scenarios::{BiasCorrection, Channel, EstimateOptions, EstimateRow, NotEstimated, Scenario};
 
 /// First line of the generated block.
 pub const BEGIN: &str = "<!-- estimate-accuracy: begin -->";
@@ -308,6 +308,16 @@ pub fn block(accuracy: &Accuracy, quick: bool, prefix: &str) -> String {
             "**Quick mode**: for the tests only; the numbers say nothing.\n"
         );
     }
+    let all_rows = || {
+        accuracy
+            .cases
+            .iter()
+            .flat_map(|(_, runs)| runs.iter().flat_map(|r| &r.rows))
+    };
+    let estimates = all_rows().count();
+    let applied = all_rows()
+        .filter(|r| matches!(r.estimate.bias_correction, BiasCorrection::SplitHalf { .. }))
+        .count();
     let _ = writeln!(
         out,
         "{runs} runs per case (data seeds `1 + 2r`), N = {n} analysed samples, the paper's MPC, \
@@ -316,7 +326,8 @@ pub fn block(accuracy: &Accuracy, quick: bool, prefix: &str) -> String {
          `docs/method.md` *Estimating a located channel*). Ratios are estimate / model; \
          *coverage* counts the runs whose 95 % interval contains the plant's value, among the \
          runs that gave an estimate. A channel the rule calls `ambiguous`, or a fit that is \
-         ill-posed, gives a reason instead (*not estimated*).\n",
+         ill-posed, gives a reason instead (*not estimated*). `K` and `τ` carry the split-half \
+         bias correction (the default), applied on {applied} of the {estimates} estimates.\n",
         runs = accuracy.runs,
         n = accuracy.samples,
     );

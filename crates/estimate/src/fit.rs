@@ -5,6 +5,7 @@
 //! optimum and computes the intervals.
 
 use std::cell::RefCell;
+use std::ops::Range;
 
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
 use nalgebra::storage::Owned;
@@ -15,7 +16,9 @@ use statrs::distribution::{ContinuousCDF, StudentsT};
 
 use crate::error::EstimateError;
 use crate::response::{Whitening, respond, respond_each};
-use crate::result::{ChannelEstimate, DeadTimeProfile, IllPosed, Interval, Outcome};
+use crate::result::{
+    BiasCorrection, ChannelEstimate, DeadTimeProfile, GainAndTau, IllPosed, Interval, Outcome,
+};
 use crate::settings::EstimateSettings;
 
 /// Parameters of the fit: `K`, `τ`, `θ`.
@@ -128,7 +131,16 @@ fn estimate_by(
     let grid = dead_time_grid(start.dead_time, ts, settings.dead_time_span);
     let fits: Vec<GridFit> = grid
         .iter()
-        .map(|&dead_time| fit_at(&fixed, &start, dead_time, settings))
+        .map(|&dead_time| {
+            let all = 0..fixed.whitening.rows();
+            fit_at(
+                &fixed,
+                (start.gain, start.time_constant),
+                dead_time,
+                all,
+                settings,
+            )
+        })
         .collect();
     Ok(conclude(&fixed, &start, channel, &fits, settings))
 }
@@ -287,6 +299,9 @@ struct DeadTimeProblem<'a> {
     /// On the prewhitened path: the problem as Levenberg–Marquardt sees it,
     /// three residuals instead of `N_r` (see [`Compressed`]).
     compressed: Option<Compressed>,
+    /// The residual rows the objective sums: all of them, or one half for the
+    /// split-half bias correction.
+    rows: Range<usize>,
 }
 
 /// The residuals and Jacobian of one point in an orthonormal basis `B = [Q, q]`
@@ -345,12 +360,26 @@ impl Compressed {
 }
 
 impl DeadTimeProblem<'_> {
+    /// `H⁻¹(ds + Ĝ u)` on the problem's rows.
+    fn target(&self) -> &[f64] {
+        &self.fixed.target[self.rows.clone()]
+    }
+
+    /// `H⁻¹ G(1, τ, θ) u` on the problem's rows.
+    fn unit(&self) -> &[f64] {
+        &self.unit[self.rows.clone()]
+    }
+
+    /// `∂/∂τ` of [`Self::unit`].
+    fn derivative(&self) -> &[f64] {
+        &self.derivative[self.rows.clone()]
+    }
+
     fn objective(&self) -> f64 {
         let k = self.parameters[0];
-        self.fixed
-            .target
+        self.target()
             .iter()
-            .zip(&self.unit)
+            .zip(self.unit())
             .map(|(t, g)| (t - k * g).powi(2))
             .sum()
     }
@@ -375,13 +404,13 @@ impl LeastSquaresProblem<f64, Dyn, U2> for DeadTimeProblem<'_> {
                     self.scratch.get_mut(),
                 );
                 self.derivative = central_difference(&up, &down, h);
-                self.compressed = Some(Compressed::new(
-                    &self.fixed.target,
-                    self.parameters[0],
-                    &unit,
-                    &self.derivative,
-                ));
                 self.unit = unit;
+                self.compressed = Some(Compressed::new(
+                    self.target(),
+                    self.parameters[0],
+                    self.unit(),
+                    self.derivative(),
+                ));
             }
             #[cfg(test)]
             Path::Direct => {
@@ -406,11 +435,10 @@ impl LeastSquaresProblem<f64, Dyn, U2> for DeadTimeProblem<'_> {
         }
         let k = self.parameters[0];
         let e = DVector::from_iterator(
-            self.unit.len(),
-            self.fixed
-                .target
+            self.rows.len(),
+            self.target()
                 .iter()
-                .zip(&self.unit)
+                .zip(self.unit())
                 .map(|(t, g)| t - k * g),
         );
         e.iter().all(|v| v.is_finite()).then_some(e)
@@ -421,11 +449,10 @@ impl LeastSquaresProblem<f64, Dyn, U2> for DeadTimeProblem<'_> {
             let j = OMatrix::<f64, Dyn, U2>::from_fn(3, |r, col| c.jacobian[r][col]);
             return j.iter().all(|v| v.is_finite()).then_some(j);
         }
-        let d_tau = &self.derivative;
+        let (unit, d_tau) = (self.unit(), self.derivative());
         let k = self.parameters[0];
-        let rows = self.unit.len();
-        let jacobian = OMatrix::<f64, Dyn, U2>::from_fn(rows, |r, c| {
-            if c == 0 { -self.unit[r] } else { -k * d_tau[r] }
+        let jacobian = OMatrix::<f64, Dyn, U2>::from_fn(self.rows.len(), |r, c| {
+            if c == 0 { -unit[r] } else { -k * d_tau[r] }
         });
         jacobian.iter().all(|v| v.is_finite()).then_some(jacobian)
     }
@@ -442,10 +469,13 @@ struct GridFit {
     converged: Result<(), String>,
 }
 
+/// The optimum of `(K, τ)` at one dead time over the residual rows `rows`, from
+/// `(gain, time_constant)`.
 fn fit_at(
     fixed: &Fixed<'_>,
-    start: &Fopdt,
+    (gain, time_constant): (f64, f64),
     dead_time: f64,
+    rows: Range<usize>,
     settings: &EstimateSettings,
 ) -> GridFit {
     let mut problem = DeadTimeProblem {
@@ -456,8 +486,9 @@ fn fit_at(
         scratch: RefCell::new(Scratch::new(fixed.input.len())),
         derivative: Vec::new(),
         compressed: None,
+        rows,
     };
-    problem.set_params(&Vector2::new(start.gain, start.time_constant));
+    problem.set_params(&Vector2::new(gain, time_constant));
     let (problem, report) = LevenbergMarquardt::new()
         .with_patience(settings.max_evaluations)
         .minimize(problem);
@@ -466,12 +497,12 @@ fn fit_at(
     } else {
         Err(format!("{:?}", report.termination))
     };
-    let d_tau = &problem.derivative;
+    let (unit, d_tau) = (problem.unit(), problem.derivative());
     let k = problem.parameters[0];
     let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
     let information = [
-        dot(&problem.unit, &problem.unit),
-        k * dot(&problem.unit, d_tau),
+        dot(unit, unit),
+        k * dot(unit, d_tau),
         k * k * dot(d_tau, d_tau),
     ];
     GridFit {
@@ -506,11 +537,8 @@ fn conclude(
             termination: termination.clone(),
         });
     }
-    let (low, high) = fixed.bounds;
-    for bound in [low, high] {
-        if (best.time_constant - bound).abs() <= 1e-9 * bound {
-            return ill(IllPosed::TimeConstantAtBound { bound });
-        }
+    if let Some(bound) = bound_reached(best.time_constant, fixed.bounds) {
+        return ill(IllPosed::TimeConstantAtBound { bound });
     }
     let below = best_index.checked_sub(1).map(|i| fits[i].objective);
     let above = fits.get(best_index + 1).map(|f| f.objective);
@@ -550,6 +578,38 @@ fn conclude(
             });
         }
     }
+    let whole = GainAndTau {
+        gain: best.gain,
+        time_constant: best.time_constant,
+    };
+    let (value, bias_correction) = if settings.bias_correction {
+        let half = |rows: Range<usize>| -> Result<GainAndTau, String> {
+            if rows.len() < 10 * PARAMETERS {
+                return Err(IllPosed::TooFewSamples { rows: rows.len() }.describe());
+            }
+            let fit = fit_at(
+                fixed,
+                (best.gain, best.time_constant),
+                best.dead_time,
+                rows,
+                settings,
+            );
+            if let Err(termination) = fit.converged {
+                return Err(IllPosed::NotConverged { termination }.describe());
+            }
+            if let Some(bound) = bound_reached(fit.time_constant, fixed.bounds) {
+                return Err(IllPosed::TimeConstantAtBound { bound }.describe());
+            }
+            Ok(GainAndTau {
+                gain: fit.gain,
+                time_constant: fit.time_constant,
+            })
+        };
+        let middle = rows / 2;
+        BiasCorrection::split_half(whole, [half(0..middle), half(middle..rows)], fixed.bounds)
+    } else {
+        (whole, BiasCorrection::Off)
+    };
     let interval = |value: f64, half: f64| Interval {
         value,
         low: value - half,
@@ -558,8 +618,8 @@ fn conclude(
     Outcome::Estimated(ChannelEstimate {
         channel,
         model: *start,
-        gain: interval(best.gain, half_gain),
-        time_constant: interval(best.time_constant, half_tau),
+        gain: interval(value.gain, half_gain),
+        time_constant: interval(value.time_constant, half_tau),
         dead_time: best.dead_time,
         dead_time_profile: DeadTimeProfile {
             below,
@@ -568,7 +628,15 @@ fn conclude(
         },
         residual_variance,
         residual_rows: rows,
+        bias_correction,
     })
+}
+
+/// The bound of `(low, high)` that `time_constant` sits on (to 1e-9 relative), if any.
+pub(crate) fn bound_reached(time_constant: f64, (low, high): (f64, f64)) -> Option<f64> {
+    [low, high]
+        .into_iter()
+        .find(|&bound| (time_constant - bound).abs() <= 1e-9 * bound)
 }
 
 #[cfg(test)]

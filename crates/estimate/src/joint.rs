@@ -17,6 +17,8 @@
 //! Intervals: `σ̂² = S/(N_r − 3m)`, `C = σ̂² (JᵀJ)⁻¹` with `J` the `N_r × 2m`
 //! Jacobian at the optimum.
 
+use std::ops::Range;
+
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
 use nalgebra::storage::Owned;
 use nalgebra::{DMatrix, DVector, Dyn};
@@ -25,9 +27,11 @@ use signal::{Channel, Problem, Segments};
 use statrs::distribution::{ContinuousCDF, StudentsT};
 
 use crate::error::EstimateError;
-use crate::fit::{check_sizes, dead_time_grid};
+use crate::fit::{bound_reached, check_sizes, dead_time_grid};
 use crate::response::{Whitening, respond, respond_each};
-use crate::result::{ChannelEstimate, DeadTimeProfile, IllPosed, Interval, Outcome};
+use crate::result::{
+    BiasCorrection, ChannelEstimate, DeadTimeProfile, GainAndTau, IllPosed, Interval, Outcome,
+};
 use crate::settings::EstimateSettings;
 
 /// Sweeps of the coordinate search over the dead times before it gives up
@@ -179,14 +183,19 @@ struct JointProblem<'a> {
     parameters: DVector<f64>,
     /// Per member: the whitened unit response and its `τ` derivative.
     responses: Vec<(Vec<f64>, Vec<f64>)>,
+    /// The residual rows the objective sums: all, or one half for the
+    /// split-half bias correction.
+    rows: Range<usize>,
 }
 
 impl JointProblem<'_> {
     fn residual(&self) -> Vec<f64> {
-        let mut e = self.joint.target.clone();
+        let mut e = self.joint.target[self.rows.clone()].to_vec();
         for (m, (g, _)) in self.responses.iter().enumerate() {
             let k = self.parameters[2 * m];
-            e.iter_mut().zip(g).for_each(|(e, g)| *e -= k * g);
+            e.iter_mut()
+                .zip(&g[self.rows.clone()])
+                .for_each(|(e, g)| *e -= k * g);
         }
         e
     }
@@ -196,9 +205,10 @@ impl JointProblem<'_> {
     }
 
     fn jacobian_matrix(&self) -> DMatrix<f64> {
-        let rows = self.joint.target.len();
-        DMatrix::from_fn(rows, 2 * self.responses.len(), |r, c| {
+        let first = self.rows.start;
+        DMatrix::from_fn(self.rows.len(), 2 * self.responses.len(), |r, c| {
             let (g, d) = &self.responses[c / 2];
+            let r = first + r;
             if c % 2 == 0 {
                 -g[r]
             } else {
@@ -253,21 +263,33 @@ struct Fit {
     converged: Result<(), String>,
 }
 
-fn fit_at(joint: &Joint<'_>, dead_times: &[f64], settings: &EstimateSettings) -> Fit {
-    let start = DVector::from_iterator(
+/// The model's `[K_1, τ_1, …, K_m, τ_m]`, where every fit of the search starts.
+fn model_values(joint: &Joint<'_>) -> DVector<f64> {
+    DVector::from_iterator(
         2 * joint.members.len(),
         joint
             .members
             .iter()
             .flat_map(|m| [m.start.gain, m.start.time_constant]),
-    );
+    )
+}
+
+/// The optimum at `dead_times` over the residual rows `rows`, from `start`.
+fn fit_at(
+    joint: &Joint<'_>,
+    start: &DVector<f64>,
+    dead_times: &[f64],
+    rows: Range<usize>,
+    settings: &EstimateSettings,
+) -> Fit {
     let mut problem = JointProblem {
         joint,
         dead_times: dead_times.to_vec(),
         parameters: DVector::zeros(start.len()),
         responses: Vec::new(),
+        rows,
     };
-    problem.set_params(&start);
+    problem.set_params(start);
     let (problem, report) = LevenbergMarquardt::new()
         .with_patience(settings.max_evaluations)
         .minimize(problem);
@@ -376,6 +398,7 @@ fn fit_jointly(
             .map(|(m, &k)| m.grid[k])
             .collect()
     };
+    let start = model_values(&joint);
     let mut profiles: Vec<Vec<f64>> = vec![Vec::new(); joint.members.len()];
     let mut settled = false;
     let mut best: Option<Fit> = None;
@@ -386,7 +409,8 @@ fn fit_jointly(
                 .map(|k| {
                     let mut trial = index.clone();
                     trial[m] = k;
-                    fit_at(&joint, &dead_times(&trial), settings)
+                    let all = 0..joint.whitening.rows();
+                    fit_at(&joint, &start, &dead_times(&trial), all, settings)
                 })
                 .collect();
             let Some((k, _)) = fits
@@ -414,7 +438,52 @@ fn fit_jointly(
             termination: format!("the dead times did not settle in {MAX_SWEEPS} sweeps"),
         });
     };
-    conclude(&joint, &index, &profiles, &best, settings)
+    let halves = settings
+        .bias_correction
+        .then(|| split_halves(&joint, &best, &dead_times(&index), settings));
+    conclude(&joint, &index, &profiles, &best, halves, settings)
+}
+
+/// One member's `(K, τ)` in each half's refit, or why that half gives none.
+type Halves = Vec<[Result<GainAndTau, String>; 2]>;
+
+/// The joint fit refitted on each half of the residual rows at the chosen dead
+/// times, from the whole fit's optimum (the split-half bias correction).
+fn split_halves(
+    joint: &Joint<'_>,
+    best: &Fit,
+    dead_times: &[f64],
+    settings: &EstimateSettings,
+) -> Halves {
+    let rows = joint.whitening.rows();
+    let middle = rows / 2;
+    let half = |range: Range<usize>| -> Vec<Result<GainAndTau, String>> {
+        let everyone = |reason: String| vec![Err(reason); joint.members.len()];
+        if range.len() < 10 * 3 * joint.members.len() {
+            return everyone(IllPosed::TooFewSamples { rows: range.len() }.describe());
+        }
+        let fit = fit_at(joint, &best.parameters, dead_times, range, settings);
+        if let Err(termination) = fit.converged {
+            return everyone(IllPosed::NotConverged { termination }.describe());
+        }
+        joint
+            .members
+            .iter()
+            .enumerate()
+            .map(|(m, member)| {
+                let tau = fit.parameters[2 * m + 1];
+                match bound_reached(tau, member.bounds) {
+                    Some(bound) => Err(IllPosed::TimeConstantAtBound { bound }.describe()),
+                    None => Ok(GainAndTau {
+                        gain: fit.parameters[2 * m],
+                        time_constant: tau,
+                    }),
+                }
+            })
+            .collect()
+    };
+    let (first, second) = (half(0..middle), half(middle..rows));
+    first.into_iter().zip(second).map(|(a, b)| [a, b]).collect()
 }
 
 fn conclude(
@@ -422,6 +491,7 @@ fn conclude(
     index: &[usize],
     profiles: &[Vec<f64>],
     best: &Fit,
+    halves: Option<Halves>,
     settings: &EstimateSettings,
 ) -> Vec<(Channel, Outcome)> {
     let members = &joint.members;
@@ -438,10 +508,8 @@ fn conclude(
     }
     for (m, member) in members.iter().enumerate() {
         let tau = best.parameters[2 * m + 1];
-        for bound in [member.bounds.0, member.bounds.1] {
-            if (tau - bound).abs() <= 1e-9 * bound {
-                return everyone(IllPosed::TimeConstantAtBound { bound });
-            }
+        if let Some(bound) = bound_reached(tau, member.bounds) {
+            return everyone(IllPosed::TimeConstantAtBound { bound });
         }
         let k = index[m];
         let profile = &profiles[m];
@@ -466,6 +534,7 @@ fn conclude(
     let quantile = StudentsT::new(0.0, 1.0, dof as f64)
         .map(|t| t.inverse_cdf(0.5 + settings.confidence / 2.0))
         .unwrap_or(f64::NAN);
+    let mut halves = halves.map(Vec::into_iter);
     let mut out = Vec::new();
     for (m, member) in members.iter().enumerate() {
         let gain = best.parameters[2 * m];
@@ -485,6 +554,14 @@ fn conclude(
                 });
             }
         }
+        let whole = GainAndTau {
+            gain,
+            time_constant: tau,
+        };
+        let (value, bias_correction) = match halves.as_mut().and_then(Iterator::next) {
+            Some(member_halves) => BiasCorrection::split_half(whole, member_halves, member.bounds),
+            None => (whole, BiasCorrection::Off),
+        };
         let interval = |value: f64, half: f64| Interval {
             value,
             low: value - half,
@@ -497,8 +574,8 @@ fn conclude(
             Outcome::Estimated(ChannelEstimate {
                 channel: member.channel,
                 model: member.start,
-                gain: interval(gain, half_gain),
-                time_constant: interval(tau, half_tau),
+                gain: interval(value.gain, half_gain),
+                time_constant: interval(value.time_constant, half_tau),
                 dead_time: member.grid[k],
                 dead_time_profile: DeadTimeProfile {
                     below: k.checked_sub(1).map(|i| profile[i]),
@@ -507,6 +584,7 @@ fn conclude(
                 },
                 residual_variance,
                 residual_rows: rows,
+                bias_correction,
             }),
         ));
     }

@@ -68,7 +68,9 @@ mod support;
 pub use error::EstimateError;
 pub use fit::estimate;
 pub use joint::{MAX_SWEEPS, estimate_joint};
-pub use result::{ChannelEstimate, DeadTimeProfile, IllPosed, Interval, Outcome};
+pub use result::{
+    BiasCorrection, ChannelEstimate, DeadTimeProfile, GainAndTau, IllPosed, Interval, Outcome,
+};
 pub use settings::EstimateSettings;
 
 /// The README's program, compiled and run as a doctest.

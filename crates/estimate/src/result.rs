@@ -57,6 +57,93 @@ pub struct ChannelEstimate {
     pub residual_variance: f64,
     /// `N_r`, the residual rows.
     pub residual_rows: usize,
+    /// The split-half bias correction of `K` and `τ`: the values above are
+    /// corrected when it is [`BiasCorrection::SplitHalf`].
+    pub bias_correction: BiasCorrection,
+}
+
+/// `K` and `τ` of one fit.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct GainAndTau {
+    /// `K`.
+    pub gain: f64,
+    /// `τ` (time units).
+    pub time_constant: f64,
+}
+
+/// Quenouille's split-half jackknife of `K` and `τ` (`docs/method.md`,
+/// "Estimating a located channel"): at the chosen dead time, `(K, τ)` refitted
+/// on the first and on the second half of the residual rows; the estimate is
+/// `2 x̂ − (x̂₁ + x̂₂)/2`, which removes the `O(1/N)` term of the fit's bias, and
+/// its interval is the whole fit's interval moved with it.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum BiasCorrection {
+    /// Applied.
+    SplitHalf {
+        /// The whole window's optimum, before the correction.
+        whole: GainAndTau,
+        /// The optimum on the first half of the residual rows.
+        first_half: GainAndTau,
+        /// The optimum on the second half.
+        second_half: GainAndTau,
+    },
+    /// Not applied (the values are the whole window's optimum): why.
+    NotApplied {
+        /// One sentence.
+        reason: String,
+    },
+    /// Turned off ([`crate::EstimateSettings::bias_correction`]).
+    Off,
+}
+
+impl BiasCorrection {
+    /// `2 whole − (first + second)/2` for `K` and `τ`, with the halves' checks:
+    /// each half converged, its `τ` inside `bounds`, and the corrected `τ` inside
+    /// them too and `K` of the whole's sign; otherwise `NotApplied` with the
+    /// reason. Returns the values to report with the correction's record.
+    pub(crate) fn split_half(
+        whole: GainAndTau,
+        halves: [Result<GainAndTau, String>; 2],
+        (low, high): (f64, f64),
+    ) -> (GainAndTau, Self) {
+        let not_applied = |reason: String| (whole, Self::NotApplied { reason });
+        let [first, second] = halves;
+        let (first_half, second_half) = match (first, second) {
+            (Ok(a), Ok(b)) => (a, b),
+            (Err(reason), _) => return not_applied(format!("first half: {reason}")),
+            (_, Err(reason)) => return not_applied(format!("second half: {reason}")),
+        };
+        let corrected = |w: f64, a: f64, b: f64| 2.0 * w - (a + b) / 2.0;
+        let value = GainAndTau {
+            gain: corrected(whole.gain, first_half.gain, second_half.gain),
+            time_constant: corrected(
+                whole.time_constant,
+                first_half.time_constant,
+                second_half.time_constant,
+            ),
+        };
+        if !(value.time_constant > low && value.time_constant < high) {
+            return not_applied(format!(
+                "the corrected time constant {:.4} leaves the bounds [{low:.4}, {high:.4}]",
+                value.time_constant
+            ));
+        }
+        if value.gain.signum() != whole.gain.signum() || !value.gain.is_finite() {
+            return not_applied(format!(
+                "the corrected gain {:.4} changes the sign of the whole fit's {:.4}",
+                value.gain, whole.gain
+            ));
+        }
+        (
+            value,
+            Self::SplitHalf {
+                whole,
+                first_half,
+                second_half,
+            },
+        )
+    }
 }
 
 impl ChannelEstimate {
@@ -104,7 +191,8 @@ pub enum IllPosed {
         /// The solver's termination reason.
         termination: String,
     },
-    /// Fewer residual rows than 10 per parameter after the warm-up.
+    /// Fewer residual rows than 10 per parameter after the warm-up (a half of
+    /// the rows, for the bias correction: then it is not applied).
     TooFewSamples {
         /// Residual rows left.
         rows: usize,

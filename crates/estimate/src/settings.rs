@@ -25,6 +25,9 @@ pub struct EstimateSettings {
     pub max_relative_half_width: f64,
     /// Residual evaluations allowed to Levenberg–Marquardt per dead time. Default 200.
     pub max_evaluations: usize,
+    /// Whether `K` and `τ` get the split-half bias correction
+    /// ([`crate::BiasCorrection`]). Default `true`.
+    pub bias_correction: bool,
 }
 
 impl Default for EstimateSettings {
@@ -36,6 +39,7 @@ impl Default for EstimateSettings {
             confidence: 0.95,
             max_relative_half_width: 0.5,
             max_evaluations: 200,
+            bias_correction: true,
         }
     }
 }

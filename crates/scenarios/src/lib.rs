@@ -57,7 +57,9 @@ pub use causality::{
     ReferenceKind, Segments, Solver,
 };
 pub use decussation::{DecussationResult, DecussationSettings, LeaveOneOut};
-pub use estimate::{ChannelEstimate, EstimateSettings, IllPosed, Interval};
+pub use estimate::{
+    BiasCorrection, ChannelEstimate, EstimateSettings, GainAndTau, IllPosed, Interval,
+};
 pub use mpc::MpcSettings;
 pub use partial_correlation::PartialCorrelationResult;
 pub use plant::{Channel, Mismatch, NoiseModel, TransferMatrix};

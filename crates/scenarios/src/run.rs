@@ -2,7 +2,7 @@
 
 use crate::error::ScenarioError;
 use crate::format::Scenario;
-use crate::report::{EstimateOptions, Report, diagnose, estimate_located};
+use crate::report::{Report, diagnose, estimate_located};
 use crate::simulation::{ClosedLoopData, ControllerReport, Sample, healthy, scenario_plant};
 use crate::window::Window;
 
@@ -89,8 +89,12 @@ impl Scenario {
     ) -> Result<Report, ScenarioError> {
         let window = self.window(data);
         let mut report = diagnose(&self.model, &window, Some(&self.window(baseline)))?;
-        report.estimates =
-            estimate_located(&self.model, &window, &report, &EstimateOptions::default());
+        report.estimates = estimate_located(
+            &self.model,
+            &window,
+            &report,
+            &self.model.analysis.estimates,
+        );
         report.scenario = self.name.clone();
         report.notes.extend(self.window_notes());
         report.truth = Some(self.truth());

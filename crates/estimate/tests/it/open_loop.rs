@@ -1,6 +1,6 @@
 //! Open loop: a known channel from a random binary input with AR(1) noise.
 
-use estimate::{EstimateSettings, Outcome, estimate};
+use estimate::{BiasCorrection, EstimateSettings, Outcome, estimate};
 use plant::{Arma, Channel, Fopdt, TransferMatrix};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -136,4 +136,110 @@ fn segments_are_fitted_apart_and_the_gap_is_never_read() {
         panic!("ill-posed: {outcome:?}")
     };
     assert!(e.gain.contains(3.0), "{:?}", e.gain);
+}
+
+/// The split-half correction (`docs/method.md`): the reported `K` and `τ` are
+/// `2 x̂ − (x̂₁ + x̂₂)/2` of the record it carries, the interval the whole fit's
+/// moved with them; with the correction off the values are the record's
+/// `whole` and everything else is the same fit.
+#[test]
+fn the_split_half_estimate_is_twice_the_whole_less_the_halves_mean() {
+    let real = Fopdt {
+        gain: 3.0,
+        time_constant: 12.0,
+        ..MODEL
+    };
+    let (ds, u) = open_loop(MODEL, real, 3000, 8);
+    let matrix = TransferMatrix::new(vec![vec![MODEL]], 1.0).unwrap();
+    let problem = Problem::new(Data::new(&ds, &u), matrix.discretize().nominal_lags()).unwrap();
+    let run = |bias_correction| {
+        let settings = EstimateSettings {
+            bias_correction,
+            ..EstimateSettings::default()
+        };
+        match estimate(&problem, &matrix, Channel::new(0, 0), &[0.9], &settings).unwrap() {
+            Outcome::Estimated(e) => e,
+            other => panic!("{other:?}"),
+        }
+    };
+    let (on, off) = (run(true), run(false));
+    let BiasCorrection::SplitHalf {
+        whole,
+        first_half,
+        second_half,
+    } = on.bias_correction
+    else {
+        panic!("{:?}", on.bias_correction)
+    };
+    assert_eq!(off.bias_correction, BiasCorrection::Off);
+    let corrected = |w: f64, a: f64, b: f64| 2.0 * w - (a + b) / 2.0;
+    for (value, w, a, b, uncorrected) in [
+        (
+            on.gain,
+            whole.gain,
+            first_half.gain,
+            second_half.gain,
+            off.gain,
+        ),
+        (
+            on.time_constant,
+            whole.time_constant,
+            first_half.time_constant,
+            second_half.time_constant,
+            off.time_constant,
+        ),
+    ] {
+        approx::assert_relative_eq!(value.value, corrected(w, a, b), max_relative = 1e-12);
+        approx::assert_relative_eq!(w, uncorrected.value, max_relative = 1e-12);
+        approx::assert_relative_eq!(
+            value.high - value.low,
+            uncorrected.high - uncorrected.low,
+            max_relative = 1e-9
+        );
+        approx::assert_relative_eq!(
+            (value.high + value.low) / 2.0,
+            value.value,
+            max_relative = 1e-12
+        );
+        // Two different halves of the data, each near the plant.
+        assert!((a - b).abs() > 1e-9 * a.abs(), "{a} {b}");
+    }
+    for half in [first_half, second_half] {
+        assert!((half.gain / 3.0 - 1.0).abs() < 0.2, "{half:?}");
+        assert!((half.time_constant / 12.0 - 1.0).abs() < 0.3, "{half:?}");
+    }
+    approx::assert_abs_diff_eq!(on.dead_time, off.dead_time);
+    assert_eq!(on.dead_time_profile, off.dead_time_profile);
+}
+
+/// Halves too short for a fit (fewer than 10 rows per parameter) leave the
+/// whole fit's values, with the reason.
+#[test]
+fn halves_too_short_leave_the_whole_fit_with_the_reason() {
+    let real = Fopdt { gain: 3.0, ..MODEL };
+    let (_, u) = open_loop(MODEL, real, 2000, 3);
+    // Noise-free: ds = (G − Ĝ) u, so 50 rows determine the fit.
+    let matrix = TransferMatrix::new(vec![vec![MODEL]], 1.0).unwrap();
+    let plant = TransferMatrix::new(vec![vec![real]], 1.0).unwrap();
+    let y = plant::simulate(&plant.discretize(), &u).unwrap();
+    let ds = plant::estimated_disturbance(&matrix.discretize(), &u, &y).unwrap();
+    let problem = Problem::new(Data::new(&ds, &u), matrix.discretize().nominal_lags()).unwrap();
+    // 50 residual rows: the whole fit has its 30, each half only 25.
+    let settings = EstimateSettings {
+        warm_up: Some(2000 - 50),
+        ..EstimateSettings::default()
+    };
+    let outcome = estimate(&problem, &matrix, Channel::new(0, 0), &[], &settings).unwrap();
+    let Outcome::Estimated(e) = outcome else {
+        panic!("{outcome:?}")
+    };
+    assert_eq!(e.residual_rows, 50);
+    approx::assert_relative_eq!(e.gain.value, 3.0, max_relative = 0.01);
+    let BiasCorrection::NotApplied { reason } = &e.bias_correction else {
+        panic!("{:?}", e.bias_correction)
+    };
+    assert_eq!(
+        reason,
+        "first half: only 25 residual rows after the warm-up"
+    );
 }

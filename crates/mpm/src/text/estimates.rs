@@ -3,7 +3,7 @@
 
 use std::io::{self, Write};
 
-use scenarios::{EstimateRow, Report};
+use scenarios::{BiasCorrection, EstimateRow, Report};
 
 /// `9.65` / `-28.4` / `0.123`: three significant digits, at least one decimal.
 pub(super) fn significant(x: f64) -> String {
@@ -17,10 +17,12 @@ pub(super) fn significant(x: f64) -> String {
 }
 
 /// `G21: gain 9.65 [8.91, 10.4] (model 6.6, × 1.46), τ 10.8 [9.8, 11.8] (model
-/// 10.9), dead time 7 (model 7)`.
+/// 10.9), dead time 7 (model 7)`, then `, fitted jointly with G22` for a joint
+/// fit and `; not bias-corrected: …` when the split-half correction was not
+/// applied.
 pub(super) fn estimate_line(row: &EstimateRow) -> String {
     let e = &row.estimate;
-    format!(
+    let mut line = format!(
         "{}: gain {} [{}, {}] (model {}, × {:.2}), τ {} [{}, {}] (model {}, × {:.2}), dead time {} (model {})",
         row.name,
         significant(e.gain.value),
@@ -35,7 +37,17 @@ pub(super) fn estimate_line(row: &EstimateRow) -> String {
         row.time_constant_ratio,
         e.dead_time,
         e.model.dead_time
-    )
+    );
+    if !row.jointly_with.is_empty() {
+        line.push_str(&format!(
+            ", fitted jointly with {}",
+            row.jointly_with.join(", ")
+        ));
+    }
+    if let BiasCorrection::NotApplied { reason } = &e.bias_correction {
+        line.push_str(&format!("; not bias-corrected: {reason}"));
+    }
+    line
 }
 
 /// The estimates block: one line per estimated channel, one per channel not
@@ -47,10 +59,19 @@ pub(super) fn write_estimates(out: &mut dyn Write, report: &Report) -> io::Resul
     if estimates.rows.is_empty() && estimates.not_estimated.is_empty() {
         return Ok(());
     }
+    let corrected = estimates
+        .rows
+        .iter()
+        .any(|r| !matches!(r.estimate.bias_correction, BiasCorrection::Off));
     writeln!(
         out,
-        "Estimates of the located channels ({} verdicts; closed-loop prediction error through the noise model, 95 % intervals):",
-        estimates.rule
+        "Estimates of the located channels ({} verdicts; closed-loop prediction error through the noise model, 95 % intervals{}):",
+        estimates.rule,
+        if corrected {
+            "; gain and τ split-half bias-corrected"
+        } else {
+            ""
+        }
     )?;
     for row in &estimates.rows {
         writeln!(out, "  {}", estimate_line(row))?;

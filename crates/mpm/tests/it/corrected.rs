@@ -45,3 +45,114 @@ fn the_corrected_model_of_a_run_locates_nothing_on_the_same_data() {
     assert_eq!(report["estimates"]["rows"], serde_json::json!([]));
     assert!(!again.join("model-corrected.toml").exists());
 }
+
+/// `[analysis] estimate_rule = "joint"` chooses the joint Granger rule's
+/// verdicts: both wrong channels of the one output are estimated together,
+/// each text line names the other, and the JSON rows say so too;
+/// `bias_correction = false` leaves the whole fit's values (`kind = "off"`).
+#[test]
+fn the_estimate_rule_is_an_analysis_key_and_the_text_names_the_joint_fit() {
+    let scenario = |analysis: &str| {
+        format!(
+            r#"
+name = "two-on-one-output"
+sample_time = 1.0
+
+[model]
+inputs  = ["u1", "u2"]
+outputs = ["y1"]
+gain  = [[2.0, -1.5]]
+tau   = [[8.0, 5.0]]
+delay = [[3.0, 1.0]]
+
+[[mismatch]]
+output = 1
+input = 1
+gain = 1.5
+
+[[mismatch]]
+output = 1
+input = 2
+tau = 2.0
+
+[noise]
+ar = [[0.8]]
+ma = [[]]
+variance = [1.0]
+
+[mpc]
+prediction_horizon = 60
+control_horizon = 5
+output_weight = [1.0]
+move_weight = [1.0, 1.0]
+setpoint = [0.0]
+
+[[dither]]
+input = 1
+signal = "prbs"
+amplitude = 1.0
+hold = 7
+
+[[dither]]
+input = 2
+signal = "prbs"
+amplitude = 1.0
+hold = 11
+
+[simulation]
+samples = 5000
+burn_in = 500
+seed = 1
+
+[analysis]
+{analysis}
+"#
+        )
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("two.toml");
+    std::fs::write(&file, scenario("estimate_rule = \"joint\"")).unwrap();
+    let run = mpm(&["run", path(&file)]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let text = stdout(&run);
+    assert!(text.contains("(granger_joint verdicts;"), "{text}");
+    assert!(text.contains("split-half bias-corrected"), "{text}");
+    for (channel, other) in [("G11", "G12"), ("G12", "G11")] {
+        let line = text
+            .lines()
+            .find(|l| l.trim_start().starts_with(&format!("{channel}: gain ")))
+            .unwrap_or_else(|| panic!("no {channel} line: {text}"));
+        assert!(
+            line.ends_with(&format!("fitted jointly with {other}")),
+            "{line}"
+        );
+    }
+
+    std::fs::write(
+        &file,
+        scenario("estimate_rule = \"joint\"\nbias_correction = false"),
+    )
+    .unwrap();
+    let run = mpm(&["run", path(&file), "--json"]);
+    let report: serde_json::Value = serde_json::from_str(&stdout(&run)).unwrap();
+    let rows = report["estimates"]["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 2, "{rows:?}");
+    for row in rows {
+        assert_eq!(row["bias_correction"]["kind"], "off", "{row}");
+        assert_eq!(row["jointly_with"].as_array().unwrap().len(), 1, "{row}");
+    }
+
+    std::fs::write(&file, scenario("estimate_rule = \"all\"")).unwrap();
+    let bad = mpm(&["run", path(&file)]);
+    assert_eq!(bad.status.code(), Some(2));
+    let message = String::from_utf8_lossy(&bad.stderr);
+    assert!(
+        message.contains("analysis.estimate_rule")
+            && message.contains("\"wald\", \"paper\" or \"joint\""),
+        "{message}"
+    );
+}

@@ -99,6 +99,23 @@ impl Context<'_> {
                 }
             });
         }
+        if let Some(v) = &r.estimate_rule {
+            settings.estimates.rule = match v.as_str() {
+                "wald" => crate::EstimateRule::Wald,
+                "paper" => crate::EstimateRule::Paper,
+                "joint" => crate::EstimateRule::Joint,
+                other => {
+                    return Err(self.invalid(
+                        "analysis.estimate_rule",
+                        span.clone(),
+                        format!("`{other}`: expected \"wald\", \"paper\" or \"joint\""),
+                    ));
+                }
+            };
+        }
+        if let Some(v) = r.bias_correction {
+            settings.estimates.settings.bias_correction = v;
+        }
         let d = &mut settings.decussation;
         if let Some(v) = r.mqi_threshold {
             d.mqi_threshold = v;

@@ -180,6 +180,9 @@ pub struct AnalysisSettings {
     /// Recorded data: the model's time unit in seconds (`time_unit = "s"`, `"min"`,
     /// `"h"`, `"d"`), needed to read date-time stamps. `None` when not given.
     pub time_unit_seconds: Option<f64>,
+    /// Which located channels are estimated, and how (`estimate_rule`,
+    /// `bias_correction`).
+    pub estimates: crate::EstimateOptions,
 }
 
 /// The default settling time is this many times the slowest channel's `θ + τ`:

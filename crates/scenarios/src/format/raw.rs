@@ -174,6 +174,10 @@ pub(super) struct RawAnalysis {
     pub(super) coefficients: Option<bool>,
     pub(super) settling_time: Option<f64>,
     pub(super) time_unit: Option<String>,
+    /// Whose `located` verdicts are estimated: `"wald"`, `"paper"`, `"joint"`.
+    pub(super) estimate_rule: Option<String>,
+    /// The estimates' split-half bias correction of `K` and `τ`.
+    pub(super) bias_correction: Option<bool>,
 }
 
 /// `[data]`: the screen of recorded data (crate `quality`).

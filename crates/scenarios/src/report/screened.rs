@@ -75,7 +75,7 @@ pub fn diagnose_screened(
         ));
     }
     // Estimated last, from the final verdicts (a weakened output locates nothing).
-    report.estimates = super::estimate_located(model, data, &report, &Default::default());
+    report.estimates = super::estimate_located(model, data, &report, &model.analysis.estimates);
     Ok(report)
 }
 
