@@ -170,7 +170,9 @@ pub struct GrangerVerdicts {
     /// `over_limit_band` of `max_over_limit`; margin: the smallest
     /// `|over_limit − max_over_limit|` (coefficients).
     pub paper: Vec<OutputVerdict>,
-    /// Wald rule ([`wald_verdict`]) on the mismatched outputs.
+    /// Wald rule ([`wald_verdict`]) on the mismatched outputs; also ambiguous
+    /// when the F-test is ambiguous on the output (the causal candidates are
+    /// undecided), its inputs then including those whose p-value is in the band.
     pub wald: Vec<OutputVerdict>,
 }
 
@@ -249,7 +251,25 @@ pub fn granger_verdicts(
                 .iter()
                 .filter(|a| a.output == i)
                 .collect();
-            wald.push(wald_verdict(i, &candidates, settings));
+            let mut by_wald = wald_verdict(i, &candidates, settings);
+            if f_test[i].verdict == Verdict::Ambiguous && by_wald.verdict != Verdict::None {
+                // The candidates are the causal inputs; an input whose p-value
+                // is at the threshold may be the wrong channel and is not among
+                // them, or a candidate is not clearly causal: the candidate set
+                // itself is undecided (the paper rule's own condition).
+                by_wald.verdict = Verdict::Ambiguous;
+                let pairs = &diagnosis.granger[i * diagnosis.inputs..(i + 1) * diagnosis.inputs];
+                for pair in pairs {
+                    let p = pair.sweep.full.p_value[n_t - 1];
+                    if near_threshold(p, alpha, settings.p_factor)
+                        && !by_wald.inputs.contains(&pair.input)
+                    {
+                        by_wald.inputs.push(pair.input);
+                    }
+                }
+                by_wald.inputs.sort_unstable();
+            }
+            wald.push(by_wald);
             let inputs: Vec<usize> = candidates
                 .iter()
                 .filter(|a| a.located_paper)

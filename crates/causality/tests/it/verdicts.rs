@@ -171,3 +171,50 @@ fn p_value_verdict_of_hand_made_tests() {
     let v = p_value_verdict(0, std::iter::empty(), alpha, 10.0);
     assert_eq!((v.verdict, v.margin), (Verdict::None, None));
 }
+
+/// The Wald rule's candidates are the causal inputs. When another input of the
+/// output has its p-value in the F-test's band (not causal, but not clearly
+/// not), the candidate set is undecided: the verdict is `ambiguous` and lists
+/// that input too, however clear the Wald pick among the candidates.
+#[test]
+fn an_input_at_the_threshold_makes_the_wald_pick_ambiguous() {
+    let settings = GrangerSettings {
+        max_order: 4,
+        test_order: 4,
+        ..GrangerSettings::default()
+    };
+    let verdicts = VerdictSettings::default();
+    let found = (0..400u64).find_map(|seed| {
+        let (x1, z1) = simulate_arx(seed, 1500, &[0.5], &[0.6], 1, 0.0);
+        let (_, z2) = simulate_arx(seed + 10_000, 1500, &[0.5], &[], 1, 0.0);
+        // y = the z1 channel + a weak z2 channel: z2 is the input at the edge.
+        let x: Vec<f64> = (0..x1.len())
+            .map(|t| x1[t] + if t > 0 { 0.1 * z2[t - 1] } else { 0.0 })
+            .collect();
+        let d = diagnose_lags(
+            &causality::Data::new(&[x], &[z1, z2]),
+            &[vec![1, 1]],
+            &NoiseReference::Configured(vec![vec![0.5]]),
+            &settings,
+        )
+        .unwrap();
+        let p2 = d.granger[1].sweep.full.p_value[3];
+        let alone = wald_verdict(
+            0,
+            &d.assistant.iter().collect::<Vec<_>>(),
+            &verdicts,
+        );
+        (d.granger[0].causal
+            && !d.granger[1].causal
+            && causality::near_threshold(p2, d.pair_alpha, 10.0)
+            && alone.verdict == Verdict::Located)
+            .then_some((d, alone))
+    });
+    let (d, alone) = found.expect("a seed with z2's p-value in the band");
+    assert_eq!(alone.inputs, [0]);
+    let v = granger_verdicts(&d, &settings, &verdicts);
+    assert_eq!(v.f_test[0].verdict, Verdict::Ambiguous);
+    assert_eq!(v.wald[0].verdict, Verdict::Ambiguous);
+    assert_eq!(v.wald[0].inputs, [0, 1]);
+    assert_eq!(v.paper[0].verdict, Verdict::Ambiguous);
+}
