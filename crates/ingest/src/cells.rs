@@ -106,6 +106,10 @@ pub(super) struct CellReader<'a> {
     /// The file's decimal mark is a comma (`;`-separated, or `--decimal-comma`).
     comma_decimals: bool,
     decimal_cells: usize,
+    /// With a decimal comma: the first cell read as a number with a point
+    /// (`3.045`), and the first read with a comma, for [`Self::check_marks`].
+    first_point: Option<String>,
+    first_comma: Option<String>,
     grouped_cells: usize,
     grouped_example: Option<String>,
     text_cells: usize,
@@ -118,6 +122,8 @@ impl<'a> CellReader<'a> {
             bad_values,
             comma_decimals,
             decimal_cells: 0,
+            first_point: None,
+            first_comma: None,
             grouped_cells: 0,
             grouped_example: None,
             text_cells: 0,
@@ -140,7 +146,12 @@ impl<'a> CellReader<'a> {
             quality::Cell::Missing(kind) => (f64::NAN, Some(kind)),
         };
         match quality::classify(raw, self.bad_values) {
-            quality::Cell::Value(v) => return Ok((v, None)),
+            quality::Cell::Value(v) => {
+                if self.comma_decimals && self.first_point.is_none() && raw.contains('.') {
+                    self.first_point = Some(format!("{at}: `{raw}`"));
+                }
+                return Ok((v, None));
+            }
             quality::Cell::Missing(quality::Kind::Text) => {}
             quality::Cell::Missing(kind) => return Ok((f64::NAN, Some(kind))),
         }
@@ -158,6 +169,9 @@ impl<'a> CellReader<'a> {
         if decimal_comma(raw) {
             if self.comma_decimals {
                 self.decimal_cells += 1;
+                if self.first_comma.is_none() {
+                    self.first_comma = Some(format!("{at}: `{raw}`"));
+                }
                 return Ok(value(&raw.replace(',', "."), self.bad_values));
             }
             return Err(IngestError::new(format!(
@@ -174,6 +188,26 @@ impl<'a> CellReader<'a> {
             self.text_examples.push(format!("{at}: `{raw}`"));
         }
         Ok((f64::NAN, Some(quality::Kind::Text)))
+    }
+
+    /// With a decimal comma, a number written with a point (`3.045`) is 3045
+    /// where the point groups thousands, or 3.045 where the export mixed
+    /// conventions: not a value to guess. It is an error, naming that cell and
+    /// the reason the comma is the decimal mark (the flag, or a comma cell of the
+    /// same file); a `;` file whose numbers all have points reads them as
+    /// written. `flag`: `--decimal-comma` was given.
+    pub(super) fn check_marks(&self, shown: &str, flag: bool) -> Result<()> {
+        let Some(point) = &self.first_point else {
+            return Ok(());
+        };
+        let why = match (&self.first_comma, flag) {
+            (_, true) => "--decimal-comma was given".to_owned(),
+            (Some(comma), false) => format!("{comma} has a decimal comma"),
+            (None, false) => return Ok(()),
+        };
+        Err(IngestError::new(format!(
+            "{shown}: {point} has a point where the file's decimal mark is a comma ({why}):              a thousands separator (`3.045` = 3045) or a decimal point is not a guess mpm              makes; export the column with one decimal mark (and no grouping), or write              grouped numbers quoted with their decimals (`\"3.045,0\"`)"
+        )))
     }
 
     /// The notes on what was read: unknown text, decimal commas, thousands

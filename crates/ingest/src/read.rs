@@ -248,6 +248,7 @@ pub fn parse_recorded(
         };
         return Err(IngestError::new(format!("{shown}: no data rows{why}")));
     }
+    cells.check_marks(shown, options.decimal_comma)?;
     cells.notes(shown, options.decimal_comma, &mut notes);
     let (mut data, flags) = rows.finish(model.data.duplicates, &mut notes)?;
     // Date-times become model time units relative to the first stamp.

@@ -199,11 +199,7 @@ fn an_input_at_the_threshold_makes_the_wald_pick_ambiguous() {
         )
         .unwrap();
         let p2 = d.granger[1].sweep.full.p_value[3];
-        let alone = wald_verdict(
-            0,
-            &d.assistant.iter().collect::<Vec<_>>(),
-            &verdicts,
-        );
+        let alone = wald_verdict(0, &d.assistant.iter().collect::<Vec<_>>(), &verdicts);
         (d.granger[0].causal
             && !d.granger[1].causal
             && causality::near_threshold(p2, d.pair_alpha, 10.0)

@@ -630,6 +630,53 @@ fn a_semicolon_file_with_decimal_commas_reads_the_same_as_the_comma_file() {
     assert_eq!(report["granger"], reference["granger"]);
 }
 
+/// With a decimal comma a point is a thousands separator or a mixed export:
+/// `3.045` in a `;` file of `12,5` cells is refused naming both cells, and so
+/// is a point under --decimal-comma; a `;` file whose numbers all have points
+/// reads them as the comma file does.
+#[test]
+fn a_point_in_a_decimal_comma_file_is_refused_naming_the_cell() {
+    let dir = tempfile::tempdir().unwrap();
+    let model = minute_model(dir.path());
+    let data = rows(23, 1500, 1.0);
+    let minutes: Vec<u64> = (0..1500).collect();
+    let text = stamped_csv("Timestamp", &minutes, &data);
+    let reference = json(&diagnose(&model, &write(dir.path(), "c.csv", &text), &[]));
+    let with_point = |lines: String, delimiter: char| -> String {
+        let mut lines: Vec<String> = lines.lines().map(str::to_owned).collect();
+        let mut fields: Vec<String> = lines[4].split(delimiter).map(str::to_owned).collect();
+        fields[2] = "3.045".to_owned();
+        lines[4] = fields.join(&delimiter.to_string());
+        lines.join("\n") + "\n"
+    };
+    let european = text.replace(',', ";").replace('.', ",");
+    let mixed = write(dir.path(), "mixed.csv", &with_point(european, ';'));
+    assert_bad_input(
+        &diagnose(&model, &mixed, &[]),
+        &[
+            "mixed.csv",
+            "line 5, column 3",
+            "`3.045`",
+            "line 2, column 2",
+            "decimal comma",
+        ],
+    );
+    let tabbed = text.replace(',', "\t").replace('.', ",");
+    let flagged = write(dir.path(), "tab.csv", &with_point(tabbed, '\t'));
+    assert_bad_input(
+        &diagnose(&model, &flagged, &["--decimal-comma"]),
+        &[
+            "tab.csv",
+            "line 5, column 3",
+            "`3.045`",
+            "--decimal-comma was given",
+        ],
+    );
+    let points = write(dir.path(), "points.csv", &text.replace(',', ";"));
+    let report = json(&diagnose(&model, &points, &[]));
+    assert_eq!(report["granger"], reference["granger"]);
+}
+
 #[test]
 fn a_truncated_last_line_or_a_footer_is_left_out_with_a_note() {
     let dir = tempfile::tempdir().unwrap();
