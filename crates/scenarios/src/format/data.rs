@@ -252,26 +252,57 @@ mod keys {
     use super::DATA_KEYS;
     use crate::ModelSpec;
 
-    /// DATA_KEYS are exactly the keys the `[data]` table accepts: the reader's
-    /// refusal of an unknown key lists the ones it expects.
-    #[test]
-    fn data_keys_are_the_tables_keys() {
-        let text = "sample_time = 1.0\n[model]\ninputs = [\"u\"]\noutputs = [\"y\"]\n\
-                    gain = [[1.0]]\ntau = [[2.0]]\ndelay = [[1.0]]\n[data]\nnot_a_key = 1\n";
-        let err = ModelSpec::from_toml(text, "m").unwrap_err().to_string();
+    /// The keys `table` accepts, from the reader's refusal of an unknown key,
+    /// which lists the ones it expects.
+    fn accepted_keys(table: &str) -> Vec<String> {
+        let text = format!(
+            "sample_time = 1.0\n[model]\ninputs = [\"u\"]\noutputs = [\"y\"]\n\
+             gain = [[1.0]]\ntau = [[2.0]]\ndelay = [[1.0]]\n[{table}]\nnot_a_key = 1\n"
+        );
+        let err = ModelSpec::from_toml(&text, "m").unwrap_err().to_string();
         let expected = err.split("expected one of ").nth(1).expect(&err);
-        let mut listed: Vec<&str> = expected
+        let mut listed: Vec<String> = expected
             .split(',')
             .map(|k| {
                 k.trim()
                     .trim_matches(|c: char| c == '`' || !c.is_ascii_graphic())
             })
-            .map(|k| k.trim_matches('`'))
+            .map(|k| k.trim_matches('`').to_owned())
             .filter(|k| !k.is_empty())
             .collect();
         listed.sort_unstable();
+        listed
+    }
+
+    /// DATA_KEYS are exactly the keys the `[data]` table accepts.
+    #[test]
+    fn data_keys_are_the_tables_keys() {
         let mut keys = DATA_KEYS.to_vec();
         keys.sort_unstable();
-        assert_eq!(listed, keys, "{err}");
+        assert_eq!(accepted_keys("data"), keys);
+    }
+
+    /// `mpm scenarios --show`'s help names every key of `[analysis]` and
+    /// `[data]` in that table's paragraph.
+    #[test]
+    fn the_tables_help_names_every_analysis_and_data_key() {
+        let help = crate::format::builtin::TABLES_HELP;
+        for table in ["analysis", "data"] {
+            let start = help
+                .find(&format!("# [{table}]"))
+                .unwrap_or_else(|| panic!("no [{table}] paragraph"));
+            let rest = &help[start + 3..];
+            let end = rest.find("\n# [").map_or(rest.len(), |e| e);
+            let paragraph = &rest[..end];
+            let words: Vec<&str> = paragraph
+                .split(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+                .collect();
+            for key in accepted_keys(table) {
+                assert!(
+                    words.contains(&key.as_str()),
+                    "[{table}] help does not name `{key}`: {paragraph}"
+                );
+            }
+        }
     }
 }
