@@ -52,61 +52,11 @@ fn the_corrected_model_of_a_run_locates_nothing_on_the_same_data() {
 /// `bias_correction = false` leaves the whole fit's values (`kind = "off"`).
 #[test]
 fn the_estimate_rule_is_an_analysis_key_and_the_text_names_the_joint_fit() {
+    // The scenarios crate's 1 × 2 loop with G11 and G12 wrong, dithered.
     let scenario = |analysis: &str| {
         format!(
-            r#"
-name = "two-on-one-output"
-sample_time = 1.0
-
-[model]
-inputs  = ["u1", "u2"]
-outputs = ["y1"]
-gain  = [[2.0, -1.5]]
-tau   = [[8.0, 5.0]]
-delay = [[3.0, 1.0]]
-
-[[mismatch]]
-output = 1
-input = 1
-gain = 1.5
-
-[[mismatch]]
-output = 1
-input = 2
-tau = 2.0
-
-[noise]
-ar = [[0.8]]
-ma = [[]]
-variance = [1.0]
-
-[mpc]
-prediction_horizon = 60
-control_horizon = 5
-output_weight = [1.0]
-move_weight = [1.0, 1.0]
-setpoint = [0.0]
-
-[[dither]]
-input = 1
-signal = "prbs"
-amplitude = 1.0
-hold = 7
-
-[[dither]]
-input = 2
-signal = "prbs"
-amplitude = 1.0
-hold = 11
-
-[simulation]
-samples = 5000
-burn_in = 500
-seed = 1
-
-[analysis]
-{analysis}
-"#
+            "{}\n[analysis]\n{analysis}\n",
+            include_str!("../../../scenarios/test_data/two-on-one-output.toml")
         )
     };
     let dir = tempfile::tempdir().unwrap();

@@ -180,57 +180,7 @@ fn an_ambiguous_channel_is_listed_with_its_reason_not_estimated() {
 
 /// One output, two inputs, both channels wrong (G11 gain × 1.5, G12 τ × 2),
 /// both inputs dithered: the MPC's moves correlate the inputs.
-const TWO_ON_ONE_OUTPUT: &str = r#"
-name = "two-on-one-output"
-description = "1 x 2, G11 gain and G12 time constant wrong, dithered inputs"
-sample_time = 1.0
-
-[model]
-inputs  = ["u1", "u2"]
-outputs = ["y1"]
-gain  = [[2.0, -1.5]]
-tau   = [[8.0, 5.0]]
-delay = [[3.0, 1.0]]
-
-[[mismatch]]
-output = 1
-input = 1
-gain = 1.5
-
-[[mismatch]]
-output = 1
-input = 2
-tau = 2.0
-
-[noise]
-ar = [[0.8]]
-ma = [[]]
-variance = [1.0]
-
-[mpc]
-prediction_horizon = 60
-control_horizon = 5
-output_weight = [1.0]
-move_weight = [1.0, 1.0]
-setpoint = [0.0]
-
-[[dither]]
-input = 1
-signal = "prbs"
-amplitude = 1.0
-hold = 7
-
-[[dither]]
-input = 2
-signal = "prbs"
-amplitude = 1.0
-hold = 11
-
-[simulation]
-samples = 5000
-burn_in = 500
-seed = 1
-"#;
+const TWO_ON_ONE_OUTPUT: &str = include_str!("../../test_data/two-on-one-output.toml");
 
 /// The Wald rule calls y1 `ambiguous` (no single pairwise model is complete
 /// with two wrong channels), so by default nothing is estimated; the joint
