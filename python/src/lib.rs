@@ -255,10 +255,9 @@ fn prepare(
         Input::File(path) => {
             let bytes = std::fs::read(path)
                 .map_err(|err| Failure::Data(format!("{path}: cannot read: {err}")))?;
-            let text =
-                ingest::data_text(bytes, path, reading.sheet.as_deref()).map_err(data_error)?;
             (
-                ingest::parse_recorded(&text, path, model, options).map_err(data_error)?,
+                ingest::read_recorded(bytes, path, reading.sheet.as_deref(), model, options)
+                    .map_err(data_error)?,
                 path,
             )
         }

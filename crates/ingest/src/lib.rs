@@ -25,7 +25,7 @@ mod xlsx;
 pub use decode::decode;
 pub use frame::{Frame, FrameColumn, read_frame};
 pub use prepare::{Prepared, diagnose, prepare};
-pub use read::{ReadOptions, Recorded, parse_recorded};
+pub use read::{ReadOptions, Recorded, parse_recorded, read_recorded};
 pub use time::parse_date_time;
 pub use xlsx::{data_text, is_workbook, workbook_text};
 

@@ -65,6 +65,44 @@ pub fn parse_recorded(
     model: &ModelSpec,
     options: &ReadOptions,
 ) -> Result<Recorded> {
+    parse(text, shown, model, options, false)
+}
+
+/// Reads a data file from its bytes: a workbook's worksheet (`.xlsx`, `.xls`,
+/// `.ods`, … by the extension of `shown`; `sheet`, default the first) or CSV
+/// text in any encoding [`crate::decode`] knows, then as [`parse_recorded`].
+/// A workbook's numeric cells are numbers: a delimiter does not apply (an
+/// error), and their decimal point is no decimal-mark question.
+pub fn read_recorded(
+    bytes: Vec<u8>,
+    shown: &str,
+    sheet: Option<&str>,
+    model: &ModelSpec,
+    options: &ReadOptions,
+) -> Result<Recorded> {
+    let workbook = crate::is_workbook(shown);
+    if workbook && let Some(d) = options.delimiter {
+        return Err(IngestError::new(format!(
+            "{shown}: a workbook has cells, not fields: the delimiter `{}` does not apply \
+             (leave it out)",
+            if d == b'\t' {
+                "tab".to_owned()
+            } else {
+                (d as char).to_string()
+            }
+        )));
+    }
+    let text = crate::data_text(bytes, shown, sheet)?;
+    parse(&text, shown, model, options, workbook)
+}
+
+fn parse(
+    text: &str,
+    shown: &str,
+    model: &ModelSpec,
+    options: &ReadOptions,
+    workbook: bool,
+) -> Result<Recorded> {
     let mut notes = Vec::new();
     let (from_flag, to_flag) = if options.baseline {
         ("--baseline-from", "--baseline-to")
@@ -248,7 +286,9 @@ pub fn parse_recorded(
         };
         return Err(IngestError::new(format!("{shown}: no data rows{why}")));
     }
-    cells.check_marks(shown, options.decimal_comma)?;
+    if !workbook {
+        cells.check_marks(shown, options.decimal_comma)?;
+    }
     cells.notes(shown, options.decimal_comma, &mut notes);
     let (mut data, flags) = rows.finish(model.data.duplicates, &mut notes)?;
     // Date-times become model time units relative to the first stamp.

@@ -24,8 +24,13 @@ pub fn read_recorded(
     sheet: Option<&str>,
 ) -> Result<Recorded> {
     let name = shown(path);
-    let text = ingest::data_text(read_bytes(path)?, &name, sheet)?;
-    Ok(ingest::parse_recorded(&text, &name, model, options)?)
+    Ok(ingest::read_recorded(
+        read_bytes(path)?,
+        &name,
+        sheet,
+        model,
+        options,
+    )?)
 }
 
 /// The header of a simulated run's CSV: `t`, `r_<output>`, `<input>`, `<output>`,

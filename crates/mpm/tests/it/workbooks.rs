@@ -166,3 +166,23 @@ fn an_error_names_the_sheet_row_and_a_broken_workbook_the_file() {
     let out = diagnose_files(&model, &broken, &[]);
     assert_bad_input(&out, &["broken.xlsx: cannot read the workbook"]);
 }
+
+/// A workbook's numeric cells are numbers: `--delimiter` does not apply (an
+/// error naming the file), and under `--decimal-comma` their decimal points are
+/// no decimal-mark question (the same report as without the flag).
+#[test]
+fn a_workbook_takes_no_delimiter_and_its_numbers_no_decimal_mark() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = fs::read_to_string(example("unit-7-healthy.csv")).unwrap();
+    let data = dir.path().join("plant.xlsx");
+    workbook(&data, &[("Data", &csv)]);
+    let model = example("model.toml");
+    assert_bad_input(
+        &diagnose_files(&model, &data, &["--delimiter", ";"]),
+        &["plant.xlsx", "delimiter `;` does not apply"],
+    );
+    let plain = report(&model, &data, None, &[]);
+    let flagged = report(&model, &data, None, &["--decimal-comma"]);
+    assert_eq!(flagged["granger"], plain["granger"]);
+    assert_eq!(plain["segments"]["data"]["rows"], 3000);
+}
