@@ -29,7 +29,7 @@
 //! any `ρ_k` (the target's included) below [`GRAM_PIVOT_TOLERANCE`] is therefore
 //! refused, and the caller factorizes that pair's designs by QR instead.
 
-use faer::Mat;
+use faer::{Mat, Par};
 
 use crate::sample::{Column, Design};
 
@@ -71,15 +71,28 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 /// Every lagged cross-product and lagged sum of a set of series, lags `0 … L`,
 /// over the estimation rows of one design: the Gram matrix of any design built
 /// from these series' lags (and the design's intercepts) is a lookup.
+#[derive(Clone)]
 pub(crate) struct LaggedSums<'a> {
     series: Vec<&'a [f64]>,
     max_lag: usize,
-    /// `cross[p·S + q][a·(L+1) + b] = Σ_rows p(t−a) q(t−b)`, for `p ≤ q`.
+    /// The design's estimation rows.
+    rows: Vec<std::ops::Range<usize>>,
+    /// `cross[q(q+1)/2 + p][a·(L+1) + b] = Σ_rows p(t−a) q(t−b)`, for `p ≤ q`: the
+    /// pairs of series `q` follow those of the series before it, so a series can
+    /// be added ([`LaggedSums::with_series`]).
     cross: Vec<Vec<f64>>,
     /// `intercept[k][p·(L+1) + a] = Σ_{t ∈ rows_k} p(t−a)`; empty without intercepts.
     intercept: Vec<Vec<f64>>,
     /// `n_k`, the rows of each row range.
     counts: Vec<f64>,
+}
+
+/// A column of a design resolved against one [`LaggedSums`]: which of its
+/// series, at which lag (or which intercept).
+#[derive(Clone, Copy)]
+enum Resolved {
+    Intercept(usize),
+    Lag { series: usize, lag: usize },
 }
 
 impl<'a> LaggedSums<'a> {
@@ -88,46 +101,49 @@ impl<'a> LaggedSums<'a> {
     /// its segment, as the estimation rows of a design with largest lag `≥ max_lag`
     /// do.
     pub(crate) fn new(series: Vec<&'a [f64]>, max_lag: usize, design: &Design) -> Self {
-        let width = max_lag + 1;
-        let s = series.len();
-        let mut cross = vec![Vec::new(); s * s];
-        for p in 0..s {
-            for q in p..s {
-                let mut m = vec![0.0; width * width];
-                for rows in &design.rows {
-                    debug_assert!(rows.start >= max_lag);
-                    add_cross(series[p], series[q], rows.clone(), max_lag, p == q, &mut m);
-                }
-                cross[p * s + q] = m;
-            }
-        }
-        let intercept = if design.intercepts > 0 {
-            design
-                .rows
-                .iter()
-                .map(|rows| {
-                    let mut sums = vec![0.0; s * width];
-                    for (p, x) in series.iter().enumerate() {
-                        let mut sum: f64 = x[rows.clone()].iter().sum();
-                        sums[p * width] = sum;
-                        for a in 1..=max_lag {
-                            sum += x[rows.start - a] - x[rows.end - a];
-                            sums[p * width + a] = sum;
-                        }
-                    }
-                    sums
-                })
-                .collect()
-        } else {
-            Vec::new()
-        };
-        let counts = design.rows.iter().map(|r| r.len() as f64).collect();
-        Self {
-            series,
+        let mut sums = Self {
+            series: Vec::with_capacity(series.len()),
             max_lag,
-            cross,
-            intercept,
-            counts,
+            rows: design.rows.clone(),
+            cross: Vec::new(),
+            intercept: vec![Vec::new(); design.intercepts],
+            counts: design.rows.iter().map(|r| r.len() as f64).collect(),
+        };
+        for s in series {
+            sums.push(s);
+        }
+        sums
+    }
+
+    /// These sums and those of one more series (of the same length) with itself
+    /// and with every series here: `O(N (2L + 1))` per series here, where
+    /// [`LaggedSums::new`] on all of them would redo every pair.
+    pub(crate) fn with_series(&self, series: &'a [f64]) -> Self {
+        let mut sums = self.clone();
+        sums.push(series);
+        sums
+    }
+
+    fn push(&mut self, series: &'a [f64]) {
+        let width = self.max_lag + 1;
+        self.series.push(series);
+        let q = self.series.len() - 1;
+        for p in 0..=q {
+            let mut m = vec![0.0; width * width];
+            for rows in &self.rows {
+                debug_assert!(rows.start >= self.max_lag);
+                let (first, second) = (self.series[p], self.series[q]);
+                add_cross(first, second, rows.clone(), self.max_lag, p == q, &mut m);
+            }
+            self.cross.push(m);
+        }
+        for (sums, rows) in self.intercept.iter_mut().zip(&self.rows) {
+            let mut sum: f64 = series[rows.clone()].iter().sum();
+            sums.push(sum);
+            for a in 1..=self.max_lag {
+                sum += series[rows.start - a] - series[rows.end - a];
+                sums.push(sum);
+            }
         }
     }
 
@@ -137,44 +153,49 @@ impl<'a> LaggedSums<'a> {
             .position(|s| std::ptr::eq(s.as_ptr(), series.as_ptr()) && s.len() == series.len())
     }
 
-    /// The Gram entry of two columns; `None` for a series or lag these sums do not
-    /// hold.
-    fn entry(&self, a: Column<'_>, b: Column<'_>) -> Option<f64> {
+    /// `column` as one of these series and a lag; `None` for a series, lag or
+    /// intercept these sums do not hold.
+    fn resolve(&self, column: Column<'_>) -> Option<Resolved> {
+        match column {
+            Column::Intercept(k) => (k < self.counts.len() && k < self.intercept.len())
+                .then_some(Resolved::Intercept(k)),
+            Column::Lag { series, lag } => {
+                let series = self.index_of(series)?;
+                (lag <= self.max_lag).then_some(Resolved::Lag { series, lag })
+            }
+        }
+    }
+
+    /// The Gram entry of two resolved columns.
+    fn entry(&self, a: Resolved, b: Resolved) -> f64 {
         let width = self.max_lag + 1;
         match (a, b) {
-            (Column::Intercept(i), Column::Intercept(j)) => {
-                let n = *self.counts.get(i)?;
-                self.counts.get(j)?;
-                Some(if i == j { n } else { 0.0 })
-            }
-            (Column::Intercept(k), Column::Lag { series, lag })
-            | (Column::Lag { series, lag }, Column::Intercept(k)) => {
-                let p = self.index_of(series)?;
-                if lag > self.max_lag {
-                    return None;
+            (Resolved::Intercept(i), Resolved::Intercept(j)) => {
+                if i == j {
+                    self.counts[i]
+                } else {
+                    0.0
                 }
-                self.intercept.get(k)?.get(p * width + lag).copied()
+            }
+            (Resolved::Intercept(k), Resolved::Lag { series, lag })
+            | (Resolved::Lag { series, lag }, Resolved::Intercept(k)) => {
+                self.intercept[k][series * width + lag]
             }
             (
-                Column::Lag {
-                    series: first,
+                Resolved::Lag {
+                    series: p,
                     lag: a,
                 },
-                Column::Lag {
-                    series: second,
+                Resolved::Lag {
+                    series: q,
                     lag: b,
                 },
             ) => {
-                let (p, q) = (self.index_of(first)?, self.index_of(second)?);
-                if a > self.max_lag || b > self.max_lag {
-                    return None;
-                }
-                let s = self.series.len();
-                Some(if p <= q {
-                    self.cross[p * s + q][a * width + b]
+                if p <= q {
+                    self.cross[q * (q + 1) / 2 + p][a * width + b]
                 } else {
-                    self.cross[q * s + p][b * width + a]
-                })
+                    self.cross[p * (p + 1) / 2 + q][b * width + a]
+                }
             }
         }
     }
@@ -182,12 +203,17 @@ impl<'a> LaggedSums<'a> {
     /// The Gram matrix of `[columns | target]`, row-major; `None` when a column is
     /// not covered by these sums.
     pub(crate) fn gram(&self, columns: &[Column<'_>], target: Column<'_>) -> Option<Vec<f64>> {
-        let all: Vec<Column<'_>> = columns.iter().copied().chain([target]).collect();
+        let all: Vec<Resolved> = columns
+            .iter()
+            .copied()
+            .chain([target])
+            .map(|c| self.resolve(c))
+            .collect::<Option<_>>()?;
         let n = all.len();
         let mut g = vec![0.0; n * n];
         for i in 0..n {
             for j in i..n {
-                let v = self.entry(all[i], all[j])?;
+                let v = self.entry(all[i], all[j]);
                 g[i * n + j] = v;
                 g[j * n + i] = v;
             }
@@ -232,10 +258,25 @@ fn add_cross(
     }
 }
 
+/// Designs at least this wide are factored by faer's blocked Cholesky kernel; the
+/// narrower ones (every pairwise family: at most `2L + 2` columns and the
+/// intercepts) by the column loop of [`cholesky_factor`], as fast at that size
+/// and the rounding their reports were checked with.
+pub(crate) const BLOCKED_CHOLESKY_WIDTH: usize = 128;
+
 /// The upper-triangular Cholesky factor `R` (`Rᵀ R = G`, positive diagonal) of the
 /// `n × n` row-major `gram`, or `None` when a pivot ratio `R_kk / √G_kk` is below
 /// [`GRAM_PIVOT_TOLERANCE`] (or not a positive number).
 pub(crate) fn cholesky_factor(gram: &[f64], n: usize) -> Option<Mat<f64>> {
+    if n >= BLOCKED_CHOLESKY_WIDTH {
+        blocked_cholesky_factor(gram, n)
+    } else {
+        column_cholesky_factor(gram, n)
+    }
+}
+
+/// [`cholesky_factor`] column by column, each entry one dot product.
+fn column_cholesky_factor(gram: &[f64], n: usize) -> Option<Mat<f64>> {
     // Column-major R: column j holds R[0..=j, j].
     let mut r = vec![0.0; n * n];
     for j in 0..n {
@@ -250,8 +291,7 @@ pub(crate) fn cholesky_factor(gram: &[f64], n: usize) -> Option<Mat<f64>> {
         }
         let column = &r[j * n..j * n + j];
         let pivot = diagonal - column.iter().map(|v| v * v).sum::<f64>();
-        // NaN fails the comparison too.
-        if !(pivot > 0.0 && pivot >= GRAM_PIVOT_TOLERANCE * GRAM_PIVOT_TOLERANCE * diagonal) {
+        if !pivot_passes(pivot, diagonal) {
             return None;
         }
         r[j * n + j] = pivot.sqrt();
@@ -261,6 +301,44 @@ pub(crate) fn cholesky_factor(gram: &[f64], n: usize) -> Option<Mat<f64>> {
         n,
         |i, j| if i <= j { r[j * n + i] } else { 0.0 },
     ))
+}
+
+/// The pivot test of [`cholesky_factor`]: `R_kk² = pivot` against `G_kk = diagonal`.
+fn pivot_passes(pivot: f64, diagonal: f64) -> bool {
+    // NaN fails the comparison too.
+    pivot > 0.0 && pivot >= GRAM_PIVOT_TOLERANCE * GRAM_PIVOT_TOLERANCE * diagonal
+}
+
+/// [`cholesky_factor`] by faer's blocked left-looking `L Lᵀ` (sequential), `R = Lᵀ`:
+/// `n³/3` flops in matrix-product kernels, where the column loop's dot products
+/// run at a fraction of that speed on the joint rule's thousand-column designs.
+fn blocked_cholesky_factor(gram: &[f64], n: usize) -> Option<Mat<f64>> {
+    use faer::dyn_stack::{MemBuffer, MemStack};
+    use faer::linalg::cholesky::llt::factor::{cholesky_in_place, cholesky_in_place_scratch};
+
+    if !(0..n).all(|j| gram[j * n + j].is_finite() && gram[j * n + j] > 0.0) {
+        return None;
+    }
+    // Symmetric: the row-major matrix read column-major is the same matrix.
+    let mut lower = Mat::from_fn(n, n, |i, j| gram[j * n + i]);
+    let mut scratch = MemBuffer::new(cholesky_in_place_scratch::<f64>(
+        n,
+        Par::Seq,
+        Default::default(),
+    ));
+    cholesky_in_place(
+        lower.as_mut(),
+        Default::default(),
+        Par::Seq,
+        MemStack::new(&mut scratch),
+        Default::default(),
+    )
+    .ok()?;
+    let passes = (0..n).all(|k| {
+        let pivot = lower[(k, k)] * lower[(k, k)];
+        pivot_passes(pivot, gram[k * n + k])
+    });
+    passes.then(|| Mat::from_fn(n, n, |i, j| if i <= j { lower[(j, i)] } else { 0.0 }))
 }
 
 #[cfg(test)]

@@ -9,8 +9,10 @@
 //! is tested by `F_j = ((RSS_{−j} − RSS)/n) / (RSS/(N_eff − c − n(1 + n_u)))`
 //! against `F(n, N_eff − c − n(1 + n_u))`, `c` the intercept (1 with
 //! `MeanHandling::Intercept`, 0 with `Demean`), `RSS_{−j}` the fit without block
-//! `j`; one factor per block puts block `j` last, so the restricted model is a
-//! prefix. Located:
+//! `j`. One factor of the whole design serves every block: what block `j`
+//! explains given the others is a sum of squares read from it
+//! (`least_squares/blocks.rs`), the number a factor with block `j` last gives.
+//! Located:
 //! blocks with `p < α/(n_y n_u)`. The AR part `α̂` of the joint fit is compared
 //! with the noise reference by the same Wald statistic as the pairwise rule: when
 //! every wrong channel of the output is among the blocks, `α̂` estimates the noise
@@ -24,7 +26,7 @@ use crate::diagnosis::largest_lag;
 use crate::distributions::{chi_square_survival, f_survival};
 use crate::error::CausalityError;
 use crate::gram::LaggedSums;
-use crate::least_squares::{check_samples, nested_factor};
+use crate::least_squares::{check_samples, leave_each_block_out};
 use crate::sample::{Column, Design, demeaned_by_segment, intercept_label};
 use crate::settings::{GrangerSettings, NoiseReference, Solver};
 use crate::verdict::{OutputVerdict, Verdict, VerdictSettings, p_value_verdict};
@@ -130,50 +132,53 @@ pub fn diagnose_joint(
     let width = c + regressors;
     let denominator_df = (n_eff - width) as f64;
 
+    // Own lags, then the blocks of inputs 1 … n_u − 1 and input 0 last: the design
+    // of input 0's test, which one factor serves for every block.
+    let order: Vec<usize> = (1..n_u).chain([0]).collect();
+    let position = |j: usize| if j == 0 { n_u - 1 } else { j - 1 };
+    let block_columns: Vec<std::ops::Range<usize>> = (0..n_u)
+        .map(|b| c + n * (1 + b)..c + n * (2 + b))
+        .collect();
+    // The inputs' lagged sums serve every output; each adds its own series.
+    let input_sums = (settings.solver == Solver::Gram)
+        .then(|| LaggedSums::new(z_all.iter().map(Vec::as_slice).collect(), n, &design));
+
     let mut outputs = Vec::with_capacity(n_y);
     let mut located = Vec::new();
     let mut verdicts = Vec::with_capacity(n_y);
     for (i, x) in x_all.iter().enumerate() {
         let model = format!("joint ARX({n}) of {}", ds_names[i]);
-        let mut blocks = Vec::with_capacity(n_u);
-        let mut joint_fit: Option<(Vec<f64>, Vec<f64>, f64)> = None;
-        // One set of lagged sums of the output and every input serves all blocks.
-        let sums = (settings.solver == Solver::Gram).then(|| {
-            let series: Vec<&[f64]> = std::iter::once(x.as_slice())
-                .chain(z_all.iter().map(Vec::as_slice))
-                .collect();
-            LaggedSums::new(series, n, &design)
-        });
-        for j in 0..n_u {
-            // Own lags, the other blocks in input order, block j last.
-            let order: Vec<usize> = (0..n_u).filter(|&l| l != j).chain([j]).collect();
-            let mut columns: Vec<Column<'_>> = (0..c).map(Column::Intercept).collect();
-            let mut names: Vec<String> = (0..c).map(intercept_label).collect();
+        let sums = input_sums.as_ref().map(|sums| sums.with_series(x));
+        let mut columns: Vec<Column<'_>> = (0..c).map(Column::Intercept).collect();
+        let mut names: Vec<String> = (0..c).map(intercept_label).collect();
+        for lag in 1..=n {
+            columns.push(Column::Lag { series: x, lag });
+            names.push(format!("{}(t−{lag})", ds_names[i]));
+        }
+        for &l in &order {
             for lag in 1..=n {
-                columns.push(Column::Lag { series: x, lag });
-                names.push(format!("{}(t−{lag})", ds_names[i]));
+                columns.push(Column::Lag {
+                    series: &z_all[l],
+                    lag,
+                });
+                names.push(format!("{}(t−{lag})", u_names[l]));
             }
-            for &l in &order {
-                for lag in 1..=n {
-                    columns.push(Column::Lag {
-                        series: &z_all[l],
-                        lag,
-                    });
-                    names.push(format!("{}(t−{lag})", u_names[l]));
-                }
-            }
-            let factor = nested_factor(
-                settings.solver,
-                sums.as_ref(),
-                &columns,
-                Column::Lag { series: x, lag: 0 },
-                &design,
-                &model,
-                &|k| names[k].clone(),
-            )?;
-            let rss_full = factor.rss(width);
-            // Block j is last, so what it explains is a sum of squares of one factor.
-            let explained = factor.explained(width - n, width);
+        }
+        let fit = leave_each_block_out(
+            settings.solver,
+            sums.as_ref(),
+            &columns,
+            Column::Lag { series: x, lag: 0 },
+            &design,
+            &model,
+            &|k| names[k].clone(),
+            &block_columns,
+        )?;
+        let factor = fit.factor();
+        let rss_full = factor.rss(width);
+        let mut blocks = Vec::with_capacity(n_u);
+        for j in 0..n_u {
+            let explained = fit.explained(position(j));
             let rss_restricted = rss_full + explained;
             let f_stat = (explained / n as f64) / (rss_full / denominator_df);
             if !(f_stat.is_finite() && rss_full > 0.0) {
@@ -197,18 +202,14 @@ pub fn diagnose_joint(
                 p_value,
                 causal,
             });
-            if joint_fit.is_none() {
-                let beta = factor.coefficients(width);
-                let unscaled = factor.unscaled_covariance(width);
-                let scale = rss_full / denominator_df;
-                let covariance: Vec<f64> = (0..n * n)
-                    .map(|e| scale * unscaled[(c + e / n) * width + c + e % n])
-                    .collect();
-                joint_fit = Some((beta[c..c + n].to_vec(), covariance, rss_full));
-            }
         }
-        let (ar_coefficients, mut covariance, rss) =
-            joint_fit.expect("a problem has at least one input");
+        let ar_coefficients = factor.coefficients(width)[c..c + n].to_vec();
+        let scale = rss_full / denominator_df;
+        let mut covariance: Vec<f64> = fit
+            .unscaled_covariance(c..c + n)
+            .into_iter()
+            .map(|v| scale * v)
+            .collect();
         let (wald, wald_p) = match &references {
             Some(references) => {
                 let reference = &references[i];
@@ -235,7 +236,7 @@ pub fn diagnose_joint(
         ));
         outputs.push(JointOutput {
             output: i,
-            residual_variance: rss / n_eff as f64,
+            residual_variance: rss_full / n_eff as f64,
             ar_coefficients,
             wald,
             wald_p,

@@ -164,3 +164,60 @@ fn cholesky_factor_matches_a_hand_factor_and_refuses_small_pivots() {
     assert!(cholesky_factor(&[f64::NAN, 0.0, 0.0, 1.0], 2).is_none());
     assert!(cholesky_factor(&[1.0, 2.0, 2.0, 1.0], 2).is_none());
 }
+
+/// faer's blocked kernel and the column loop factor the same Gram matrix (of a
+/// seeded 150-column design, on both sides of the threshold's size) alike, and
+/// refuse the same pivots.
+#[test]
+fn the_blocked_cholesky_equals_the_column_loop() {
+    let len = 2000;
+    let series: Vec<Vec<f64>> = (0..3)
+        .map(|s| {
+            use rand::SeedableRng;
+            use rand_distr::Distribution;
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(s);
+            let mut value = 0.0;
+            (0..len)
+                .map(|_| {
+                    let e: f64 = rand_distr::StandardNormal.sample(&mut rng);
+                    value = 0.6 * value + e;
+                    value
+                })
+                .collect()
+        })
+        .collect();
+    let design = Design::new(&Segments::whole(len), 50, MeanHandling::Intercept);
+    let sums = LaggedSums::new(series.iter().map(Vec::as_slice).collect(), 50, &design);
+    let mut columns = vec![Column::Intercept(0)];
+    for s in &series {
+        columns.extend((1..=50).map(|lag| Column::Lag { series: s, lag }));
+    }
+    let target = Column::Lag {
+        series: &series[0],
+        lag: 0,
+    };
+    let gram = sums.gram(&columns, target).expect("covered");
+    let n = columns.len() + 1;
+    assert!(n >= BLOCKED_CHOLESKY_WIDTH);
+    let (blocked, column) = (
+        blocked_cholesky_factor(&gram, n),
+        column_cholesky_factor(&gram, n),
+    );
+    let blocked = blocked.expect("the blocked kernel accepts a well-posed design");
+    let column = column.expect("the column loop accepts it");
+    for j in 0..n {
+        for i in 0..=j {
+            let (a, b) = (blocked[(i, j)], column[(i, j)]);
+            // Entries of R are bounded by the norms of their columns.
+            let scale = gram[j * n + j].sqrt();
+            assert!((a - b).abs() <= 1e-12 * scale, "({i}, {j}): {a} against {b}");
+        }
+    }
+    // A repeated column: both refuse.
+    let mut repeated = columns.clone();
+    repeated.push(columns[1]);
+    let gram = sums.gram(&repeated, target).expect("covered");
+    let n = repeated.len() + 1;
+    assert!(blocked_cholesky_factor(&gram, n).is_none());
+    assert!(column_cholesky_factor(&gram, n).is_none());
+}

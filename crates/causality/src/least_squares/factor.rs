@@ -76,6 +76,8 @@ pub(crate) struct NestedFactor {
     /// `(p+1) × (p+1)` upper triangular.
     r: Mat<f64>,
     regressors: usize,
+    /// `‖X_k‖` of every regressor: the pivot ratios' denominators.
+    norms: Vec<f64>,
     effective_samples: usize,
     /// Which factorization produced `r`.
     solver: Solver,
@@ -115,9 +117,13 @@ impl NestedFactor {
         let width = columns.len() + 1;
         let gram = sums.gram(columns, target)?;
         let r = cholesky_factor(&gram, width)?;
+        let norms = (0..columns.len())
+            .map(|k| gram[k * width + k].sqrt())
+            .collect();
         Some(Self {
             r,
             regressors: columns.len(),
+            norms,
             effective_samples: design.effective_samples,
             solver: Solver::Gram,
         })
@@ -227,9 +233,25 @@ impl NestedFactor {
         Ok(Self {
             r,
             regressors,
+            norms,
             effective_samples,
             solver: Solver::Qr,
         })
+    }
+
+    /// `(p+1) × (p+1)` upper triangular `R` of `[X | x]`.
+    pub(super) fn r(&self) -> &Mat<f64> {
+        &self.r
+    }
+
+    /// `‖X_k‖`, the norm of regressor `k`.
+    pub(super) fn norm(&self, k: usize) -> f64 {
+        self.norms[k]
+    }
+
+    /// The number of regressors `p`.
+    pub(super) fn regressors(&self) -> usize {
+        self.regressors
     }
 
     /// `N_eff`, the number of estimation samples.
