@@ -328,10 +328,11 @@ struct PairSweep {
     full_factor: Option<NestedFactor>,
 }
 
-/// `f` of every pair `0 … count − 1`, in that order: on the current rayon pool
-/// when `parallel` is set and the `parallel` feature is on, else one after the
-/// other. Each pair is computed alone, so the bits do not depend on which.
-fn map_pairs<T: Send>(
+/// `f` of every pair (or output, for the joint rule) `0 … count − 1`, in that
+/// order: on the current rayon pool when `parallel` is set and the `parallel`
+/// feature is on, else one after the other. Each is computed alone, so the bits
+/// do not depend on which.
+pub(crate) fn map_pairs<T: Send>(
     count: usize,
     parallel: bool,
     f: impl Fn(usize) -> T + Sync + Send,

@@ -181,16 +181,7 @@ impl<'a> LaggedSums<'a> {
             | (Resolved::Lag { series, lag }, Resolved::Intercept(k)) => {
                 self.intercept[k][series * width + lag]
             }
-            (
-                Resolved::Lag {
-                    series: p,
-                    lag: a,
-                },
-                Resolved::Lag {
-                    series: q,
-                    lag: b,
-                },
-            ) => {
+            (Resolved::Lag { series: p, lag: a }, Resolved::Lag { series: q, lag: b }) => {
                 if p <= q {
                     self.cross[q * (q + 1) / 2 + p][a * width + b]
                 } else {

@@ -19,10 +19,11 @@
 //! model and `W` does not reject.
 
 use serde::Serialize;
+use std::ops::Range;
 
-use crate::assistant::{check_reference, output_references, wald_statistic};
+use crate::assistant::{OutputReference, check_reference, output_references, wald_statistic};
 use crate::bonferroni::pair_alpha;
-use crate::diagnosis::largest_lag;
+use crate::diagnosis::{largest_lag, map_pairs};
 use crate::distributions::{chi_square_survival, f_survival};
 use crate::error::CausalityError;
 use crate::gram::LaggedSums;
@@ -135,30 +136,94 @@ pub fn diagnose_joint(
     // Own lags, then the blocks of inputs 1 … n_u − 1 and input 0 last: the design
     // of input 0's test, which one factor serves for every block.
     let order: Vec<usize> = (1..n_u).chain([0]).collect();
-    let position = |j: usize| if j == 0 { n_u - 1 } else { j - 1 };
-    let block_columns: Vec<std::ops::Range<usize>> = (0..n_u)
-        .map(|b| c + n * (1 + b)..c + n * (2 + b))
-        .collect();
+    let block_columns: Vec<Range<usize>> =
+        (0..n_u).map(|b| c + n * (1 + b)..c + n * (2 + b)).collect();
     // The inputs' lagged sums serve every output; each adds its own series.
     let input_sums = (settings.solver == Solver::Gram)
         .then(|| LaggedSums::new(z_all.iter().map(Vec::as_slice).collect(), n, &design));
 
+    let output = Output {
+        settings,
+        verdict_settings,
+        references: references.as_deref(),
+        design: &design,
+        input_sums: input_sums.as_ref(),
+        inputs: &z_all,
+        order: &order,
+        block_columns: &block_columns,
+        ds_names,
+        u_names,
+        pair_alpha,
+        denominator_df,
+        n_eff,
+    };
+    // Outputs are independent: on the rayon pool like the pairs, the first error
+    // in output order reported.
+    let fitted = map_pairs(n_y, settings.parallel, |i| output.fit(i, &x_all[i]));
     let mut outputs = Vec::with_capacity(n_y);
-    let mut located = Vec::new();
     let mut verdicts = Vec::with_capacity(n_y);
-    for (i, x) in x_all.iter().enumerate() {
+    for result in fitted {
+        let (joint_output, verdict) = result?;
+        outputs.push(joint_output);
+        verdicts.push(verdict);
+    }
+    let located = outputs
+        .iter()
+        .flat_map(|o| &o.blocks)
+        .filter(|b| b.causal)
+        .map(|b| Channel::new(b.output, b.input))
+        .collect();
+    Ok(JointDiagnosis {
+        effective_samples: n_eff,
+        pair_alpha,
+        outputs,
+        located,
+        verdicts,
+    })
+}
+
+/// What the joint model of every output shares.
+struct Output<'a> {
+    settings: &'a GrangerSettings,
+    verdict_settings: &'a VerdictSettings,
+    references: Option<&'a [OutputReference]>,
+    design: &'a Design,
+    /// The inputs' lagged sums (Gram solver).
+    input_sums: Option<&'a LaggedSums<'a>>,
+    /// The inputs, demeaned by segment.
+    inputs: &'a [Vec<f64>],
+    /// The inputs in the design's order.
+    order: &'a [usize],
+    /// The columns of each input's block, in the design's order.
+    block_columns: &'a [Range<usize>],
+    ds_names: &'a [String],
+    u_names: &'a [String],
+    pair_alpha: f64,
+    denominator_df: f64,
+    n_eff: usize,
+}
+
+impl Output<'_> {
+    /// The joint model of output `i` (`x` its demeaned `ds`) and its verdict.
+    fn fit(&self, i: usize, x: &[f64]) -> Result<(JointOutput, OutputVerdict), CausalityError> {
+        let settings = self.settings;
+        let n = settings.test_order;
+        let n_u = self.inputs.len();
+        let c = self.design.intercepts;
+        let width = c + n * (1 + n_u);
+        let (ds_names, u_names) = (self.ds_names, self.u_names);
         let model = format!("joint ARX({n}) of {}", ds_names[i]);
-        let sums = input_sums.as_ref().map(|sums| sums.with_series(x));
+        let sums = self.input_sums.map(|sums| sums.with_series(x));
         let mut columns: Vec<Column<'_>> = (0..c).map(Column::Intercept).collect();
         let mut names: Vec<String> = (0..c).map(intercept_label).collect();
         for lag in 1..=n {
             columns.push(Column::Lag { series: x, lag });
             names.push(format!("{}(t−{lag})", ds_names[i]));
         }
-        for &l in &order {
+        for &l in self.order {
             for lag in 1..=n {
                 columns.push(Column::Lag {
-                    series: &z_all[l],
+                    series: &self.inputs[l],
                     lag,
                 });
                 names.push(format!("{}(t−{lag})", u_names[l]));
@@ -169,21 +234,27 @@ pub fn diagnose_joint(
             sums.as_ref(),
             &columns,
             Column::Lag { series: x, lag: 0 },
-            &design,
+            self.design,
             &model,
             &|k| names[k].clone(),
-            &block_columns,
+            self.block_columns,
         )?;
         let factor = fit.factor();
         let rss_full = factor.rss(width);
+        let denominator_df = self.denominator_df;
         let mut blocks = Vec::with_capacity(n_u);
-        for j in 0..n_u {
-            let explained = fit.explained(position(j));
+        for (j, u_name) in u_names.iter().enumerate() {
+            let position = self
+                .order
+                .iter()
+                .position(|&l| l == j)
+                .expect("every input");
+            let explained = fit.explained(position);
             let rss_restricted = rss_full + explained;
             let f_stat = (explained / n as f64) / (rss_full / denominator_df);
             if !(f_stat.is_finite() && rss_full > 0.0) {
                 return Err(CausalityError::DegenerateTest {
-                    pair: format!("{} on {} given the other inputs", ds_names[i], u_names[j]),
+                    pair: format!("{} on {u_name} given the other inputs", ds_names[i]),
                     window: "joint",
                     order: n,
                     rss_restricted,
@@ -191,16 +262,12 @@ pub fn diagnose_joint(
                 });
             }
             let p_value = f_survival(f_stat, n as f64, denominator_df);
-            let causal = p_value < pair_alpha;
-            if causal {
-                located.push(Channel::new(i, j));
-            }
             blocks.push(JointBlock {
                 output: i,
                 input: j,
                 f_stat,
                 p_value,
-                causal,
+                causal: p_value < self.pair_alpha,
             });
         }
         let ar_coefficients = factor.coefficients(width)[c..c + n].to_vec();
@@ -210,7 +277,7 @@ pub fn diagnose_joint(
             .into_iter()
             .map(|v| scale * v)
             .collect();
-        let (wald, wald_p) = match &references {
+        let (wald, wald_p) = match self.references {
             Some(references) => {
                 let reference = &references[i];
                 if let Some(extra) = &reference.covariance {
@@ -227,29 +294,17 @@ pub fn diagnose_joint(
             }
             None => (None, None),
         };
-        verdicts.push(joint_verdict(
-            i,
-            &blocks,
-            wald_p,
-            pair_alpha,
-            verdict_settings,
-        ));
-        outputs.push(JointOutput {
+        let verdict = joint_verdict(i, &blocks, wald_p, self.pair_alpha, self.verdict_settings);
+        let output = JointOutput {
             output: i,
-            residual_variance: rss_full / n_eff as f64,
+            residual_variance: rss_full / self.n_eff as f64,
             ar_coefficients,
             wald,
             wald_p,
             blocks,
-        });
+        };
+        Ok((output, verdict))
     }
-    Ok(JointDiagnosis {
-        effective_samples: n_eff,
-        pair_alpha,
-        outputs,
-        located,
-        verdicts,
-    })
 }
 
 /// The joint rule's verdict on one output (see [`JointDiagnosis::verdicts`]).

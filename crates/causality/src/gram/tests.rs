@@ -210,7 +210,10 @@ fn the_blocked_cholesky_equals_the_column_loop() {
             let (a, b) = (blocked[(i, j)], column[(i, j)]);
             // Entries of R are bounded by the norms of their columns.
             let scale = gram[j * n + j].sqrt();
-            assert!((a - b).abs() <= 1e-12 * scale, "({i}, {j}): {a} against {b}");
+            assert!(
+                (a - b).abs() <= 1e-12 * scale,
+                "({i}, {j}): {a} against {b}"
+            );
         }
     }
     // A repeated column: both refuse.

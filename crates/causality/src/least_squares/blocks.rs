@@ -68,7 +68,10 @@ pub(crate) fn leave_each_block_out(
         && let Some(factor) = NestedFactor::from_lagged_sums(sums, columns, target, design)
     {
         let left_out = BlocksLeftOut::new(factor, blocks);
-        if left_out.first_failing(|ratio| ratio >= GRAM_PIVOT_TOLERANCE).is_none() {
+        if left_out
+            .first_failing(|ratio| ratio >= GRAM_PIVOT_TOLERANCE)
+            .is_none()
+        {
             return Ok(left_out);
         }
     }
@@ -186,7 +189,9 @@ fn householder_in_place(work: &mut [f64], rows: usize, columns: usize) -> Vec<f6
         for column in later.chunks_exact_mut(rows) {
             let w = &mut column[t..];
             let d = scale * v.iter().zip(w.iter()).map(|(a, b)| a * b).sum::<f64>();
-            w.iter_mut().zip(v.iter()).for_each(|(wi, vi)| *wi -= d * vi);
+            w.iter_mut()
+                .zip(v.iter())
+                .for_each(|(wi, vi)| *wi -= d * vi);
         }
         diagonal[t] = alpha;
     }

@@ -147,7 +147,10 @@ fn each_block_left_out_equals_the_factor_with_that_block_last() {
                 for (k, want) in block.clone().zip(want) {
                     let (column, ratio) = *ratios.next().expect("a ratio per column");
                     assert_eq!(column, k);
-                    assert!(relative(ratio, want) < 1e-9, "column {k}: {ratio} against {want}");
+                    assert!(
+                        relative(ratio, want) < 1e-9,
+                        "column {k}: {ratio} against {want}"
+                    );
                 }
             }
             // The first input's block explains much, the others little: a real test.
@@ -199,7 +202,11 @@ fn three_columns(epsilon: f64) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
             .map(|t| (2.0 * std::f64::consts::PI * k * t as f64 / len as f64 + phase).sin())
             .collect()
     };
-    let (x, y, z) = (wave(1.0, 0.0), wave(1.0, 1.5707963267948966), wave(2.0, 0.0));
+    let (x, y, z) = (
+        wave(1.0, 0.0),
+        wave(1.0, std::f64::consts::FRAC_PI_2),
+        wave(2.0, 0.0),
+    );
     let a = (0..len).map(|t| x[t] + y[t] + epsilon * z[t]).collect();
     let target = (0..len)
         .map(|t| x[t] - y[t] + (0.37 * t as f64).sin())
