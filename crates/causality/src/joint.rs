@@ -9,22 +9,25 @@
 //! is tested by `F_j = ((RSS_{−j} − RSS)/n) / (RSS/(N_eff − c − n(1 + n_u)))`
 //! against `F(n, N_eff − c − n(1 + n_u))`, `c` the intercept (1 with
 //! `MeanHandling::Intercept`, 0 with `Demean`), `RSS_{−j}` the fit without block
-//! `j`; one factor per block puts block `j` last, so the restricted model is a
-//! prefix. Located:
+//! `j`. One factor of the whole design serves every block: what block `j`
+//! explains given the others is a sum of squares read from it
+//! (`least_squares/blocks.rs`), the number a factor with block `j` last gives.
+//! Located:
 //! blocks with `p < α/(n_y n_u)`. The AR part `α̂` of the joint fit is compared
 //! with the noise reference by the same Wald statistic as the pairwise rule: when
 //! every wrong channel of the output is among the blocks, `α̂` estimates the noise
 //! model and `W` does not reject.
 
 use serde::Serialize;
+use std::ops::Range;
 
-use crate::assistant::{check_reference, output_references, wald_statistic};
+use crate::assistant::{OutputReference, check_reference, output_references, wald_statistic};
 use crate::bonferroni::pair_alpha;
-use crate::diagnosis::largest_lag;
+use crate::diagnosis::{largest_lag, map_pairs};
 use crate::distributions::{chi_square_survival, f_survival};
 use crate::error::CausalityError;
 use crate::gram::LaggedSums;
-use crate::least_squares::{check_samples, nested_factor};
+use crate::least_squares::{check_samples, leave_each_block_out};
 use crate::sample::{Column, Design, demeaned_by_segment, intercept_label};
 use crate::settings::{GrangerSettings, NoiseReference, Solver};
 use crate::verdict::{OutputVerdict, Verdict, VerdictSettings, p_value_verdict};
@@ -130,55 +133,128 @@ pub fn diagnose_joint(
     let width = c + regressors;
     let denominator_df = (n_eff - width) as f64;
 
+    // Own lags, then the blocks of inputs 1 … n_u − 1 and input 0 last: the design
+    // of input 0's test, which one factor serves for every block.
+    let order: Vec<usize> = (1..n_u).chain([0]).collect();
+    let block_columns: Vec<Range<usize>> =
+        (0..n_u).map(|b| c + n * (1 + b)..c + n * (2 + b)).collect();
+    // The inputs' lagged sums serve every output; each adds its own series.
+    let input_sums = (settings.solver == Solver::Gram)
+        .then(|| LaggedSums::new(z_all.iter().map(Vec::as_slice).collect(), n, &design));
+
+    let output = Output {
+        settings,
+        verdict_settings,
+        references: references.as_deref(),
+        design: &design,
+        input_sums: input_sums.as_ref(),
+        inputs: &z_all,
+        order: &order,
+        block_columns: &block_columns,
+        ds_names,
+        u_names,
+        pair_alpha,
+        denominator_df,
+        n_eff,
+    };
+    // Outputs are independent: on the rayon pool like the pairs, the first error
+    // in output order reported.
+    let fitted = map_pairs(n_y, settings.parallel, |i| output.fit(i, &x_all[i]));
     let mut outputs = Vec::with_capacity(n_y);
-    let mut located = Vec::new();
     let mut verdicts = Vec::with_capacity(n_y);
-    for (i, x) in x_all.iter().enumerate() {
+    for result in fitted {
+        let (joint_output, verdict) = result?;
+        outputs.push(joint_output);
+        verdicts.push(verdict);
+    }
+    let located = outputs
+        .iter()
+        .flat_map(|o| &o.blocks)
+        .filter(|b| b.causal)
+        .map(|b| Channel::new(b.output, b.input))
+        .collect();
+    Ok(JointDiagnosis {
+        effective_samples: n_eff,
+        pair_alpha,
+        outputs,
+        located,
+        verdicts,
+    })
+}
+
+/// What the joint model of every output shares.
+struct Output<'a> {
+    settings: &'a GrangerSettings,
+    verdict_settings: &'a VerdictSettings,
+    references: Option<&'a [OutputReference]>,
+    design: &'a Design,
+    /// The inputs' lagged sums (Gram solver).
+    input_sums: Option<&'a LaggedSums<'a>>,
+    /// The inputs, demeaned by segment.
+    inputs: &'a [Vec<f64>],
+    /// The inputs in the design's order.
+    order: &'a [usize],
+    /// The columns of each input's block, in the design's order.
+    block_columns: &'a [Range<usize>],
+    ds_names: &'a [String],
+    u_names: &'a [String],
+    pair_alpha: f64,
+    denominator_df: f64,
+    n_eff: usize,
+}
+
+impl Output<'_> {
+    /// The joint model of output `i` (`x` its demeaned `ds`) and its verdict.
+    fn fit(&self, i: usize, x: &[f64]) -> Result<(JointOutput, OutputVerdict), CausalityError> {
+        let settings = self.settings;
+        let n = settings.test_order;
+        let n_u = self.inputs.len();
+        let c = self.design.intercepts;
+        let width = c + n * (1 + n_u);
+        let (ds_names, u_names) = (self.ds_names, self.u_names);
         let model = format!("joint ARX({n}) of {}", ds_names[i]);
-        let mut blocks = Vec::with_capacity(n_u);
-        let mut joint_fit: Option<(Vec<f64>, Vec<f64>, f64)> = None;
-        // One set of lagged sums of the output and every input serves all blocks.
-        let sums = (settings.solver == Solver::Gram).then(|| {
-            let series: Vec<&[f64]> = std::iter::once(x.as_slice())
-                .chain(z_all.iter().map(Vec::as_slice))
-                .collect();
-            LaggedSums::new(series, n, &design)
-        });
-        for j in 0..n_u {
-            // Own lags, the other blocks in input order, block j last.
-            let order: Vec<usize> = (0..n_u).filter(|&l| l != j).chain([j]).collect();
-            let mut columns: Vec<Column<'_>> = (0..c).map(Column::Intercept).collect();
-            let mut names: Vec<String> = (0..c).map(intercept_label).collect();
+        let sums = self.input_sums.map(|sums| sums.with_series(x));
+        let mut columns: Vec<Column<'_>> = (0..c).map(Column::Intercept).collect();
+        let mut names: Vec<String> = (0..c).map(intercept_label).collect();
+        for lag in 1..=n {
+            columns.push(Column::Lag { series: x, lag });
+            names.push(format!("{}(t−{lag})", ds_names[i]));
+        }
+        for &l in self.order {
             for lag in 1..=n {
-                columns.push(Column::Lag { series: x, lag });
-                names.push(format!("{}(t−{lag})", ds_names[i]));
+                columns.push(Column::Lag {
+                    series: &self.inputs[l],
+                    lag,
+                });
+                names.push(format!("{}(t−{lag})", u_names[l]));
             }
-            for &l in &order {
-                for lag in 1..=n {
-                    columns.push(Column::Lag {
-                        series: &z_all[l],
-                        lag,
-                    });
-                    names.push(format!("{}(t−{lag})", u_names[l]));
-                }
-            }
-            let factor = nested_factor(
-                settings.solver,
-                sums.as_ref(),
-                &columns,
-                Column::Lag { series: x, lag: 0 },
-                &design,
-                &model,
-                &|k| names[k].clone(),
-            )?;
-            let rss_full = factor.rss(width);
-            // Block j is last, so what it explains is a sum of squares of one factor.
-            let explained = factor.explained(width - n, width);
+        }
+        let fit = leave_each_block_out(
+            settings.solver,
+            sums.as_ref(),
+            &columns,
+            Column::Lag { series: x, lag: 0 },
+            self.design,
+            &model,
+            &|k| names[k].clone(),
+            self.block_columns,
+        )?;
+        let factor = fit.factor();
+        let rss_full = factor.rss(width);
+        let denominator_df = self.denominator_df;
+        let mut blocks = Vec::with_capacity(n_u);
+        for (j, u_name) in u_names.iter().enumerate() {
+            let position = self
+                .order
+                .iter()
+                .position(|&l| l == j)
+                .expect("every input");
+            let explained = fit.explained(position);
             let rss_restricted = rss_full + explained;
             let f_stat = (explained / n as f64) / (rss_full / denominator_df);
             if !(f_stat.is_finite() && rss_full > 0.0) {
                 return Err(CausalityError::DegenerateTest {
-                    pair: format!("{} on {} given the other inputs", ds_names[i], u_names[j]),
+                    pair: format!("{} on {u_name} given the other inputs", ds_names[i]),
                     window: "joint",
                     order: n,
                     rss_restricted,
@@ -186,30 +262,22 @@ pub fn diagnose_joint(
                 });
             }
             let p_value = f_survival(f_stat, n as f64, denominator_df);
-            let causal = p_value < pair_alpha;
-            if causal {
-                located.push(Channel::new(i, j));
-            }
             blocks.push(JointBlock {
                 output: i,
                 input: j,
                 f_stat,
                 p_value,
-                causal,
+                causal: p_value < self.pair_alpha,
             });
-            if joint_fit.is_none() {
-                let beta = factor.coefficients(width);
-                let unscaled = factor.unscaled_covariance(width);
-                let scale = rss_full / denominator_df;
-                let covariance: Vec<f64> = (0..n * n)
-                    .map(|e| scale * unscaled[(c + e / n) * width + c + e % n])
-                    .collect();
-                joint_fit = Some((beta[c..c + n].to_vec(), covariance, rss_full));
-            }
         }
-        let (ar_coefficients, mut covariance, rss) =
-            joint_fit.expect("a problem has at least one input");
-        let (wald, wald_p) = match &references {
+        let ar_coefficients = factor.coefficients(width)[c..c + n].to_vec();
+        let scale = rss_full / denominator_df;
+        let mut covariance: Vec<f64> = fit
+            .unscaled_covariance(c..c + n)
+            .into_iter()
+            .map(|v| scale * v)
+            .collect();
+        let (wald, wald_p) = match self.references {
             Some(references) => {
                 let reference = &references[i];
                 if let Some(extra) = &reference.covariance {
@@ -226,29 +294,17 @@ pub fn diagnose_joint(
             }
             None => (None, None),
         };
-        verdicts.push(joint_verdict(
-            i,
-            &blocks,
-            wald_p,
-            pair_alpha,
-            verdict_settings,
-        ));
-        outputs.push(JointOutput {
+        let verdict = joint_verdict(i, &blocks, wald_p, self.pair_alpha, self.verdict_settings);
+        let output = JointOutput {
             output: i,
-            residual_variance: rss / n_eff as f64,
+            residual_variance: rss_full / self.n_eff as f64,
             ar_coefficients,
             wald,
             wald_p,
             blocks,
-        });
+        };
+        Ok((output, verdict))
     }
-    Ok(JointDiagnosis {
-        effective_samples: n_eff,
-        pair_alpha,
-        outputs,
-        located,
-        verdicts,
-    })
 }
 
 /// The joint rule's verdict on one output (see [`JointDiagnosis::verdicts`]).
