@@ -79,18 +79,16 @@ pub fn leave_one_out(
             found: contributions.len(),
         });
     }
-    let mut mqi_refit = Vec::with_capacity(n_y);
-    let mut mqi = Vec::with_capacity(n_y);
-    let mut located = Vec::new();
-    let mut verdicts = Vec::with_capacity(n_y);
-    for (i, disturbance) in ds.iter().enumerate() {
+    // Every refit of output i: `MQI_i` refitted, then with each channel moved.
+    let refit_output = |i: usize| -> Result<(f64, Vec<f64>), DecussationError> {
+        let disturbance = ds[i];
         let reference = result.reference_variance[i];
-        mqi_refit.push(refit_mqi(
+        let refit = refit_mqi(
             disturbance,
             &format!("data ds_{}", i + 1),
             reference,
             settings,
-        )?);
+        )?;
         let mut row = Vec::with_capacity(contributions[i].len());
         for (j, contribution) in contributions[i].iter().enumerate() {
             let name = format!("ds_{} without {}", i + 1, Channel::new(i, j));
@@ -102,6 +100,25 @@ pub fn leave_one_out(
                 .collect();
             row.push(refit_mqi(&moved, &name, reference, settings)?);
         }
+        Ok((refit, row))
+    };
+    // The outputs are independent: on the rayon pool with the feature
+    // `parallel`, the same numbers either way; the first error in output order.
+    #[cfg(feature = "parallel")]
+    let refits: Vec<Result<(f64, Vec<f64>), DecussationError>> = {
+        use rayon::prelude::*;
+        (0..n_y).into_par_iter().map(refit_output).collect()
+    };
+    #[cfg(not(feature = "parallel"))]
+    let refits: Vec<Result<(f64, Vec<f64>), DecussationError>> =
+        (0..n_y).map(refit_output).collect();
+    let mut mqi_refit = Vec::with_capacity(n_y);
+    let mut mqi = Vec::with_capacity(n_y);
+    let mut located = Vec::new();
+    let mut verdicts = Vec::with_capacity(n_y);
+    for (i, refits) in refits.into_iter().enumerate() {
+        let (refit, row) = refits?;
+        mqi_refit.push(refit);
         let abnormal = result.abnormal_rows.contains(&i);
         let near_row = (result.mqi[i] - settings.mqi_threshold).abs() < settings.mqi_band;
         let mut order: Vec<usize> = (0..row.len()).collect();

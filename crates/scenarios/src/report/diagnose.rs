@@ -4,7 +4,7 @@ use causality::{CausalityError, Diagnosis, NoiseReference, Problem, ReferenceKin
 use signal::{Channel, Panel};
 
 use super::inputs::{InputMap, RemapInputs};
-use super::methods::{self, Context};
+use super::methods::{self, Context, MethodRun};
 use super::types::{ChannelName, LocatedReport, Report, SettingsReport, VerdictsReport};
 use crate::error::ScenarioError;
 use crate::format::ModelSpec;
@@ -87,9 +87,6 @@ pub fn diagnose(
                 .to_owned(),
         );
     }
-    let joint = methods::joint(&context).into_result(&mut notes);
-    let partial = methods::partial_correlation(&context).into_result(&mut notes);
-
     // Decussation whitens recursively, which cannot cross a gap.
     let segmented = !data.is_whole() || baseline.is_some_and(|b| !b.is_whole());
     let data_longest;
@@ -97,18 +94,40 @@ pub fn diagnose(
     let (data, baseline) = if segmented {
         data_longest = data.longest_segment();
         base_longest = baseline.map(Window::longest_segment);
+        (&data_longest, base_longest.as_ref())
+    } else {
+        (data, baseline)
+    };
+    // The auxiliary methods read the same inputs and share nothing else: they
+    // run side by side on the rayon pool (partial correlation and decussation
+    // are sequential inside), and their notes are taken in the fixed order.
+    let (joint, (partial, (decussation, leave_one_out))) = rayon::join(
+        || methods::joint(&context),
+        || {
+            rayon::join(
+                || methods::partial_correlation(&context),
+                || {
+                    let decussation = methods::decussation(&context, baseline);
+                    let leave_one_out = match &decussation {
+                        MethodRun::Ran(d) => methods::leave_one_out(&context, data, Some(d)),
+                        MethodRun::Skipped(_) => None,
+                    };
+                    (decussation, leave_one_out)
+                },
+            )
+        },
+    );
+    let joint = joint.into_result(&mut notes);
+    let partial = partial.into_result(&mut notes);
+    if segmented {
         notes.push(
             "decussation whitens ds with a recursive filter, which cannot cross a gap: it \
              was computed on the longest segment of each file"
                 .to_owned(),
         );
-        (&data_longest, base_longest.as_ref())
-    } else {
-        (data, baseline)
-    };
-    let decussation = methods::decussation(&context, baseline).into_result(&mut notes);
-    let leave_one_out = methods::leave_one_out(&context, data, decussation.as_ref())
-        .and_then(|run| run.into_result(&mut notes));
+    }
+    let decussation = decussation.into_result(&mut notes);
+    let leave_one_out = leave_one_out.and_then(|run| run.into_result(&mut notes));
 
     let located = LocatedReport {
         granger: has_reference(&granger).then(|| sorted(&granger.located.granger)),
