@@ -89,8 +89,7 @@ pub fn leave_one_out(
             reference,
             settings,
         )?;
-        let mut row = Vec::with_capacity(contributions[i].len());
-        for (j, contribution) in contributions[i].iter().enumerate() {
+        let without = |(j, contribution): (usize, &Vec<f64>)| {
             let name = format!("ds_{} without {}", i + 1, Channel::new(i, j));
             signal::check_same_length(disturbance, "data ds", contribution, &name)?;
             let moved: Vec<f64> = disturbance
@@ -98,12 +97,26 @@ pub fn leave_one_out(
                 .zip(contribution)
                 .map(|(d, c)| d + c)
                 .collect();
-            row.push(refit_mqi(&moved, &name, reference, settings)?);
-        }
-        Ok((refit, row))
+            refit_mqi(&moved, &name, reference, settings)
+        };
+        // The refits are independent: on the rayon pool with the feature
+        // `parallel` (a 1 × 1000 row is 1000 of them), the same numbers either
+        // way; the first error in channel order.
+        #[cfg(feature = "parallel")]
+        let row: Vec<Result<f64, DecussationError>> = {
+            use rayon::prelude::*;
+            contributions[i]
+                .par_iter()
+                .enumerate()
+                .map(without)
+                .collect()
+        };
+        #[cfg(not(feature = "parallel"))]
+        let row: Vec<Result<f64, DecussationError>> =
+            contributions[i].iter().enumerate().map(without).collect();
+        Ok((refit, row.into_iter().collect::<Result<Vec<f64>, _>>()?))
     };
-    // The outputs are independent: on the rayon pool with the feature
-    // `parallel`, the same numbers either way; the first error in output order.
+    // The outputs likewise; the first error in output order.
     #[cfg(feature = "parallel")]
     let refits: Vec<Result<(f64, Vec<f64>), DecussationError>> = {
         use rayon::prelude::*;

@@ -216,21 +216,30 @@ pub fn run(args: DiagnoseArgs) -> Result<()> {
     })?;
     model.analysis.granger.coefficients |= args.coefficients;
     model.data.bad_values.extend(&args.bad_values);
-    let data = prepare(
-        &args.data,
-        &model,
-        &options,
-        args.skip,
-        args.sheet.as_deref(),
-    )?;
-    let base = args
-        .baseline
-        .as_deref()
-        .map(|path| {
+    // The two files are read side by side (each is one pass over its text);
+    // the data's error is reported first, as when they were read in turn.
+    let (data, base) = std::thread::scope(|scope| {
+        let base = args.baseline.as_deref().map(|path| {
+            let (model, options) = (&model, &baseline_options);
             let sheet = args.baseline_sheet.as_deref();
-            prepare(path, &model, &baseline_options, baseline_skip, sheet)
-        })
-        .transpose()?;
+            scope.spawn(move || prepare(path, model, options, baseline_skip, sheet))
+        });
+        let data = prepare(
+            &args.data,
+            &model,
+            &options,
+            args.skip,
+            args.sheet.as_deref(),
+        );
+        let base = base.map(|reader| {
+            reader
+                .join()
+                .unwrap_or_else(|panic| std::panic::resume_unwind(panic))
+        });
+        (data, base)
+    });
+    let data = data?;
+    let base = base.transpose()?;
     let mut report = ingest::diagnose(&model, &data, base.as_ref())?;
     report.settings.skip = Some(args.skip);
     report.settings.baseline_skip = args.baseline.as_ref().map(|_| baseline_skip);
