@@ -97,24 +97,12 @@ pub fn workbook_text(bytes: &[u8], shown: &str, sheet: Option<&str>) -> Result<S
     match Container::of(bytes) {
         Some(Container::Ole) => {
             let mut book = Xls::new(Cursor::new(bytes)).map_err(|e| cannot(&e))?;
-            let name = chosen(book.sheets_metadata(), shown, sheet)?;
             let is_1904 = book.has_1904_epoch();
-            let range = book.worksheet_range(&name);
-            whole(
-                &range.map_err(|e| in_sheet(shown, &name, &e))?,
-                is_1904,
-                shown,
-            )
+            read_whole(&mut book, is_1904, shown, sheet)
         }
         Some(Container::Zip) if is_ods(bytes) => {
             let mut book: Ods<Bytes<'_>> = Ods::new(Cursor::new(bytes)).map_err(|e| cannot(&e))?;
-            let name = chosen(book.sheets_metadata(), shown, sheet)?;
-            let range = book.worksheet_range(&name);
-            whole(
-                &range.map_err(|e| in_sheet(shown, &name, &e))?,
-                false,
-                shown,
-            )
+            read_whole(&mut book, false, shown, sheet)
         }
         Some(Container::Zip) => match Xlsx::new(Cursor::new(bytes)) {
             Ok(mut book) => streamed(&mut book, shown, sheet),
@@ -122,14 +110,8 @@ pub fn workbook_text(bytes: &[u8], shown: &str, sheet: Option<&str>) -> Result<S
             // of the common case, .xlsx.
             Err(xlsx_error) => match Xlsb::new(Cursor::new(bytes)) {
                 Ok(mut book) => {
-                    let name = chosen(book.sheets_metadata(), shown, sheet)?;
                     let is_1904 = book.has_1904_epoch();
-                    let range = book.worksheet_range(&name);
-                    whole(
-                        &range.map_err(|e| in_sheet(shown, &name, &e))?,
-                        is_1904,
-                        shown,
-                    )
+                    read_whole(&mut book, is_1904, shown, sheet)
                 }
                 Err(_) => Err(cannot(&xlsx_error)),
             },
@@ -169,6 +151,25 @@ fn is_ods(bytes: &[u8]) -> bool {
     bytes
         .get(30..)
         .is_some_and(|rest| rest.starts_with(b"mimetypeapplication/vnd.oasis.opendocument"))
+}
+
+/// The chosen worksheet of a format read whole (`.xls`, `.xlsb`, `.ods`) as CSV text.
+fn read_whole<RS, R>(
+    book: &mut R,
+    is_1904: bool,
+    shown: &str,
+    sheet: Option<&str>,
+) -> Result<String>
+where
+    RS: std::io::Read + std::io::Seek,
+    R: Reader<RS>,
+    R::Error: std::fmt::Display,
+{
+    let name = chosen(book.sheets_metadata(), shown, sheet)?;
+    let range = book
+        .worksheet_range(&name)
+        .map_err(|e| in_sheet(shown, &name, &e))?;
+    whole(&range, is_1904, shown)
 }
 
 fn in_sheet(shown: &str, name: &str, err: &dyn std::fmt::Display) -> IngestError {
