@@ -279,3 +279,57 @@ fn serialize_fopdt<S: serde::Serializer>(model: &Fopdt, serializer: S) -> Result
     s.serialize_field("dead_time", &model.dead_time)?;
     s.end()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::{BiasCorrection, GainAndTau};
+
+    fn pair(gain: f64, time_constant: f64) -> GainAndTau {
+        GainAndTau {
+            gain,
+            time_constant,
+        }
+    }
+
+    /// Each check of the split-half rule, by hand: applied inside the bounds;
+    /// refused when the corrected `τ` leaves them, when the corrected `K`
+    /// changes sign, and when a half gave no fit (the whole's values kept).
+    #[test]
+    fn every_check_of_the_split_half_rule() {
+        let whole = pair(2.0, 10.0);
+        let bounds = (1.0, 100.0);
+        let (value, record) =
+            BiasCorrection::split_half(whole, [Ok(pair(1.8, 9.0)), Ok(pair(2.0, 10.0))], bounds);
+        assert_eq!(value, pair(2.1, 10.5));
+        assert!(matches!(record, BiasCorrection::SplitHalf { .. }));
+
+        let cases = [
+            // 2·10 − (19 + 19)/2 = 1 is on the lower bound: out.
+            (
+                [Ok(pair(2.0, 19.0)), Ok(pair(2.0, 19.0))],
+                "leaves the bounds",
+            ),
+            // 2·2 − (4.5 + 4.5)/2 = −0.5: the sign changed.
+            (
+                [Ok(pair(4.5, 10.0)), Ok(pair(4.5, 10.0))],
+                "changes the sign",
+            ),
+            (
+                [Err("no fit".to_owned()), Ok(pair(2.0, 10.0))],
+                "first half: no fit",
+            ),
+            (
+                [Ok(pair(2.0, 10.0)), Err("no fit".to_owned())],
+                "second half: no fit",
+            ),
+        ];
+        for (halves, expected) in cases {
+            let (value, record) = BiasCorrection::split_half(whole, halves, bounds);
+            assert_eq!(value, whole);
+            let BiasCorrection::NotApplied { reason } = record else {
+                panic!("{record:?}")
+            };
+            assert!(reason.contains(expected), "{reason}");
+        }
+    }
+}
