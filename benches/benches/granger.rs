@@ -1,7 +1,8 @@
 //! Granger diagnosis (orders 1..20, all three lag windows, both assistant rules)
 //! by both solvers: the Wood-Berry reference data (5 000 samples); seeded
 //! synthetic 2 × 2 data over N = 1 000 … 100 000; seeded square systems of 2, 5 and
-//! 10 channels per side at N = 5 000. Data are built outside the timed part.
+//! 10 channels per side at N = 5 000; one pair with a nominal lag of 4 000. Data
+//! are built outside the timed part.
 
 use std::hint::black_box;
 
@@ -71,7 +72,43 @@ fn channels(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, wood_berry, samples, channels);
+/// One pair whose input enters after 4 000 samples (N = 12 000, both solvers): the
+/// Gram path sums only the lags its designs use.
+fn long_dead_time(c: &mut Criterion) {
+    let n = 12_000;
+    let lag = 4_000;
+    let z: Vec<f64> = (0..n)
+        .map(|t| ((t * t) as f64 * 0.618_034).fract() - 0.5)
+        .collect();
+    let mut x = vec![0.0; n];
+    for t in 1..n {
+        let input = if t >= lag { 0.4 * z[t - lag] } else { 0.0 };
+        x[t] = 0.7 * x[t - 1] + input + ((t as f64 * 0.754_877_7).fract() - 0.5);
+    }
+    let lags = causality::LagMatrix::new(vec![vec![lag]]).expect("one lag");
+    let problem = causality::Problem::new(
+        causality::Data::new(std::slice::from_ref(&x), std::slice::from_ref(&z)),
+        lags,
+    )
+    .expect("a problem");
+    let mut group = c.benchmark_group("granger/nominal_lag_4000");
+    for solver in SOLVERS {
+        let settings = settings(solver);
+        group.bench_function(solver.name(), |b| {
+            b.iter(|| {
+                diagnose(
+                    black_box(&problem),
+                    &causality::NoiseReference::None,
+                    &settings,
+                )
+                .expect("diagnosis")
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, wood_berry, samples, channels, long_dead_time);
 /// `criterion_main!` with one step first: the workspace turns on plotters' `ab_glyph`
 /// text (for `figures`), and then criterion's plots find no font unless one is
 /// registered.

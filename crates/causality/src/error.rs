@@ -143,6 +143,23 @@ pub enum CausalityError {
         /// Residual sum of the ARX model.
         rss_full: f64,
     },
+    /// A regression would hold more than [`crate::MEMORY_LIMIT_BYTES`] in one
+    /// structure; refused before it is allocated.
+    #[error(
+        "{model} needs {bytes} bytes for {structure}, over the limit of {limit} bytes for one \
+         structure (causality::MEMORY_LIMIT_BYTES): lower max_order, or test fewer inputs at \
+         once"
+    )]
+    MemoryLimit {
+        /// The model, e.g. `ARX(20, full) of ds_2 on u_1`.
+        model: String,
+        /// What would be allocated, e.g. `its factor (41 columns)`.
+        structure: String,
+        /// The bytes it would need (or `more than usize::MAX`).
+        bytes: String,
+        /// [`crate::MEMORY_LIMIT_BYTES`].
+        limit: usize,
+    },
     /// The Wald covariance `C` is not positive definite (1-based indices).
     #[error(
         "Wald covariance of output {output}, input {input} is not positive definite \

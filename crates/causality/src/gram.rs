@@ -68,83 +68,132 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
     total
 }
 
-/// Every lagged cross-product and lagged sum of a set of series, lags `0 … L`,
-/// over the estimation rows of one design: the Gram matrix of any design built
-/// from these series' lags (and the design's intercepts) is a lookup.
+/// The lags `0 … max_lag`: every lag of a series up to `max_lag`.
+pub(crate) fn all_lags(max_lag: usize) -> Vec<usize> {
+    (0..=max_lag).collect()
+}
+
+/// Every lagged cross-product and lagged sum of a set of series at the lags each
+/// series is used with, over the estimation rows of one design: the Gram matrix of
+/// any design built from those (series, lag) columns (and the design's intercepts)
+/// is a lookup. Only the lags a design uses are held, so a pair whose input enters
+/// at lags `1 … P` and `s, s + 1` with a dead time of thousands of samples needs
+/// at most `(P + 2)²` sums per pair of series, not `(s + 2)²`.
 #[derive(Clone)]
 pub(crate) struct LaggedSums<'a> {
     series: Vec<&'a [f64]>,
-    max_lag: usize,
+    /// The lags held of each series, ascending and without repeats.
+    lags: Vec<Vec<usize>>,
     /// The design's estimation rows.
     rows: Vec<std::ops::Range<usize>>,
-    /// `cross[q(q+1)/2 + p][a·(L+1) + b] = Σ_rows p(t−a) q(t−b)`, for `p ≤ q`: the
-    /// pairs of series `q` follow those of the series before it, so a series can
-    /// be added ([`LaggedSums::with_series`]).
+    /// `cross[q(q+1)/2 + p][i·|A_q| + j] = Σ_rows p(t − A_p[i]) q(t − A_q[j])` for
+    /// `p ≤ q`, `A_p` the lags of series `p`: the pairs of series `q` follow those of
+    /// the series before it, so a series can be added ([`LaggedSums::with_series`]).
     cross: Vec<Vec<f64>>,
-    /// `intercept[k][p·(L+1) + a] = Σ_{t ∈ rows_k} p(t−a)`; empty without intercepts.
+    /// `intercept[k][offset_p + i] = Σ_{t ∈ rows_k} p(t − A_p[i])`; empty without
+    /// intercepts.
     intercept: Vec<Vec<f64>>,
+    /// `offset_p = Σ_{p' < p} |A_p'|`, where series `p`'s lagged sums start in
+    /// `intercept[k]`.
+    offsets: Vec<usize>,
     /// `n_k`, the rows of each row range.
     counts: Vec<f64>,
+    /// The `f64`s held, checked against [`crate::MEMORY_LIMIT_BYTES`].
+    held: usize,
 }
 
 /// A column of a design resolved against one [`LaggedSums`]: which of its
-/// series, at which lag (or which intercept).
+/// series, at which of that series' lags (or which intercept).
 #[derive(Clone, Copy)]
 enum Resolved {
     Intercept(usize),
-    Lag { series: usize, lag: usize },
+    Lag { series: usize, index: usize },
 }
 
 impl<'a> LaggedSums<'a> {
-    /// The sums of `series` (all of one length) with lags `0 … max_lag` over the
-    /// rows of `design`; every row range must start at least `max_lag` samples into
-    /// its segment, as the estimation rows of a design with largest lag `≥ max_lag`
-    /// do.
-    pub(crate) fn new(series: Vec<&'a [f64]>, max_lag: usize, design: &Design) -> Self {
+    /// The sums of `series` (all of one length), each at its lags (ascending, no
+    /// repeats), over the rows of `design`; every row range must start at least
+    /// the largest lag into its segment, as the estimation rows of a design with
+    /// that largest lag do. `None` when the sums would hold more than
+    /// [`crate::MEMORY_LIMIT_BYTES`]: the caller factorizes by QR instead, whose
+    /// memory does not grow with the lags.
+    pub(crate) fn new(series: Vec<(&'a [f64], Vec<usize>)>, design: &Design) -> Option<Self> {
         let mut sums = Self {
             series: Vec::with_capacity(series.len()),
-            max_lag,
+            lags: Vec::with_capacity(series.len()),
             rows: design.rows.clone(),
             cross: Vec::new(),
             intercept: vec![Vec::new(); design.intercepts],
+            offsets: Vec::with_capacity(series.len()),
             counts: design.rows.iter().map(|r| r.len() as f64).collect(),
+            held: 0,
         };
-        for s in series {
-            sums.push(s);
+        for (s, lags) in series {
+            sums.push(s, lags)?;
         }
-        sums
+        Some(sums)
     }
 
-    /// These sums and those of one more series (of the same length) with itself
-    /// and with every series here: `O(N (2L + 1))` per series here, where
-    /// [`LaggedSums::new`] on all of them would redo every pair.
-    pub(crate) fn with_series(&self, series: &'a [f64]) -> Self {
+    /// Every series at every lag `0 … max_lag`, for the tests.
+    #[cfg(test)]
+    pub(crate) fn dense(series: Vec<&'a [f64]>, max_lag: usize, design: &Design) -> Self {
+        let series = series.into_iter().map(|s| (s, all_lags(max_lag))).collect();
+        Self::new(series, design).expect("under the memory limit")
+    }
+
+    /// These sums and those of one more series (of the same length) at `lags` with
+    /// itself and with every series here: one new pair per series here, where
+    /// [`LaggedSums::new`] on all of them would redo every pair. `None` over the
+    /// memory limit, as [`LaggedSums::new`].
+    pub(crate) fn with_series(&self, series: &'a [f64], lags: Vec<usize>) -> Option<Self> {
         let mut sums = self.clone();
-        sums.push(series);
-        sums
+        sums.push(series, lags)?;
+        Some(sums)
     }
 
-    fn push(&mut self, series: &'a [f64]) {
-        let width = self.max_lag + 1;
+    fn push(&mut self, series: &'a [f64], lags: Vec<usize>) -> Option<()> {
+        debug_assert!(lags.windows(2).all(|w| w[0] < w[1]), "ascending lags");
+        let added: usize = self
+            .lags
+            .iter()
+            .map(|held| held.len())
+            .chain([lags.len()])
+            .sum::<usize>()
+            .checked_mul(lags.len())?
+            .checked_add(self.intercept.len().checked_mul(lags.len())?)?;
+        let held = self.held.checked_add(added)?;
+        if held.checked_mul(std::mem::size_of::<f64>())? > crate::MEMORY_LIMIT_BYTES {
+            return None;
+        }
+        self.held = held;
+        self.offsets
+            .push(self.lags.iter().map(Vec::len).sum::<usize>());
         self.series.push(series);
+        self.lags.push(lags);
         let q = self.series.len() - 1;
         for p in 0..=q {
-            let mut m = vec![0.0; width * width];
+            let mut m = vec![0.0; self.lags[p].len() * self.lags[q].len()];
             for rows in &self.rows {
-                debug_assert!(rows.start >= self.max_lag);
                 let (first, second) = (self.series[p], self.series[q]);
-                add_cross(first, second, rows.clone(), self.max_lag, p == q, &mut m);
+                let lags = (&self.lags[p][..], &self.lags[q][..]);
+                add_cross((first, second), lags, rows.clone(), p == q, &mut m);
             }
             self.cross.push(m);
         }
+        let lags = &self.lags[q];
         for (sums, rows) in self.intercept.iter_mut().zip(&self.rows) {
+            debug_assert!(lags.last().is_none_or(|&l| rows.start >= l));
             let mut sum: f64 = series[rows.clone()].iter().sum();
-            sums.push(sum);
-            for a in 1..=self.max_lag {
-                sum += series[rows.start - a] - series[rows.end - a];
+            let mut a = 0;
+            for &lag in lags {
+                while a < lag {
+                    a += 1;
+                    sum += series[rows.start - a] - series[rows.end - a];
+                }
                 sums.push(sum);
             }
         }
+        Some(())
     }
 
     fn index_of(&self, series: &[f64]) -> Option<usize> {
@@ -153,22 +202,22 @@ impl<'a> LaggedSums<'a> {
             .position(|s| std::ptr::eq(s.as_ptr(), series.as_ptr()) && s.len() == series.len())
     }
 
-    /// `column` as one of these series and a lag; `None` for a series, lag or
-    /// intercept these sums do not hold.
+    /// `column` as one of these series and one of its lags; `None` for a series,
+    /// lag or intercept these sums do not hold.
     fn resolve(&self, column: Column<'_>) -> Option<Resolved> {
         match column {
             Column::Intercept(k) => (k < self.counts.len() && k < self.intercept.len())
                 .then_some(Resolved::Intercept(k)),
             Column::Lag { series, lag } => {
                 let series = self.index_of(series)?;
-                (lag <= self.max_lag).then_some(Resolved::Lag { series, lag })
+                let index = self.lags[series].binary_search(&lag).ok()?;
+                Some(Resolved::Lag { series, index })
             }
         }
     }
 
     /// The Gram entry of two resolved columns.
     fn entry(&self, a: Resolved, b: Resolved) -> f64 {
-        let width = self.max_lag + 1;
         match (a, b) {
             (Resolved::Intercept(i), Resolved::Intercept(j)) => {
                 if i == j {
@@ -177,15 +226,24 @@ impl<'a> LaggedSums<'a> {
                     0.0
                 }
             }
-            (Resolved::Intercept(k), Resolved::Lag { series, lag })
-            | (Resolved::Lag { series, lag }, Resolved::Intercept(k)) => {
-                self.intercept[k][series * width + lag]
+            (Resolved::Intercept(k), Resolved::Lag { series, index })
+            | (Resolved::Lag { series, index }, Resolved::Intercept(k)) => {
+                self.intercept[k][self.offsets[series] + index]
             }
-            (Resolved::Lag { series: p, lag: a }, Resolved::Lag { series: q, lag: b }) => {
+            (
+                Resolved::Lag {
+                    series: p,
+                    index: i,
+                },
+                Resolved::Lag {
+                    series: q,
+                    index: j,
+                },
+            ) => {
                 if p <= q {
-                    self.cross[q * (q + 1) / 2 + p][a * width + b]
+                    self.cross[q * (q + 1) / 2 + p][i * self.lags[q].len() + j]
                 } else {
-                    self.cross[p * (p + 1) / 2 + q][b * width + a]
+                    self.cross[p * (p + 1) / 2 + q][j * self.lags[p].len() + i]
                 }
             }
         }
@@ -213,38 +271,52 @@ impl<'a> LaggedSums<'a> {
     }
 }
 
-/// Adds `Σ_{t ∈ rows} p(t−a) q(t−b)` to `m[a·(L+1) + b]` for all `a, b ≤ L`; with
-/// `same` (`p` is `q`) only `b ≥ a` is summed and mirrored.
+/// Adds `Σ_{t ∈ rows} p(t − A[i]) q(t − B[j])` to `m[i·|B| + j]` for the lags
+/// `(A, B)` of the series `(p, q)`; with `same` (`p` is `q`, `A` is `B`) only
+/// `B[j] ≥ A[i]` is summed and mirrored.
+///
+/// The entries of one lag difference `d = b − a` are one running sum: a dot
+/// product at `a = max(0, −d)` and one step per lag from there (add `f(r₀ − a)`,
+/// drop `f(r₁ − a)`), through the lags between held ones too. With `A` and `B`
+/// all of `0 … L` these are the very operations of the dense table, so the sums
+/// are the same to the last bit; with sparse lags only the differences some
+/// entry needs are summed, each in `O(N + L)`.
 fn add_cross(
-    p: &[f64],
-    q: &[f64],
+    (p, q): (&[f64], &[f64]),
+    (first, second): (&[usize], &[usize]),
     rows: std::ops::Range<usize>,
-    max_lag: usize,
     same: bool,
     m: &mut [f64],
 ) {
-    let width = max_lag + 1;
+    let width = second.len();
     let (r0, r1) = (rows.start, rows.end);
-    let lag = max_lag as isize;
-    let lowest = if same { 0 } else { -lag };
-    for d in lowest..=lag {
-        // a from a_lo to a_hi with b = a + d inside 0 … L.
-        let a_lo = (-d).max(0) as usize;
-        let a_hi = (lag - d).min(lag) as usize;
-        let b_lo = (a_lo as isize + d) as usize;
-        let mut sum = dot(&p[r0 - a_lo..r1 - a_lo], &q[r0 - b_lo..r1 - b_lo]);
-        let mut put = |a: usize, sum: f64| {
-            let b = (a as isize + d) as usize;
-            m[a * width + b] += sum;
-            if same && b != a {
-                m[b * width + a] += sum;
+    // (d, i, j) of every entry, by lag difference and then by lag (`first` ascends).
+    let mut entries: Vec<(isize, usize, usize)> = Vec::with_capacity(first.len() * width);
+    for (i, &a) in first.iter().enumerate() {
+        for (j, &b) in second.iter().enumerate() {
+            if !same || b >= a {
+                entries.push((b as isize - a as isize, i, j));
             }
-        };
-        put(a_lo, sum);
-        for a in a_lo + 1..=a_hi {
-            let b = (a as isize + d) as usize;
-            sum += p[r0 - a] * q[r0 - b] - p[r1 - a] * q[r1 - b];
-            put(a, sum);
+        }
+    }
+    entries.sort_unstable();
+    for group in entries.chunk_by(|x, y| x.0 == y.0) {
+        let d = group[0].0;
+        let mut a = (-d).max(0) as usize;
+        let lagged = |a: usize| (a as isize + d) as usize;
+        debug_assert!(r0 >= lagged(first[group[group.len() - 1].1]));
+        let b = lagged(a);
+        let mut sum = dot(&p[r0 - a..r1 - a], &q[r0 - b..r1 - b]);
+        for &(_, i, j) in group {
+            while a < first[i] {
+                a += 1;
+                let b = lagged(a);
+                sum += p[r0 - a] * q[r0 - b] - p[r1 - a] * q[r1 - b];
+            }
+            m[i * width + j] += sum;
+            if same && i != j {
+                m[j * width + i] += sum;
+            }
         }
     }
 }

@@ -26,8 +26,8 @@ use crate::bonferroni::pair_alpha;
 use crate::diagnosis::{largest_lag, map_pairs};
 use crate::distributions::{chi_square_survival, f_survival};
 use crate::error::CausalityError;
-use crate::gram::LaggedSums;
-use crate::least_squares::{check_samples, leave_each_block_out};
+use crate::gram::{LaggedSums, all_lags};
+use crate::least_squares::{check_qr_memory, check_samples, leave_each_block_out};
 use crate::sample::{Column, Design, demeaned_by_segment, intercept_label};
 use crate::settings::{GrangerSettings, NoiseReference, Solver};
 use crate::verdict::{OutputVerdict, Verdict, VerdictSettings, p_value_verdict};
@@ -108,11 +108,15 @@ pub fn diagnose_joint(
     let (ds_names, u_names) = (&problem.names().ds[..], &problem.names().inputs[..]);
     let start = largest_lag(settings, problem.lags());
     let regressors = n * (1 + n_u);
-    check_samples(
-        &format!("joint ARX({n}) on {n_u} inputs"),
-        regressors,
-        samples,
-        start,
+    let model = format!("joint ARX({n}) on {n_u} inputs");
+    check_samples(&model, regressors, samples, start)?;
+    // Before the inputs' lagged sums: a design too wide for memory is refused
+    // before any of its sums are computed.
+    let design = Design::new(segments, start, settings.mean);
+    check_qr_memory(
+        &model,
+        design.intercepts + regressors + 1,
+        design.effective_samples,
     )?;
     let prepared = |panel: &signal::Panel<'_>, names: &[String]| {
         panel
@@ -127,7 +131,6 @@ pub fn diagnose_joint(
     let n_eff = samples - start;
     let pair_alpha = pair_alpha(settings.alpha, problem);
     let references = output_references(reference, n, start, settings.mean)?;
-    let design = Design::new(segments, start, settings.mean);
     // Intercept columns first (none when the series are demeaned), as in the sweep.
     let c = design.intercepts;
     let width = c + regressors;
@@ -140,7 +143,11 @@ pub fn diagnose_joint(
         (0..n_u).map(|b| c + n * (1 + b)..c + n * (2 + b)).collect();
     // The inputs' lagged sums serve every output; each adds its own series.
     let input_sums = (settings.solver == Solver::Gram)
-        .then(|| LaggedSums::new(z_all.iter().map(Vec::as_slice).collect(), n, &design));
+        .then(|| {
+            let series = z_all.iter().map(|z| (z.as_slice(), all_lags(n))).collect();
+            LaggedSums::new(series, &design)
+        })
+        .flatten();
 
     let output = Output {
         settings,
@@ -213,7 +220,9 @@ impl Output<'_> {
         let width = c + n * (1 + n_u);
         let (ds_names, u_names) = (self.ds_names, self.u_names);
         let model = format!("joint ARX({n}) of {}", ds_names[i]);
-        let sums = self.input_sums.map(|sums| sums.with_series(x));
+        let sums = self
+            .input_sums
+            .and_then(|sums| sums.with_series(x, all_lags(n)));
         let mut columns: Vec<Column<'_>> = (0..c).map(Column::Intercept).collect();
         let mut names: Vec<String> = (0..c).map(intercept_label).collect();
         for lag in 1..=n {

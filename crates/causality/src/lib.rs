@@ -96,7 +96,7 @@ pub use gram::GRAM_PIVOT_TOLERANCE;
 pub use granger_test::{GrangerTest, GrangerTestSettings, granger_test};
 pub use joint::{JointBlock, JointDiagnosis, JointOutput, diagnose_joint};
 pub use least_squares::{
-    ArFit, ArSpec, ArxFit, ArxSpec, CovarianceEntry, InputLags, RANK_TOLERANCE,
+    ArFit, ArSpec, ArxFit, ArxSpec, CovarianceEntry, InputLags, MEMORY_LIMIT_BYTES, RANK_TOLERANCE,
     SAMPLES_PER_REGRESSOR, fit_ar, fit_arx,
 };
 pub use pair::GrangerPair;

@@ -18,7 +18,7 @@ pub(crate) use f_test::f_test;
 pub use results::{LagWindow, NominalLag, OrderSweep, WindowSweep};
 
 use crate::error::CausalityError;
-use crate::gram::LaggedSums;
+use crate::gram::{LaggedSums, all_lags};
 use crate::least_squares::{
     NestedFactor, check_samples, check_start, column_label, nested_factor, prepared,
 };
@@ -45,7 +45,9 @@ impl ArFamily {
         let c = design.intercepts;
         let mut columns: Vec<Column<'_>> = (0..c).map(Column::Intercept).collect();
         columns.extend((1..=max_order).map(|lag| Column::Lag { series: x, lag }));
-        let sums = (solver == Solver::Gram).then(|| LaggedSums::new(vec![x], max_order, design));
+        let sums = (solver == Solver::Gram)
+            .then(|| LaggedSums::new(vec![(x, all_lags(max_order))], design))
+            .flatten();
         let factor = nested_factor(
             solver,
             sums.as_ref(),
@@ -135,19 +137,26 @@ pub(crate) fn sweep_prepared(
 
     let from_gram = match solver {
         Solver::Gram => {
-            let largest = max_order.max(nominal_lag + 1);
-            let sums = LaggedSums::new(vec![x, z], largest, design);
-            let factor = |columns: &[Column<'_>]| {
-                NestedFactor::from_lagged_sums(&sums, columns, target, design)
-            };
-            match (
-                factor(&full_columns),
-                factor(&paper1_columns),
-                factor(&paper2_columns),
-            ) {
-                (Some(full), Some(paper1), Some(paper2)) => Some((full, paper1, paper2)),
-                _ => None,
-            }
+            // Only the lags the three designs use: `x` at 0 … P, `z` at 1 … P
+            // and s, s + 1, however long the dead time.
+            let mut z_lags: Vec<usize> = (1..=max_order)
+                .chain([nominal_lag, nominal_lag + 1])
+                .collect();
+            z_lags.sort_unstable();
+            z_lags.dedup();
+            LaggedSums::new(vec![(x, all_lags(max_order)), (z, z_lags)], design).and_then(|sums| {
+                let factor = |columns: &[Column<'_>]| {
+                    NestedFactor::from_lagged_sums(&sums, columns, target, design)
+                };
+                match (
+                    factor(&full_columns),
+                    factor(&paper1_columns),
+                    factor(&paper2_columns),
+                ) {
+                    (Some(full), Some(paper1), Some(paper2)) => Some((full, paper1, paper2)),
+                    _ => None,
+                }
+            })
         }
         Solver::Qr => None,
     };

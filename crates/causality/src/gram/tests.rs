@@ -40,7 +40,7 @@ fn lagged_sums_give_the_explicit_gram_matrix() {
     let start = 6;
     for mean in [MeanHandling::Intercept, MeanHandling::Demean] {
         let design = Design::new(&segments, start, mean);
-        let sums = LaggedSums::new(vec![&x, &z], start, &design);
+        let sums = LaggedSums::dense(vec![&x, &z], start, &design);
         let mut columns: Vec<Column<'_>> = (0..design.intercepts).map(Column::Intercept).collect();
         for lag in [1, 6, 3, 0, 2] {
             columns.push(Column::Lag { series: &z, lag });
@@ -89,7 +89,7 @@ proptest::proptest! {
         let mean = if intercept { MeanHandling::Intercept } else { MeanHandling::Demean };
         let design = Design::new(&segments, start, mean);
         proptest::prop_assume!(design.effective_samples > 0);
-        let sums = LaggedSums::new(vec![&x, &z], start, &design);
+        let sums = LaggedSums::dense(vec![&x, &z], start, &design);
         let mut columns: Vec<Column<'_>> =
             (0..design.intercepts).map(Column::Intercept).collect();
         for (lag, of_x) in lags {
@@ -118,7 +118,7 @@ fn a_series_or_lag_not_summed_is_not_covered() {
     let x = series(100, 1.0);
     let other = series(100, 2.0);
     let design = Design::new(&Segments::whole(100), 3, MeanHandling::Intercept);
-    let sums = LaggedSums::new(vec![&x], 3, &design);
+    let sums = LaggedSums::dense(vec![&x], 3, &design);
     let target = Column::Lag { series: &x, lag: 0 };
     assert!(
         sums.gram(&[Column::Lag { series: &x, lag: 3 }], target)
@@ -187,7 +187,7 @@ fn the_blocked_cholesky_equals_the_column_loop() {
         })
         .collect();
     let design = Design::new(&Segments::whole(len), 50, MeanHandling::Intercept);
-    let sums = LaggedSums::new(series.iter().map(Vec::as_slice).collect(), 50, &design);
+    let sums = LaggedSums::dense(series.iter().map(Vec::as_slice).collect(), 50, &design);
     let mut columns = vec![Column::Intercept(0)];
     for s in &series {
         columns.extend((1..=50).map(|lag| Column::Lag { series: s, lag }));
@@ -223,4 +223,111 @@ fn the_blocked_cholesky_equals_the_column_loop() {
     let n = repeated.len() + 1;
     assert!(blocked_cholesky_factor(&gram, n).is_none());
     assert!(column_cholesky_factor(&gram, n).is_none());
+}
+
+/// Sums held only at the lags a design uses are the dense table's to the last
+/// bit (the same running sums, fewer of them), in far less memory; a lag between
+/// two held ones is not covered.
+#[test]
+fn sums_at_the_used_lags_are_the_dense_ones_to_the_last_bit() {
+    let len = 700;
+    let x = series(len, 1.9);
+    let z = series(len, 0.4);
+    let segments = Segments::new(vec![0..330, 345..700], len).unwrap();
+    let start = 61;
+    let z_lags = vec![1, 2, 3, 60, 61];
+    for mean in [MeanHandling::Intercept, MeanHandling::Demean] {
+        let design = Design::new(&segments, start, mean);
+        let dense = LaggedSums::dense(vec![&x, &z], start, &design);
+        let sparse =
+            LaggedSums::new(vec![(&x, all_lags(3)), (&z, z_lags.clone())], &design).expect("small");
+        let mut columns: Vec<Column<'_>> = (0..design.intercepts).map(Column::Intercept).collect();
+        for &lag in z_lags.iter().rev() {
+            columns.push(Column::Lag { series: &z, lag });
+        }
+        for lag in [2, 1, 3] {
+            columns.push(Column::Lag { series: &x, lag });
+        }
+        let target = Column::Lag { series: &x, lag: 0 };
+        let want = dense.gram(&columns, target).expect("covered");
+        let got = sparse.gram(&columns, target).expect("covered");
+        let bits = |g: &[f64]| g.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&got), bits(&want), "{mean:?}");
+        assert!(
+            sparse.held * 40 < dense.held,
+            "{} against {}",
+            sparse.held,
+            dense.held
+        );
+        let between = [Column::Lag {
+            series: &z,
+            lag: 30,
+        }];
+        assert!(dense.gram(&between, target).is_some());
+        assert!(sparse.gram(&between, target).is_none());
+        let beyond = [Column::Lag { series: &x, lag: 4 }];
+        assert!(sparse.gram(&beyond, target).is_none());
+    }
+}
+
+/// Sums that would hold more than the memory limit are not built (nothing is
+/// allocated for them): the caller falls back to QR.
+#[test]
+fn sums_over_the_memory_limit_are_refused_before_allocation() {
+    let len = 30_000;
+    let x = series(len, 0.3);
+    let design = Design::new(&Segments::whole(len), 20_000, MeanHandling::Intercept);
+    // 20 001² sums of x with itself: 3.2 GB.
+    assert!(LaggedSums::new(vec![(&x, all_lags(20_000))], &design).is_none());
+    // A small table, then a series whose pairs go over: refused as a whole.
+    let one = LaggedSums::new(vec![(&x, all_lags(2))], &design).expect("small");
+    assert_eq!(one.held, 3 * 3 + 3);
+    let z = series(len, 0.8);
+    assert!(one.with_series(&z, all_lags(20_000)).is_none());
+    assert!(one.with_series(&z, vec![5, 20_000]).is_some());
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(48))]
+    /// Any lags held of each series (with gaps between them) and any columns at
+    /// those lags: the lookup equals the explicit product of the filled columns.
+    #[test]
+    fn any_held_lags_give_the_explicit_gram_matrix(
+        x_lags in proptest::collection::btree_set(0usize..40, 1..6),
+        z_lags in proptest::collection::btree_set(0usize..40, 1..6),
+        picks in proptest::collection::vec((0usize..6, proptest::bool::ANY), 1..7),
+        intercept in proptest::bool::ANY,
+    ) {
+        let len = 260;
+        let x = series(len, 2.3);
+        let z = series(len, 1.1);
+        let segments = Segments::new(vec![0..120, 125..260], len).unwrap();
+        let x_lags: Vec<usize> = x_lags.into_iter().collect();
+        let z_lags: Vec<usize> = z_lags.into_iter().collect();
+        let start = x_lags.last().max(z_lags.last()).copied().unwrap_or(0);
+        let mean = if intercept { MeanHandling::Intercept } else { MeanHandling::Demean };
+        let design = Design::new(&segments, start, mean);
+        let sums = LaggedSums::new(vec![(&x, x_lags.clone()), (&z, z_lags.clone())], &design)
+            .expect("small");
+        let mut columns: Vec<Column<'_>> =
+            (0..design.intercepts).map(Column::Intercept).collect();
+        for (pick, of_x) in picks {
+            let (series, lags) = if of_x { (&x, &x_lags) } else { (&z, &z_lags) };
+            columns.push(Column::Lag { series, lag: lags[pick % lags.len()] });
+        }
+        let target = Column::Lag { series: &z, lag: z_lags[0] };
+        let gram = sums.gram(&columns, target).expect("covered");
+        let filled = explicit_columns(&columns, target, &design);
+        let n = filled.len();
+        for i in 0..n {
+            for j in 0..n {
+                let want: f64 = filled[i].iter().zip(&filled[j]).map(|(a, b)| a * b).sum();
+                let got = gram[i * n + j];
+                proptest::prop_assert!(
+                    (got - want).abs() <= 1e-11 * want.abs().max(1.0),
+                    "({}, {}): {} against {}", i, j, got, want
+                );
+            }
+        }
+    }
 }

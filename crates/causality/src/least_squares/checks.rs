@@ -7,6 +7,34 @@ use crate::sample::{Design, Segments};
 /// The SPEC §4 rule for a long enough window: `N_eff ≥ 10 ×` regressors.
 pub const SAMPLES_PER_REGRESSOR: usize = 10;
 
+/// The most one structure of a regression may hold, in bytes: a table of lagged
+/// sums, a Gram matrix or a factor, a block of design rows. 1 GiB, so the largest
+/// structures a diagnosis builds (the joint rule's design on every input at once)
+/// fit on an ordinary machine, and a setting that would need more (a joint model of
+/// hundreds of inputs at a high order) is refused by name before anything is
+/// allocated, not ended by the operating system. The Gram path's lagged sums over
+/// the limit fall back to the QR path, whose memory does not grow with the lags.
+pub const MEMORY_LIMIT_BYTES: usize = 1 << 30;
+
+/// Refuses `model` when its `structure` of `elements` `f64`s (`None`: more than
+/// `usize` counts) would be over [`MEMORY_LIMIT_BYTES`].
+pub(crate) fn check_memory(
+    model: &str,
+    structure: &dyn Fn() -> String,
+    elements: Option<usize>,
+) -> Result<(), CausalityError> {
+    let bytes = elements.and_then(|e| e.checked_mul(std::mem::size_of::<f64>()));
+    match bytes {
+        Some(bytes) if bytes <= MEMORY_LIMIT_BYTES => Ok(()),
+        _ => Err(CausalityError::MemoryLimit {
+            model: model.to_owned(),
+            structure: structure(),
+            bytes: bytes.map_or_else(|| "more than usize::MAX".to_owned(), |b| b.to_string()),
+            limit: MEMORY_LIMIT_BYTES,
+        }),
+    }
+}
+
 /// `L ≥` the longest lag of the model.
 pub(crate) fn check_start(start: usize, max_lag: usize) -> Result<(), CausalityError> {
     if start < max_lag {

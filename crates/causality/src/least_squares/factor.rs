@@ -25,6 +25,7 @@ use faer::linalg::qr::no_pivoting::factor::{
 use faer::{Mat, Par};
 use std::ops::Range;
 
+use super::check_memory;
 use crate::error::CausalityError;
 use crate::gram::{LaggedSums, cholesky_factor};
 use crate::sample::{Column, Design};
@@ -67,6 +68,24 @@ pub(super) fn split_rows(
     blocks
 }
 
+/// Refuses `model` when [`NestedFactor::new`] on `width` columns (target included)
+/// and `effective_samples` rows would hold more than [`crate::MEMORY_LIMIT_BYTES`]
+/// in its largest structure, the stacked block `[R; X_block]`.
+pub(crate) fn check_qr_memory(
+    model: &str,
+    width: usize,
+    effective_samples: usize,
+) -> Result<(), CausalityError> {
+    let block_rows = QR_BLOCK_ROWS.min(effective_samples);
+    check_memory(
+        model,
+        &|| format!("a QR of {width} columns in blocks of {block_rows} rows"),
+        width
+            .checked_add(block_rows)
+            .and_then(|height| height.checked_mul(width)),
+    )
+}
+
 /// The `R` factor of `[X | x]`, from which every prefix model follows: of a
 /// Householder QR ([`NestedFactor::new`]) or the Cholesky factor of the Gram matrix
 /// ([`NestedFactor::from_lagged_sums`]), which is the same `R` up to the signs of its
@@ -107,7 +126,9 @@ pub(crate) fn nested_factor(
 impl NestedFactor {
     /// The Cholesky factor of the Gram matrix of `[columns | target]` assembled
     /// from `sums` (see [`crate::gram`]); `None` when the sums do not cover a
-    /// column or a pivot ratio is below [`crate::GRAM_PIVOT_TOLERANCE`].
+    /// column, a pivot ratio is below [`crate::GRAM_PIVOT_TOLERANCE`], or the Gram
+    /// matrix would be over [`crate::MEMORY_LIMIT_BYTES`] (then [`NestedFactor::new`]
+    /// refuses the model by name).
     pub(crate) fn from_lagged_sums(
         sums: &LaggedSums<'_>,
         columns: &[Column<'_>],
@@ -115,6 +136,10 @@ impl NestedFactor {
         design: &Design,
     ) -> Option<Self> {
         let width = columns.len() + 1;
+        let square = width.checked_mul(width)?;
+        if square.checked_mul(std::mem::size_of::<f64>())? > crate::MEMORY_LIMIT_BYTES {
+            return None;
+        }
         let gram = sums.gram(columns, target)?;
         let r = cholesky_factor(&gram, width)?;
         let norms = (0..columns.len())
@@ -135,7 +160,9 @@ impl NestedFactor {
     }
 
     /// Factorizes `[columns | target]` over the estimation rows of `design`
-    /// (stacked), with `N_eff > columns.len()` (callers check the sample count first).
+    /// (stacked), with `N_eff > columns.len()` (callers check the sample count
+    /// first); a factor or a block of rows over [`crate::MEMORY_LIMIT_BYTES`] is
+    /// refused, naming `model`.
     pub(crate) fn new(
         columns: &[Column<'_>],
         target: Column<'_>,
@@ -147,6 +174,7 @@ impl NestedFactor {
         let regressors = columns.len();
         let width = regressors + 1;
         debug_assert!(effective_samples > regressors);
+        check_qr_memory(model, width, effective_samples)?;
         // Row blocks of at most `QR_BLOCK_ROWS`: each block is stacked under the R of
         // the blocks before it and factorized again (a sequential TSQR). Householder
         // on `[R; X_block]` is as stable as on the whole design, keeps each step in

@@ -114,3 +114,37 @@ fn dependent_column_is_named() {
         other => panic!("unexpected {other:?}"),
     }
 }
+
+/// A design too wide for the memory limit is refused by name before anything is
+/// allocated: 12 000 columns in blocks of 4 096 rows would stack 1.56 GB.
+#[test]
+fn a_factor_over_the_memory_limit_is_refused_by_name() {
+    let len = 30_000;
+    let x: Vec<f64> = (0..len).map(|t| (t as f64 * 0.37).sin()).collect();
+    let design = Design::new(&Segments::whole(len), 12_000, MeanHandling::Demean);
+    let columns: Vec<Column<'_>> = (1..=12_000)
+        .map(|lag| Column::Lag { series: &x, lag })
+        .collect();
+    let target = Column::Lag { series: &x, lag: 0 };
+    let err =
+        NestedFactor::new(&columns, target, &design, "ARX(wide)", &|k| k.to_string()).unwrap_err();
+    assert_eq!(
+        err,
+        CausalityError::MemoryLimit {
+            model: "ARX(wide)".to_owned(),
+            structure: "a QR of 12001 columns in blocks of 4096 rows".to_owned(),
+            bytes: ((12_001usize + 4_096) * 12_001 * 8).to_string(),
+            limit: crate::MEMORY_LIMIT_BYTES,
+        }
+    );
+    assert!(
+        err.to_string().contains("causality::MEMORY_LIMIT_BYTES"),
+        "{err}"
+    );
+    // 4 001 columns stack 0.26 GB: under the limit.
+    assert!(check_qr_memory("ARX(narrow)", 4_001, 26_000).is_ok());
+    // Fewer rows than a block: the block is the rows. 10 000 columns over 5 000
+    // rows stack 1.13 GB, over 100 rows 0.81 GB.
+    assert!(check_qr_memory("ARX", 10_000, 5_000).is_err());
+    assert!(check_qr_memory("ARX", 10_000, 100).is_ok());
+}

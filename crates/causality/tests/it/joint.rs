@@ -163,3 +163,29 @@ fn too_short_for_the_joint_model_is_refused_with_the_count() {
     .unwrap_err();
     assert!(err.to_string().contains("joint ARX(3)"), "{err}");
 }
+
+/// A joint model too wide for memory (100 inputs at order 100: 10 100 columns,
+/// a 1.2 GB block of its QR) is refused by name before any lagged sum is formed.
+#[test]
+fn a_joint_model_over_the_memory_limit_is_refused_by_name() {
+    let inputs = 100;
+    let n = 10 * 100 * (1 + inputs) + 200;
+    let mut rng = ChaCha8Rng::seed_from_u64(25);
+    let x = white(&mut rng, n, 1.0);
+    let z: Vec<Vec<f64>> = (0..inputs).map(|_| white(&mut rng, n, 1.0)).collect();
+    let err = joint_lags(
+        &causality::Data::new(std::slice::from_ref(&x), &z),
+        &[vec![1; inputs]],
+        &NoiseReference::None,
+        &settings(100),
+        &VerdictSettings::default(),
+    )
+    .unwrap_err();
+    assert!(
+        matches!(err, causality::CausalityError::MemoryLimit { .. }),
+        "{err}"
+    );
+    let text = err.to_string();
+    assert!(text.contains("joint ARX(100) on 100 inputs"), "{text}");
+    assert!(text.contains("10102 columns"), "{text}");
+}

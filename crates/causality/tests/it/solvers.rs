@@ -350,3 +350,25 @@ fn gram_and_qr_p_values_agree_near_a_unit_root_at_large_n() {
         }
     }
 }
+
+/// A dead time of thousands of samples: the `gram` solver sums only the lags its
+/// designs use, and its statistics still equal QR's.
+#[test]
+fn gram_equals_qr_on_a_pair_with_a_long_dead_time() {
+    let (x, z) = simulate_arx(41, 12_000, &[0.6], &[0.5], 4_000, 0.3);
+    let data = Data::new(std::slice::from_ref(&x), std::slice::from_ref(&z));
+    let run = |solver| {
+        diagnose_lags(
+            &data,
+            &[vec![4_000]],
+            &NoiseReference::None,
+            &with(solver, MeanHandling::Intercept),
+        )
+        .unwrap()
+    };
+    let (gram, qr) = (run(Solver::Gram), run(Solver::Qr));
+    assert_eq!(gram.granger[0].sweep.solver, Solver::Gram, "no fallback");
+    assert_agree(&gram, &qr, "nominal lag 4 000");
+    // The input at lag 4 000 is seen by the paper windows (z(t − s)).
+    assert!(gram.granger[0].sweep.paper1.p_value[0] < 1e-10);
+}

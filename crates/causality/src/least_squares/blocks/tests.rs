@@ -100,7 +100,7 @@ impl JointLike {
         let series = std::iter::once(self.target.as_slice())
             .chain(self.inputs.iter().map(Vec::as_slice))
             .collect();
-        LaggedSums::new(series, self.order, &self.design)
+        LaggedSums::dense(series, self.order, &self.design)
     }
 
     fn left_out(&self, solver: Solver) -> BlocksLeftOut {
@@ -226,7 +226,7 @@ fn left_out_of_three(
         .into_iter()
         .map(|series| Column::Lag { series, lag: 0 })
         .collect();
-    let sums = LaggedSums::new(vec![&a, &b, &c, &target], 0, &design);
+    let sums = LaggedSums::dense(vec![&a, &b, &c, &target], 0, &design);
     let target = Column::Lag {
         series: &target,
         lag: 0,
