@@ -129,19 +129,16 @@ fn estimate_by(
         ),
     };
     let grid = dead_time_grid(start.dead_time, ts, settings.dead_time_span);
-    let fits: Vec<GridFit> = grid
-        .iter()
-        .map(|&dead_time| {
-            let all = 0..fixed.whitening.rows();
-            fit_at(
-                &fixed,
-                (start.gain, start.time_constant),
-                dead_time,
-                all,
-                settings,
-            )
-        })
-        .collect();
+    let fits: Vec<GridFit> = map_in_order(&grid, |&dead_time| {
+        let all = 0..fixed.whitening.rows();
+        fit_at(
+            &fixed,
+            (start.gain, start.time_constant),
+            dead_time,
+            all,
+            settings,
+        )
+    });
     Ok(conclude(&fixed, &start, channel, &fits, settings))
 }
 
@@ -170,6 +167,20 @@ pub(crate) fn check_sizes(
         });
     }
     Ok(())
+}
+
+/// `f` of every item, in order: on the current rayon pool with the `parallel`
+/// feature (each fit is independent, so the results are the same bit for bit).
+fn map_in_order<T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R + Sync + Send) -> Vec<R> {
+    #[cfg(feature = "parallel")]
+    {
+        use rayon::prelude::*;
+        items.par_iter().map(f).collect()
+    }
+    #[cfg(not(feature = "parallel"))]
+    {
+        items.iter().map(f).collect()
+    }
 }
 
 /// `θ̂ + k Ts` for `k = −span … span`, the negative ones left out.
@@ -606,7 +617,9 @@ fn conclude(
             })
         };
         let middle = rows / 2;
-        BiasCorrection::split_half(whole, [half(0..middle), half(middle..rows)], fixed.bounds)
+        let halves = map_in_order(&[0..middle, middle..rows], |rows| half(rows.clone()));
+        let [first, second] = <[_; 2]>::try_from(halves).expect("two halves");
+        BiasCorrection::split_half(whole, [first, second], fixed.bounds)
     } else {
         (whole, BiasCorrection::Off)
     };
