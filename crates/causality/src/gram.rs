@@ -31,6 +31,7 @@
 
 use faer::{Mat, Par};
 
+use crate::least_squares::within_memory_limit;
 use crate::sample::{Column, Design};
 
 /// The smallest pivot ratio `ρ_k = R_kk / √G_kk` the `gram` solver accepts. With
@@ -162,7 +163,7 @@ impl<'a> LaggedSums<'a> {
             .checked_mul(lags.len())?
             .checked_add(self.intercept.len().checked_mul(lags.len())?)?;
         let held = self.held.checked_add(added)?;
-        if held.checked_mul(std::mem::size_of::<f64>())? > crate::MEMORY_LIMIT_BYTES {
+        if !within_memory_limit(Some(held)) {
             return None;
         }
         self.held = held;
@@ -206,8 +207,8 @@ impl<'a> LaggedSums<'a> {
     /// lag or intercept these sums do not hold.
     fn resolve(&self, column: Column<'_>) -> Option<Resolved> {
         match column {
-            Column::Intercept(k) => (k < self.counts.len() && k < self.intercept.len())
-                .then_some(Resolved::Intercept(k)),
+            // Sums of an intercept exist for every row range or for none.
+            Column::Intercept(k) => (k < self.intercept.len()).then_some(Resolved::Intercept(k)),
             Column::Lag { series, lag } => {
                 let series = self.index_of(series)?;
                 let index = self.lags[series].binary_search(&lag).ok()?;

@@ -16,7 +16,9 @@ mod tests;
 
 pub(crate) use blocks::leave_each_block_out;
 pub use checks::{MEMORY_LIMIT_BYTES, SAMPLES_PER_REGRESSOR};
-pub(crate) use checks::{check_design, check_memory, check_samples, check_start, prepared};
+pub(crate) use checks::{
+    check_design, check_memory, check_samples, check_start, prepared, within_memory_limit,
+};
 pub use factor::RANK_TOLERANCE;
 pub(crate) use factor::{NestedFactor, check_qr_memory, nested_factor};
 pub use fit::{ArFit, ArSpec, ArxFit, ArxSpec, CovarianceEntry, InputLags, fit_ar, fit_arx};

@@ -17,6 +17,22 @@ fn explicit_columns(columns: &[Column<'_>], target: Column<'_>, design: &Design)
 }
 use crate::sample::{MeanHandling, Segments};
 
+/// Every entry of the row-major `gram` against the explicit product of the
+/// filled columns, to `tolerance` relative (absolute below 1).
+fn explicit_mismatch(gram: &[f64], filled: &[Vec<f64>], tolerance: f64) -> Option<String> {
+    let n = filled.len();
+    for i in 0..n {
+        for j in 0..n {
+            let want: f64 = filled[i].iter().zip(&filled[j]).map(|(a, b)| a * b).sum();
+            let got = gram[i * n + j];
+            if (got - want).abs() > tolerance * want.abs().max(1.0) {
+                return Some(format!("({i}, {j}): {got} against {want}"));
+            }
+        }
+    }
+    None
+}
+
 /// A deterministic, non-periodic series.
 fn series(len: usize, seed: f64) -> Vec<f64> {
     (0..len)
@@ -49,17 +65,7 @@ fn lagged_sums_give_the_explicit_gram_matrix() {
         let target = Column::Lag { series: &x, lag: 0 };
         let gram = sums.gram(&columns, target).expect("covered");
         let filled = explicit_columns(&columns, target, &design);
-        let n = filled.len();
-        for i in 0..n {
-            for j in 0..n {
-                let want: f64 = filled[i].iter().zip(&filled[j]).map(|(a, b)| a * b).sum();
-                let got = gram[i * n + j];
-                assert!(
-                    (got - want).abs() <= 1e-12 * want.abs().max(1.0),
-                    "{mean:?} ({i}, {j}): {got} against {want}"
-                );
-            }
-        }
+        assert_eq!(explicit_mismatch(&gram, &filled, 1e-12), None, "{mean:?}");
     }
 }
 
@@ -99,17 +105,8 @@ proptest::proptest! {
         let target = Column::Lag { series: &x, lag: 0 };
         let gram = sums.gram(&columns, target).expect("covered");
         let filled = explicit_columns(&columns, target, &design);
-        let n = filled.len();
-        for i in 0..n {
-            for j in 0..n {
-                let want: f64 = filled[i].iter().zip(&filled[j]).map(|(a, b)| a * b).sum();
-                let got = gram[i * n + j];
-                proptest::prop_assert!(
-                    (got - want).abs() <= 1e-11 * want.abs().max(1.0),
-                    "({}, {}): {} against {}", i, j, got, want
-                );
-            }
-        }
+        let mismatch = explicit_mismatch(&gram, &filled, 1e-11);
+        proptest::prop_assert!(mismatch.is_none(), "{}", mismatch.unwrap_or_default());
     }
 }
 
@@ -318,16 +315,37 @@ proptest::proptest! {
         let target = Column::Lag { series: &z, lag: z_lags[0] };
         let gram = sums.gram(&columns, target).expect("covered");
         let filled = explicit_columns(&columns, target, &design);
-        let n = filled.len();
-        for i in 0..n {
-            for j in 0..n {
-                let want: f64 = filled[i].iter().zip(&filled[j]).map(|(a, b)| a * b).sum();
-                let got = gram[i * n + j];
-                proptest::prop_assert!(
-                    (got - want).abs() <= 1e-11 * want.abs().max(1.0),
-                    "({}, {}): {} against {}", i, j, got, want
-                );
-            }
-        }
+        let mismatch = explicit_mismatch(&gram, &filled, 1e-11);
+        proptest::prop_assert!(mismatch.is_none(), "{}", mismatch.unwrap_or_default());
     }
+}
+
+/// Three series, their columns in every order (a later series' column before an
+/// earlier one's reads the table of that pair transposed): the explicit products.
+/// Without intercepts no intercept column is covered.
+#[test]
+fn three_series_in_any_column_order_give_the_explicit_gram_matrix() {
+    let len = 300;
+    let (a, b, c) = (series(len, 0.9), series(len, 1.7), series(len, 2.6));
+    let segments = Segments::new(vec![0..140, 150..300], len).unwrap();
+    let design = Design::new(&segments, 5, MeanHandling::Demean);
+    let sums = LaggedSums::new(
+        vec![(&a, vec![0, 2, 5]), (&b, vec![1, 3]), (&c, vec![0, 4, 5])],
+        &design,
+    )
+    .expect("small");
+    let lag = |series, lag| Column::Lag { series, lag };
+    let columns = [
+        lag(&c, 4),
+        lag(&b, 3),
+        lag(&a, 2),
+        lag(&c, 0),
+        lag(&b, 1),
+        lag(&a, 5),
+    ];
+    let target = lag(&c, 5);
+    let gram = sums.gram(&columns, target).expect("covered");
+    let filled = explicit_columns(&columns, target, &design);
+    assert_eq!(explicit_mismatch(&gram, &filled, 1e-12), None);
+    assert!(sums.gram(&[Column::Intercept(0)], target).is_none());
 }

@@ -16,6 +16,14 @@ pub const SAMPLES_PER_REGRESSOR: usize = 10;
 /// the limit fall back to the QR path, whose memory does not grow with the lags.
 pub const MEMORY_LIMIT_BYTES: usize = 1 << 30;
 
+/// Whether `elements` `f64`s (`None`: more than `usize` counts) fit in
+/// [`MEMORY_LIMIT_BYTES`]: the one test of every size checked against it.
+pub(crate) fn within_memory_limit(elements: Option<usize>) -> bool {
+    elements
+        .and_then(|e| e.checked_mul(std::mem::size_of::<f64>()))
+        .is_some_and(|bytes| bytes <= MEMORY_LIMIT_BYTES)
+}
+
 /// Refuses `model` when its `structure` of `elements` `f64`s (`None`: more than
 /// `usize` counts) would be over [`MEMORY_LIMIT_BYTES`].
 pub(crate) fn check_memory(
@@ -23,16 +31,16 @@ pub(crate) fn check_memory(
     structure: &dyn Fn() -> String,
     elements: Option<usize>,
 ) -> Result<(), CausalityError> {
-    let bytes = elements.and_then(|e| e.checked_mul(std::mem::size_of::<f64>()));
-    match bytes {
-        Some(bytes) if bytes <= MEMORY_LIMIT_BYTES => Ok(()),
-        _ => Err(CausalityError::MemoryLimit {
-            model: model.to_owned(),
-            structure: structure(),
-            bytes: bytes.map_or_else(|| "more than usize::MAX".to_owned(), |b| b.to_string()),
-            limit: MEMORY_LIMIT_BYTES,
-        }),
+    if within_memory_limit(elements) {
+        return Ok(());
     }
+    let bytes = elements.and_then(|e| e.checked_mul(std::mem::size_of::<f64>()));
+    Err(CausalityError::MemoryLimit {
+        model: model.to_owned(),
+        structure: structure(),
+        bytes: bytes.map_or_else(|| "more than usize::MAX".to_owned(), |b| b.to_string()),
+        limit: MEMORY_LIMIT_BYTES,
+    })
 }
 
 /// `L ≥` the longest lag of the model.

@@ -25,7 +25,7 @@ use faer::linalg::qr::no_pivoting::factor::{
 use faer::{Mat, Par};
 use std::ops::Range;
 
-use super::check_memory;
+use super::{check_memory, within_memory_limit};
 use crate::error::CausalityError;
 use crate::gram::{LaggedSums, cholesky_factor};
 use crate::sample::{Column, Design};
@@ -136,8 +136,7 @@ impl NestedFactor {
         design: &Design,
     ) -> Option<Self> {
         let width = columns.len() + 1;
-        let square = width.checked_mul(width)?;
-        if square.checked_mul(std::mem::size_of::<f64>())? > crate::MEMORY_LIMIT_BYTES {
+        if !within_memory_limit(width.checked_mul(width)) {
             return None;
         }
         let gram = sums.gram(columns, target)?;

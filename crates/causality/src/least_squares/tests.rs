@@ -148,3 +148,17 @@ fn a_factor_over_the_memory_limit_is_refused_by_name() {
     assert!(check_qr_memory("ARX", 10_000, 5_000).is_err());
     assert!(check_qr_memory("ARX", 10_000, 100).is_ok());
 }
+
+/// The one size test: exactly the limit fits, one `f64` more does not, and a
+/// count past `usize` does not; a Gram matrix of 11 585² entries fits, 11 586²
+/// not (so [`NestedFactor::from_lagged_sums`] leaves that design to QR).
+#[test]
+fn the_memory_limit_is_exact_at_its_boundary() {
+    let most = crate::MEMORY_LIMIT_BYTES / 8;
+    assert!(within_memory_limit(Some(most)));
+    assert!(!within_memory_limit(Some(most + 1)));
+    assert!(!within_memory_limit(None));
+    assert!(!within_memory_limit(Some(usize::MAX / 4)));
+    assert!(within_memory_limit(Some(11_585 * 11_585)));
+    assert!(!within_memory_limit(Some(11_586 * 11_586)));
+}
