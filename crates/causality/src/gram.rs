@@ -174,10 +174,18 @@ impl<'a> LaggedSums<'a> {
         let q = self.series.len() - 1;
         for p in 0..=q {
             let mut m = vec![0.0; self.lags[p].len() * self.lags[q].len()];
+            let lags = (&self.lags[p][..], &self.lags[q][..]);
+            let entries = entries_by_difference(lags, p == q);
             for rows in &self.rows {
                 let (first, second) = (self.series[p], self.series[q]);
-                let lags = (&self.lags[p][..], &self.lags[q][..]);
-                add_cross((first, second), lags, rows.clone(), p == q, &mut m);
+                add_cross(
+                    (first, second),
+                    lags,
+                    &entries,
+                    rows.clone(),
+                    p == q,
+                    &mut m,
+                );
             }
             self.cross.push(m);
         }
@@ -272,9 +280,30 @@ impl<'a> LaggedSums<'a> {
     }
 }
 
+/// `(d, i, j)`, `d = B[j] − A[i]`, of every entry of the table of lags `(A, B)`
+/// (with `same`, `A` is `B`: only `B[j] ≥ A[i]`), sorted by lag difference and
+/// then by lag (`A` ascends): the order [`add_cross`] sums them in, the same for
+/// every row range.
+fn entries_by_difference(
+    (first, second): (&[usize], &[usize]),
+    same: bool,
+) -> Vec<(isize, usize, usize)> {
+    let mut entries = Vec::with_capacity(first.len() * second.len());
+    for (i, &a) in first.iter().enumerate() {
+        for (j, &b) in second.iter().enumerate() {
+            if !same || b >= a {
+                entries.push((b as isize - a as isize, i, j));
+            }
+        }
+    }
+    entries.sort_unstable();
+    entries
+}
+
 /// Adds `Σ_{t ∈ rows} p(t − A[i]) q(t − B[j])` to `m[i·|B| + j]` for the lags
-/// `(A, B)` of the series `(p, q)`; with `same` (`p` is `q`, `A` is `B`) only
-/// `B[j] ≥ A[i]` is summed and mirrored.
+/// `(A, B)` of the series `(p, q)` and the `entries` of
+/// [`entries_by_difference`]; with `same` (`p` is `q`, `A` is `B`) each entry
+/// `B[j] ≥ A[i]` is mirrored.
 ///
 /// The entries of one lag difference `d = b − a` are one running sum: a dot
 /// product at `a = max(0, −d)` and one step per lag from there (add `f(r₀ − a)`,
@@ -285,22 +314,13 @@ impl<'a> LaggedSums<'a> {
 fn add_cross(
     (p, q): (&[f64], &[f64]),
     (first, second): (&[usize], &[usize]),
+    entries: &[(isize, usize, usize)],
     rows: std::ops::Range<usize>,
     same: bool,
     m: &mut [f64],
 ) {
     let width = second.len();
     let (r0, r1) = (rows.start, rows.end);
-    // (d, i, j) of every entry, by lag difference and then by lag (`first` ascends).
-    let mut entries: Vec<(isize, usize, usize)> = Vec::with_capacity(first.len() * width);
-    for (i, &a) in first.iter().enumerate() {
-        for (j, &b) in second.iter().enumerate() {
-            if !same || b >= a {
-                entries.push((b as isize - a as isize, i, j));
-            }
-        }
-    }
-    entries.sort_unstable();
     for group in entries.chunk_by(|x, y| x.0 == y.0) {
         let d = group[0].0;
         let mut a = (-d).max(0) as usize;
