@@ -48,6 +48,7 @@ pub fn prepare(
         // The grid replaces the rows: the ds CSV gives each sample's grid time
         // (model time units) beside the line of the row at or before it.
         recorded.time_name = Some("grid_time".to_owned());
+        recorded.notes.push(resample_note(resample, model));
         let names: Vec<&str> = model
             .input_names
             .iter()
@@ -78,6 +79,66 @@ pub fn prepare(
         window,
         record,
     })
+}
+
+/// What resampling did, in one note: rows moved, made and unused, and how the
+/// made samples were filled.
+fn resample_note(report: &scenarios::ResampleReport, model: &ModelSpec) -> String {
+    let mut note = format!(
+        "put on the model's grid ([data] resample = \"{}\"): {} rows → {} samples, {} made \
+         ({:.1} %), {} gaps longer than max_gap = {}",
+        match report.method {
+            scenarios::Resample::Hold => "hold",
+            _ => "linear",
+        },
+        report.rows,
+        report.samples,
+        report.interpolated,
+        100.0 * report.interpolated as f64 / report.samples.max(1) as f64,
+        report.gaps,
+        report.max_gap
+    );
+    if report.moved_rows > 0 {
+        note.push_str(&format!(
+            "; {} rows taken as the sample of their nearest grid time (moved by up to {:.3} \
+             time units)",
+            report.moved_rows, report.largest_move
+        ));
+    }
+    if report.unused_rows > 0 {
+        note.push_str(&format!(
+            "; {} rows not used (another row was nearer their grid time)",
+            report.unused_rows
+        ));
+    }
+    if report.interpolated > 0 && report.method == scenarios::Resample::Linear {
+        note.push_str(
+            "; made samples: each input its conditional expectation given its observed \
+             samples (an AR model fitted to them), each output the model's path plus the line \
+             of its residual",
+        );
+        match &report.input_feedback {
+            Some(scenarios::InputFeedback::None { smallest_p }) => note.push_str(&format!(
+                "; no output's past predicts an input (smallest p = {smallest_p:.2}), so the \
+                 fill is sound for the tests"
+            )),
+            Some(scenarios::InputFeedback::Found {
+                input,
+                output,
+                p_value,
+            }) => {
+                let name =
+                    |names: &[String], k: usize| names.get(k - 1).cloned().unwrap_or_default();
+                note.push_str(&format!(
+                    "; {}'s past predicts {} (p = {p_value:.1e}: a controller in the loop)",
+                    name(&model.output_names, *output),
+                    name(&model.input_names, *input)
+                ));
+            }
+            _ => note.push_str("; the inputs could not be tested for feedback"),
+        }
+    }
+    note
 }
 
 /// `verdict` unless its output already has one.

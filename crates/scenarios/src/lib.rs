@@ -38,10 +38,10 @@ pub use format::{
     SimulationSettings, TABLES_HELP, TimeFormat, builtin, find_builtin, sample_at, time_zone,
 };
 pub use recorded::{
-    GAP_FACTOR, INTERVAL_TOLERANCE, IRREGULAR_FACTOR, MAX_GAP_SAMPLE_TIMES, MAX_INTERPOLATED_SHARE,
-    RecordOptions, RecordReport, RecordedData, Resample, ResampleReport, RowsLost, ScreenOutcome,
-    ScreenVerdicts, SegmentReport, UntestedOutput, grid_record, interpolation_verdicts,
-    resample_record, screen_record, screen_settings, segment_record,
+    GAP_FACTOR, INTERVAL_TOLERANCE, IRREGULAR_FACTOR, InputFeedback, MAX_GAP_SAMPLE_TIMES,
+    MAX_INTERPOLATED_SHARE, RecordOptions, RecordReport, RecordedData, Resample, ResampleReport,
+    RowsLost, ScreenOutcome, ScreenVerdicts, SegmentReport, UntestedOutput, grid_record,
+    interpolation_verdicts, resample_record, screen_record, screen_settings, segment_record,
 };
 pub use report::{
     ChannelName, EstimateOptions, EstimateRow, EstimateRule, EstimatesReport, FilesReport,

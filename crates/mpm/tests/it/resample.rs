@@ -1,12 +1,14 @@
 //! Issue 22: exports whose stamps are not the controller's grid — compressed
 //! (irregular) stamps, ±20 s jitter, missing rows — read with `[data] resample =
-//! "linear"`. Measured here: filling 10 % of the samples (or every one, for
-//! jitter) puts `−G (u_grid − u_true)` into `ds`, and the Granger tests then
-//! locate healthy channels in every seed. So a file whose interpolated share is
-//! above `[data] max_interpolated_share` (1 %) gets no confident location —
-//! `ambiguous`, with a note — while a few missing rows (0.5 %) are filled and
-//! the wrong channel is located as on the complete file. Without `resample` the
-//! same files are refused with a message naming the key.
+//! "linear"`. Each row is the sample of its nearest grid time (jitter costs
+//! nothing); a made sample is filled with the input's conditional expectation
+//! and the model's path plus the residual's line. Measured here: on an open-loop
+//! 3 × 3 unit the wrong channel is located exactly in 10 of 10 seeds of each
+//! export and a healthy plant gets nothing — where straight lines located
+//! healthy channels in 10 of 10. Under a controller (the Wood-Berry column under
+//! MPC) the inputs follow the outputs, the fill is not sound, and a file with
+//! more than 1 % made gets no confident location. Without `resample` the same
+//! files are refused with a message naming the key.
 
 use std::path::Path;
 
@@ -97,10 +99,12 @@ fn reports(dir: &Path, export: Export, wrong: Option<(usize, usize, f64)>) -> Ve
     for report in &reports {
         let resampled = &report["segments"]["data"]["resampled"];
         assert_eq!(resampled["method"], "linear", "{resampled}");
-        assert!(
-            resampled["interpolated"].as_u64().unwrap() > 0,
-            "{resampled}"
-        );
+        // Jittered rows are moved to their grid times; the others leave samples to make.
+        let changed = match export {
+            Export::Jitter => resampled["moved_rows"].as_u64().unwrap(),
+            _ => resampled["interpolated"].as_u64().unwrap(),
+        };
+        assert!(changed > 0, "{resampled}");
     }
     reports
 }
@@ -118,31 +122,112 @@ fn wald_verdict(report: &Value, output: u64) -> String {
 }
 
 #[test]
-fn heavily_filled_exports_give_no_confident_location() {
+fn heavily_filled_open_loop_exports_locate_the_wrong_channel_and_a_healthy_plant_nothing() {
     let dir = tempfile::tempdir().unwrap();
     setup(dir.path());
     let mut failures = Vec::new();
     for export in HEAVY {
-        for wrong in [Some((1, 2, 2.0)), None] {
-            for report in reports(dir.path(), export, wrong) {
-                let found = located(&report, "granger_wald");
-                if !found.is_empty() {
-                    failures.push(format!("{export:?}, wrong {wrong:?}: located {found:?}"));
+        let wrong: Vec<Vec<String>> = reports(dir.path(), export, Some((1, 2, 2.0)))
+            .iter()
+            .map(|r| {
+                let notes = r["notes"].to_string();
+                assert!(notes.contains("put on the model's grid"), "{notes}");
+                let made = r["segments"]["data"]["resampled"]["interpolated"].as_u64();
+                if made > Some(0) {
+                    assert!(
+                        notes.contains("no output's past predicts an input"),
+                        "{notes}"
+                    );
                 }
-                let notes = report["notes"].to_string();
-                if !notes.contains("max_interpolated_share") {
-                    failures.push(format!("{export:?}: no note on the interpolated share"));
-                }
-                if wrong.is_some() && wald_verdict(&report, 2) != "ambiguous" {
-                    failures.push(format!(
-                        "{export:?}: G23 is {:?}, not ambiguous",
-                        wald_verdict(&report, 2)
-                    ));
-                }
-            }
+                located(r, "granger_wald")
+            })
+            .collect();
+        let exact = wrong.iter().filter(|l| l.as_slice() == ["G23"]).count();
+        if exact < 9 {
+            failures.push(format!(
+                "{export:?}: G23 exactly in {exact} of 10: {wrong:?}"
+            ));
+        }
+        let healthy: Vec<Vec<String>> = reports(dir.path(), export, None)
+            .iter()
+            .map(|r| located(r, "granger_wald"))
+            .collect();
+        if !healthy.iter().all(Vec::is_empty) {
+            failures.push(format!("{export:?}, healthy: located {healthy:?}"));
         }
     }
     assert!(failures.is_empty(), "{failures:#?}");
+}
+
+/// The Wood-Berry model (the paper's), resampled linearly.
+const WOOD_BERRY: &str = "name = \"wb\"\nsample_time = 1.0\n[model]\ninputs = [\"u1\", \"u2\"]\n\
+     outputs = [\"y1\", \"y2\"]\ngain = [[12.8, -18.9], [6.6, -19.4]]\n\
+     tau = [[16.7, 21.0], [10.9, 14.4]]\ndelay = [[1.0, 3.0], [7.0, 3.0]]\n\
+     [noise]\nar = [[0.8], [0.9]]\nvariance = [1.0, 1.0]\n[data]\nresample = \"linear\"\n";
+
+#[test]
+fn under_a_controller_a_heavily_filled_file_gets_no_confident_location() {
+    let dir = tempfile::tempdir().unwrap();
+    let model = dir.path().join("model.toml");
+    std::fs::write(&model, WOOD_BERRY).unwrap();
+    for (seed, baseline) in [(3u64, false), (4, true)] {
+        let sim = dir.path().join(format!("sim-{seed}.csv"));
+        let mut args = vec![
+            "simulate",
+            "wood-berry-g21-gain",
+            "--samples",
+            "5000",
+            "--out",
+            path(&sim),
+        ];
+        let seed_text = seed.to_string();
+        args.extend(["--seed", &seed_text]);
+        if baseline {
+            args.push("--baseline");
+        }
+        let out = mpm(&args);
+        assert!(out.status.success(), "{}", stderr(&out));
+        // The burn-in dropped, 10 % of the rows missing.
+        let text = std::fs::read_to_string(&sim).unwrap();
+        let mut lines = text.lines();
+        let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+        let at = |name: &str| header.iter().position(|h| *h == name).unwrap();
+        let keep = [at("t"), at("u1"), at("u2"), at("y1"), at("y2")];
+        let mut rng = Uniform(seed);
+        let mut csv = String::from("t,u1,u2,y1,y2\n");
+        for (k, line) in lines.enumerate().skip(500) {
+            if k > 500 && rng.next() < 0.1 {
+                continue;
+            }
+            let cells: Vec<&str> = line.split(',').collect();
+            let row: Vec<&str> = keep.iter().map(|&c| cells[c]).collect();
+            csv.push_str(&row.join(","));
+            csv.push('\n');
+        }
+        let data = dir.path().join(format!("gappy-{seed}.csv"));
+        std::fs::write(&data, csv).unwrap();
+        let out = mpm(&[
+            "diagnose",
+            "--model",
+            path(&model),
+            "--data",
+            path(&data),
+            "--json",
+        ]);
+        assert!(out.status.success(), "{}", stderr(&out));
+        let report: Value = serde_json::from_slice(&out.stdout).unwrap();
+        let feedback = &report["segments"]["data"]["resampled"]["input_feedback"];
+        assert_eq!(feedback["kind"], "found", "{feedback}");
+        assert!(located(&report, "granger_wald").is_empty(), "{report:#}");
+        for v in report["verdicts"]["granger_wald"].as_array().unwrap() {
+            assert_ne!(v["verdict"], "located", "{v}");
+        }
+        let notes = report["notes"].to_string();
+        assert!(
+            notes.contains("a controller in the loop") && notes.contains("max_interpolated_share"),
+            "{notes}"
+        );
+    }
 }
 
 #[test]

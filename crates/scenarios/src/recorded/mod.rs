@@ -22,6 +22,8 @@ use crate::error::ScenarioError;
 use crate::format::ModelSpec;
 use crate::window::Window;
 
+mod fill;
+pub use fill::InputFeedback;
 mod resample;
 mod screen;
 mod stamps;

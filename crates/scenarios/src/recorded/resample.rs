@@ -12,6 +12,7 @@
 
 use serde::Serialize;
 
+use super::fill::InputFeedback;
 use super::screen::UntestedOutput;
 use super::{RecordedData, data_error};
 use crate::error::ScenarioError;
@@ -47,13 +48,18 @@ impl Resample {
 pub const MAX_GAP_SAMPLE_TIMES: f64 = 5.0;
 
 /// Default of `[data] max_interpolated_share`: above this share of grid samples
-/// made (not on a stamp) in an output's column or in any input's, the output gets
-/// no confident location. Measured (`crates/mpm/tests/it/resample.rs`): the
-/// interpolation error of an input, `u_grid − u_true`, reaches `ds` through the
-/// model as `−G (u_grid − u_true)`, a function of the input's own history, which
-/// the Granger tests read as causality: 10 % missing rows filled linearly, ±20 s
-/// jitter on one-minute rows or compressed stamps located healthy channels in
-/// 10 of 10 seeds.
+/// made (no row at their grid time) in an output's column or in any input's, the
+/// output gets no confident location — unless the grid is `linear` and no
+/// output's past predicts an input ([`InputFeedback::None`]): then the fill is
+/// the inputs' conditional expectation and the model's path (`fill.rs`), and
+/// the tests are sound on it. Measured (`crates/mpm/tests/it/resample.rs`): the
+/// error of a fill, `u_grid − u_true`, reaches `ds` through the model as
+/// `−G (u_grid − u_true)`; straight lines between rows (10 % missing rows,
+/// compressed stamps) located healthy channels in 10 of 10 seeds of an
+/// open-loop 3 × 3 unit, the conditional fill in none. Under feedback (the
+/// Wood-Berry column under MPC, 10 % missing rows) an input depends on the
+/// outputs as well, and even the conditional fill put healthy channels among
+/// the candidates of every seed.
 pub const MAX_INTERPOLATED_SHARE: f64 = 0.01;
 
 /// A grid time within this fraction of a sample time of a row's stamp is that
@@ -78,6 +84,15 @@ pub struct ResampleReport {
     pub interpolated_per_column: Vec<usize>,
     /// Steps longer than `max_gap` (each breaks a segment).
     pub gaps: usize,
+    /// Rows taken as the sample of a grid time off their stamp (jitter).
+    pub moved_rows: usize,
+    /// The largest such move, in the model's time unit (at most half a sample time).
+    pub largest_move: f64,
+    /// Rows not used: another row was nearer their grid time.
+    pub unused_rows: usize,
+    /// `linear` with samples made: whether the outputs' past predicts an input
+    /// (the input fill is sound only when not); `None` for `hold` or nothing made.
+    pub input_feedback: Option<InputFeedback>,
 }
 
 /// `record` put on the grid when `[data] resample` asks for it (`None` for
@@ -94,7 +109,24 @@ pub fn grid_record(
                 .data
                 .max_gap
                 .unwrap_or(MAX_GAP_SAMPLE_TIMES * sample_time);
-            resample_record(record, sample_time, method, max_gap).map(Some)
+            let mut grid = on_grid(record, sample_time, method, max_gap)?;
+            if method == Resample::Linear && grid.report.interpolated > 0 {
+                let time = grid.data.time.as_deref().unwrap_or_default();
+                let runs = contiguous_runs(time, sample_time);
+                super::fill::refill(
+                    &model.matrix.discretize(),
+                    &mut grid.data.inputs,
+                    &mut grid.data.outputs,
+                    &grid.observed,
+                    &runs,
+                );
+                grid.report.input_feedback = Some(super::fill::input_feedback(
+                    &grid.data.inputs,
+                    &grid.data.outputs,
+                    &runs,
+                ));
+            }
+            Ok(Some((grid.data, grid.report)))
         }
     }
 }
@@ -108,15 +140,32 @@ pub fn interpolation_verdicts(
     outputs: usize,
     max_share: f64,
 ) -> Vec<UntestedOutput> {
+    let feedback = match &report.input_feedback {
+        Some(InputFeedback::None { .. }) if report.method == Resample::Linear => return Vec::new(),
+        Some(InputFeedback::Found {
+            input,
+            output,
+            p_value,
+        }) => format!(
+            " — and the inputs follow the outputs' past ({} on {}: p = {p_value:.1e}; a \
+             controller in the loop), so an input's fill depends on the outputs too",
+            names.get(input - 1).copied().unwrap_or("an input"),
+            names
+                .get(names.len().saturating_sub(outputs) + output - 1)
+                .copied()
+                .unwrap_or("an output"),
+        ),
+        _ => String::new(),
+    };
     let n_u = names.len().saturating_sub(outputs);
     let share = |c: usize| report.interpolated_per_column[c] as f64 / report.samples.max(1) as f64;
     let over = |c: usize| share(c) > max_share;
     let why = |c: usize, whom: &str| {
         format!(
             "{:.1} % of {}'s grid samples are interpolated or held (more than [data] \
-             max_interpolated_share = {} %){whom}: an interpolation error reaches ds as a \
-             function of the input's history, which the tests read as causality; no verdict \
-             on it is `located`",
+             max_interpolated_share = {} %){whom}: a fill's error reaches ds as a \
+             function of the data's history, which the tests read as causality{feedback}; \
+             no verdict on it is `located`",
             100.0 * share(c),
             names[c],
             100.0 * max_share
@@ -142,16 +191,40 @@ pub fn interpolation_verdicts(
 /// The longest record the grid may hold (as for simulations).
 const MAX_GRID_SAMPLES: usize = crate::format::MAX_SIMULATED_SAMPLES;
 
-/// `record` on the grid of `sample_time` (grid times `g · sample_time`, the
-/// first at or after the first stamp). `record.time` must be present and
-/// increasing. A grid sample's line is the line of the row at or before it; it has
-/// no `time_text` (its stamp is the grid time, quoted as a number).
+/// The rows on the grid, and which grid samples are a row's own.
+struct Grid {
+    data: RecordedData,
+    report: ResampleReport,
+    /// `observed[k]`: grid sample k is a row's (its values copied, not made).
+    observed: Vec<bool>,
+}
+
+/// `record` on the grid of `sample_time` (grid times `g · sample_time`). Each
+/// row is the sample of its nearest grid time — a row within half a sample time
+/// of a grid time is that grid time's sample (a historian's scan jitter); of
+/// two rows nearest one grid time, the nearer is kept (the earlier on a tie),
+/// the other counted in `unused_rows`. The grid times between two kept rows at
+/// most `max_gap` apart are filled (`Linear`: on the line between the two rows'
+/// grid samples; `Hold`: the earlier row's); a longer step is a gap.
+/// `record.time` must be present and increasing. A grid sample's line is the
+/// line of the kept row at or before it; it has no `time_text` (its stamp is
+/// the grid time, quoted as a number). The values are the rows' or their lines:
+/// [`grid_record`] refills the made samples of a linear grid for the tests.
 pub fn resample_record(
     record: &RecordedData,
     sample_time: f64,
     method: Resample,
     max_gap: f64,
 ) -> Result<(RecordedData, ResampleReport), ScenarioError> {
+    on_grid(record, sample_time, method, max_gap).map(|grid| (grid.data, grid.report))
+}
+
+fn on_grid(
+    record: &RecordedData,
+    sample_time: f64,
+    method: Resample,
+    max_gap: f64,
+) -> Result<Grid, ScenarioError> {
     let Some(time) = record.time.as_deref() else {
         return Err(data_error(
             "[data] resample needs a time column: the file has none".to_owned(),
@@ -203,30 +276,32 @@ pub fn resample_record(
             record.lines[r], time[r]
         )));
     }
-    // The first grid index at or after `t`.
-    let first_at = |t: f64| ((t - tolerance) / sample_time).ceil();
-    // The grid indices `from..to` row `r` makes, and the row after it unless a
-    // gap follows: up to (not at) the next row's stamp; for the last row and a
-    // row before a gap, only a grid time on its own stamp.
-    let span = |r: usize| -> (f64, f64, Option<usize>) {
-        let from = first_at(time[r]);
-        let next = (r + 1 < rows && time[r + 1] - time[r] <= max_gap).then_some(r + 1);
-        let to = match next {
-            Some(b) => first_at(time[b]),
-            None if from * sample_time - time[r] <= tolerance => from + 1.0,
-            None => from,
-        };
-        (from, to.max(from), next)
+    let index = |r: usize| (time[r] / sample_time).round();
+    let shift = |r: usize| (time[r] - index(r) * sample_time).abs();
+    // The kept rows: one per grid index, the nearest.
+    let mut kept: Vec<usize> = Vec::with_capacity(rows);
+    for r in 0..rows {
+        match kept.last_mut() {
+            Some(last) if index(*last) == index(r) => {
+                if shift(r) < shift(*last) {
+                    *last = r;
+                }
+            }
+            _ => kept.push(r),
+        }
+    }
+    // The kept row after `kept[k]`, unless a gap follows.
+    let next = |k: usize| {
+        kept.get(k + 1)
+            .copied()
+            .filter(|&b| time[b] - time[kept[k]] <= max_gap)
     };
     // Count first: the grid of a sparse record can be much longer than it.
-    let samples: f64 = (0..rows)
-        .map(|r| {
-            let (from, to, _) = span(r);
-            to - from
-        })
+    let samples: f64 = (0..kept.len())
+        .map(|k| next(k).map_or(1.0, |b| index(b) - index(kept[k])))
         .sum();
-    let gaps = (1..rows)
-        .filter(|&r| time[r] - time[r - 1] > max_gap)
+    let gaps = (0..kept.len().saturating_sub(1))
+        .filter(|&k| next(k).is_none())
         .count();
     if samples > MAX_GRID_SAMPLES as f64 {
         return Err(data_error(format!(
@@ -236,6 +311,7 @@ pub fn resample_record(
     }
     let capacity = samples as usize;
     let mut grid_time = Vec::with_capacity(capacity);
+    let mut observed = Vec::with_capacity(capacity);
     let mut out = RecordedData {
         time: None,
         // Grid times are quoted as the numbers of `time` (model time units).
@@ -252,29 +328,35 @@ pub fn resample_record(
         interpolated: 0,
         interpolated_per_column: vec![0; columns.len()],
         gaps,
+        moved_rows: kept.iter().filter(|&&r| shift(r) > tolerance).count(),
+        largest_move: kept.iter().map(|&r| shift(r)).fold(0.0, f64::max),
+        unused_rows: rows - kept.len(),
+        input_feedback: None,
     };
     let n_u = record.inputs.len();
-    for r in 0..rows {
-        let t_a = time[r];
-        let (from, to, next) = span(r);
+    for k in 0..kept.len() {
+        let a = kept[k];
+        let from = index(a);
+        let b = next(k);
+        let to = b.map_or(from + 1.0, index);
         let mut g = from;
         while g < to {
-            let t = g * sample_time;
-            let on_a = (t - t_a).abs() <= tolerance;
-            grid_time.push(t);
-            out.lines.push(record.lines[r]);
-            if !on_a {
+            let own = g == from;
+            grid_time.push(g * sample_time);
+            observed.push(own);
+            out.lines.push(record.lines[a]);
+            if !own {
                 report.interpolated += 1;
             }
             for (c, column) in columns.iter().enumerate() {
-                let value = match (on_a, method, next) {
+                let value = match (own, method, b) {
                     (false, Resample::Linear, Some(b)) => {
-                        let w = (t - t_a) / (time[b] - t_a);
-                        column[r] + w * (column[b] - column[r])
+                        let w = (g - from) / (index(b) - from);
+                        column[a] + w * (column[b] - column[a])
                     }
-                    _ => column[r],
+                    _ => column[a],
                 };
-                if !on_a && value.is_finite() {
+                if !own && value.is_finite() {
                     report.interpolated_per_column[c] += 1;
                 }
                 if c < n_u {
@@ -288,7 +370,27 @@ pub fn resample_record(
     }
     out.time = Some(grid_time);
     report.samples = out.lines.len();
-    Ok((out, report))
+    Ok(Grid {
+        data: out,
+        report,
+        observed,
+    })
+}
+
+/// The grid's stretches of consecutive grid times (a gap ends one).
+fn contiguous_runs(time: &[f64], sample_time: f64) -> Vec<std::ops::Range<usize>> {
+    let mut runs = Vec::new();
+    let mut start = 0;
+    for k in 1..time.len() {
+        if time[k] - time[k - 1] > 1.5 * sample_time {
+            runs.push(start..k);
+            start = k;
+        }
+    }
+    if start < time.len() {
+        runs.push(start..time.len());
+    }
+    runs
 }
 
 #[cfg(test)]
@@ -311,33 +413,58 @@ mod tests {
     }
 
     #[test]
-    fn jittered_stamps_are_put_on_the_grid_by_the_line_between_rows() {
-        // u = 2 t at every stamp: on the grid the line gives exactly 2 g.
-        let time = [0.2, 0.9, 2.1, 3.0];
-        let u: Vec<f64> = time.iter().map(|t| 2.0 * t).collect();
+    fn jittered_stamps_are_the_samples_of_their_nearest_grid_times() {
+        // Each row within half a sample of a grid time is that sample, copied.
+        let time = [0.2, 0.9, 2.1, 3.0, 3.6];
+        let u = [1.0, 5.0, 7.0, 9.0, 11.0];
         let (grid, report) =
             resample_record(&record(&time, &u), 1.0, Resample::Linear, 5.0).unwrap();
-        assert_eq!(grid.time.as_deref(), Some(&[1.0, 2.0, 3.0][..]));
-        for (got, want) in grid.inputs[0].iter().zip([2.0, 4.0, 6.0]) {
-            assert!((got - want).abs() < 1e-12, "{got} {want}");
-        }
-        assert!(same(grid.outputs[0][1], -grid.inputs[0][1]));
-        // g = 1 and 2 lie after the row of line 3 (t = 0.9); g = 3 is line 5's.
-        assert_eq!(grid.lines, [3, 3, 5]);
-        assert_eq!(report.samples, 3);
-        assert_eq!(report.rows, 4);
-        assert_eq!(report.interpolated, 2);
-        assert_eq!(report.interpolated_per_column, [2, 2]);
+        assert_eq!(grid.time.as_deref(), Some(&[0.0, 1.0, 2.0, 3.0, 4.0][..]));
+        assert_eq!(grid.inputs[0], u);
+        assert_eq!(grid.lines, [2, 3, 4, 5, 6]);
+        assert_eq!(report.samples, 5);
+        assert_eq!(report.interpolated, 0);
+        assert_eq!(report.moved_rows, 4);
+        assert!(
+            (report.largest_move - 0.4).abs() < 1e-12,
+            "{}",
+            report.largest_move
+        );
+        assert_eq!(report.unused_rows, 0);
         assert_eq!(report.gaps, 0);
     }
 
     #[test]
+    fn of_two_rows_nearest_one_grid_time_the_nearer_is_kept() {
+        // 0.8 and 1.1 both round to 1: 1.1 is nearer; 2.4 and 2.6 round to 2
+        // and 3.
+        let time = [0.0, 0.8, 1.1, 2.4, 2.6];
+        let u = [0.0, 8.0, 11.0, 24.0, 26.0];
+        let (grid, report) =
+            resample_record(&record(&time, &u), 1.0, Resample::Linear, 5.0).unwrap();
+        assert_eq!(grid.inputs[0], [0.0, 11.0, 24.0, 26.0]);
+        assert_eq!(grid.lines, [2, 4, 5, 6]);
+        assert_eq!(report.unused_rows, 1);
+        // 0.625 and 1.375 are equally near 1: the earlier row is kept.
+        let (grid, report) = resample_record(
+            &record(&[0.0, 0.625, 1.375, 2.0], &[0.0, 1.0, 2.0, 3.0]),
+            1.0,
+            Resample::Hold,
+            5.0,
+        )
+        .unwrap();
+        assert_eq!(grid.inputs[0], [0.0, 1.0, 3.0]);
+        assert_eq!(report.unused_rows, 1);
+    }
+
+    #[test]
     fn hold_takes_the_row_at_or_before_each_grid_time() {
-        let time = [0.2, 0.9, 2.1, 3.0];
+        let time = [0.0, 1.0, 4.0, 5.0];
         let u = [1.0, 5.0, 7.0, 9.0];
         let (grid, report) = resample_record(&record(&time, &u), 1.0, Resample::Hold, 5.0).unwrap();
-        assert_eq!(grid.inputs[0], [5.0, 5.0, 9.0]);
+        assert_eq!(grid.inputs[0], [1.0, 5.0, 5.0, 5.0, 7.0, 9.0]);
         assert_eq!(report.interpolated, 2);
+        assert_eq!(grid.lines, [2, 3, 3, 3, 4, 5]);
     }
 
     #[test]
@@ -365,20 +492,20 @@ mod tests {
 
     #[test]
     fn a_missing_cell_stays_missing_and_is_not_counted() {
-        let time = [0.0, 1.5, 3.0];
+        let time = [0.0, 2.0, 4.0];
         let u = [0.0, f64::NAN, 3.0];
         let (grid, report) =
             resample_record(&record(&time, &u), 1.0, Resample::Linear, 5.0).unwrap();
-        // g = 1 lies between 0 and the NaN row, g = 2 after it: both missing.
+        // g = 1 lies between 0 and the NaN row, g = 2 is it, g = 3 after it: missing.
         assert!(same(grid.inputs[0][0], 0.0));
-        assert!(grid.inputs[0][1].is_nan() && grid.inputs[0][2].is_nan());
-        assert!(same(grid.inputs[0][3], 3.0));
+        assert!(grid.inputs[0][1..4].iter().all(|v| v.is_nan()));
+        assert!(same(grid.inputs[0][4], 3.0));
         assert_eq!(report.interpolated, 2);
         assert_eq!(report.interpolated_per_column, [0, 0]);
-        // Held, g = 1 is the row at 0 (finite), g = 2 the NaN row's.
+        // Held, g = 1 is the row at 0 (finite), g = 3 the NaN row's.
         let (grid, report) = resample_record(&record(&time, &u), 1.0, Resample::Hold, 5.0).unwrap();
         assert!(same(grid.inputs[0][1], 0.0));
-        assert!(grid.inputs[0][2].is_nan());
+        assert!(grid.inputs[0][3].is_nan());
         assert_eq!(report.interpolated_per_column, [1, 1]);
     }
 
@@ -429,6 +556,10 @@ mod tests {
             interpolated: 0,
             interpolated_per_column: per_column,
             gaps: 0,
+            moved_rows: 0,
+            largest_move: 0.0,
+            unused_rows: 0,
+            input_feedback: None,
         };
         let names = ["u1", "u2", "y1", "y2"];
         // 1 % exactly is allowed; 1.1 % of u2 weakens both outputs.
@@ -440,5 +571,28 @@ mod tests {
         let weak = interpolation_verdicts(&report(vec![0, 0, 5, 50]), &names, 2, 0.01);
         assert_eq!(weak.iter().map(|w| w.output).collect::<Vec<_>>(), [1]);
         assert!(weak[0].reason.contains("5.0 % of y2"), "{}", weak[0].reason);
+        // A linear grid whose inputs no output drives: the fill is sound.
+        let mut sound = report(vec![500, 500, 500, 500]);
+        sound.input_feedback = Some(InputFeedback::None { smallest_p: 0.3 });
+        assert!(interpolation_verdicts(&sound, &names, 2, 0.01).is_empty());
+        // Held, the same finding does not lift the limit.
+        sound.method = Resample::Hold;
+        assert_eq!(interpolation_verdicts(&sound, &names, 2, 0.01).len(), 2);
+        // Under feedback the limit holds, and the note says why.
+        let mut looped = report(vec![0, 11, 0, 0]);
+        looped.input_feedback = Some(InputFeedback::Found {
+            input: 2,
+            output: 1,
+            p_value: 1e-30,
+        });
+        let weak = interpolation_verdicts(&looped, &names, 2, 0.01);
+        assert_eq!(weak.len(), 2);
+        assert!(
+            weak[0].reason.contains("u2 on y1: p = 1.0e-30"),
+            "{}",
+            weak[0].reason
+        );
+        looped.input_feedback = Some(InputFeedback::Untested);
+        assert_eq!(interpolation_verdicts(&looped, &names, 2, 0.01).len(), 2);
     }
 }
