@@ -109,18 +109,6 @@ fn reports(dir: &Path, export: Export, wrong: Option<(usize, usize, f64)>) -> Ve
     reports
 }
 
-/// The Wald rule's verdict on `output` (1-based).
-fn wald_verdict(report: &Value, output: u64) -> String {
-    report["verdicts"]["granger_wald"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|v| v["output"] == output)
-        .and_then(|v| v["verdict"].as_str())
-        .unwrap_or_default()
-        .to_owned()
-}
-
 #[test]
 fn heavily_filled_open_loop_exports_locate_the_wrong_channel_and_a_healthy_plant_nothing() {
     let dir = tempfile::tempdir().unwrap();

@@ -276,7 +276,7 @@ pub fn fit_ar(x: &[f64], observed: &[bool], runs: &[Range<usize>]) -> Option<ArM
         .filter(|&k| observed[k])
         .map(|k| (x[k] - mean) * (x[k] - mean))
         .sum::<f64>();
-    if !(variance > 0.0) {
+    if variance.is_nan() || variance <= 0.0 {
         return None;
     }
     let bic = |kappa: &[f64]| {
@@ -294,7 +294,7 @@ pub fn fit_ar(x: &[f64], observed: &[bool], runs: &[Range<usize>]) -> Option<ArM
         let theta = nelder_mead(|t| bic(&kappa_of(t)), &start, 0.2, 150 * order);
         let kappa = kappa_of(&theta);
         let score = bic(&kappa);
-        if !(score < best_bic) {
+        if score.is_nan() || score >= best_bic {
             break;
         }
         best = kappa;
@@ -368,7 +368,7 @@ pub fn conditional_fill(
                 s -= l[at(i, k)] * l[at(j, k)];
             }
             if i == j {
-                if !(s > 0.0) {
+                if s.is_nan() || s <= 0.0 {
                     return false;
                 }
                 l[at(i, i)] = s.sqrt();
@@ -566,6 +566,8 @@ fn residual_line(y: &mut [f64], observed: &[bool], y_hat: &[f64]) {
 }
 
 #[cfg(test)]
+// `&[0..n]`: one run, the whole series (a slice of runs, not a range's values).
+#[allow(clippy::single_range_in_vec_init)]
 mod tests {
     use super::*;
 
@@ -646,7 +648,7 @@ mod tests {
             .map(|t| free[t] + if t > 0 { -0.5 * y[t - 1] } else { 0.0 })
             .collect();
         let runs = [0..4_000];
-        match input_feedback(&[free.clone(), driven], &[y.clone()], &runs) {
+        match input_feedback(&[free.clone(), driven], std::slice::from_ref(&y), &runs) {
             InputFeedback::Found {
                 input,
                 output,
@@ -687,8 +689,8 @@ mod tests {
         let want = 10.0 + 0.7 / 1.49 * (2.5 - 1.0);
         assert!((x[3] - want).abs() < 1e-12, "{} vs {want}", x[3]);
         // Observed samples are untouched.
-        assert_eq!(x[2], 12.5);
-        assert_eq!(x[4], 9.0);
+        assert_eq!(x[2].to_bits(), 12.5_f64.to_bits());
+        assert_eq!(x[4].to_bits(), 9.0_f64.to_bits());
     }
 
     #[test]

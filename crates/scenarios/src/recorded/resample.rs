@@ -276,8 +276,9 @@ fn on_grid(
             record.lines[r], time[r]
         )));
     }
-    let index = |r: usize| (time[r] / sample_time).round();
-    let shift = |r: usize| (time[r] - index(r) * sample_time).abs();
+    // Exact: |t / Ts| < 2^52 was checked above.
+    let index = |r: usize| (time[r] / sample_time).round() as i64;
+    let shift = |r: usize| (time[r] - index(r) as f64 * sample_time).abs();
     // The kept rows: one per grid index, the nearest.
     let mut kept: Vec<usize> = Vec::with_capacity(rows);
     for r in 0..rows {
@@ -298,7 +299,7 @@ fn on_grid(
     };
     // Count first: the grid of a sparse record can be much longer than it.
     let samples: f64 = (0..kept.len())
-        .map(|k| next(k).map_or(1.0, |b| index(b) - index(kept[k])))
+        .map(|k| next(k).map_or(1.0, |b| (index(b) - index(kept[k])) as f64))
         .sum();
     let gaps = (0..kept.len().saturating_sub(1))
         .filter(|&k| next(k).is_none())
@@ -334,15 +335,13 @@ fn on_grid(
         input_feedback: None,
     };
     let n_u = record.inputs.len();
-    for k in 0..kept.len() {
-        let a = kept[k];
+    for (k, &a) in kept.iter().enumerate() {
         let from = index(a);
         let b = next(k);
-        let to = b.map_or(from + 1.0, index);
-        let mut g = from;
-        while g < to {
+        let to = b.map_or(from + 1, index);
+        for g in from..to {
             let own = g == from;
-            grid_time.push(g * sample_time);
+            grid_time.push(g as f64 * sample_time);
             observed.push(own);
             out.lines.push(record.lines[a]);
             if !own {
@@ -351,7 +350,7 @@ fn on_grid(
             for (c, column) in columns.iter().enumerate() {
                 let value = match (own, method, b) {
                     (false, Resample::Linear, Some(b)) => {
-                        let w = (g - from) / (index(b) - from);
+                        let w = (g - from) as f64 / (index(b) - from) as f64;
                         column[a] + w * (column[b] - column[a])
                     }
                     _ => column[a],
@@ -365,7 +364,6 @@ fn on_grid(
                     out.outputs[c - n_u].push(value);
                 }
             }
-            g += 1.0;
         }
     }
     out.time = Some(grid_time);
