@@ -129,7 +129,7 @@ fn estimate_by(
         ),
     };
     let grid = dead_time_grid(start.dead_time, ts, settings.dead_time_span);
-    let fits: Vec<GridFit> = map_in_order(&grid, |&dead_time| {
+    let fits: Vec<GridFit> = map_in_order(&grid, fixed.whitening.rows(), |&dead_time| {
         let all = 0..fixed.whitening.rows();
         fit_at(
             &fixed,
@@ -169,18 +169,27 @@ pub(crate) fn check_sizes(
     Ok(())
 }
 
+/// Above this many residual rows the fits run one after another: each fit holds
+/// several row-long series (its responses and residuals), and on a year of
+/// one-minute rows two at once raised `mpm diagnose`'s peak from 256 MB to
+/// 326 MB (over the 300 MB target) for 30 % less wall time.
+pub const PARALLEL_ROWS_LIMIT: usize = 100_000;
+
 /// `f` of every item, in order: on the current rayon pool with the `parallel`
-/// feature (each fit is independent, so the results are the same bit for bit).
-fn map_in_order<T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R + Sync + Send) -> Vec<R> {
+/// feature when `rows ≤ PARALLEL_ROWS_LIMIT` (each fit is independent, so the
+/// results are the same bit for bit either way).
+fn map_in_order<T: Sync, R: Send>(
+    items: &[T],
+    rows: usize,
+    f: impl Fn(&T) -> R + Sync + Send,
+) -> Vec<R> {
     #[cfg(feature = "parallel")]
-    {
+    if rows <= PARALLEL_ROWS_LIMIT {
         use rayon::prelude::*;
-        items.par_iter().map(f).collect()
+        return items.par_iter().map(f).collect();
     }
-    #[cfg(not(feature = "parallel"))]
-    {
-        items.iter().map(f).collect()
-    }
+    let _ = rows;
+    items.iter().map(f).collect()
 }
 
 /// `θ̂ + k Ts` for `k = −span … span`, the negative ones left out.
@@ -617,7 +626,7 @@ fn conclude(
             })
         };
         let middle = rows / 2;
-        let halves = map_in_order(&[0..middle, middle..rows], |rows| half(rows.clone()));
+        let halves = map_in_order(&[0..middle, middle..rows], rows, |rows| half(rows.clone()));
         let [first, second] = <[_; 2]>::try_from(halves).expect("two halves");
         BiasCorrection::split_half(whole, [first, second], fixed.bounds)
     } else {

@@ -55,6 +55,75 @@ fn workbook(target: &Path, sheets: &[(&str, &str)]) {
     book.save(target).unwrap();
 }
 
+/// `csv_text` as a one-sheet OpenDocument spreadsheet at `target`, written by
+/// hand (the zip of `mimetype`, the manifest and `content.xml`, as LibreOffice
+/// writes them): the time column as date cells, numbers as float cells,
+/// anything else as text, empty cells empty.
+fn ods(target: &Path, sheet: &str, csv_text: &str) {
+    use std::io::Write;
+    let escape = |t: &str| {
+        t.replace('&', "&amp;")
+            .replace('<', "&lt;")
+            .replace('>', "&gt;")
+    };
+    let mut rows = String::new();
+    for (row, line) in csv_text.lines().enumerate() {
+        rows.push_str("<table:table-row>");
+        for (column, cell) in line.split(',').enumerate() {
+            if cell.is_empty() {
+                rows.push_str("<table:table-cell/>");
+            } else if row > 0 && column == 0 {
+                let stamp = cell.trim_end_matches('Z');
+                rows.push_str(&format!(
+                    "<table:table-cell office:value-type=\"date\" office:date-value=\"{stamp}\">\
+                     <text:p>{stamp}</text:p></table:table-cell>"
+                ));
+            } else if let Ok(number) = cell.parse::<f64>() {
+                rows.push_str(&format!(
+                    "<table:table-cell office:value-type=\"float\" office:value=\"{number:?}\">\
+                     <text:p>{cell}</text:p></table:table-cell>"
+                ));
+            } else {
+                rows.push_str(&format!(
+                    "<table:table-cell office:value-type=\"string\"><text:p>{}</text:p>\
+                     </table:table-cell>",
+                    escape(cell)
+                ));
+            }
+        }
+        rows.push_str("</table:table-row>");
+    }
+    let content = format!(
+        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\
+         <office:document-content \
+         xmlns:office=\"urn:oasis:names:tc:opendocument:xmlns:office:1.0\" \
+         xmlns:table=\"urn:oasis:names:tc:opendocument:xmlns:table:1.0\" \
+         xmlns:text=\"urn:oasis:names:tc:opendocument:xmlns:text:1.0\" office:version=\"1.2\">\
+         <office:body><office:spreadsheet><table:table table:name=\"{sheet}\">{rows}\
+         </table:table></office:spreadsheet></office:body></office:document-content>"
+    );
+    let manifest = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\
+         <manifest:manifest xmlns:manifest=\"urn:oasis:names:tc:opendocument:xmlns:manifest:1.0\" \
+         manifest:version=\"1.2\">\
+         <manifest:file-entry manifest:full-path=\"/\" \
+         manifest:media-type=\"application/vnd.oasis.opendocument.spreadsheet\"/>\
+         <manifest:file-entry manifest:full-path=\"content.xml\" manifest:media-type=\"text/xml\"/>\
+         </manifest:manifest>";
+    let mut zip = zip::ZipWriter::new(fs::File::create(target).unwrap());
+    let stored =
+        zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Stored);
+    let deflated = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated);
+    zip.start_file("mimetype", stored).unwrap();
+    zip.write_all(b"application/vnd.oasis.opendocument.spreadsheet")
+        .unwrap();
+    zip.start_file("META-INF/manifest.xml", deflated).unwrap();
+    zip.write_all(manifest.as_bytes()).unwrap();
+    zip.start_file("content.xml", deflated).unwrap();
+    zip.write_all(content.as_bytes()).unwrap();
+    zip.finish().unwrap();
+}
+
 /// The JSON report with the file names (`files`, and `DATA`, `BASELINE` in
 /// the notes), the version and the stamps' `Z` (date cells carry no offset;
 /// UTC either way) taken out.
@@ -119,6 +188,36 @@ fn the_historian_example_as_xlsx_gives_the_csvs_report() {
         from_xlsx["segments"]["data"]["used"][0]["first_stamp"],
         "2024-01-01T00:00:00"
     );
+}
+
+#[test]
+fn the_historian_example_as_ods_gives_the_csvs_report() {
+    let dir = tempfile::tempdir().unwrap();
+    let data_csv = fs::read_to_string(example("unit-7.csv")).unwrap();
+    let baseline_csv = fs::read_to_string(example("unit-7-healthy.csv")).unwrap();
+    let data = dir.path().join("unit-7.ods");
+    ods(&data, "unit-7", &data_csv);
+    let baseline = dir.path().join("unit-7-healthy.ods");
+    ods(&baseline, "Data", &baseline_csv);
+    let model = example("model.toml");
+    let from_csv = report(
+        &model,
+        &example("unit-7.csv"),
+        Some(&example("unit-7-healthy.csv")),
+        &[],
+    );
+    let from_ods = report(&model, &data, Some(&baseline), &[]);
+    let pretty = |value: &Value| serde_json::to_string_pretty(value).unwrap();
+    let (csv_text, ods_text) = (pretty(&from_csv), pretty(&from_ods));
+    let first_difference = csv_text
+        .lines()
+        .zip(ods_text.lines())
+        .enumerate()
+        .find(|(_, (a, b))| a != b);
+    assert_eq!(first_difference, None);
+    assert_eq!(from_ods, from_csv);
+    assert_eq!(from_ods["located"]["granger"], serde_json::json!([[1, 1]]));
+    assert_eq!(from_ods["quality"].as_array().unwrap().len(), 6);
 }
 
 #[test]
