@@ -276,7 +276,8 @@ pub fn fit_ar(x: &[f64], observed: &[bool], runs: &[Range<usize>]) -> Option<ArM
         .filter(|&k| observed[k])
         .map(|k| (x[k] - mean) * (x[k] - mean))
         .sum::<f64>();
-    if variance.is_nan() || variance <= 0.0 {
+    // Not finite (values near f64::MAX): no model; the lines stay.
+    if !(mean.is_finite() && variance.is_finite() && variance > 0.0) {
         return None;
     }
     let bic = |kappa: &[f64]| {
@@ -300,10 +301,11 @@ pub fn fit_ar(x: &[f64], observed: &[bool], runs: &[Range<usize>]) -> Option<ArM
         best = kappa;
         best_bic = score;
     }
-    Some(ArModel {
-        mean,
-        coefficients: from_reflections(&best).0,
-    })
+    let coefficients = from_reflections(&best).0;
+    coefficients
+        .iter()
+        .all(|a| a.is_finite())
+        .then_some(ArModel { mean, coefficients })
 }
 
 /// The samples of `x[run]` not `observed` replaced by their conditional
@@ -673,6 +675,11 @@ mod tests {
     fn a_constant_series_has_no_ar_model() {
         let x = vec![5.0; 100];
         assert!(fit_ar(&x, &[true; 100], &[0..100]).is_none());
+        // Nor one whose squares overflow: the lines stay.
+        let huge: Vec<f64> = (0..100)
+            .map(|k| f64::MAX * if k % 2 == 0 { 0.9 } else { -0.9 })
+            .collect();
+        assert!(fit_ar(&huge, &[true; 100], &[0..100]).is_none());
     }
 
     #[test]
