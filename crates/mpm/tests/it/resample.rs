@@ -15,7 +15,7 @@ use std::path::Path;
 use serde_json::Value;
 
 use crate::screen::{diagnose, located, model_toml, rows};
-use crate::{mpm, path, stderr};
+use crate::{diagnose_report, mpm, path, stderr};
 
 /// How an export moves the stamps of one-minute rows.
 #[derive(Debug, Clone, Copy)]
@@ -194,16 +194,7 @@ fn under_a_controller_a_heavily_filled_file_gets_no_confident_location() {
         }
         let data = dir.path().join(format!("gappy-{seed}.csv"));
         std::fs::write(&data, csv).unwrap();
-        let out = mpm(&[
-            "diagnose",
-            "--model",
-            path(&model),
-            "--data",
-            path(&data),
-            "--json",
-        ]);
-        assert!(out.status.success(), "{}", stderr(&out));
-        let report: Value = serde_json::from_slice(&out.stdout).unwrap();
+        let report = diagnose_report(&model, &data, &[]);
         let feedback = &report["segments"]["data"]["resampled"]["input_feedback"];
         assert_eq!(feedback["kind"], "found", "{feedback}");
         assert!(located(&report, "granger_wald").is_empty(), "{report:#}");

@@ -145,6 +145,25 @@ fn report(model: &Path, data: &Path, baseline: Option<&Path>, extra: &[&str]) ->
     value
 }
 
+/// `from_sheet` is `from_csv` (the first differing line shown), and not
+/// because both are empty: the example's answer, its bad cells by their rows.
+fn assert_same_report(from_sheet: &Value, from_csv: &Value) {
+    let pretty = |value: &Value| serde_json::to_string_pretty(value).unwrap();
+    let (csv_text, sheet_text) = (pretty(from_csv), pretty(from_sheet));
+    let first_difference = csv_text
+        .lines()
+        .zip(sheet_text.lines())
+        .enumerate()
+        .find(|(_, (a, b))| a != b);
+    assert_eq!(first_difference, None);
+    assert_eq!(from_sheet, from_csv);
+    assert_eq!(
+        from_sheet["located"]["granger"],
+        serde_json::json!([[1, 1]])
+    );
+    assert_eq!(from_sheet["quality"].as_array().unwrap().len(), 6);
+}
+
 #[test]
 fn the_historian_example_as_xlsx_gives_the_csvs_report() {
     let dir = tempfile::tempdir().unwrap();
@@ -171,19 +190,7 @@ fn the_historian_example_as_xlsx_gives_the_csvs_report() {
         Some(&baseline),
         &["--baseline-sheet", "Data"],
     );
-    let pretty = |value: &Value| serde_json::to_string_pretty(value).unwrap();
-    let (csv_text, xlsx_text) = (pretty(&from_csv), pretty(&from_xlsx));
-    let first_difference = csv_text
-        .lines()
-        .zip(xlsx_text.lines())
-        .enumerate()
-        .find(|(_, (a, b))| a != b);
-    assert_eq!(first_difference, None);
-    assert_eq!(from_xlsx, from_csv);
-    // Not a report that is equal because it is empty: the example's answer,
-    // its bad cells by their rows.
-    assert_eq!(from_xlsx["located"]["granger"], serde_json::json!([[1, 1]]));
-    assert_eq!(from_xlsx["quality"].as_array().unwrap().len(), 6);
+    assert_same_report(&from_xlsx, &from_csv);
     assert_eq!(
         from_xlsx["segments"]["data"]["used"][0]["first_stamp"],
         "2024-01-01T00:00:00"
@@ -207,17 +214,7 @@ fn the_historian_example_as_ods_gives_the_csvs_report() {
         &[],
     );
     let from_ods = report(&model, &data, Some(&baseline), &[]);
-    let pretty = |value: &Value| serde_json::to_string_pretty(value).unwrap();
-    let (csv_text, ods_text) = (pretty(&from_csv), pretty(&from_ods));
-    let first_difference = csv_text
-        .lines()
-        .zip(ods_text.lines())
-        .enumerate()
-        .find(|(_, (a, b))| a != b);
-    assert_eq!(first_difference, None);
-    assert_eq!(from_ods, from_csv);
-    assert_eq!(from_ods["located"]["granger"], serde_json::json!([[1, 1]]));
-    assert_eq!(from_ods["quality"].as_array().unwrap().len(), 6);
+    assert_same_report(&from_ods, &from_csv);
 }
 
 #[test]
