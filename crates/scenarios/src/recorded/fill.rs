@@ -624,6 +624,68 @@ mod tests {
         assert!((g[0] - (0.5 * g[1] + 0.3 * g[2] + 1.0)).abs() < 1e-12);
     }
 
+    /// `(S, ln det Γ_OO, n)` with `S = zᵀ Γ_OO⁻¹ z`, `Γ_OO` the dense covariance
+    /// of the observed samples of one run (unit innovations; a Cholesky factor).
+    fn dense_parts(z: &[f64], observed: &[bool], kappa: &[f64]) -> (f64, f64, usize) {
+        let (a, mut gamma) = from_reflections(kappa);
+        while gamma.len() < z.len() {
+            let k = gamma.len();
+            let next = (1..=a.len()).map(|j| a[j - 1] * gamma[k - j]).sum();
+            gamma.push(next);
+        }
+        let seen: Vec<usize> = (0..z.len()).filter(|&t| observed[t]).collect();
+        let n = seen.len();
+        let mut l = vec![0.0; n * n];
+        for i in 0..n {
+            for j in 0..=i {
+                let mut s = gamma[seen[i].abs_diff(seen[j])];
+                for k in 0..j {
+                    s -= l[i * n + k] * l[j * n + k];
+                }
+                l[i * n + j] = if i == j { s.sqrt() } else { s / l[j * n + j] };
+            }
+        }
+        let mut w = vec![0.0; n];
+        for i in 0..n {
+            let s: f64 = (0..i).map(|k| l[i * n + k] * w[k]).sum();
+            w[i] = (z[seen[i]] - s) / l[i * n + i];
+        }
+        let quadratic: f64 = w.iter().map(|v| v * v).sum();
+        let log_det: f64 = (0..n).map(|i| 2.0 * l[i * n + i].ln()).sum();
+        (quadratic, log_det, n)
+    }
+
+    #[test]
+    fn the_kalman_likelihood_equals_the_dense_one() {
+        let concentrated = |(q, d, n): (f64, f64, usize)| n as f64 * (q / n as f64).ln() + d;
+        let z = ar1(0.6, 0.0, 14, 31);
+        let observed: Vec<bool> = (0..14).map(|t| !matches!(t, 2 | 5 | 6 | 11)).collect();
+        let orders = [vec![], vec![0.6], vec![0.5, -0.3], vec![0.4, 0.2, -0.5]];
+        for kappa in &orders {
+            let (kalman, n) = neg2_log_likelihood(&z, 0.0, &observed, &[0..14], kappa);
+            assert_eq!(n, 10);
+            let dense = concentrated(dense_parts(&z, &observed, kappa));
+            assert!(
+                (kalman - dense).abs() < 1e-9,
+                "{kappa:?}: {kalman} vs {dense}"
+            );
+        }
+        // The mean is taken off, and each run starts afresh from the stationary
+        // state: two runs are independent blocks, their S and ln det add.
+        let shifted: Vec<f64> = z.iter().map(|v| v + 3.0).collect();
+        for kappa in &orders[1..] {
+            let (kalman, n) = neg2_log_likelihood(&shifted, 3.0, &observed, &[0..7, 7..14], kappa);
+            let (q1, d1, n1) = dense_parts(&z[..7], &observed[..7], kappa);
+            let (q2, d2, n2) = dense_parts(&z[7..], &observed[7..], kappa);
+            assert_eq!(n, n1 + n2);
+            let dense = concentrated((q1 + q2, d1 + d2, n1 + n2));
+            assert!(
+                (kalman - dense).abs() < 1e-9,
+                "{kappa:?}: {kalman} vs {dense}"
+            );
+        }
+    }
+
     #[test]
     fn the_order_is_chosen_by_bic_an_ar2_from_two_thirds_of_its_samples() {
         let mut x = vec![0.0; 20_000];
