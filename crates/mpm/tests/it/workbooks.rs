@@ -1,7 +1,8 @@
-//! Workbooks read as the CSV (issue 22): the historian example written as an
-//! `.xlsx` here (`rust_xlsxwriter`; its stamps as Excel date cells, its
-//! sentinel as a number, its status strings as text, its empty cells empty)
-//! gives the CSV's report; a sheet is chosen by `--sheet`; errors name the
+//! Workbooks read as the CSV (issue 22): the historian example written here
+//! as an `.xlsx` (`rust_xlsxwriter`) and an `.ods` (by hand through `zip`), and
+//! committed as an `.xls` (`tests/data/make-xls.py`) — its stamps as date cells,
+//! its sentinel as a number, its status strings as text, its empty cells empty
+//! — gives the CSV's report; a sheet is chosen by `--sheet`; errors name the
 //! sheet's rows as lines, and a broken workbook the file.
 
 use std::fs;
@@ -215,6 +216,17 @@ fn the_historian_example_as_ods_gives_the_csvs_report() {
     );
     let from_ods = report(&model, &data, Some(&baseline), &[]);
     assert_same_report(&from_ods, &from_csv);
+}
+
+#[test]
+fn the_historian_example_as_xls_gives_the_csvs_report() {
+    // A legacy (BIFF) workbook: committed, made by `tests/data/make-xls.py`.
+    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/unit-7.xls");
+    let model = example("model.toml");
+    let baseline = example("unit-7-healthy.csv");
+    let from_csv = report(&model, &example("unit-7.csv"), Some(&baseline), &[]);
+    let from_xls = report(&model, &data, Some(&baseline), &[]);
+    assert_same_report(&from_xls, &from_csv);
 }
 
 #[test]
