@@ -656,6 +656,19 @@ mod tests {
     }
 
     #[test]
+    fn nelder_mead_starts_one_step_up_each_axis_and_keeps_its_budget() {
+        let f = |x: &[f64]| (x[0] - 3.0).powi(2) + (x[1] + 1.0).powi(2);
+        // A budget of the first simplex alone: its best vertex, (0, 0) + 1 e₁.
+        assert_eq!(nelder_mead(f, &[0.0, 0.0], 1.0, 3), [1.0, 0.0]);
+        // Enough of a budget: the minimum.
+        let x = nelder_mead(f, &[0.0, 0.0], 1.0, 400);
+        assert!(
+            (x[0] - 3.0).abs() < 1e-3 && (x[1] + 1.0).abs() < 1e-3,
+            "{x:?}"
+        );
+    }
+
+    #[test]
     fn the_kalman_likelihood_equals_the_dense_one() {
         let concentrated = |(q, d, n): (f64, f64, usize)| n as f64 * (q / n as f64).ln() + d;
         let z = ar1(0.6, 0.0, 14, 31);
