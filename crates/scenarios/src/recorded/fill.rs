@@ -34,13 +34,13 @@ pub const MAX_FILL_ORDER: usize = 4;
 /// one-minute rows costs no more than a week.
 pub const FIT_SAMPLES: usize = 20_000;
 
-/// Runs of `values` that are finite, within the contiguous stretches `runs`.
-fn finite_runs(values: &[f64], runs: &[Range<usize>]) -> Vec<Range<usize>> {
+/// The maximal stretches within `runs` where `keep(k)` holds.
+fn runs_where(runs: &[Range<usize>], keep: impl Fn(usize) -> bool) -> Vec<Range<usize>> {
     let mut out = Vec::new();
     for run in runs {
         let mut start = None;
         for k in run.clone() {
-            match (values[k].is_finite(), start) {
+            match (keep(k), start) {
                 (true, None) => start = Some(k),
                 (false, Some(s)) => {
                     out.push(s..k);
@@ -54,6 +54,11 @@ fn finite_runs(values: &[f64], runs: &[Range<usize>]) -> Vec<Range<usize>> {
         }
     }
     out
+}
+
+/// Runs of `values` that are finite, within the contiguous stretches `runs`.
+fn finite_runs(values: &[f64], runs: &[Range<usize>]) -> Vec<Range<usize>> {
+    runs_where(runs, |k| values[k].is_finite())
 }
 
 /// An AR model of a series about its mean: `x(t) − μ = Σ_k a_k (x(t−k) − μ) + e(t)`.
@@ -116,6 +121,7 @@ fn neg2_log_likelihood(
     let mut cov = vec![0.0; p * p];
     let mut next_cov = vec![0.0; p * p];
     let mut pa = vec![0.0; p];
+    let mut gain = vec![0.0; p];
     for run in runs {
         state.iter_mut().for_each(|v| *v = 0.0);
         for i in 0..p {
@@ -130,7 +136,9 @@ fn neg2_log_likelihood(
                 sum_sq += v * v / f;
                 sum_ln += f.ln();
                 n += 1;
-                let gain: Vec<f64> = (0..p).map(|i| cov[i * p] / f).collect();
+                for (i, g) in gain.iter_mut().enumerate() {
+                    *g = cov[i * p] / f;
+                }
                 for i in 0..p {
                     state[i] += gain[i] * v;
                 }
@@ -424,9 +432,6 @@ pub fn refill(
             .zip(observed)
             .any(|(v, &own)| !own && v.is_finite())
     };
-    if !inputs.iter().chain(outputs.iter()).any(|c| made(c)) {
-        return;
-    }
     for column in inputs.iter_mut().filter(|c| made(c)) {
         let finite = finite_runs(column, runs);
         if let Some(ar) = fit_ar(column, observed, &finite) {
@@ -435,18 +440,11 @@ pub fn refill(
             }
         }
     }
+    if !outputs.iter().any(|c| made(c)) {
+        return;
+    }
     // Stretches where every input is finite: the model runs on those.
-    let samples = observed.len();
-    let all_finite: Vec<f64> = (0..samples)
-        .map(|k| {
-            if inputs.iter().all(|c| c[k].is_finite()) {
-                0.0
-            } else {
-                f64::NAN
-            }
-        })
-        .collect();
-    for run in finite_runs(&all_finite, runs) {
+    for run in runs_where(runs, |k| inputs.iter().all(|c| c[k].is_finite())) {
         let part: Vec<Vec<f64>> = inputs.iter().map(|c| c[run.clone()].to_vec()).collect();
         let Ok(predicted) =
             plant::simulate_from(model, &part, InitialCondition::SteadyAtFirstInput)
@@ -501,17 +499,11 @@ pub fn input_feedback(
     outputs: &[Vec<f64>],
     runs: &[Range<usize>],
 ) -> InputFeedback {
-    let samples = inputs.first().map_or(0, Vec::len);
-    let all: Vec<f64> = (0..samples)
-        .map(|k| {
-            if inputs.iter().chain(outputs).all(|c| c[k].is_finite()) {
-                0.0
-            } else {
-                f64::NAN
-            }
-        })
-        .collect();
-    let Some(run) = finite_runs(&all, runs).into_iter().max_by_key(Range::len) else {
+    let all_finite = |k: usize| inputs.iter().chain(outputs).all(|c| c[k].is_finite());
+    let Some(run) = runs_where(runs, all_finite)
+        .into_iter()
+        .max_by_key(Range::len)
+    else {
         return InputFeedback::Untested;
     };
     let run = run.start..run.end.min(run.start + FIT_SAMPLES);
@@ -773,6 +765,26 @@ mod tests {
         // Observed samples are untouched.
         assert_eq!(x[2].to_bits(), 12.5_f64.to_bits());
         assert_eq!(x[4].to_bits(), 9.0_f64.to_bits());
+    }
+
+    #[test]
+    fn a_run_of_at_most_twice_the_order_keeps_its_line() {
+        let model = ArModel {
+            mean: 0.0,
+            coefficients: vec![0.5, 0.2],
+        };
+        let mut x = [1.0, 2.0, 3.0, 4.0];
+        let observed = [true, false, true, true];
+        assert!(!conditional_fill(&mut x, &observed, 0..4, &model));
+        assert_eq!(x.map(f64::to_bits), [1.0, 2.0, 3.0, 4.0].map(f64::to_bits));
+        let mut x = [1.0, 2.0, 3.0, 4.0, 5.0];
+        assert!(conditional_fill(
+            &mut x,
+            &[true, false, true, true, true],
+            0..5,
+            &model
+        ));
+        assert!((x[1] - 2.0).abs() > 1e-6, "{x:?}");
     }
 
     #[test]
