@@ -1,14 +1,14 @@
 //! Issue 22: exports whose stamps are not the controller's grid — compressed
 //! (irregular) stamps, ±20 s jitter, missing rows — read with `[data] resample =
-//! "linear"`. Each row is the sample of its nearest grid time (jitter costs
-//! nothing); a made sample is filled with the input's conditional expectation
-//! and the model's path plus the residual's line. Measured here: on an open-loop
-//! 3 × 3 unit the wrong channel is located exactly in 10 of 10 seeds of each
-//! export and a healthy plant gets nothing — where straight lines located
-//! healthy channels in 10 of 10. Under a controller (the Wood-Berry column under
-//! MPC) the inputs follow the outputs, the fill is not sound, and a file with
-//! more than 1 % made gets no confident location. Without `resample` the same
-//! files are refused with a message naming the key.
+//! "linear"`. Each row is the sample of its nearest grid time, so jitter costs
+//! nothing: the wrong channel is located as on the complete file. Made samples
+//! are refilled (the input's conditional expectation, the model's path plus the
+//! residual's line), which keeps the Granger tests clean on an open-loop unit,
+//! but a file with more than 1 % made still gets no confident location by any
+//! method: on a healthy file with historian faults and 10 % rows missing the
+//! leave-one-out MQI and the F-test located channels. Under a controller (the
+//! Wood-Berry column under MPC) the note also names the feedback. Without
+//! `resample` the files are refused with a message naming the key.
 
 use std::path::Path;
 
@@ -27,9 +27,6 @@ enum Export {
     /// Rows dropped at random with this probability.
     MissingRows(f64),
 }
-
-/// Exports that fill more than 1 % of the samples.
-const HEAVY: [Export; 3] = [Export::Compressed, Export::Jitter, Export::MissingRows(0.1)];
 
 /// A seeded splitmix64 stream of uniforms in [0, 1).
 struct Uniform(u64);
@@ -109,39 +106,48 @@ fn reports(dir: &Path, export: Export, wrong: Option<(usize, usize, f64)>) -> Ve
     reports
 }
 
+/// Exports that leave samples to make.
+const FILLED: [Export; 2] = [Export::Compressed, Export::MissingRows(0.1)];
+
 #[test]
-fn heavily_filled_open_loop_exports_locate_the_wrong_channel_and_a_healthy_plant_nothing() {
+fn jittered_exports_locate_the_wrong_channel_and_a_healthy_plant_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    setup(dir.path());
+    let wrong: Vec<Vec<String>> = reports(dir.path(), Export::Jitter, Some((1, 2, 2.0)))
+        .iter()
+        .map(|r| located(r, "granger_wald"))
+        .collect();
+    let exact = wrong.iter().filter(|l| l.as_slice() == ["G23"]).count();
+    assert!(exact >= 9, "G23 exactly in {exact} of 10: {wrong:?}");
+    let healthy: Vec<Vec<String>> = reports(dir.path(), Export::Jitter, None)
+        .iter()
+        .map(|r| located(r, "granger_wald"))
+        .collect();
+    assert!(healthy.iter().all(Vec::is_empty), "{healthy:?}");
+}
+
+#[test]
+fn heavily_filled_exports_give_no_confident_location_by_any_method() {
     let dir = tempfile::tempdir().unwrap();
     setup(dir.path());
     let mut failures = Vec::new();
-    for export in HEAVY {
-        let wrong: Vec<Vec<String>> = reports(dir.path(), export, Some((1, 2, 2.0)))
-            .iter()
-            .map(|r| {
-                let notes = r["notes"].to_string();
-                assert!(notes.contains("put on the model's grid"), "{notes}");
-                let made = r["segments"]["data"]["resampled"]["interpolated"].as_u64();
-                if made > Some(0) {
-                    assert!(
-                        notes.contains("no output's past predicts an input"),
-                        "{notes}"
-                    );
+    for export in FILLED {
+        for wrong in [Some((1, 2, 2.0)), None] {
+            for report in reports(dir.path(), export, wrong) {
+                let notes = report["notes"].to_string();
+                if !(notes.contains("max_interpolated_share")
+                    && notes.contains("no output's past predicts an input"))
+                {
+                    failures.push(format!("{export:?}: notes {notes}"));
                 }
-                located(r, "granger_wald")
-            })
-            .collect();
-        let exact = wrong.iter().filter(|l| l.as_slice() == ["G23"]).count();
-        if exact < 9 {
-            failures.push(format!(
-                "{export:?}: G23 exactly in {exact} of 10: {wrong:?}"
-            ));
-        }
-        let healthy: Vec<Vec<String>> = reports(dir.path(), export, None)
-            .iter()
-            .map(|r| located(r, "granger_wald"))
-            .collect();
-        if !healthy.iter().all(Vec::is_empty) {
-            failures.push(format!("{export:?}, healthy: located {healthy:?}"));
+                for (method, verdicts) in report["verdicts"].as_object().unwrap() {
+                    for v in verdicts.as_array().into_iter().flatten() {
+                        if v["verdict"] == "located" {
+                            failures.push(format!("{export:?}, wrong {wrong:?}: {method} {v}"));
+                        }
+                    }
+                }
+            }
         }
     }
     assert!(failures.is_empty(), "{failures:#?}");

@@ -49,10 +49,12 @@ pub const MAX_GAP_SAMPLE_TIMES: f64 = 5.0;
 
 /// Default of `[data] max_interpolated_share`: above this share of grid samples
 /// made (no row at their grid time) in an output's column or in any input's, the
-/// output gets no confident location — unless the grid is `linear` and no
-/// output's past predicts an input ([`InputFeedback::None`]): then the fill is
-/// the inputs' conditional expectation and the model's path (`fill.rs`), and
-/// the tests are sound on it. Measured (`crates/mpm/tests/it/resample.rs`): the
+/// output gets no confident location, whatever the fill. The refill of a linear
+/// grid (`fill.rs`) keeps the Granger tests clean when no output drives an input,
+/// but not the MQI rules: on a healthy historian file with faults and 10 % rows
+/// missing, lifting this limit let the leave-one-out MQI locate a channel and
+/// the F-test call a held analyzer (which the row-counting screen no longer saw)
+/// located. Measured (`crates/mpm/tests/it/resample.rs`): the
 /// error of a fill, `u_grid − u_true`, reaches `ds` through the model as
 /// `−G (u_grid − u_true)`; straight lines between rows (10 % missing rows,
 /// compressed stamps) located healthy channels in 10 of 10 seeds of an
@@ -141,7 +143,6 @@ pub fn interpolation_verdicts(
     max_share: f64,
 ) -> Vec<UntestedOutput> {
     let feedback = match &report.input_feedback {
-        Some(InputFeedback::None { .. }) if report.method == Resample::Linear => return Vec::new(),
         Some(InputFeedback::Found {
             input,
             output,
@@ -569,13 +570,12 @@ mod tests {
         let weak = interpolation_verdicts(&report(vec![0, 0, 5, 50]), &names, 2, 0.01);
         assert_eq!(weak.iter().map(|w| w.output).collect::<Vec<_>>(), [1]);
         assert!(weak[0].reason.contains("5.0 % of y2"), "{}", weak[0].reason);
-        // A linear grid whose inputs no output drives: the fill is sound.
-        let mut sound = report(vec![500, 500, 500, 500]);
-        sound.input_feedback = Some(InputFeedback::None { smallest_p: 0.3 });
-        assert!(interpolation_verdicts(&sound, &names, 2, 0.01).is_empty());
-        // Held, the same finding does not lift the limit.
-        sound.method = Resample::Hold;
-        assert_eq!(interpolation_verdicts(&sound, &names, 2, 0.01).len(), 2);
+        // No feedback found does not lift the limit either: the refill passes the
+        // Granger tests, not the MQI rules (a false `located` by the
+        // leave-one-out MQI on a healthy file with 10 % rows missing).
+        let mut open_loop = report(vec![500, 500, 500, 500]);
+        open_loop.input_feedback = Some(InputFeedback::None { smallest_p: 0.3 });
+        assert_eq!(interpolation_verdicts(&open_loop, &names, 2, 0.01).len(), 2);
         // Under feedback the limit holds, and the note says why.
         let mut looped = report(vec![0, 11, 0, 0]);
         looped.input_feedback = Some(InputFeedback::Found {
